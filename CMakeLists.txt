@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(taxi VERSION 0.1.0 LANGUAGES C CXX)
+
+# Dynamic response of a flexible aircraft (GVT modal model + separate gear DOFs) on runways.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TAXI_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(TAXI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TAXI_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SuiteSparse REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+if(TAXI_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(TAXI_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warnings for the project's own targets only.
+add_library(taxi_warnings INTERFACE)
+target_compile_options(taxi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${TAXI_WERROR}>:-Werror>)
+
+# Where the shipped cases live, so the built-in YF-16 case works from any directory.
+set(TAXI_CASES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/cases")
+set(TAXI_TOOLS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools")
+
+# One library per folder; data flows cases -> modal/gear/runway -> solvers -> validation -> app.
+add_subdirectory(modal)
+add_subdirectory(gear)
+add_subdirectory(runway)
+add_subdirectory(cases)
+add_subdirectory(solvers)
+add_subdirectory(validation)
+add_subdirectory(app)
+
+if(TAXI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TAXI_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,136 @@
+// taxi frf: shaker frequency response (AGILE-like base excitation under the tyres).
+#include <chrono>
+#include <fstream>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "cases/case.hpp"
+#include "solvers/aircraft.hpp"
+#include "solvers/frf.hpp"
+#include "solvers/measured_data.hpp"
+#include "solvers/results_file.hpp"
+
+namespace taxi::app {
+namespace {
+
+struct FrfOptions {
+  std::string case_arg;
+  std::string config = "unlocked";
+  std::vector<std::string> drive, channels;
+  std::vector<double> phase;
+  double amplitude_m = 0.01;
+  double fmin = 0.5, fmax = 20.0, df = 0.05;
+  std::string output;
+  bool as_measured = false;
+  std::string method = "pole-residue";
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run_frf(const FrfOptions& o, const std::string& command_line) {
+  const std::string path = resolve_case_path(o.case_arg);
+  const solvers::Aircraft aircraft(cases::load_case(path));
+  solvers::FrfSettings s;
+  s.configuration = solvers::configuration_from_string(o.config);
+  s.driven_gears = o.drive;
+  if (s.driven_gears.empty())
+    for (const auto& g : aircraft.gears()) s.driven_gears.push_back(g.point);
+  s.phase_deg = o.phase.empty() ? std::vector<double>(s.driven_gears.size(), 0.0) : o.phase;
+  if (!(o.amplitude_m > 0.0)) throw std::invalid_argument("--amplitude must be a positive length in m");
+  s.amplitude_m = o.amplitude_m;
+  s.freq_hz = solvers::frequency_grid(o.fmin, o.fmax, o.df);
+  s.channels = o.channels;
+  if (s.channels.empty()) s.channels = aircraft.source().output_channels;
+  s.method = o.method;
+  (void)solvers::drive_vector(aircraft, s);  // reject bad gears/phases before any work
+
+  for (const auto& g : aircraft.gears())
+    for (const auto& e : g.strut.elements())
+      if (e->describe().rfind("orifice", 0) == 0 && s.configuration == solvers::Configuration::unlocked) {
+        std::cerr << "note: " << g.point << ": the orifice is linearized as its equivalent damper at "
+                  << g.reference_stroke_rate_m_per_s
+                  << " m/s stroke rate; the FRF is per metre of shaker amplitude and does not yet "
+                     "depend on --amplitude\n";
+        break;
+      }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const solvers::FrfResult r = solvers::compute_frf(aircraft, s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::string out = o.output;
+  if (out.empty()) out = aircraft.source().name + "_" + o.config + "_frf.h5";
+  if (o.as_measured) {
+    if (s.configuration == solvers::Configuration::gvt)
+      throw std::invalid_argument("--as-measured: the taxi-measured format holds locked or unlocked tests only");
+    solvers::MeasuredFile mf;
+    mf.aircraft = aircraft.source().name;
+    mf.description = "simulated by taxi " + std::string(TAXI_VERSION) + ": " + command_line;
+    mf.tests.push_back(solvers::frf_result_as_measured_test(
+        r, "sim_" + o.config, "simulated " + o.config + " FRF, " + s.method));
+    solvers::write_measured(out, mf);
+  } else {
+    solvers::RunMetadata meta;
+    meta.taxi_version = TAXI_VERSION;
+    meta.command_line = command_line;
+    meta.case_path = path;
+    meta.case_name = aircraft.source().name;
+    meta.case_text = read_text(path);
+    meta.settings = {{"frequency_grid", std::to_string(o.fmin) + ":" + std::to_string(o.df) + ":" +
+                                            std::to_string(o.fmax) + " Hz"},
+                     {"gear_linearization", "tangent stiffness at the static state; orifice as "
+                                            "equivalent damper at the reference stroke rate"}};
+    solvers::write_frf_result(out, r, meta);
+  }
+  std::fprintf(stderr, "taxi frf: %s configuration, %zu channels x %zu frequencies (%s, %.3f s) -> %s\n",
+               o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), s.method.c_str(),
+               seconds, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_frf_command(CLI::App& app, Action& action, const std::string& command_line) {
+  auto o = std::make_shared<FrfOptions>();
+  auto* cmd = app.add_subcommand("frf", "Frequency response to shakers under the tyres (AGILE-like)");
+  cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
+  cmd->add_option("--config", o->config, "Gear configuration")
+      ->check(CLI::IsMember({"locked", "unlocked", "gvt"}))
+      ->capture_default_str();
+  cmd->add_option("--drive", o->drive, "Driven gears, comma-separated (default: every gear)")
+      ->delimiter(',');
+  cmd->add_option("--phase", o->phase, "Shaker phases in degrees, one per driven gear (default: 0)")
+      ->delimiter(',');
+  cmd->add_option("--amplitude", o->amplitude_m, "Shaker displacement amplitude [m]")
+      ->capture_default_str();
+  cmd->add_option("--fmin", o->fmin, "Lowest frequency [Hz]")->capture_default_str();
+  cmd->add_option("--fmax", o->fmax, "Highest frequency [Hz]")->capture_default_str();
+  cmd->add_option("--df", o->df, "Frequency step [Hz]")->capture_default_str();
+  cmd->add_option("--channels", o->channels,
+                  "Channels <point>.<quantity>, comma-separated (default: the case's [outputs], "
+                  "else acc_z at every point and every gear channel)")
+      ->delimiter(',');
+  cmd->add_option("--method", o->method, "Solution path")
+      ->check(CLI::IsMember({"pole-residue", "direct"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Result file (default: <case>_<config>_frf.h5)");
+  cmd->add_flag("--as-measured", o->as_measured,
+                "Write the taxi-measured layout instead, so the simulation can stand in for a test");
+  cmd->footer(
+      "Examples:\n"
+      "  taxi frf -o yf16_unlocked.h5\n"
+      "  taxi frf --config locked --drive nose_gear -o nose_locked.h5\n"
+      "  taxi frf --drive left_main,right_main --phase 0,180 --channels left_wingtip.acc_z,right_wingtip.acc_z\n"
+      "  taxi frf cases/oscillator_1dof --config locked --fmin 0.1 --fmax 5 --df 0.01 -o osc.h5");
+  cmd->callback([&action, o, command_line] { action = [o, command_line] { return run_frf(*o, command_line); }; });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,66 @@
+// taxi plot: Bode plots of results and measurements, drawn by tools/taxi_plot.py with Debian's
+// Python (matplotlib, h5py).
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "app/commands.hpp"
+
+namespace taxi::app {
+namespace {
+
+struct PlotOptions {
+  std::string input, measured, test, channels, output;
+};
+
+int run_plot(const PlotOptions& o) {
+  const char* env_python = std::getenv("TAXI_PYTHON");
+  const std::string python = env_python ? env_python : "/usr/bin/python3";
+  const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
+  const std::filesystem::path script =
+      std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / "taxi_plot.py";
+  if (!std::filesystem::exists(script))
+    throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
+  if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
+  std::vector<std::string> args = {python, script.string(), o.input, "-o", o.output};
+  if (!o.measured.empty()) args.insert(args.end(), {"--measured", o.measured});
+  if (!o.test.empty()) args.insert(args.end(), {"--test", o.test});
+  if (!o.channels.empty()) args.insert(args.end(), {"--channels", o.channels});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("cannot start " + python);
+  if (pid == 0) {
+    execv(python.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) throw std::runtime_error("plot script was killed");
+  if (WEXITSTATUS(status) == 127)
+    throw std::runtime_error(python + " could not be run (install python3-matplotlib python3-h5py, "
+                             "or set TAXI_PYTHON)");
+  return WEXITSTATUS(status);
+}
+
+}  // namespace
+
+void add_plot_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<PlotOptions>();
+  auto* cmd = app.add_subcommand("plot", "Bode plots of a result or measured file (PNG)");
+  cmd->add_option("input", o->input, "taxi-result or taxi-measured HDF5 file")->required();
+  cmd->add_option("--measured", o->measured, "Measured file to overlay (taxi-measured)");
+  cmd->add_option("--test", o->test, "Test id in the measured file (default: the first FRF test)");
+  cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
+  cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
+  cmd->footer("Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
+              "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png");
+  cmd->callback([&action, o] { action = [o] { return run_plot(*o); }; });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,20 @@
+#pragma once
+// The `taxi` sub-commands: each registers its options on the CLI11 app and returns the action
+// to run once the command line is parsed.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace taxi::app {
+
+using Action = std::function<int()>;
+
+void add_info_command(CLI::App& app, Action& action);
+void add_frf_command(CLI::App& app, Action& action, const std::string& command_line);
+void add_plot_command(CLI::App& app, Action& action);
+
+// The case file named on the command line, or the built-in YF-16 case when empty.
+std::string resolve_case_path(const std::string& given);
+
+}  // namespace taxi::app

@@ -1,0 +1,38 @@
+// taxi: dynamic response of a flexible aircraft on its landing gear (GVT modal model with
+// separate gear degrees of freedom, Freymann's formulation).
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+
+#include "app/commands.hpp"
+
+int main(int argc, char** argv) {
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+
+  CLI::App app{"taxi: dynamic response of a flexible aircraft on its landing gear\n"
+               "(GVT modal model + separate gear degrees of freedom, Freymann's formulation)"};
+  app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  taxi info                          modes, gears, static loads of the built-in YF-16\n"
+      "  taxi frf -o yf16.h5                unlocked-gear FRF, every tyre driven in phase\n"
+      "  taxi plot yf16.h5 -o yf16.png      Bode plot of the result\n"
+      "Run 'taxi COMMAND --help' for the options of a command.");
+  taxi::app::Action action;
+  taxi::app::add_info_command(app, action);
+  taxi::app::add_frf_command(app, action, command_line);
+  taxi::app::add_plot_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    std::cerr << "taxi: error: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,44 @@
+#pragma once
+// A case: everything the solvers need about one aircraft, read from a TOML case file
+// (format documented in cases/README.md).
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gear/gear.hpp"
+#include "modal/modal_model.hpp"
+
+namespace taxi::cases {
+
+// Rigid-body mass properties as stated by the case author: used to check the modal model's own
+// static equilibrium (three-point balance), never to replace it.
+struct MassProperties {
+  double mass_kg = 0.0;
+  double x_cg_m = 0.0;
+  double y_cg_m = 0.0;
+  double gravity_m_per_s2 = 9.81;
+};
+
+struct Case {
+  std::filesystem::path source;  // the case file it was read from
+  std::string name;              // [case] name
+  std::string description;
+  modal::ModalModel modal;       // already reduced to the selected mode subset
+  std::vector<gear::Gear> gears;  // one per gear point, in the order of the case file
+  MassProperties mass;
+  std::vector<std::string> output_channels;  // default channel list ("point.quantity"); may be empty
+};
+
+// Reads and validates a case file. Throws CaseError with file, key and (where known) line.
+Case load_case(const std::filesystem::path& path);
+
+// The built-in YF-16 case shipped in cases/yf16/.
+std::filesystem::path builtin_case_path(const std::string& name = "yf16");
+
+class CaseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace taxi::cases

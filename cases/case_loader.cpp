@@ -1,0 +1,945 @@
+// Reads a TOML case file (format: cases/README.md) into a Case. Every problem becomes a
+// CaseError "<file>:<line>: <key path>: <what was expected, what was found>".
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "cases/case.hpp"
+#include "cases/csv_table.hpp"
+#include "gear/strut_law.hpp"
+#include "gear/tyre_law.hpp"
+
+namespace taxi::cases {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Where a value came from: file, line (0 = unknown) and key path.
+struct Where {
+  std::string file;
+  std::uint32_t line = 0;
+  std::string key;
+
+  [[nodiscard]] std::string prefix() const {
+    std::string s = file;
+    if (line > 0) s += ":" + std::to_string(line);
+    s += ": ";
+    if (!key.empty()) s += key + ": ";
+    return s;
+  }
+};
+
+[[noreturn]] void fail(const Where& w, const std::string& what) {
+  throw CaseError(w.prefix() + what);
+}
+
+std::string fmt(double v) {
+  std::array<char, 64> buf{};
+  const auto res =
+      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general);
+  return std::string(buf.data(), res.ptr);
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& it : items) s += (s.empty() ? "" : ", ") + it;
+  return s;
+}
+
+std::string child(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string indexed(const std::string& path, size_t zero_based) {
+  return path + "[" + std::to_string(zero_based + 1) + "]";
+}
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// The closest allowed name, if it is close enough to be a plausible typo.
+std::optional<std::string> suggestion(std::string_view given,
+                                      const std::vector<std::string>& allowed) {
+  std::optional<std::string> best;
+  size_t best_d = 0;
+  for (const auto& a : allowed) {
+    size_t d = edit_distance(given, a);
+    if (given.size() >= 2 && a.rfind(given, 0) == 0) d = std::min<size_t>(d, 1);  // a prefix
+    if (!best || d < best_d) {
+      best = a;
+      best_d = d;
+    }
+  }
+  if (best && best_d <= std::max<size_t>(2, given.size() / 3)) return best;
+  return std::nullopt;
+}
+
+enum class Sign { any, non_negative, positive };
+
+std::string expected(Sign sign) {
+  switch (sign) {
+    case Sign::any: return "a finite number";
+    case Sign::non_negative: return "a non-negative number";
+    case Sign::positive: return "a positive number";
+  }
+  return "a number";
+}
+
+// Reads values out of one parsed TOML document, naming the file, line and key in every error.
+class TomlReader {
+ public:
+  explicit TomlReader(std::string file) : file_(std::move(file)) {}
+
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+  [[nodiscard]] Where at(const toml::node* n, const std::string& key) const {
+    return Where{file_, n ? n->source().begin.line : 0u, key};
+  }
+  [[noreturn]] void fail_at(const toml::node* n, const std::string& key,
+                            const std::string& what) const {
+    fail(at(n, key), what);
+  }
+
+  static std::string describe(const toml::node& n) {
+    if (const auto* s = n.as_string()) return "the string \"" + s->get() + "\"";
+    if (const auto* b = n.as_boolean())
+      return std::string("the boolean ") + (b->get() ? "true" : "false");
+    if (n.is_table()) return "a table";
+    if (n.is_array()) return "an array";
+    if (const auto* i = n.as_integer()) return std::to_string(i->get());
+    if (const auto* f = n.as_floating_point()) return fmt(f->get());
+    std::ostringstream os;
+    os << "a " << n.type();
+    return os.str();
+  }
+
+  // Rejects every key of `t` not in `allowed`, listing the allowed ones.
+  void allow_keys(const toml::table& t, const std::string& path,
+                  const std::vector<std::string>& allowed) const {
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string what = "unknown key '" + key + "'";
+      if (auto s = suggestion(key, allowed)) what += " (did you mean '" + *s + "'?)";
+      what += "; allowed keys " + (path.empty() ? std::string("at the top level") : "in " + path) +
+              ": " + join(allowed);
+      const std::uint32_t line = k.source().begin.line > 0 ? k.source().begin.line
+                                                           : v.source().begin.line;
+      fail(Where{file_, line, child(path, key)}, what);
+    }
+  }
+
+  [[noreturn]] void missing(const toml::table& t, const std::string& path, std::string_view key,
+                            const std::string& what) const {
+    fail_at(&t, child(path, key), "missing required key, expected " + what);
+  }
+
+  [[nodiscard]] const toml::table* opt_table(const toml::table& t, const std::string& path,
+                                             std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table())
+      fail_at(n, child(path, key), "expected a table, got " + describe(*n));
+    return n->as_table();
+  }
+  [[nodiscard]] const toml::table& table(const toml::table& t, const std::string& path,
+                                         std::string_view key) const {
+    const toml::table* r = opt_table(t, path, key);
+    if (!r) missing(t, path, key, "a table [" + child(path, key) + "]");
+    return *r;
+  }
+
+  [[nodiscard]] std::string as_string(const toml::node& n, const std::string& path) const {
+    if (!n.is_string()) fail_at(&n, path, "expected a string, got " + describe(n));
+    return n.as_string()->get();
+  }
+  [[nodiscard]] std::optional<std::string> opt_string(const toml::table& t,
+                                                      const std::string& path,
+                                                      std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    return as_string(*n, child(path, key));
+  }
+  [[nodiscard]] std::string string(const toml::table& t, const std::string& path,
+                                   std::string_view key, bool non_empty = true) const {
+    auto s = opt_string(t, path, key);
+    if (!s) missing(t, path, key, "a string");
+    if (non_empty && s->empty())
+      fail_at(t.get(key), child(path, key), "expected a non-empty string");
+    return *s;
+  }
+
+  [[nodiscard]] double as_number(const toml::node& n, const std::string& path, Sign sign) const {
+    double v = 0.0;
+    if (const auto* i = n.as_integer()) {
+      v = static_cast<double>(i->get());
+    } else if (const auto* f = n.as_floating_point()) {
+      v = f->get();
+    } else {
+      fail_at(&n, path, "expected " + expected(sign) + ", got " + describe(n));
+    }
+    check_number(at(&n, path), v, sign);
+    return v;
+  }
+  static void check_number(const Where& w, double v, Sign sign) {
+    if (!std::isfinite(v)) fail(w, "expected " + expected(sign) + ", got " + fmt(v));
+    if ((sign == Sign::positive && !(v > 0.0)) || (sign == Sign::non_negative && v < 0.0))
+      fail(w, "expected " + expected(sign) + ", got " + fmt(v));
+  }
+  [[nodiscard]] double number(const toml::table& t, const std::string& path, std::string_view key,
+                              Sign sign) const {
+    const toml::node* n = t.get(key);
+    if (!n) missing(t, path, key, expected(sign));
+    return as_number(*n, child(path, key), sign);
+  }
+  [[nodiscard]] double number_or(const toml::table& t, const std::string& path,
+                                 std::string_view key, Sign sign, double fallback) const {
+    const toml::node* n = t.get(key);
+    return n ? as_number(*n, child(path, key), sign) : fallback;
+  }
+
+  // A non-empty array of strings.
+  [[nodiscard]] std::vector<std::pair<std::string, const toml::node*>> string_list(
+      const toml::node& n, const std::string& path) const {
+    const toml::array* a = n.as_array();
+    if (!a) fail_at(&n, path, "expected an array of strings, got " + describe(n));
+    if (a->empty()) fail_at(&n, path, "expected a non-empty array of strings");
+    std::vector<std::pair<std::string, const toml::node*>> out;
+    for (size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      out.emplace_back(as_string(e, indexed(path, i)), &e);
+    }
+    return out;
+  }
+
+  // "either file or <inline> (not both, not neither)"; returns true when `file` is given.
+  bool file_or_inline(const toml::table& t, const std::string& path,
+                      std::string_view inline_key) const {
+    const bool has_file = t.contains("file");
+    const bool has_inline = t.contains(inline_key);
+    if (has_file && has_inline)
+      fail_at(&t, path, "give either " + child(path, "file") + " or " + child(path, inline_key) +
+                            ", not both");
+    if (!has_file && !has_inline)
+      fail_at(&t, path, "expected " + child(path, "file") + " (a CSV file) or " +
+                            child(path, inline_key) + " (inline)");
+    return has_file;
+  }
+
+ private:
+  std::string file_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// CSV helpers.
+
+// Checks that the header of a CSV table holds exactly the required columns (any order).
+void require_columns(const CsvTable& csv, const std::vector<std::string>& required) {
+  const CsvRow header_row{csv.header_line, {}};
+  for (const auto& h : csv.header)
+    if (std::find(required.begin(), required.end(), h) == required.end()) {
+      std::string what = "unknown column '" + h + "'";
+      if (auto s = suggestion(h, required)) what += " (did you mean '" + *s + "'?)";
+      csv_fail(csv, header_row, -1, what + "; expected the columns " + join(required));
+    }
+  for (const auto& r : required)
+    if (csv.column(r) < 0)
+      csv_fail(csv, header_row, -1,
+               "missing column '" + r + "'; expected the columns " + join(required));
+}
+
+Where csv_where(const CsvTable& csv, const CsvRow& row, const std::string& column) {
+  return Where{csv.file, static_cast<std::uint32_t>(row.line), "column " + column};
+}
+
+double csv_checked(const CsvTable& csv, const CsvRow& row, const std::string& column, Sign sign) {
+  const int c = csv.column(column);
+  const double v = csv_number(csv, row, c);
+  TomlReader::check_number(csv_where(csv, row, column), v, sign);
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sections.
+
+template <class T>
+struct Sourced {
+  T value;
+  Where where;  // of the record's name
+};
+
+class CaseLoader {
+ public:
+  explicit CaseLoader(const fs::path& path) : path_(path), r_(path.string()) {}
+
+  Case load() {
+    const toml::table root = parse();
+    r_.allow_keys(root, "",
+                  {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear",
+                   "outputs"});
+
+    const toml::table& case_tbl = r_.table(root, "", "case");
+    r_.allow_keys(case_tbl, "case", {"name", "description"});
+    std::string name = r_.string(case_tbl, "case", "name");
+    std::string description = r_.opt_string(case_tbl, "case", "description").value_or("");
+
+    read_modes(r_.table(root, "", "modes"));
+    read_points(r_.table(root, "", "points"));
+    read_mode_shapes(r_.table(root, "", "mode_shapes"));
+    if (const toml::table* s = r_.opt_table(root, "", "suspension")) read_suspension(*s);
+    const MassProperties mass = read_mass(r_.table(root, "", "mass"));
+    std::vector<gear::Gear> gears = read_gears(root);
+    std::vector<std::string> channels;
+    if (const toml::table* o = r_.opt_table(root, "", "outputs")) channels = read_outputs(*o);
+
+    modal::ModalModel model = build_model();
+    return Case{path_, std::move(name), std::move(description), std::move(model),
+                std::move(gears), mass, std::move(channels)};
+  }
+
+ private:
+  // --- file and syntax --------------------------------------------------------------------------
+  toml::table parse() {
+    const std::string file = path_.string();
+    std::error_code ec;
+    if (!fs::exists(path_, ec)) throw CaseError(file + ": case file not found");
+    if (fs::is_directory(path_, ec))
+      throw CaseError(file + ": is a directory, expected a TOML case file");
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw CaseError(file + ": cannot open case file for reading: " + std::strerror(errno));
+    std::ostringstream content;
+    content << in.rdbuf();
+    if (in.bad()) throw CaseError(file + ": read error: " + std::strerror(errno));
+    try {
+      return toml::parse(content.str(), file);
+    } catch (const toml::parse_error& e) {
+      const auto& b = e.source().begin;
+      std::string msg = file;
+      if (b.line > 0) msg += ":" + std::to_string(b.line);
+      msg += ": TOML syntax error";
+      if (b.column > 0) msg += " at column " + std::to_string(b.column);
+      throw CaseError(msg + ": " + std::string(e.description()));
+    }
+  }
+
+  fs::path resolve(const std::string& rel) const {
+    const fs::path p(rel);
+    return p.is_absolute() ? p : path_.parent_path() / p;
+  }
+
+  // Reads <section>.file as a CSV table, naming the key in file-level errors.
+  CsvTable read_section_csv(const toml::table& t, const std::string& section) {
+    const std::string key = child(section, "file");
+    const std::string rel = r_.string(t, section, "file");
+    const Where w = r_.at(t.get("file"), key);
+    CsvTable csv = read_csv(resolve(rel), "given by " + key + " at " + w.file +
+                                              (w.line > 0 ? ":" + std::to_string(w.line) : ""));
+    if (csv.rows.empty())
+      fail(Where{csv.file, static_cast<std::uint32_t>(csv.header_line), ""},
+           "no data rows after the header");
+    return csv;
+  }
+
+  // Array of inline tables (<section>.table).
+  const toml::array& inline_rows(const toml::table& t, const std::string& section) {
+    const std::string key = child(section, "table");
+    const toml::node* n = t.get("table");
+    const toml::array* a = n->as_array();
+    if (a && a->empty()) r_.fail_at(n, key, "expected at least one entry");
+    if (!a || !a->is_array_of_tables())
+      r_.fail_at(n, key, "expected an array of inline tables, got " + TomlReader::describe(*n));
+    return *a;
+  }
+
+  // --- [modes] -------------------------------------------------------------------------------
+  void read_modes(const toml::table& t) {
+    r_.allow_keys(t, "modes", {"file", "table", "use", "symmetry"});
+    if (r_.file_or_inline(t, "modes", "table")) {
+      const CsvTable csv = read_section_csv(t, "modes");
+      require_columns(csv, {"mode", "description", "symmetry", "freq_hz", "gen_mass_kg",
+                            "damping_pct_crit"});
+      for (const auto& row : csv.rows) {
+        modal::Mode m;
+        m.name = row.cells[static_cast<size_t>(csv.column("mode"))];
+        m.description = row.cells[static_cast<size_t>(csv.column("description"))];
+        m.symmetry = row.cells[static_cast<size_t>(csv.column("symmetry"))];
+        m.freq_hz = csv_checked(csv, row, "freq_hz", Sign::non_negative);
+        m.gen_mass_kg = csv_checked(csv, row, "gen_mass_kg", Sign::positive);
+        m.damping_ratio = percent(csv_checked(csv, row, "damping_pct_crit", Sign::non_negative),
+                                  csv_where(csv, row, "damping_pct_crit"));
+        add_mode(std::move(m), csv_where(csv, row, "mode"), csv_where(csv, row, "symmetry"));
+      }
+    } else {
+      const toml::array& a = inline_rows(t, "modes");
+      for (size_t i = 0; i < a.size(); ++i) {
+        const toml::table& e = *a.get(i)->as_table();
+        const std::string p = indexed("modes.table", i);
+        r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg",
+                             "damping_pct_crit"});
+        modal::Mode m;
+        m.name = r_.string(e, p, "name");
+        m.description = r_.opt_string(e, p, "description").value_or("");
+        m.symmetry = r_.opt_string(e, p, "symmetry").value_or("");
+        m.freq_hz = r_.number(e, p, "freq_hz", Sign::non_negative);
+        m.gen_mass_kg = r_.number(e, p, "gen_mass_kg", Sign::positive);
+        m.damping_ratio = percent(r_.number(e, p, "damping_pct_crit", Sign::non_negative),
+                                  r_.at(e.get("damping_pct_crit"), child(p, "damping_pct_crit")));
+        const toml::node* sym = e.get("symmetry");
+        add_mode(std::move(m), r_.at(e.get("name"), child(p, "name")),
+                 r_.at(sym ? sym : &e, child(p, "symmetry")));
+      }
+    }
+    read_mode_selection(t);
+  }
+
+  // Percent of critical damping as a fraction; 100 % or more is not a modal damping.
+  static double percent(double pct, const Where& where) {
+    if (!(pct < 100.0))
+      fail(where, "expected a damping in percent of critical, 0 <= value < 100, got " + fmt(pct));
+    return pct / 100.0;
+  }
+
+  void add_mode(modal::Mode m, const Where& where, const Where& sym_where) {
+    if (m.name.empty()) fail(where, "expected a mode name, got an empty one");
+    if (m.symmetry != "S" && m.symmetry != "A" && !m.symmetry.empty())
+      fail(sym_where, "expected \"S\", \"A\" or empty, got \"" + m.symmetry + "\"");
+    for (const auto& prev : modes_)
+      if (prev.value.name == m.name)
+        fail(where, "duplicate mode name '" + m.name + "' (first at " + short_where(prev.where) +
+                        ")");
+    modes_.push_back({std::move(m), where});
+  }
+
+  [[nodiscard]] std::vector<std::string> mode_names() const {
+    std::vector<std::string> names;
+    for (const auto& m : modes_) names.push_back(m.value.name);
+    return names;
+  }
+  [[nodiscard]] int mode_index(const std::string& name) const {
+    for (size_t i = 0; i < modes_.size(); ++i)
+      if (modes_[i].value.name == name) return static_cast<int>(i);
+    return -1;
+  }
+
+  void read_mode_selection(const toml::table& t) {
+    const toml::node* use = t.get("use");
+    const toml::node* sym = t.get("symmetry");
+    if (use && sym)
+      r_.fail_at(sym, "modes.symmetry", "give either modes.use or modes.symmetry, not both");
+    if (use) {
+      std::vector<bool> keep(modes_.size(), false);
+      for (const auto& [nm, node] : r_.string_list(*use, "modes.use")) {
+        const int i = mode_index(nm);
+        if (i < 0)
+          r_.fail_at(node, "modes.use",
+                     "unknown mode '" + nm + "'; modes of the mode table: " + join(mode_names()));
+        if (keep[static_cast<size_t>(i)])
+          r_.fail_at(node, "modes.use", "mode '" + nm + "' listed twice");
+        keep[static_cast<size_t>(i)] = true;
+      }
+      selection_.emplace();
+      for (size_t i = 0; i < modes_.size(); ++i)
+        if (keep[i]) selection_->push_back(modes_[i].value.name);
+      selection_where_ = r_.at(use, "modes.use");
+    } else if (sym) {
+      const std::string s = r_.as_string(*sym, "modes.symmetry");
+      if (s != "S" && s != "A")
+        r_.fail_at(sym, "modes.symmetry", "expected \"S\" or \"A\", got \"" + s + "\"");
+      selection_.emplace();
+      for (const auto& m : modes_)
+        if (m.value.symmetry == s) selection_->push_back(m.value.name);
+      if (selection_->empty())
+        r_.fail_at(sym, "modes.symmetry", "no mode of the mode table has symmetry \"" + s + "\"");
+      selection_where_ = r_.at(sym, "modes.symmetry");
+    }
+  }
+
+  // --- [points] ------------------------------------------------------------------------------
+  void read_points(const toml::table& t) {
+    r_.allow_keys(t, "points", {"file", "table"});
+    if (r_.file_or_inline(t, "points", "table")) {
+      const CsvTable csv = read_section_csv(t, "points");
+      require_columns(csv, {"point", "x_m", "y_m", "z_m", "role"});
+      for (const auto& row : csv.rows) {
+        modal::Point p;
+        p.name = row.cells[static_cast<size_t>(csv.column("point"))];
+        p.x_m = csv_checked(csv, row, "x_m", Sign::any);
+        p.y_m = csv_checked(csv, row, "y_m", Sign::any);
+        p.z_m = csv_checked(csv, row, "z_m", Sign::any);
+        add_point(std::move(p), row.cells[static_cast<size_t>(csv.column("role"))],
+                  csv_where(csv, row, "point"), csv_where(csv, row, "role"));
+      }
+    } else {
+      const toml::array& a = inline_rows(t, "points");
+      for (size_t i = 0; i < a.size(); ++i) {
+        const toml::table& e = *a.get(i)->as_table();
+        const std::string p = indexed("points.table", i);
+        r_.allow_keys(e, p, {"name", "x_m", "y_m", "z_m", "role"});
+        modal::Point pt;
+        pt.name = r_.string(e, p, "name");
+        pt.x_m = r_.number(e, p, "x_m", Sign::any);
+        pt.y_m = r_.number(e, p, "y_m", Sign::any);
+        pt.z_m = r_.number(e, p, "z_m", Sign::any);
+        const std::string role = r_.string(e, p, "role");
+        add_point(std::move(pt), role, r_.at(e.get("name"), child(p, "name")),
+                  r_.at(e.get("role"), child(p, "role")));
+      }
+    }
+  }
+
+  void add_point(modal::Point p, const std::string& role, const Where& where,
+                 const Where& role_where) {
+    if (p.name.empty()) fail(where, "expected a point name, got an empty one");
+    if (role == "gear") {
+      p.role = modal::PointRole::gear;
+    } else if (role == "response") {
+      p.role = modal::PointRole::response;
+    } else {
+      fail(role_where, "expected \"gear\" or \"response\", got \"" + role + "\"");
+    }
+    if (const int i = point_index(p.name); i >= 0)
+      fail(where, "duplicate point name '" + p.name + "' (first at " +
+                      short_where(points_[static_cast<size_t>(i)].where) + ")");
+    points_.push_back({std::move(p), where});
+  }
+
+  static std::string short_where(const Where& w) {
+    return w.file + (w.line > 0 ? ":" + std::to_string(w.line) : "");
+  }
+
+  [[nodiscard]] int point_index(const std::string& name) const {
+    for (size_t i = 0; i < points_.size(); ++i)
+      if (points_[i].value.name == name) return static_cast<int>(i);
+    return -1;
+  }
+  [[nodiscard]] std::vector<std::string> point_names() const {
+    std::vector<std::string> names;
+    for (const auto& p : points_) names.push_back(p.value.name);
+    return names;
+  }
+
+  // --- [mode_shapes] -------------------------------------------------------------------------
+  void read_mode_shapes(const toml::table& t) {
+    r_.allow_keys(t, "mode_shapes", {"file", "rows"});
+    const auto np = static_cast<Eigen::Index>(points_.size());
+    const auto nm = static_cast<Eigen::Index>(modes_.size());
+    shapes_ = Eigen::MatrixXd::Zero(np, nm);
+    std::vector<bool> seen(points_.size(), false);
+    Where table_where;
+    if (r_.file_or_inline(t, "mode_shapes", "rows")) {
+      const CsvTable csv = read_section_csv(t, "mode_shapes");
+      table_where = Where{csv.file, 0, ""};
+      const CsvRow header_row{csv.header_line, {}};
+      if (csv.header.front() != "point")
+        csv_fail(csv, header_row, -1,
+                 "the first column must be 'point', got '" + csv.header.front() + "'");
+      std::vector<int> mode_of_column(csv.header.size(), -1);
+      for (size_t c = 1; c < csv.header.size(); ++c) {
+        const int m = mode_index(csv.header[c]);
+        if (m < 0)
+          csv_fail(csv, header_row, -1,
+                   "column '" + csv.header[c] + "' is not a mode of the mode table (" +
+                       join(mode_names()) + ")");
+        mode_of_column[c] = m;
+      }
+      for (const auto& m : modes_)
+        if (csv.column(m.value.name) < 0)
+          csv_fail(csv, header_row, -1, "no column for mode '" + m.value.name + "'");
+      for (const auto& row : csv.rows) {
+        const int p = shape_point(row.cells.front(), csv_where(csv, row, "point"), seen);
+        for (size_t c = 1; c < csv.header.size(); ++c)
+          shapes_(p, mode_of_column[c]) = csv_checked(csv, row, csv.header[c], Sign::any);
+      }
+    } else {
+      const toml::node* rows_node = t.get("rows");
+      const toml::table* rows = rows_node->as_table();
+      if (!rows)
+        r_.fail_at(rows_node, "mode_shapes.rows",
+                   "expected a table { point = [values], ... }, got " +
+                       TomlReader::describe(*rows_node));
+      table_where = r_.at(rows_node, "mode_shapes.rows");
+      for (auto&& [k, v] : *rows) {
+        const std::string key = child("mode_shapes.rows", k.str());
+        const int p = shape_point(std::string(k.str()), r_.at(&v, key), seen);
+        const toml::array* a = v.as_array();
+        if (!a)
+          r_.fail_at(&v, key, "expected an array of " + std::to_string(nm) +
+                                  " numbers (one per mode: " + join(mode_names()) + "), got " +
+                                  TomlReader::describe(v));
+        if (static_cast<Eigen::Index>(a->size()) != nm)
+          r_.fail_at(&v, key, "expected " + std::to_string(nm) + " values (one per mode: " +
+                                  join(mode_names()) + "), got " + std::to_string(a->size()));
+        for (size_t m = 0; m < a->size(); ++m)
+          shapes_(p, static_cast<Eigen::Index>(m)) = r_.as_number(
+              *a->get(m), indexed(key, m) + " (mode " + modes_[m].value.name + ")", Sign::any);
+      }
+    }
+    for (size_t i = 0; i < points_.size(); ++i)
+      if (!seen[i])
+        fail(table_where, "mode-shape table has no row for point '" + points_[i].value.name + "'");
+  }
+
+  int shape_point(const std::string& name, const Where& where, std::vector<bool>& seen) const {
+    const int p = point_index(name);
+    if (p < 0)
+      fail(where, "unknown point '" + name + "'; points of the point table: " +
+                      join(point_names()));
+    if (seen[static_cast<size_t>(p)]) fail(where, "second row for point '" + name + "'");
+    seen[static_cast<size_t>(p)] = true;
+    return p;
+  }
+
+  // --- [suspension] --------------------------------------------------------------------------
+  void read_suspension(const toml::table& t) {
+    r_.allow_keys(t, "suspension", {"file", "stiffness_n_per_m"});
+    std::vector<std::optional<double>> k(points_.size());
+    if (r_.file_or_inline(t, "suspension", "stiffness_n_per_m")) {
+      const CsvTable csv = read_section_csv(t, "suspension");
+      require_columns(csv, {"point", "stiffness_n_per_m"});
+      for (const auto& row : csv.rows) {
+        const std::string& name = row.cells[static_cast<size_t>(csv.column("point"))];
+        set_suspension(k, name, csv_where(csv, row, "point"),
+                       csv_checked(csv, row, "stiffness_n_per_m", Sign::positive));
+      }
+    } else {
+      const toml::node* n = t.get("stiffness_n_per_m");
+      const toml::table* tbl = n->as_table();
+      if (!tbl)
+        r_.fail_at(n, "suspension.stiffness_n_per_m",
+                   "expected a table { point = stiffness, ... }, got " + TomlReader::describe(*n));
+      if (tbl->empty())
+        r_.fail_at(n, "suspension.stiffness_n_per_m",
+                   "expected at least one point (omit [suspension] for a free-free GVT)");
+      for (auto&& [key, v] : *tbl) {
+        const std::string path = child("suspension.stiffness_n_per_m", key.str());
+        set_suspension(k, std::string(key.str()), r_.at(&v, path),
+                       r_.as_number(v, path, Sign::positive));
+      }
+    }
+    // In point-table order, whichever way it was given.
+    for (size_t i = 0; i < points_.size(); ++i)
+      if (k[i]) suspension_.emplace_back(points_[i].value.name, *k[i]);
+  }
+
+  void set_suspension(std::vector<std::optional<double>>& k, const std::string& name,
+                      const Where& where, double value) const {
+    const int p = point_index(name);
+    if (p < 0)
+      fail(where, "unknown point '" + name + "'; points of the point table: " +
+                      join(point_names()));
+    if (k[static_cast<size_t>(p)]) fail(where, "point '" + name + "' given twice");
+    k[static_cast<size_t>(p)] = value;
+  }
+
+  // --- [mass] --------------------------------------------------------------------------------
+  MassProperties read_mass(const toml::table& t) {
+    r_.allow_keys(t, "mass", {"mass_kg", "x_cg_m", "y_cg_m", "g_m_per_s2"});
+    MassProperties m;
+    m.mass_kg = r_.number(t, "mass", "mass_kg", Sign::positive);
+    m.x_cg_m = r_.number(t, "mass", "x_cg_m", Sign::any);
+    m.y_cg_m = r_.number_or(t, "mass", "y_cg_m", Sign::any, 0.0);
+    m.gravity_m_per_s2 = r_.number_or(t, "mass", "g_m_per_s2", Sign::positive, 9.81);
+    return m;
+  }
+
+  // --- [[gear]] ------------------------------------------------------------------------------
+  std::vector<gear::Gear> read_gears(const toml::table& root) {
+    const toml::node* n = root.get("gear");
+    if (!n) r_.missing(root, "", "gear", "one [[gear]] table per gear point");
+    const toml::array* a = n->as_array();
+    if (a && a->empty()) r_.fail_at(n, "gear", "expected at least one [[gear]] table");
+    if (!a || !a->is_array_of_tables())
+      r_.fail_at(n, "gear", "expected an array of tables [[gear]], got " +
+                                TomlReader::describe(*n));
+
+    std::vector<gear::Gear> gears;
+    std::vector<std::uint32_t> lines;
+    for (size_t i = 0; i < a->size(); ++i) {
+      const toml::table& g = *a->get(i)->as_table();
+      const std::string path = indexed("gear", i);
+      const toml::node* same = g.get("same_as");
+      if (same) {
+        for (auto&& [k, v] : g)
+          if (k.str() != "point" && k.str() != "same_as")
+            fail(Where{r_.file(), k.source().begin.line, child(path, k.str())},
+                 "no other key is allowed with same_as (it copies every parameter of the named "
+                 "gear); allowed keys with same_as: point, same_as");
+      } else {
+        r_.allow_keys(g, path,
+                      {"point", "same_as", "unsprung_mass_kg", "strut_to_wheel_ratio",
+                       "reference_stroke_rate_m_per_s", "strut", "tyre"});
+      }
+      const std::string point = r_.string(g, path, "point");
+      const int p = point_index(point);
+      if (p < 0)
+        r_.fail_at(g.get("point"), child(path, "point"),
+                   "unknown point '" + point + "'; points of the point table: " +
+                       join(point_names()));
+      if (points_[static_cast<size_t>(p)].value.role != modal::PointRole::gear)
+        r_.fail_at(g.get("point"), child(path, "point"),
+                   "point '" + point + "' has role response, expected a point of role gear");
+      for (size_t j = 0; j < gears.size(); ++j)
+        if (gears[j].point == point)
+          r_.fail_at(g.get("point"), child(path, "point"),
+                     "a second gear at point '" + point + "' (the first is " +
+                         indexed("gear", j) + " at line " + std::to_string(lines[j]) + ")");
+
+      if (same) {
+        const std::string other = r_.as_string(*same, child(path, "same_as"));
+        auto it = std::find_if(gears.begin(), gears.end(),
+                               [&](const gear::Gear& x) { return x.point == other; });
+        if (it == gears.end()) {
+          std::string what = "same_as '" + other + "' names no earlier gear";
+          for (size_t j = i + 1; j < a->size(); ++j) {
+            const toml::node* pj = a->get(j)->as_table()->get("point");
+            if (pj && pj->is_string() && pj->as_string()->get() == other)
+              what = "same_as '" + other + "' names a later gear (" + indexed("gear", j) +
+                     "); it must name a gear defined above";
+          }
+          if (point == other) what = "same_as names the gear itself";
+          r_.fail_at(same, child(path, "same_as"),
+                     what + "; earlier gears: " + join(earlier_points(gears)));
+        }
+        gear::Gear copy = *it;
+        copy.point = point;
+        gears.push_back(std::move(copy));
+      } else {
+        gears.push_back(read_gear(g, path, point));
+      }
+      lines.push_back(g.source().begin.line);
+    }
+    for (const auto& pt : points_)
+      if (pt.value.role == modal::PointRole::gear &&
+          std::none_of(gears.begin(), gears.end(),
+                       [&](const gear::Gear& x) { return x.point == pt.value.name; }))
+        fail(pt.where, "point '" + pt.value.name +
+                           "' has role gear but no [[gear]] entry in " + r_.file());
+    return gears;
+  }
+
+  static std::vector<std::string> earlier_points(const std::vector<gear::Gear>& gears) {
+    std::vector<std::string> names;
+    for (const auto& g : gears) names.push_back(g.point);
+    if (names.empty()) names.emplace_back("(none)");
+    return names;
+  }
+
+  // Runs a constructor of the gear library, turning its std::invalid_argument into a CaseError.
+  template <class F>
+  auto construct(const toml::node* at, const std::string& key, F&& f) const {
+    try {
+      return f();
+    } catch (const std::invalid_argument& e) {
+      r_.fail_at(at, key, e.what());
+    }
+  }
+
+  gear::Gear read_gear(const toml::table& g, const std::string& path, const std::string& point) {
+    gear::Gear out;
+    out.point = point;
+    out.unsprung_mass_kg = r_.number(g, path, "unsprung_mass_kg", Sign::positive);
+    out.strut_to_wheel_ratio = r_.number_or(g, path, "strut_to_wheel_ratio", Sign::positive, 1.0);
+    out.reference_stroke_rate_m_per_s =
+        r_.number_or(g, path, "reference_stroke_rate_m_per_s", Sign::positive, 0.05);
+
+    // Strut.
+    const std::string sp = child(path, "strut");
+    const toml::table& s = r_.table(g, path, "strut");
+    r_.allow_keys(s, sp, {"stroke_max_m", "gas", "orifice", "linear"});
+    const double stroke_max = r_.number(s, sp, "stroke_max_m", Sign::positive);
+    std::vector<std::shared_ptr<const gear::StrutElement>> elements;
+    if (const toml::table* gas = r_.opt_table(s, sp, "gas")) {
+      const std::string p = child(sp, "gas");
+      r_.allow_keys(*gas, p, {"piston_area_m2", "p0_pa", "v0_m3", "polytropic_n"});
+      const double area = r_.number(*gas, p, "piston_area_m2", Sign::positive);
+      const double p0 = r_.number(*gas, p, "p0_pa", Sign::positive);
+      const double v0 = r_.number(*gas, p, "v0_m3", Sign::positive);
+      const double n = r_.number(*gas, p, "polytropic_n", Sign::positive);
+      if (!(v0 > area * stroke_max))
+        r_.fail_at(gas->get("v0_m3"), child(p, "v0_m3"),
+                   "expected more than piston_area_m2 * stroke_max_m = " + fmt(area) + " * " +
+                       fmt(stroke_max) + " = " + fmt(area * stroke_max) +
+                       " m^3 (the gas volume at full stroke must stay positive), got " + fmt(v0));
+      elements.push_back(construct(gas, p, [&] {
+        return std::make_shared<const gear::PolytropicGasSpring>(area, p0, v0, n, stroke_max);
+      }));
+    }
+    if (const toml::table* o = r_.opt_table(s, sp, "orifice")) {
+      const std::string p = child(sp, "orifice");
+      r_.allow_keys(*o, p, {"oil_density_kg_m3", "hydraulic_area_m2", "discharge_coefficient",
+                            "orifice_area_compression_m2", "orifice_area_extension_m2"});
+      const double rho = r_.number(*o, p, "oil_density_kg_m3", Sign::positive);
+      const double ah = r_.number(*o, p, "hydraulic_area_m2", Sign::positive);
+      const double cd = r_.number(*o, p, "discharge_coefficient", Sign::positive);
+      if (cd > 1.0)
+        r_.fail_at(o->get("discharge_coefficient"), child(p, "discharge_coefficient"),
+                   "expected a discharge coefficient in (0, 1], got " + fmt(cd));
+      const double ac = r_.number(*o, p, "orifice_area_compression_m2", Sign::positive);
+      const double ae = r_.number(*o, p, "orifice_area_extension_m2", Sign::positive);
+      elements.push_back(construct(o, p, [&] {
+        return std::make_shared<const gear::OrificeDamper>(rho, ah, cd, ac, ae);
+      }));
+    }
+    if (const toml::table* l = r_.opt_table(s, sp, "linear")) {
+      const std::string p = child(sp, "linear");
+      r_.allow_keys(*l, p, {"preload_n", "stiffness_n_per_m", "damping_n_s_per_m"});
+      const double f0 = r_.number_or(*l, p, "preload_n", Sign::non_negative, 0.0);
+      const double k = r_.number_or(*l, p, "stiffness_n_per_m", Sign::non_negative, 0.0);
+      const double c = r_.number_or(*l, p, "damping_n_s_per_m", Sign::non_negative, 0.0);
+      if (k == 0.0 && c == 0.0)
+        r_.fail_at(l, p, "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0");
+      elements.push_back(construct(l, p, [&] {
+        return std::make_shared<const gear::LinearSpringDamper>(f0, k, c);
+      }));
+    }
+    if (elements.empty())
+      r_.fail_at(&s, sp, "expected at least one strut element: " + child(sp, "gas") + ", " +
+                             child(sp, "orifice") + " or " + child(sp, "linear"));
+    out.strut = construct(&s, sp, [&] { return gear::StrutLaw(std::move(elements), stroke_max); });
+
+    // Tyre.
+    const std::string tp = child(path, "tyre");
+    const toml::table& t = r_.table(g, path, "tyre");
+    r_.allow_keys(t, tp, {"force_n_of_deflection_m", "stiffness_n_per_m", "damping_n_s_per_m"});
+    const toml::node* poly = t.get("force_n_of_deflection_m");
+    const toml::node* lin = t.get("stiffness_n_per_m");
+    if (poly && lin)
+      r_.fail_at(lin, tp, "give either force_n_of_deflection_m or stiffness_n_per_m, not both");
+    if (!poly && !lin)
+      r_.fail_at(&t, tp,
+                 "missing required key, expected force_n_of_deflection_m (a polynomial in d, "
+                 "e.g. \"5.0e5*d + 3.0e6*d^2\") or stiffness_n_per_m (a positive number)");
+    std::vector<double> coefficients;
+    if (poly) {
+      const std::string key = child(tp, "force_n_of_deflection_m");
+      const std::string text = r_.as_string(*poly, key);
+      coefficients = construct(poly, key, [&] { return gear::parse_tyre_polynomial(text); });
+      if (coefficients.empty())
+        r_.fail_at(poly, key, "expected a polynomial with at least one term, got \"" + text + "\"");
+      for (double c : coefficients)
+        if (!std::isfinite(c))
+          r_.fail_at(poly, key, "expected finite coefficients, got \"" + text + "\"");
+    } else {
+      coefficients = {r_.as_number(*lin, child(tp, "stiffness_n_per_m"), Sign::positive)};
+    }
+    const double damping = r_.number_or(t, tp, "damping_n_s_per_m", Sign::non_negative, 0.0);
+    out.tyre = construct(&t, tp, [&] { return gear::TyreLaw(coefficients, damping); });
+    return out;
+  }
+
+  // --- [outputs] -----------------------------------------------------------------------------
+  std::vector<std::string> read_outputs(const toml::table& t) {
+    r_.allow_keys(t, "outputs", {"channels"});
+    std::vector<std::string> out;
+    const toml::node* n = t.get("channels");
+    if (!n) return out;
+    static const std::vector<std::string> any_point = {"acc_z", "disp_z"};
+    static const std::vector<std::string> gear_only = {"axle_acc_z", "strut_stroke",
+                                                       "tyre_force", "strut_force"};
+    std::vector<std::string> all = any_point;
+    all.insert(all.end(), gear_only.begin(), gear_only.end());
+    for (const auto& [ch, node] : r_.string_list(*n, "outputs.channels")) {
+      const auto dot = ch.rfind('.');
+      if (dot == std::string::npos || dot == 0 || dot + 1 == ch.size())
+        r_.fail_at(node, "outputs.channels",
+                   "expected \"point.quantity\", got \"" + ch + "\"");
+      const std::string point = ch.substr(0, dot);
+      const std::string quantity = ch.substr(dot + 1);
+      const int p = point_index(point);
+      if (p < 0)
+        r_.fail_at(node, "outputs.channels",
+                   "channel \"" + ch + "\": unknown point '" + point +
+                       "'; points of the point table: " + join(point_names()));
+      if (std::find(all.begin(), all.end(), quantity) == all.end()) {
+        std::string what = "channel \"" + ch + "\": unknown quantity '" + quantity + "'";
+        if (auto s = suggestion(quantity, all)) what += " (did you mean '" + *s + "'?)";
+        r_.fail_at(node, "outputs.channels", what + "; quantities: " + join(all));
+      }
+      if (std::find(gear_only.begin(), gear_only.end(), quantity) != gear_only.end() &&
+          points_[static_cast<size_t>(p)].value.role != modal::PointRole::gear)
+        r_.fail_at(node, "outputs.channels",
+                   "channel \"" + ch + "\": quantity '" + quantity +
+                       "' exists at gear points only, and '" + point + "' has role response");
+      if (std::find(out.begin(), out.end(), ch) != out.end())
+        r_.fail_at(node, "outputs.channels", "channel \"" + ch + "\" listed twice");
+      out.push_back(ch);
+    }
+    return out;
+  }
+
+  // --- the model -----------------------------------------------------------------------------
+  modal::ModalModel build_model() {
+    modal::ModalData data;
+    for (const auto& m : modes_) data.modes.push_back(m.value);
+    for (const auto& p : points_) data.points.push_back(p.value);
+    data.shapes = shapes_;
+    data.suspension_N_per_m = suspension_;
+    std::optional<modal::ModalModel> full;
+    try {
+      full.emplace(std::move(data));
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(r_.file() + ": modal model: " + e.what());
+    }
+    if (!selection_) return std::move(*full);
+    try {
+      return full->subset(*selection_);
+    } catch (const std::invalid_argument& e) {
+      fail(selection_where_, std::string("mode subset: ") + e.what());
+    }
+  }
+
+  fs::path path_;
+  TomlReader r_;
+  std::vector<Sourced<modal::Mode>> modes_;
+  std::vector<Sourced<modal::Point>> points_;
+  Eigen::MatrixXd shapes_;
+  std::vector<std::pair<std::string, double>> suspension_;
+  std::optional<std::vector<std::string>> selection_;
+  Where selection_where_;
+};
+
+}  // namespace
+
+Case load_case(const std::filesystem::path& path) { return CaseLoader(path).load(); }
+
+std::filesystem::path builtin_case_path(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::path(TAXI_CASES_DIR) / name / "case.toml";
+  std::error_code ec;
+  if (name.empty() || name.find('/') != std::string::npos || !fs::is_regular_file(p, ec)) {
+    std::vector<std::string> available;
+    for (fs::directory_iterator it(TAXI_CASES_DIR, ec), end; !ec && it != end; it.increment(ec))
+      if (fs::is_regular_file(it->path() / "case.toml", ec))
+        available.push_back(it->path().filename().string());
+    std::sort(available.begin(), available.end());
+    throw CaseError(p.string() + ": no built-in case '" + name + "'; built-in cases: " +
+                    (available.empty() ? std::string("(none)") : join(available)));
+  }
+  return p;
+}
+
+}  // namespace taxi::cases

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# taxi set-up on Debian: installs the missing packages, builds, then
+#   ./setup.sh         runs the main job on the built-in YF-16 case (out/)
+#   ./setup.sh test    runs every test with ctest
+# Options through the environment: BUILD_DIR (default build), JOBS (default nproc),
+# CI=true turns warnings into errors.
+set -euo pipefail
+cd "$(dirname "$0")"
+mode="${1:-main}"
+case "$mode" in main|test) ;; *) echo "usage: $0 [test]" >&2; exit 2 ;; esac
+
+packages=(cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libsundials-dev libhdf5-dev
+          libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev
+          python3-matplotlib python3-h5py python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAXI_WERROR="$werror" >/dev/null
+cmake --build "$build" -j "$jobs"
+
+if [ "$mode" = test ]; then
+  ctest --test-dir "$build" --output-on-failure -j "$jobs"
+else
+  mkdir -p out
+  "$build/app/taxi" info
+  "$build/app/taxi" frf --config unlocked -o out/yf16_unlocked_frf.h5
+  "$build/app/taxi" plot out/yf16_unlocked_frf.h5 -o out/yf16_unlocked_frf.png
+  echo "main job done: out/yf16_unlocked_frf.h5 and out/yf16_unlocked_frf.png" >&2
+fi

@@ -1,0 +1,49 @@
+#pragma once
+// The aircraft as the solvers see it: the case's modal model and gears, plus what follows from
+// them once (gear rows of the mode shapes, the rigid-body heave in modal coordinates).
+// Immutable; share one between threads.
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "cases/case.hpp"
+
+namespace taxi::solvers {
+
+class Aircraft {
+ public:
+  explicit Aircraft(const cases::Case& c);
+
+  [[nodiscard]] const cases::Case& source() const { return case_; }
+  [[nodiscard]] const modal::ModalModel& modal() const { return case_.modal; }
+  [[nodiscard]] const std::vector<gear::Gear>& gears() const { return case_.gears; }
+  [[nodiscard]] int num_modes() const { return case_.modal.num_modes(); }
+  [[nodiscard]] int num_gears() const { return static_cast<int>(case_.gears.size()); }
+  [[nodiscard]] double gravity_m_per_s2() const { return case_.mass.gravity_m_per_s2; }
+  // Φ_L: mode shapes at the gear points [gears x modes], in gear order.
+  [[nodiscard]] const Eigen::MatrixXd& gear_shapes() const { return gear_shapes_; }
+  // Index of the gear's point in the modal model, per gear.
+  [[nodiscard]] const std::vector<int>& gear_points() const { return gear_points_; }
+  // Gear index of a point name, or -1.
+  [[nodiscard]] int gear_index(const std::string& point) const;
+  // Modal coordinates a of a unit rigid heave (every point moves +1 m): the combination of the
+  // null space of K that best reproduces a uniform displacement over all points.
+  [[nodiscard]] const Eigen::VectorXd& unit_heave() const { return unit_heave_; }
+  // Number of rigid-body modes found in K (dimension of its null space).
+  [[nodiscard]] int num_rigid_body_modes() const { return num_rigid_; }
+  // Mass implied by the modal model, aᵀ M a (kg), and its residual of rigid heave fit (m).
+  [[nodiscard]] double modal_mass_kg() const { return modal_mass_kg_; }
+  [[nodiscard]] double heave_fit_residual_m() const { return heave_fit_residual_m_; }
+
+ private:
+  cases::Case case_;
+  Eigen::MatrixXd gear_shapes_;
+  std::vector<int> gear_points_;
+  Eigen::VectorXd unit_heave_;
+  int num_rigid_ = 0;
+  double modal_mass_kg_ = 0.0;
+  double heave_fit_residual_m_ = 0.0;
+};
+
+}  // namespace taxi::solvers

@@ -1,0 +1,43 @@
+#pragma once
+// Atomic replacement of an output file: write to a temporary next to the target, then rename it
+// over the target only once the writer has closed it successfully. Readers therefore see either
+// the old file or the complete new one, never a partial file; a failed write leaves an existing
+// target untouched and no temporary behind.
+#include <filesystem>
+#include <utility>
+
+namespace taxi::solvers {
+
+class AtomicFile {
+ public:
+  // Chooses the temporary `target + ".tmp-<pid>-<random>"`; nothing is created yet.
+  explicit AtomicFile(std::filesystem::path target);
+  // Removes the temporary unless commit() succeeded.
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::filesystem::path& target() const noexcept { return target_; }
+  const std::filesystem::path& temp_path() const noexcept { return temp_; }
+  bool committed() const noexcept { return committed_; }
+
+  // Flushes the (closed) temporary to disk and renames it over the target. Throws
+  // std::runtime_error naming the target on failure; the temporary is then removed.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Calls write(temp_path); write must create the file there and close it before it returns.
+// Commits on return; on any exception removes the temporary and rethrows.
+template <class Write>
+void write_atomically(const std::filesystem::path& target, Write&& write) {
+  AtomicFile file(target);
+  std::forward<Write>(write)(file.temp_path());
+  file.commit();
+}
+
+}  // namespace taxi::solvers

@@ -1,0 +1,194 @@
+#include "solvers/frf.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+namespace taxi::solvers {
+
+using cd = std::complex<double>;
+
+std::vector<cd> drive_vector(const Aircraft& aircraft, const FrfSettings& s) {
+  std::vector<cd> xi(static_cast<size_t>(aircraft.num_gears()), cd(0.0, 0.0));
+  std::vector<std::string> gears = s.driven_gears;
+  std::vector<double> phases = s.phase_deg;
+  if (gears.empty())
+    for (const auto& g : aircraft.gears()) gears.push_back(g.point);
+  if (phases.empty()) phases.assign(gears.size(), 0.0);
+  if (phases.size() != gears.size())
+    throw std::invalid_argument("shaker phases: " + std::to_string(phases.size()) +
+                                " given for " + std::to_string(gears.size()) + " driven gears");
+  std::set<std::string> seen;
+  for (size_t k = 0; k < gears.size(); ++k) {
+    const int g = aircraft.gear_index(gears[k]);
+    if (g < 0) throw std::invalid_argument("driven gear '" + gears[k] + "' is not a gear of the case");
+    if (!seen.insert(gears[k]).second)
+      throw std::invalid_argument("driven gear '" + gears[k] + "' is listed twice");
+    if (!std::isfinite(phases[k])) throw std::invalid_argument("shaker phase is not finite");
+    xi[static_cast<size_t>(g)] = std::polar(1.0, phases[k] * std::numbers::pi / 180.0);
+  }
+  return xi;
+}
+
+namespace {
+
+Eigen::VectorXcd to_eigen(const std::vector<cd>& v) {
+  return Eigen::Map<const Eigen::VectorXcd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+FrfResult make_result(const FrfSettings& s, const OutputMap& out) {
+  FrfResult r;
+  r.settings = s;
+  r.settings.channels = out.names;
+  r.channel_units = out.units;
+  r.response.assign(out.names.size(), std::vector<cd>(s.freq_hz.size()));
+  return r;
+}
+
+std::vector<std::string> channels_or_default(const Aircraft& a, const FrfSettings& s) {
+  return s.channels.empty() ? default_channels(a) : s.channels;
+}
+
+}  // namespace
+
+FrfResult frf_direct(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s) {
+  const OutputMap out = build_output_map(aircraft, sys, channels_or_default(aircraft, s));
+  const Eigen::VectorXcd xi = to_eigen(drive_vector(aircraft, s));
+  FrfResult r = make_result(s, out);
+  const Eigen::VectorXcd force_k = sys.input_stiffness * xi, force_d = sys.input_damping * xi;
+  const Eigen::VectorXcd direct_k = out.ek * xi, direct_d = out.ed * xi;
+  for (size_t k = 0; k < s.freq_hz.size(); ++k) {
+    const double w = 2.0 * std::numbers::pi * s.freq_hz[k];
+    const cd iw(0.0, w);
+    // (K − ω² M + iω D) X = (B_k + iω B_d) ξ̂
+    const Eigen::MatrixXcd dyn = sys.stiffness.cast<cd>() - (w * w) * sys.mass.cast<cd>() +
+                                 iw * sys.damping.cast<cd>();
+    const Eigen::VectorXcd x = dyn.partialPivLu().solve(force_k + iw * force_d);
+    const Eigen::VectorXcd y = out.cx.cast<cd>() * x + iw * (out.cv.cast<cd>() * x) -
+                               (w * w) * (out.ca.cast<cd>() * x) + direct_k + iw * direct_d;
+    for (Eigen::Index c = 0; c < y.size(); ++c) r.response[static_cast<size_t>(c)][k] = y(c);
+  }
+  return r;
+}
+
+struct PoleResidueModel::Impl {
+  Eigen::VectorXcd poles;      // λ_k
+  Eigen::MatrixXcd residues;   // R [channels x 2·dof]
+  Eigen::VectorXcd constant;   // E [channels]
+  Eigen::VectorXcd linear;     // F [channels], multiplies iω
+  std::vector<cd> pole_list;
+};
+
+PoleResidueModel::PoleResidueModel(const Aircraft& aircraft, const LinearSystem& sys,
+                                   const FrfSettings& s)
+    : impl_(std::make_unique<Impl>()) {
+  const OutputMap out = build_output_map(aircraft, sys, channels_or_default(aircraft, s));
+  const Eigen::VectorXcd xi = to_eigen(drive_vector(aircraft, s));
+  const Eigen::Index n = sys.dof();
+  const auto mass_lu = sys.mass.partialPivLu();
+  const Eigen::MatrixXd minv_k = mass_lu.solve(sys.stiffness);
+  const Eigen::MatrixXd minv_d = mass_lu.solve(sys.damping);
+  const Eigen::MatrixXd minv_bk = mass_lu.solve(sys.input_stiffness);
+  const Eigen::MatrixXd minv_bd = mass_lu.solve(sys.input_damping);
+  // ż = A z + B₀ ξ + B₁ ξ̇ with z = [x; ẋ]
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  a.topRightCorner(n, n).setIdentity();
+  a.bottomLeftCorner(n, n) = -minv_k;
+  a.bottomRightCorner(n, n) = -minv_d;
+  Eigen::MatrixXd b0 = Eigen::MatrixXd::Zero(2 * n, sys.input_stiffness.cols());
+  Eigen::MatrixXd b1 = b0;
+  b0.bottomRows(n) = minv_bk;
+  b1.bottomRows(n) = minv_bd;
+  // y = C z + D₀ ξ + D₁ ξ̇, the acceleration rows folded in through ẍ = −M⁻¹K x − M⁻¹D ẋ + …
+  Eigen::MatrixXd c(out.cx.rows(), 2 * n);
+  c.leftCols(n) = out.cx - out.ca * minv_k;
+  c.rightCols(n) = out.cv - out.ca * minv_d;
+  const Eigen::MatrixXd d0 = out.ek + out.ca * minv_bk;
+  const Eigen::MatrixXd d1 = out.ed + out.ca * minv_bd;
+
+  Eigen::EigenSolver<Eigen::MatrixXd> es(a);
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("pole-residue FRF: eigendecomposition failed");
+  const Eigen::MatrixXcd v = es.eigenvectors();
+  const Eigen::VectorXcd lambda = es.eigenvalues();
+  const auto v_lu = v.partialPivLu();
+  // w_k (B₀ + λ_k B₁) ξ̂: rows of V⁻¹ applied to the two input vectors.
+  const Eigen::VectorXcd w_b0 = v_lu.solve(b0.cast<cd>() * xi);
+  const Eigen::VectorXcd w_b1 = v_lu.solve(b1.cast<cd>() * xi);
+  const Eigen::MatrixXcd cv = c.cast<cd>() * v;
+  // C(sI − A)⁻¹(B₀ + sB₁) = Σ_k C v_k w_k (B₀ + λ_k B₁)/(s − λ_k) + C B₁, since s/(s−λ) = 1 + λ/(s−λ)
+  impl_->residues = cv * (w_b0 + lambda.cwiseProduct(w_b1)).asDiagonal();
+  impl_->constant = (c * b1 + d0).cast<cd>() * xi;
+  impl_->linear = d1.cast<cd>() * xi;
+  impl_->poles = lambda;
+  impl_->pole_list.assign(lambda.data(), lambda.data() + lambda.size());
+  names_ = out.names;
+  units_ = out.units;
+}
+
+PoleResidueModel::~PoleResidueModel() = default;
+PoleResidueModel::PoleResidueModel(PoleResidueModel&&) noexcept = default;
+PoleResidueModel& PoleResidueModel::operator=(PoleResidueModel&&) noexcept = default;
+const std::vector<cd>& PoleResidueModel::poles() const { return impl_->pole_list; }
+
+std::vector<std::vector<cd>> PoleResidueModel::evaluate(const std::vector<double>& freq_hz) const {
+  const auto nf = static_cast<Eigen::Index>(freq_hz.size());
+  const Eigen::Index np = impl_->poles.size(), nc = impl_->residues.rows();
+  std::vector<std::vector<cd>> out(static_cast<size_t>(nc), std::vector<cd>(freq_hz.size()));
+  // G(k, j) = 1 / (iω_j − λ_k); H = R G + E + iω F as one complex matrix product per block of
+  // frequencies (blocks keep G and H in cache instead of allocating the whole grid).
+  constexpr Eigen::Index kBlock = 256;
+  Eigen::MatrixXcd g(np, kBlock), h(nc, kBlock);
+  for (Eigen::Index j0 = 0; j0 < nf; j0 += kBlock) {
+    const Eigen::Index nb = std::min(kBlock, nf - j0);
+    for (Eigen::Index j = 0; j < nb; ++j) {
+      const cd iw(0.0, 2.0 * std::numbers::pi * freq_hz[static_cast<size_t>(j0 + j)]);
+      g.col(j) = (iw - impl_->poles.array()).inverse().matrix();
+    }
+    h.leftCols(nb).noalias() = impl_->residues * g.leftCols(nb);
+    for (Eigen::Index j = 0; j < nb; ++j) {
+      const cd iw(0.0, 2.0 * std::numbers::pi * freq_hz[static_cast<size_t>(j0 + j)]);
+      for (Eigen::Index c = 0; c < nc; ++c)
+        out[static_cast<size_t>(c)][static_cast<size_t>(j0 + j)] =
+            h(c, j) + impl_->constant(c) + iw * impl_->linear(c);
+    }
+  }
+  return out;
+}
+
+FrfResult frf_pole_residue(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s) {
+  const PoleResidueModel model(aircraft, sys, s);
+  FrfResult r;
+  r.settings = s;
+  r.settings.channels = model.channel_names();
+  r.channel_units = model.channel_units();
+  r.response = model.evaluate(s.freq_hz);
+  return r;
+}
+
+std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz) {
+  if (!(std::isfinite(fmin_hz) && std::isfinite(fmax_hz) && std::isfinite(df_hz)))
+    throw std::invalid_argument("frequency grid: bounds and step must be finite");
+  if (!(fmin_hz >= 0.0)) throw std::invalid_argument("frequency grid: fmin must be >= 0 Hz");
+  if (!(fmax_hz >= fmin_hz)) throw std::invalid_argument("frequency grid: fmax must be >= fmin");
+  if (!(df_hz > 0.0)) throw std::invalid_argument("frequency grid: df must be > 0 Hz");
+  const double count = std::floor((fmax_hz - fmin_hz) / df_hz + 1e-9) + 1.0;
+  if (count > 1e8) throw std::invalid_argument("frequency grid: more than 1e8 frequencies");
+  std::vector<double> f(static_cast<size_t>(count));
+  for (size_t k = 0; k < f.size(); ++k) f[k] = fmin_hz + static_cast<double>(k) * df_hz;
+  return f;
+}
+
+FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
+  const StaticState st = solve_static_equilibrium(aircraft);
+  const LinearSystem sys =
+      assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
+  if (s.method == "direct") return frf_direct(aircraft, sys, s);
+  if (s.method == "pole-residue") return frf_pole_residue(aircraft, sys, s);
+  throw std::invalid_argument("FRF method '" + s.method + "': expected direct or pole-residue");
+}
+
+}  // namespace taxi::solvers

@@ -1,0 +1,47 @@
+#pragma once
+// Frequency response to shaker (base) excitation under a subset of the tyres, as in the AGILE
+// tests: ξ_g = a_g e^{iφ_g} per unit shaker amplitude. Two independent paths:
+//  - direct: solve (K_c − ω² M_c + iω D_c) X = (B_k + iω B_d) ξ̂ at every frequency;
+//  - pole-residue: eigendecomposition A = V Λ V⁻¹ of the first-order system ż = A z + B₀ξ + B₁ξ̇
+//    once, then H(iω) = Σ_k R_k / (iω − λ_k) + E + iω F (handles non-proportional damping).
+#include <memory>
+
+#include "solvers/frf_result.hpp"
+#include "solvers/linear_system.hpp"
+
+namespace taxi::solvers {
+
+// Complex drive vector per gear from the settings (unit amplitude, phases in degrees).
+// Throws std::invalid_argument for an unknown or duplicated gear or a phase count mismatch.
+std::vector<std::complex<double>> drive_vector(const Aircraft& aircraft, const FrfSettings& s);
+
+FrfResult frf_direct(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s);
+FrfResult frf_pole_residue(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s);
+
+// The pole-residue model itself, for repeated evaluation on other grids.
+class PoleResidueModel {
+ public:
+  PoleResidueModel(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s);
+  ~PoleResidueModel();
+  PoleResidueModel(PoleResidueModel&&) noexcept;
+  PoleResidueModel& operator=(PoleResidueModel&&) noexcept;
+  // response[c][k] for the given frequencies.
+  [[nodiscard]] std::vector<std::vector<std::complex<double>>> evaluate(
+      const std::vector<double>& freq_hz) const;
+  [[nodiscard]] const std::vector<std::complex<double>>& poles() const;
+  [[nodiscard]] const std::vector<std::string>& channel_names() const { return names_; }
+  [[nodiscard]] const std::vector<std::string>& channel_units() const { return units_; }
+
+ private:
+  std::vector<std::string> names_, units_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The frequency grid fmin, fmin + df, ..., ≤ fmax (+ round-off). Throws on bad bounds.
+std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz);
+
+// Static state, linear gear, assembly, FRF by the method of the settings: the whole job.
+FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s);
+
+}  // namespace taxi::solvers

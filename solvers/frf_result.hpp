@@ -1,0 +1,31 @@
+#pragma once
+// A frequency response as the solvers produce it and the result writers store it.
+#include <complex>
+#include <string>
+#include <vector>
+
+namespace taxi::solvers {
+
+enum class Configuration { locked, unlocked, gvt };
+const char* to_string(Configuration c);
+Configuration configuration_from_string(const std::string& s);  // throws std::invalid_argument
+
+struct FrfSettings {
+  Configuration configuration = Configuration::unlocked;
+  std::vector<std::string> driven_gears;  // gear point names
+  std::vector<double> phase_deg;          // one per driven gear
+  double amplitude_m = 0.01;              // shaker displacement amplitude
+  std::vector<double> freq_hz;
+  std::vector<std::string> channels;      // "point.quantity"
+  std::string method = "pole-residue";    // "direct" or "pole-residue"
+};
+
+struct FrfResult {
+  FrfSettings settings;
+  // response[c][k]: first-harmonic response of channel c at freq_hz[k] per metre of shaker
+  // displacement amplitude (units of the channel per m).
+  std::vector<std::vector<std::complex<double>>> response;
+  std::vector<std::string> channel_units;  // one per channel, e.g. "m/s^2/m"
+};
+
+}  // namespace taxi::solvers

@@ -1,0 +1,232 @@
+#include "solvers/static_equilibrium.hpp"
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "solvers/sundials_context.hpp"
+
+namespace taxi::solvers {
+namespace {
+
+struct Problem {
+  const Aircraft* aircraft;
+  Eigen::VectorXd gravity_force;  // Q_g = −g M a
+  double weight_N;
+};
+
+// Residual of the static equations (see header) at x = [q; s].
+void residual(const Problem& p, const double* x, double* f) {
+  const Aircraft& a = *p.aircraft;
+  const int n = a.num_modes(), m = a.num_gears();
+  Eigen::Map<const Eigen::VectorXd> q(x, n);
+  Eigen::Map<Eigen::VectorXd> fq(f, n);
+  Eigen::VectorXd tyre_force(m);
+  const Eigen::VectorXd structure_z = a.gear_shapes() * q;
+  for (int i = 0; i < m; ++i) {
+    const auto& g = a.gears()[static_cast<size_t>(i)];
+    const double s = x[n + i];
+    const double d = -structure_z(i) - g.strut_to_wheel_ratio * s;
+    tyre_force(i) = g.tyre.force_N(d, 0.0);
+    f[n + i] = tyre_force(i) - g.strut.force_N(s, 0.0) / g.strut_to_wheel_ratio -
+               g.unsprung_mass_kg * a.gravity_m_per_s2();
+  }
+  fq = a.modal().stiffness() * q - a.gear_shapes().transpose() * tyre_force - p.gravity_force;
+}
+
+void jacobian(const Problem& p, const double* x, Eigen::Ref<Eigen::MatrixXd> jac) {
+  const Aircraft& a = *p.aircraft;
+  const int n = a.num_modes(), m = a.num_gears();
+  Eigen::Map<const Eigen::VectorXd> q(x, n);
+  const Eigen::MatrixXd& phi = a.gear_shapes();
+  const Eigen::VectorXd structure_z = phi * q;
+  jac.setZero();
+  jac.topLeftCorner(n, n) = a.modal().stiffness();
+  for (int i = 0; i < m; ++i) {
+    const auto& g = a.gears()[static_cast<size_t>(i)];
+    const double r = g.strut_to_wheel_ratio;
+    const double s = x[n + i];
+    const double kt = g.tyre.tangent(-structure_z(i) - r * s, 0.0).stiffness_N_per_m;
+    const double ks = g.strut.tangent(s, 0.0).stiffness_N_per_m;
+    // ∂d/∂q = −Φ_Li, ∂d/∂s = −r
+    jac.topLeftCorner(n, n) += kt * phi.row(i).transpose() * phi.row(i);
+    jac.block(0, n + i, n, 1) = kt * r * phi.row(i).transpose();
+    jac.block(n + i, 0, 1, n) = -kt * phi.row(i);
+    jac(n + i, n + i) = -kt * r - ks / r;
+  }
+}
+
+int kin_residual(N_Vector x, N_Vector f, void* user) {
+  residual(*static_cast<Problem*>(user), N_VGetArrayPointer(x), N_VGetArrayPointer(f));
+  return 0;
+}
+
+int kin_jacobian(N_Vector x, N_Vector /*f*/, SUNMatrix jac, void* user, N_Vector, N_Vector) {
+  const auto size = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(jac));
+  // SUNDIALS dense matrices are column-major, like Eigen's default.
+  Eigen::Map<Eigen::MatrixXd> j(SUNDenseMatrix_Data(jac), size, size);
+  jacobian(*static_cast<Problem*>(user), N_VGetArrayPointer(x), j);
+  return 0;
+}
+
+// Strut stroke at which the static strut force carries wheel load F_w (bisection on the
+// monotonic spring part); clamps to [0, stroke_max].
+double stroke_for_load(const gear::Gear& g, double wheel_load_N) {
+  const double target = wheel_load_N * g.strut_to_wheel_ratio;
+  double lo = 0.0, hi = g.strut.stroke_max_m();
+  if (g.strut.force_N(lo, 0.0) >= target) return lo;
+  if (g.strut.force_N(hi, 0.0) <= target) return hi;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (g.strut.force_N(mid, 0.0) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+struct KinsolDeleter {
+  void operator()(void* mem) const { KINFree(&mem); }
+};
+
+}  // namespace
+
+std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft) {
+  // Σ F_i = W, Σ F_i x_i = W x_cg, Σ F_i y_i = W y_cg.
+  const auto& mass = aircraft.source().mass;
+  const int m = aircraft.num_gears();
+  Eigen::MatrixXd eq(3, m);
+  for (int i = 0; i < m; ++i) {
+    const auto& pt = aircraft.modal().point(aircraft.gear_points()[static_cast<size_t>(i)]);
+    eq(0, i) = 1.0;
+    eq(1, i) = pt.x_m;
+    eq(2, i) = pt.y_m;
+  }
+  const double w = mass.mass_kg * mass.gravity_m_per_s2;
+  const Eigen::Vector3d rhs(w, w * mass.x_cg_m, w * mass.y_cg_m);
+  const Eigen::VectorXd loads = eq.completeOrthogonalDecomposition().solve(rhs);
+  return {loads.data(), loads.data() + loads.size()};
+}
+
+StaticState solve_static_equilibrium(const Aircraft& aircraft) {
+  const int n = aircraft.num_modes(), m = aircraft.num_gears();
+  if (m == 0) throw std::invalid_argument("static equilibrium: the case has no gear");
+  Problem problem{&aircraft, {}, 0.0};
+  const Eigen::VectorXd& heave = aircraft.unit_heave();
+  const double g = aircraft.gravity_m_per_s2();
+  problem.gravity_force = -g * (aircraft.modal().generalized_mass().asDiagonal() * heave);
+  problem.weight_N = g * aircraft.modal_mass_kg();
+
+  // Starting point: loads that balance the weight in the rigid-body directions of K (least
+  // squares over the gears), tyre deflections and strokes that carry them, and the rigid
+  // displacement that puts the wheels there.
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(m);
+  Eigen::VectorXd start_load = ones * (problem.weight_N / m);
+  {
+    const std::vector<double> balance = rigid_body_gear_loads(aircraft);
+    double total = 0.0;
+    for (double b : balance) total += b;
+    if (total > 0.0)
+      for (int i = 0; i < m; ++i) start_load(i) = std::max(balance[static_cast<size_t>(i)], 1e-3 * total);
+  }
+  std::vector<double> x0(static_cast<size_t>(n + m), 0.0);
+  Eigen::VectorXd target_structure_z(m);
+  for (int i = 0; i < m; ++i) {
+    const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
+    const double d = gi.tyre.static_deflection_m(start_load(i));
+    const double s = stroke_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
+    x0[static_cast<size_t>(n + i)] = s;
+    target_structure_z(i) = -d - gi.strut_to_wheel_ratio * s;
+  }
+  // Rigid-body sink: q = N c with Φ_L q ≈ target (min-norm over the heave direction family).
+  {
+    const Eigen::MatrixXd& phi = aircraft.gear_shapes();
+    const double heave_at_gears = (phi * heave).mean();
+    const Eigen::VectorXd q0 = heave * (target_structure_z.mean() / heave_at_gears);
+    for (int j = 0; j < n; ++j) x0[static_cast<size_t>(j)] = q0(j);
+  }
+
+  SundialsContext ctx;
+  const auto size = static_cast<sunindextype>(n + m);
+  N_Vector x = N_VNew_Serial(size, ctx);
+  N_Vector scale = N_VNew_Serial(size, ctx);
+  SUNMatrix jac = SUNDenseMatrix(size, size, ctx);
+  SUNLinearSolver ls = SUNLinSol_Dense(x, jac, ctx);
+  std::unique_ptr<void, KinsolDeleter> mem(KINCreate(ctx));
+  auto cleanup = [&] {
+    SUNLinSolFree(ls);
+    SUNMatDestroy(jac);
+    N_VDestroy(scale);
+    N_VDestroy(x);
+  };
+  std::copy(x0.begin(), x0.end(), N_VGetArrayPointer(x));
+  N_VConst(1.0, scale);
+  N_Vector fscale = N_VClone(scale);
+  N_VConst(1.0 / problem.weight_N, fscale);
+  int flag = KINInit(mem.get(), kin_residual, x);
+  flag |= KINSetUserData(mem.get(), &problem);
+  flag |= KINSetLinearSolver(mem.get(), ls, jac);
+  flag |= KINSetJacFn(mem.get(), kin_jacobian);
+  flag |= KINSetFuncNormTol(mem.get(), 1e-13);
+  flag |= KINSetScaledStepTol(mem.get(), 1e-15);
+  flag |= KINSetNumMaxIters(mem.get(), 200);
+  flag |= KINSetMaxSetupCalls(mem.get(), 1);  // exact Newton: fresh Jacobian every iteration
+  flag |= KINSetPrintLevel(mem.get(), 0);
+  flag |= KINSetErrHandlerFn(mem.get(), [](int, const char*, const char*, char*, void*) {}, nullptr);
+  if (flag != 0) {
+    N_VDestroy(fscale);
+    cleanup();
+    throw std::runtime_error("static equilibrium: KINSOL set-up failed");
+  }
+  const int status = KINSol(mem.get(), x, KIN_LINESEARCH, scale, fscale);
+  long iterations = 0;
+  KINGetNumNonlinSolvIters(mem.get(), &iterations);
+
+  StaticState st;
+  const double* xs = N_VGetArrayPointer(x);
+  std::vector<double> f(static_cast<size_t>(n + m));
+  residual(problem, xs, f.data());
+  double max_res = 0.0;
+  for (double v : f) max_res = std::max(max_res, std::abs(v));
+  st.q = Eigen::Map<const Eigen::VectorXd>(xs, n);
+  st.newton_iterations = static_cast<int>(iterations);
+  st.residual_N = max_res;
+  const Eigen::VectorXd structure_z = aircraft.gear_shapes() * st.q;
+  for (int i = 0; i < m; ++i) {
+    const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
+    GearStaticState gs;
+    gs.stroke_m = xs[n + i];
+    gs.wheel_travel_m = gi.strut_to_wheel_ratio * gs.stroke_m;
+    gs.tyre_deflection_m = -structure_z(i) - gs.wheel_travel_m;
+    gs.tyre_force_N = gi.tyre.force_N(gs.tyre_deflection_m, 0.0);
+    gs.strut_force_N = gi.strut.force_N(gs.stroke_m, 0.0);
+    st.gears.push_back(gs);
+  }
+  N_VDestroy(fscale);
+  cleanup();
+  if (status < 0 || !(max_res <= 1e-6 * problem.weight_N)) {
+    std::ostringstream msg;
+    msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual "
+        << max_res << " N after " << iterations << " iterations)";
+    throw std::runtime_error(msg.str());
+  }
+  for (int i = 0; i < m; ++i) {
+    const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
+    const auto& gs = st.gears[static_cast<size_t>(i)];
+    if (gs.tyre_deflection_m <= 0.0 || gs.stroke_m < 0.0 || gs.stroke_m > gi.strut.stroke_max_m()) {
+      std::ostringstream msg;
+      msg << "static equilibrium: gear " << gi.point << " is outside its working range (stroke "
+          << gs.stroke_m << " m of " << gi.strut.stroke_max_m() << " m, tyre deflection "
+          << gs.tyre_deflection_m << " m)";
+      throw std::runtime_error(msg.str());
+    }
+  }
+  return st;
+}
+
+}  // namespace taxi::solvers

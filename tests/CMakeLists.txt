@@ -1,0 +1,16 @@
+# One GoogleTest executable per test_*.cpp file.
+include(GoogleTest)
+file(GLOB TAXI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src IN LISTS TAXI_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE taxi_validation taxi_solvers taxi_cases GTest::gtest_main
+                        taxi_warnings)
+  target_include_directories(${name} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE TAXI_CASES_DIR="${TAXI_CASES_DIR}"
+    TAXI_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" TAXI_BINARY="$<TARGET_FILE:taxi>"
+    TAXI_TOOLS_DIR="${TAXI_TOOLS_DIR}")
+  add_dependencies(${name} taxi)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,65 @@
+// Static equilibrium of the YF-16 on the ground against the three-point balance of its stated
+// mass properties and the static state quoted with the case data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solvers/aircraft.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "test_support.hpp"
+
+using namespace taxi;
+
+TEST(StaticEquilibrium, Yf16GearLoadsEqualThreePointBalance) {
+  const solvers::Aircraft aircraft(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(aircraft);
+  const auto balance = solvers::rigid_body_gear_loads(aircraft);
+  ASSERT_EQ(st.gears.size(), 3u);
+  // Issue/Freymann data: nose 11.07 kN, each main 22.15 kN, to 0.1 %.
+  const double expected[3] = {11074.0, 22148.0, 22148.0};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(st.gears[i].tyre_force_N, expected[i], 1e-3 * expected[i]) << i;
+    // The balance uses only mass, CG and gear positions: an independent answer. 0.1 % covers
+    // the case's mass properties being quoted to 6 digits against the modal data.
+    EXPECT_NEAR(st.gears[i].tyre_force_N, balance[i], 1e-3 * balance[i]) << i;
+  }
+  double total = 0.0;
+  for (const auto& g : st.gears) total += g.tyre_force_N;
+  // Vertical equilibrium of the model itself holds to the Newton tolerance.
+  EXPECT_NEAR(total, aircraft.modal_mass_kg() * 9.81, 1e-6 * total);
+  EXPECT_LT(st.residual_N, 1e-6);
+}
+
+TEST(StaticEquilibrium, Yf16StrokesAndTyreDeflectionsMatchTheData) {
+  const solvers::Aircraft aircraft(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(aircraft);
+  // Quoted in the data README to three digits: main s ≈ 0.0785 m, d ≈ 0.0224 m; nose
+  // s ≈ 0.137 m, d ≈ 0.0198 m. Tolerance: half a unit of the last quoted digit.
+  EXPECT_NEAR(st.gears[0].stroke_m, 0.137, 0.0005);
+  EXPECT_NEAR(st.gears[0].tyre_deflection_m, 0.0198, 0.00005);
+  for (size_t i : {1u, 2u}) {
+    EXPECT_NEAR(st.gears[i].stroke_m, 0.0785, 0.00005);
+    EXPECT_NEAR(st.gears[i].tyre_deflection_m, 0.0224, 0.00005);
+  }
+  // Strut carries the tyre load less the unsprung weight: F_s / r = F_t − m_u g.
+  for (size_t i = 0; i < 3; ++i) {
+    const auto& g = aircraft.gears()[i];
+    EXPECT_NEAR(st.gears[i].strut_force_N / g.strut_to_wheel_ratio,
+                st.gears[i].tyre_force_N - g.unsprung_mass_kg * 9.81, 1e-6);
+  }
+}
+
+TEST(StaticEquilibrium, SolvedLoadsBalanceAboutTheStatedCg) {
+  // The data README puts the CG at x = 9.0 m, y = 0: the solved loads must have no moment about it.
+  const solvers::Aircraft aircraft(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(aircraft);
+  double moment_x = 0.0, moment_y = 0.0, total = 0.0;
+  for (size_t i = 0; i < 3; ++i) {
+    const auto& p = aircraft.modal().point(aircraft.gear_points()[i]);
+    moment_x += st.gears[i].tyre_force_N * (p.x_m - 9.0);
+    moment_y += st.gears[i].tyre_force_N * p.y_m;
+    total += st.gears[i].tyre_force_N;
+  }
+  EXPECT_NEAR(moment_x / total, 0.0, 1e-3);  // CG at x = 9.0 m to 1 mm
+  EXPECT_NEAR(moment_y / total, 0.0, 1e-3);
+}

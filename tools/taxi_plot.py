@@ -1,0 +1,386 @@
+#!/usr/bin/python3
+"""Bode plots of taxi frequency responses.
+
+    taxi_plot.py RESULT.h5 [--measured MEASURED.h5 [--test ID]] [--channels a,b] -o FIG.png
+
+RESULT.h5 is a `taxi-result` file of kind "frf" (docs/results-format.md) or a `taxi-measured`
+file (its FRF tests are plotted). With --measured, the FRF tests of a taxi-measured file are drawn
+over the simulation: the test named by --test, otherwise every FRF test of the result's
+configuration. One magnitude (log) / phase pair per channel; simulated solid, measured dashed with
+markers. Exit status 2 for a missing file, an unknown format or a bad option.
+
+Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
+"""
+import argparse
+import math
+import os
+import sys
+
+PROG = "taxi_plot.py"
+
+# Unit of each channel quantity of taxi-measured (spec/measured-data.md), as an FRF per metre of
+# shaker displacement.
+QUANTITY_FRF_UNIT = {
+    "acc_z": "m/s^2/m",
+    "axle_acc_z": "m/s^2/m",
+    "disp_z": "m/m",
+    "strut_stroke": "m/m",
+    "tyre_force": "N/m",
+    "strut_force": "N/m",
+}
+
+
+def fail(message):
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+try:
+    import numpy as np
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+except ImportError as exc:  # pragma: no cover - depends on the installation
+    fail(f"{exc}; install numpy, h5py and matplotlib (Debian: python3-h5py python3-matplotlib)")
+
+
+# ---- reading ---------------------------------------------------------------------------------
+
+def as_text(value):
+    """An HDF5 string attribute as str (variable-length UTF-8 or fixed-length ASCII)."""
+    if isinstance(value, np.ndarray):
+        if value.size != 1:
+            raise ValueError("expected a single string")
+        value = value.reshape(-1)[0]
+    if isinstance(value, (bytes, np.bytes_)):
+        return bytes(value).decode("utf-8", "replace")
+    return str(value)
+
+
+def attr_text(obj, name, default=None):
+    if name not in obj.attrs:
+        return default
+    return as_text(obj.attrs[name])
+
+
+def attr_number(obj, name, default=None):
+    if name not in obj.attrs:
+        return default
+    value = np.asarray(obj.attrs[name]).reshape(-1)
+    return float(value[0]) if value.size == 1 else default
+
+
+def as_complex(dataset, path, n):
+    data = np.asarray(dataset[()], dtype=float)
+    if data.shape != (n, 2):
+        fail(f"{path}: {dataset.name}: shape {data.shape}, expected ({n}, 2)")
+    return data[:, 0] + 1j * data[:, 1]
+
+
+class Series:
+    """One set of FRF curves sharing a frequency axis: a simulation or one measured test."""
+
+    def __init__(self, label, freq, measured):
+        self.label = label
+        self.freq = freq
+        self.measured = measured
+        self.channels = {}  # name -> complex array, in file order
+        self.units = {}     # name -> unit text
+
+
+def open_h5(path):
+    if not os.path.exists(path):
+        fail(f"no such file: {path}")
+    if os.path.isdir(path):
+        fail(f"{path}: is a directory")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        fail(f"{path}: not a readable HDF5 file ({exc})")
+
+
+def file_format(h5, path):
+    fmt = attr_text(h5, "format")
+    if fmt is None:
+        fail(f"{path}: no 'format' attribute: not a taxi-result or taxi-measured file")
+    if fmt not in ("taxi-result", "taxi-measured"):
+        fail(f"{path}: unknown format '{fmt}' (expected taxi-result or taxi-measured)")
+    version = attr_number(h5, "version")
+    if version != 1:
+        fail(f"{path}: {fmt} version {version} is not supported (this tool reads version 1)")
+    return fmt
+
+
+def read_result(h5, path):
+    kind = attr_text(h5, "kind")
+    if kind != "frf":
+        fail(f"{path}: taxi-result of kind '{kind}': only 'frf' results can be plotted")
+    try:
+        freq = np.asarray(h5["freq_hz"][()], dtype=float)
+        series = Series("simulated (taxi)", freq, measured=False)
+        for name, dset in h5["channels"].items():
+            series.channels[name] = as_complex(dset, path, freq.size)
+            series.units[name] = attr_text(dset, "unit", "")
+        settings = h5["settings"] if "settings" in h5 else None
+    except KeyError as exc:
+        fail(f"{path}: malformed taxi-result file: {exc}")
+    info = {
+        "case_name": attr_text(h5, "case_name", "?"),
+        "configuration": attr_text(h5, "configuration", "?"),
+    }
+    if settings is not None:
+        info["method"] = attr_text(settings, "method")
+        info["driven_gears"] = attr_text(settings, "driven_gears")
+        info["phases"] = attr_text(settings, "shaker_phase_deg")
+        info["amplitude_m"] = attr_number(settings, "shaker_amplitude_m")
+    return series, info
+
+
+def read_measured_tests(h5, path):
+    """The FRF tests of a taxi-measured file: list of (id, configuration, Series, attrs)."""
+    if "tests" not in h5:
+        fail(f"{path}: malformed taxi-measured file: no /tests group")
+    tests = []
+    for test_id, group in h5["tests"].items():
+        if not isinstance(group, h5py.Group) or attr_text(group, "kind") != "frf":
+            continue
+        try:
+            freq = np.asarray(group["freq_hz"][()], dtype=float)
+            amplitude = attr_number(group, "shaker_amplitude_m")
+            label = f"measured {test_id}"
+            if amplitude is not None:
+                label += f" ({amplitude * 1e3:g} mm)"
+            series = Series(label, freq, measured=True)
+            for name, dset in group["channels"].items():
+                series.channels[name] = as_complex(dset, path, freq.size)
+                series.units[name] = QUANTITY_FRF_UNIT.get(name.rpartition(".")[2], "")
+        except KeyError as exc:
+            fail(f"{path}: test '{test_id}': malformed: {exc}")
+        tests.append((test_id, attr_text(group, "configuration", "?"), series,
+                      {"driven_gears": attr_text(group, "driven_gears"),
+                       "phases": attr_text(group, "shaker_phase_deg"),
+                       "amplitude_m": amplitude,
+                       "description": attr_text(group, "description", "")}))
+    return tests
+
+
+# ---- drawing ---------------------------------------------------------------------------------
+
+def pretty_unit(unit):
+    """'m/s^2/m' -> '(m/s²)/m' for axis labels."""
+    if not unit:
+        return ""
+    unit = unit.replace("^2", "²").replace("^-1", "⁻¹")
+    head, sep, tail = unit.rpartition("/")
+    if sep and "/" in head:
+        unit = f"({head})/{tail}"
+    return unit
+
+
+def wrapped_phase_deg(h):
+    """Phase in (-180, 180] with NaN breaks at the wraps, so no vertical lines are drawn."""
+    phase = np.angle(h, deg=True)
+    jumps = np.flatnonzero(np.abs(np.diff(phase)) > 180.0)
+    return np.insert(phase, jumps + 1, np.nan), jumps
+
+
+def draw_channel(ax_mag, ax_phase, name, series_list, colors, logx):
+    unit = ""
+    n_measured = sum(1 for s in series_list if s.measured)
+    i_measured = -1
+    for series in series_list:
+        if name not in series.channels:
+            continue
+        h = series.channels[name]
+        unit = unit or series.units.get(name, "")
+        color = colors[id(series)]
+        mag = np.abs(h)
+        mag = np.where((mag > 0) & np.isfinite(mag), mag, np.nan)
+        phase, jumps = wrapped_phase_deg(h)
+        freq_p = np.insert(series.freq, jumps + 1, np.nan)
+        if series.measured:
+            # About 25 markers per curve, staggered between tests so they do not hide each other.
+            i_measured += 1
+            every = max(1, int(math.ceil(len(h) / 25)))
+            first = (i_measured * every) // max(1, n_measured)
+            marks = dict(marker="o", markersize=3.8, markerfacecolor="white", markeredgewidth=1.0)
+            ax_mag.plot(series.freq, mag, color=color, linestyle="--", linewidth=1.2,
+                        markevery=(first, every), zorder=2, **marks)
+            # The phase line has NaN breaks inserted: put its markers on the original samples.
+            ax_phase.plot(freq_p, phase, color=color, linestyle="--", linewidth=1.2, zorder=2)
+            ax_phase.plot(series.freq[first::every], np.angle(h, deg=True)[first::every],
+                          linestyle="none", color=color, zorder=2, **marks)
+        else:
+            ax_mag.plot(series.freq, mag, color=color, linewidth=1.7, zorder=3)
+            ax_phase.plot(freq_p, phase, color=color, linewidth=1.7, zorder=3)
+
+    ax_mag.set_yscale("log")
+    if logx:
+        ax_mag.set_xscale("log")
+    ax_mag.set_title(name, loc="left", fontsize=10, fontweight="bold")
+    ax_mag.set_ylabel(f"|H|  [{pretty_unit(unit)}]" if unit else "|H|", fontsize=9)
+    ax_mag.grid(True, which="major", color="0.82", linewidth=0.7)
+    ax_mag.grid(True, which="minor", color="0.92", linewidth=0.5)
+    ax_mag.tick_params(labelbottom=False, labelsize=8)
+    ax_phase.set_ylim(-195, 195)
+    ax_phase.set_yticks([-180, -90, 0, 90, 180])
+    ax_phase.set_ylabel("phase [°]", fontsize=9)
+    ax_phase.set_xlabel("frequency [Hz]", fontsize=9)
+    ax_phase.grid(True, color="0.85", linewidth=0.7)
+    ax_phase.tick_params(labelsize=8)
+
+
+def grid_shape(n):
+    ncols = 1 if n <= 2 else 2 if n <= 8 else 3 if n <= 15 else 4
+    return int(math.ceil(n / ncols)), ncols
+
+
+def make_figure(channels, series_list, title, subtitle, logx):
+    nrows, ncols = grid_shape(len(channels))
+    width = 8.6 if ncols == 1 else 6.0 * ncols
+    header = 1.15
+    height = 4.3 * nrows + header
+    fig = plt.figure(figsize=(width, height))
+    outer = fig.add_gridspec(nrows, ncols, left=0.09 if ncols == 1 else 0.07, right=0.98,
+                             bottom=0.45 / height + 0.03, top=1.0 - header / height,
+                             hspace=0.30, wspace=0.26)
+    palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = {id(s): palette[i % len(palette)] for i, s in enumerate(series_list)}
+    fmin = min(float(np.nanmin(s.freq)) for s in series_list if s.freq.size)
+    fmax = max(float(np.nanmax(s.freq)) for s in series_list if s.freq.size)
+    for i, name in enumerate(channels):
+        cell = outer[i // ncols, i % ncols].subgridspec(2, 1, height_ratios=[2.3, 1.0],
+                                                         hspace=0.07)
+        ax_mag = fig.add_subplot(cell[0])
+        ax_phase = fig.add_subplot(cell[1], sharex=ax_mag)
+        draw_channel(ax_mag, ax_phase, name, series_list, colors, logx)
+        if fmax > fmin:
+            ax_mag.set_xlim(fmin, fmax)
+
+    fig.suptitle(title, fontsize=13, fontweight="bold", y=1.0 - 0.22 / height)
+    if subtitle:
+        fig.text(0.5, 1.0 - 0.5 / height, subtitle, ha="center", va="center", fontsize=9,
+                 color="0.3")
+    handles = []
+    for s in series_list:
+        if s.measured:
+            handles.append(Line2D([], [], color=colors[id(s)], linestyle="--", marker="o",
+                                  markersize=4, markerfacecolor="white", label=s.label))
+        else:
+            handles.append(Line2D([], [], color=colors[id(s)], linewidth=1.8, label=s.label))
+    fig.legend(handles=handles, loc="center", ncol=min(len(handles), 4), fontsize=9,
+               frameon=False, bbox_to_anchor=(0.5, 1.0 - 0.82 / height))
+    return fig
+
+
+def describe_excitation(info):
+    parts = []
+    if info.get("driven_gears"):
+        gears = [g.strip() for g in info["driven_gears"].split(",")]
+        phases = [p.strip() for p in (info.get("phases") or "").split(",")]
+        if len(phases) == len(gears):
+            parts.append("driven: " + ", ".join(f"{g} {p}°" for g, p in zip(gears, phases)))
+        else:
+            parts.append("driven: " + ", ".join(gears))
+    if info.get("amplitude_m") is not None:
+        parts.append(f"amplitude {info['amplitude_m'] * 1e3:g} mm")
+    if info.get("method"):
+        parts.append(f"method {info['method']}")
+    return "   ·   ".join(parts)
+
+
+# ---- main ------------------------------------------------------------------------------------
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("input", help="taxi-result (kind frf) or taxi-measured HDF5 file")
+    parser.add_argument("--measured", help="taxi-measured file to draw over the simulation")
+    parser.add_argument("--test", help="measured test id (default: the FRF tests of the "
+                                       "result's configuration)")
+    parser.add_argument("--channels", help="comma-separated channel names (default: all)")
+    parser.add_argument("-o", "--output", required=True, help="output image (PNG, PDF, SVG)")
+    parser.add_argument("--title", help="figure title (default: case name and configuration)")
+    parser.add_argument("--logx", action="store_true", help="logarithmic frequency axis")
+    parser.add_argument("--dpi", type=float, default=110.0, help="resolution (default 110)")
+    args = parser.parse_args(argv)
+
+    series_list = []
+    with open_h5(args.input) as h5:
+        fmt = file_format(h5, args.input)
+        if fmt == "taxi-result":
+            sim, info = read_result(h5, args.input)
+            series_list.append(sim)
+            title = f"{info['case_name']} — {info['configuration']} configuration"
+            subtitle = describe_excitation(info)
+            configuration = info["configuration"]
+        else:
+            tests = read_measured_tests(h5, args.input)
+            if args.test:
+                tests = [t for t in tests if t[0] == args.test]
+                if not tests:
+                    fail(f"{args.input}: no FRF test '{args.test}'")
+            if not tests:
+                fail(f"{args.input}: no FRF test to plot")
+            series_list.extend(t[2] for t in tests)
+            aircraft = attr_text(h5, "aircraft", "?")
+            configs = sorted({t[1] for t in tests})
+            title = f"{aircraft} — measured, {' / '.join(configs)} configuration"
+            subtitle = describe_excitation(tests[0][3]) if len(tests) == 1 else \
+                f"{len(tests)} FRF tests from {os.path.basename(args.input)}"
+            configuration = None
+
+    if args.measured:
+        if configuration is None:
+            fail("--measured needs a taxi-result file as the main input")
+        with open_h5(args.measured) as h5:
+            if file_format(h5, args.measured) != "taxi-measured":
+                fail(f"{args.measured}: is not a taxi-measured file")
+            tests = read_measured_tests(h5, args.measured)
+        available = ", ".join(f"{t[0]} ({t[1]})" for t in tests) or "none"
+        if args.test:
+            chosen = [t for t in tests if t[0] == args.test]
+            if not chosen:
+                fail(f"{args.measured}: no FRF test '{args.test}' (FRF tests: {available})")
+        else:
+            chosen = [t for t in tests if t[1] == configuration]
+            if not chosen:
+                fail(f"{args.measured}: no FRF test of configuration '{configuration}' "
+                     f"(FRF tests: {available}); choose one with --test")
+        series_list.extend(t[2] for t in chosen)
+    elif args.test and configuration is not None:
+        fail("--test needs --measured")
+
+    # Channels: those of the main input (union over its tests), in file order.
+    main_series = [s for s in series_list if not s.measured] or series_list
+    all_channels = []
+    for s in main_series:
+        all_channels.extend(c for c in s.channels if c not in all_channels)
+    if args.channels:
+        channels = [c.strip() for c in args.channels.split(",") if c.strip()]
+        missing = [c for c in channels if c not in all_channels]
+        if missing:
+            fail(f"{args.input}: no channel {', '.join(missing)} "
+                 f"(channels: {', '.join(all_channels)})")
+    else:
+        channels = all_channels
+    if not channels:
+        fail(f"{args.input}: no channels to plot")
+
+    fig = make_figure(channels, series_list, args.title or title, subtitle, args.logx)
+    out_dir = os.path.dirname(os.path.abspath(args.output))
+    if not os.path.isdir(out_dir):
+        fail(f"{args.output}: directory {out_dir} does not exist")
+    try:
+        fig.savefig(args.output, dpi=args.dpi)
+    except (OSError, ValueError) as exc:
+        fail(f"{args.output}: cannot save the figure: {exc}")
+    plt.close(fig)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
