@@ -55,7 +55,7 @@ void add_plot_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("plot", "Bode plots of a result or measured file (PNG)");
   cmd->add_option("input", o->input, "taxi-result or taxi-measured HDF5 file")->required();
   cmd->add_option("--measured", o->measured, "Measured file to overlay (taxi-measured)");
-  cmd->add_option("--test", o->test, "Test id in the measured file (default: the first FRF test)");
+  cmd->add_option("--test", o->test, "Test id in the measured file (default: every FRF test of the same configuration)");
   cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
   cmd->footer("Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
