@@ -10,6 +10,7 @@
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
+#include "solvers/harmonic_balance.hpp"
 #include "solvers/measured_data.hpp"
 #include "solvers/results_file.hpp"
 
@@ -25,7 +26,7 @@ struct FrfOptions {
   double fmin = 0.5, fmax = 20.0, df = 0.05;
   std::string output;
   bool as_measured = false;
-  std::string method = "pole-residue";
+  std::string method = "auto";
 };
 
 std::string read_text(const std::string& path) {
@@ -52,16 +53,12 @@ int run_frf(const FrfOptions& o, const std::string& command_line) {
   s.method = o.method;
   (void)solvers::drive_vector(aircraft, s);  // reject bad gears/phases before any work
 
-  for (const auto& g : aircraft.gears())
-    for (const auto& e : g.strut.elements())
-      if (e->describe().rfind("orifice", 0) == 0 && s.configuration == solvers::Configuration::unlocked) {
-        std::cerr << "note: " << g.point << ": the orifice is linearized as its equivalent damper at "
-                  << g.reference_stroke_rate_m_per_s
-                  << " m/s stroke rate; the FRF is per metre of shaker amplitude and does not yet "
-                     "depend on --amplitude\n";
-        break;
-      }
-
+  const std::string method = solvers::resolve_method(aircraft, s);
+  if (method != "harmonic-balance" && solvers::has_nonlinear_gear(aircraft, s.configuration))
+    std::cerr << "note: nonlinear gear linearized about the static state (tangent stiffness; "
+                 "orifice and friction as equivalent dampers at each gear's reference stroke rate); "
+                 "the result does not depend on --amplitude. --method harmonic-balance (the "
+                 "default 'auto') makes it amplitude-dependent.\n";
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::FrfResult r = solvers::compute_frf(aircraft, s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -75,7 +72,7 @@ int run_frf(const FrfOptions& o, const std::string& command_line) {
     mf.aircraft = aircraft.source().name;
     mf.description = "simulated by taxi " + std::string(TAXI_VERSION) + ": " + command_line;
     mf.tests.push_back(solvers::frf_result_as_measured_test(
-        r, "sim_" + o.config, "simulated " + o.config + " FRF, " + s.method));
+        r, "sim_" + o.config, "simulated " + o.config + " FRF, " + r.settings.method));
     solvers::write_measured(out, mf);
   } else {
     solvers::RunMetadata meta;
@@ -86,12 +83,15 @@ int run_frf(const FrfOptions& o, const std::string& command_line) {
     meta.case_text = read_text(path);
     meta.settings = {{"frequency_grid", std::to_string(o.fmin) + ":" + std::to_string(o.df) + ":" +
                                             std::to_string(o.fmax) + " Hz"},
-                     {"gear_linearization", "tangent stiffness at the static state; orifice as "
-                                            "equivalent damper at the reference stroke rate"}};
+                     {"gear_model", r.settings.method == "harmonic-balance"
+                                        ? "describing functions at the shaker amplitude (first "
+                                          "harmonic, mean held at the static state)"
+                                        : "linearized about the static state: tangent stiffness, "
+                                          "rate laws as equivalent dampers at the reference stroke rate"}};
     solvers::write_frf_result(out, r, meta);
   }
   std::fprintf(stderr, "taxi frf: %s configuration, %zu channels x %zu frequencies (%s, %.3f s) -> %s\n",
-               o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), s.method.c_str(),
+               o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), r.settings.method.c_str(),
                seconds, out.c_str());
   return 0;
 }
@@ -109,7 +109,9 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
       ->delimiter(',');
   cmd->add_option("--phase", o->phase, "Shaker phases in degrees, one per driven gear (default: 0)")
       ->delimiter(',');
-  cmd->add_option("--amplitude", o->amplitude_m, "Shaker displacement amplitude [m]")
+  cmd->add_option("--amplitude", o->amplitude_m,
+                  "Shaker displacement amplitude [m]; nonlinear gears respond differently at each "
+                  "amplitude (harmonic balance)")
       ->capture_default_str();
   cmd->add_option("--fmin", o->fmin, "Lowest frequency [Hz]")->capture_default_str();
   cmd->add_option("--fmax", o->fmax, "Highest frequency [Hz]")->capture_default_str();
@@ -118,15 +120,20 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "Channels <point>.<quantity>, comma-separated (default: the case's [outputs], "
                   "else acc_z at every point and every gear channel)")
       ->delimiter(',');
-  cmd->add_option("--method", o->method, "Solution path")
-      ->check(CLI::IsMember({"pole-residue", "direct"}))
+  cmd->add_option("--method", o->method,
+                  "auto: harmonic balance for nonlinear gears, else pole-residue; pole-residue or "
+                  "direct: gear linearized about the static state; harmonic-balance: describing "
+                  "functions at --amplitude")
+      ->check(CLI::IsMember({"auto", "pole-residue", "direct", "harmonic-balance"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Result file (default: <case>_<config>_frf.h5)");
   cmd->add_flag("--as-measured", o->as_measured,
                 "Write the taxi-measured layout instead, so the simulation can stand in for a test");
   cmd->footer(
       "Examples:\n"
-      "  taxi frf -o yf16_unlocked.h5\n"
+      "  taxi frf -o yf16_unlocked.h5                 (harmonic balance at 10 mm)\n"
+      "  taxi frf --amplitude 0.002 -o yf16_2mm.h5\n"
+      "  taxi frf --method pole-residue -o yf16_linearized.h5\n"
       "  taxi frf --config locked --drive nose_gear -o nose_locked.h5\n"
       "  taxi frf --drive left_main,right_main --phase 0,180 --channels left_wingtip.acc_z,right_wingtip.acc_z\n"
       "  taxi frf cases/oscillator_1dof --config locked --fmin 0.1 --fmax 5 --df 0.01 -o osc.h5");

@@ -21,12 +21,16 @@ int run_plot(const PlotOptions& o) {
   const char* env_python = std::getenv("TAXI_PYTHON");
   const std::string python = env_python ? env_python : "/usr/bin/python3";
   const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
-  const std::filesystem::path script =
-      std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / "taxi_plot.py";
+  // A modal fit (taxi fit-modes' <stem>.fit.json) goes to its own script.
+  const bool modal_fit = o.input.size() > 9 && o.input.compare(o.input.size() - 9, 9, ".fit.json") == 0;
+  const std::filesystem::path script = std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) /
+                                       (modal_fit ? "taxi_plot_modes.py" : "taxi_plot.py");
   if (!std::filesystem::exists(script))
     throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
   if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
   std::vector<std::string> args = {python, script.string(), o.input, "-o", o.output};
+  if (modal_fit && (!o.measured.empty() || !o.test.empty()))
+    throw std::runtime_error("--measured and --test do not apply to a modal fit (.fit.json)");
   if (!o.measured.empty()) args.insert(args.end(), {"--measured", o.measured});
   if (!o.test.empty()) args.insert(args.end(), {"--test", o.test});
   if (!o.channels.empty()) args.insert(args.end(), {"--channels", o.channels});
@@ -53,13 +57,17 @@ int run_plot(const PlotOptions& o) {
 void add_plot_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlotOptions>();
   auto* cmd = app.add_subcommand("plot", "Bode plots of a result or measured file (PNG)");
-  cmd->add_option("input", o->input, "taxi-result or taxi-measured HDF5 file")->required();
+  cmd->add_option("input", o->input,
+                  "taxi-result or taxi-measured HDF5 file, or a modal fit <stem>.fit.json of taxi fit-modes "
+                  "(stabilization diagram and measured against synthesized FRFs)")
+      ->required();
   cmd->add_option("--measured", o->measured, "Measured file to overlay (taxi-measured)");
   cmd->add_option("--test", o->test, "Test id in the measured file (default: every FRF test of the same configuration)");
   cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
   cmd->footer("Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
-              "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png");
+              "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png\n"
+              "  taxi plot modes.fit.json -o stabilization.png");
   cmd->callback([&action, o] { action = [o] { return run_plot(*o); }; });
 }
 

@@ -13,6 +13,11 @@ using Action = std::function<int()>;
 void add_info_command(CLI::App& app, Action& action);
 void add_frf_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_plot_command(CLI::App& app, Action& action);
+// GVT data: UFF listing, import of modes and of FRFs, modal-parameter extraction (docs/gvt-import.md).
+void add_uff_command(CLI::App& app, Action& action);
+void add_import_gvt_command(CLI::App& app, Action& action);
+void add_import_frf_command(CLI::App& app, Action& action);
+void add_fit_modes_command(CLI::App& app, Action& action);  // also registers `mac`
 
 // The case file named on the command line, or the built-in YF-16 case when empty.
 std::string resolve_case_path(const std::string& given);

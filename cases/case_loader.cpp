@@ -19,240 +19,15 @@
 
 #include "cases/case.hpp"
 #include "cases/csv_table.hpp"
-#include "gear/strut_law.hpp"
-#include "gear/tyre_law.hpp"
+#include "cases/gear_section.hpp"
+#include "cases/toml_reader.hpp"
 
 namespace taxi::cases {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Where a value came from: file, line (0 = unknown) and key path.
-struct Where {
-  std::string file;
-  std::uint32_t line = 0;
-  std::string key;
-
-  [[nodiscard]] std::string prefix() const {
-    std::string s = file;
-    if (line > 0) s += ":" + std::to_string(line);
-    s += ": ";
-    if (!key.empty()) s += key + ": ";
-    return s;
-  }
-};
-
-[[noreturn]] void fail(const Where& w, const std::string& what) {
-  throw CaseError(w.prefix() + what);
-}
-
-std::string fmt(double v) {
-  std::array<char, 64> buf{};
-  const auto res =
-      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general);
-  return std::string(buf.data(), res.ptr);
-}
-
-std::string join(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& it : items) s += (s.empty() ? "" : ", ") + it;
-  return s;
-}
-
-std::string child(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string indexed(const std::string& path, size_t zero_based) {
-  return path + "[" + std::to_string(zero_based + 1) + "]";
-}
-
-size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-// The closest allowed name, if it is close enough to be a plausible typo.
-std::optional<std::string> suggestion(std::string_view given,
-                                      const std::vector<std::string>& allowed) {
-  std::optional<std::string> best;
-  size_t best_d = 0;
-  for (const auto& a : allowed) {
-    size_t d = edit_distance(given, a);
-    if (given.size() >= 2 && a.rfind(given, 0) == 0) d = std::min<size_t>(d, 1);  // a prefix
-    if (!best || d < best_d) {
-      best = a;
-      best_d = d;
-    }
-  }
-  if (best && best_d <= std::max<size_t>(2, given.size() / 3)) return best;
-  return std::nullopt;
-}
-
-enum class Sign { any, non_negative, positive };
-
-std::string expected(Sign sign) {
-  switch (sign) {
-    case Sign::any: return "a finite number";
-    case Sign::non_negative: return "a non-negative number";
-    case Sign::positive: return "a positive number";
-  }
-  return "a number";
-}
-
-// Reads values out of one parsed TOML document, naming the file, line and key in every error.
-class TomlReader {
- public:
-  explicit TomlReader(std::string file) : file_(std::move(file)) {}
-
-  [[nodiscard]] const std::string& file() const { return file_; }
-
-  [[nodiscard]] Where at(const toml::node* n, const std::string& key) const {
-    return Where{file_, n ? n->source().begin.line : 0u, key};
-  }
-  [[noreturn]] void fail_at(const toml::node* n, const std::string& key,
-                            const std::string& what) const {
-    fail(at(n, key), what);
-  }
-
-  static std::string describe(const toml::node& n) {
-    if (const auto* s = n.as_string()) return "the string \"" + s->get() + "\"";
-    if (const auto* b = n.as_boolean())
-      return std::string("the boolean ") + (b->get() ? "true" : "false");
-    if (n.is_table()) return "a table";
-    if (n.is_array()) return "an array";
-    if (const auto* i = n.as_integer()) return std::to_string(i->get());
-    if (const auto* f = n.as_floating_point()) return fmt(f->get());
-    std::ostringstream os;
-    os << "a " << n.type();
-    return os.str();
-  }
-
-  // Rejects every key of `t` not in `allowed`, listing the allowed ones.
-  void allow_keys(const toml::table& t, const std::string& path,
-                  const std::vector<std::string>& allowed) const {
-    for (auto&& [k, v] : t) {
-      const std::string key(k.str());
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string what = "unknown key '" + key + "'";
-      if (auto s = suggestion(key, allowed)) what += " (did you mean '" + *s + "'?)";
-      what += "; allowed keys " + (path.empty() ? std::string("at the top level") : "in " + path) +
-              ": " + join(allowed);
-      const std::uint32_t line = k.source().begin.line > 0 ? k.source().begin.line
-                                                           : v.source().begin.line;
-      fail(Where{file_, line, child(path, key)}, what);
-    }
-  }
-
-  [[noreturn]] void missing(const toml::table& t, const std::string& path, std::string_view key,
-                            const std::string& what) const {
-    fail_at(&t, child(path, key), "missing required key, expected " + what);
-  }
-
-  [[nodiscard]] const toml::table* opt_table(const toml::table& t, const std::string& path,
-                                             std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return nullptr;
-    if (!n->is_table())
-      fail_at(n, child(path, key), "expected a table, got " + describe(*n));
-    return n->as_table();
-  }
-  [[nodiscard]] const toml::table& table(const toml::table& t, const std::string& path,
-                                         std::string_view key) const {
-    const toml::table* r = opt_table(t, path, key);
-    if (!r) missing(t, path, key, "a table [" + child(path, key) + "]");
-    return *r;
-  }
-
-  [[nodiscard]] std::string as_string(const toml::node& n, const std::string& path) const {
-    if (!n.is_string()) fail_at(&n, path, "expected a string, got " + describe(n));
-    return n.as_string()->get();
-  }
-  [[nodiscard]] std::optional<std::string> opt_string(const toml::table& t,
-                                                      const std::string& path,
-                                                      std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    return as_string(*n, child(path, key));
-  }
-  [[nodiscard]] std::string string(const toml::table& t, const std::string& path,
-                                   std::string_view key, bool non_empty = true) const {
-    auto s = opt_string(t, path, key);
-    if (!s) missing(t, path, key, "a string");
-    if (non_empty && s->empty())
-      fail_at(t.get(key), child(path, key), "expected a non-empty string");
-    return *s;
-  }
-
-  [[nodiscard]] double as_number(const toml::node& n, const std::string& path, Sign sign) const {
-    double v = 0.0;
-    if (const auto* i = n.as_integer()) {
-      v = static_cast<double>(i->get());
-    } else if (const auto* f = n.as_floating_point()) {
-      v = f->get();
-    } else {
-      fail_at(&n, path, "expected " + expected(sign) + ", got " + describe(n));
-    }
-    check_number(at(&n, path), v, sign);
-    return v;
-  }
-  static void check_number(const Where& w, double v, Sign sign) {
-    if (!std::isfinite(v)) fail(w, "expected " + expected(sign) + ", got " + fmt(v));
-    if ((sign == Sign::positive && !(v > 0.0)) || (sign == Sign::non_negative && v < 0.0))
-      fail(w, "expected " + expected(sign) + ", got " + fmt(v));
-  }
-  [[nodiscard]] double number(const toml::table& t, const std::string& path, std::string_view key,
-                              Sign sign) const {
-    const toml::node* n = t.get(key);
-    if (!n) missing(t, path, key, expected(sign));
-    return as_number(*n, child(path, key), sign);
-  }
-  [[nodiscard]] double number_or(const toml::table& t, const std::string& path,
-                                 std::string_view key, Sign sign, double fallback) const {
-    const toml::node* n = t.get(key);
-    return n ? as_number(*n, child(path, key), sign) : fallback;
-  }
-
-  // A non-empty array of strings.
-  [[nodiscard]] std::vector<std::pair<std::string, const toml::node*>> string_list(
-      const toml::node& n, const std::string& path) const {
-    const toml::array* a = n.as_array();
-    if (!a) fail_at(&n, path, "expected an array of strings, got " + describe(n));
-    if (a->empty()) fail_at(&n, path, "expected a non-empty array of strings");
-    std::vector<std::pair<std::string, const toml::node*>> out;
-    for (size_t i = 0; i < a->size(); ++i) {
-      const toml::node& e = *a->get(i);
-      out.emplace_back(as_string(e, indexed(path, i)), &e);
-    }
-    return out;
-  }
-
-  // "either file or <inline> (not both, not neither)"; returns true when `file` is given.
-  bool file_or_inline(const toml::table& t, const std::string& path,
-                      std::string_view inline_key) const {
-    const bool has_file = t.contains("file");
-    const bool has_inline = t.contains(inline_key);
-    if (has_file && has_inline)
-      fail_at(&t, path, "give either " + child(path, "file") + " or " + child(path, inline_key) +
-                            ", not both");
-    if (!has_file && !has_inline)
-      fail_at(&t, path, "expected " + child(path, "file") + " (a CSV file) or " +
-                            child(path, inline_key) + " (inline)");
-    return has_file;
-  }
-
- private:
-  std::string file_;
-};
+using namespace detail;  // NOLINT: the reader helpers are this file's vocabulary
 
 // ---------------------------------------------------------------------------------------------
 // CSV helpers.
@@ -689,9 +464,7 @@ class CaseLoader {
                  "no other key is allowed with same_as (it copies every parameter of the named "
                  "gear); allowed keys with same_as: point, same_as");
       } else {
-        r_.allow_keys(g, path,
-                      {"point", "same_as", "unsprung_mass_kg", "strut_to_wheel_ratio",
-                       "reference_stroke_rate_m_per_s", "strut", "tyre"});
+        r_.allow_keys(g, path, gear_keys());
       }
       const std::string point = r_.string(g, path, "point");
       const int p = point_index(point);
@@ -728,7 +501,7 @@ class CaseLoader {
         copy.point = point;
         gears.push_back(std::move(copy));
       } else {
-        gears.push_back(read_gear(g, path, point));
+        gears.push_back(read_gear(r_, g, path, point));
       }
       lines.push_back(g.source().begin.line);
     }
@@ -746,109 +519,6 @@ class CaseLoader {
     for (const auto& g : gears) names.push_back(g.point);
     if (names.empty()) names.emplace_back("(none)");
     return names;
-  }
-
-  // Runs a constructor of the gear library, turning its std::invalid_argument into a CaseError.
-  template <class F>
-  auto construct(const toml::node* at, const std::string& key, F&& f) const {
-    try {
-      return f();
-    } catch (const std::invalid_argument& e) {
-      r_.fail_at(at, key, e.what());
-    }
-  }
-
-  gear::Gear read_gear(const toml::table& g, const std::string& path, const std::string& point) {
-    gear::Gear out;
-    out.point = point;
-    out.unsprung_mass_kg = r_.number(g, path, "unsprung_mass_kg", Sign::positive);
-    out.strut_to_wheel_ratio = r_.number_or(g, path, "strut_to_wheel_ratio", Sign::positive, 1.0);
-    out.reference_stroke_rate_m_per_s =
-        r_.number_or(g, path, "reference_stroke_rate_m_per_s", Sign::positive, 0.05);
-
-    // Strut.
-    const std::string sp = child(path, "strut");
-    const toml::table& s = r_.table(g, path, "strut");
-    r_.allow_keys(s, sp, {"stroke_max_m", "gas", "orifice", "linear"});
-    const double stroke_max = r_.number(s, sp, "stroke_max_m", Sign::positive);
-    std::vector<std::shared_ptr<const gear::StrutElement>> elements;
-    if (const toml::table* gas = r_.opt_table(s, sp, "gas")) {
-      const std::string p = child(sp, "gas");
-      r_.allow_keys(*gas, p, {"piston_area_m2", "p0_pa", "v0_m3", "polytropic_n"});
-      const double area = r_.number(*gas, p, "piston_area_m2", Sign::positive);
-      const double p0 = r_.number(*gas, p, "p0_pa", Sign::positive);
-      const double v0 = r_.number(*gas, p, "v0_m3", Sign::positive);
-      const double n = r_.number(*gas, p, "polytropic_n", Sign::positive);
-      if (!(v0 > area * stroke_max))
-        r_.fail_at(gas->get("v0_m3"), child(p, "v0_m3"),
-                   "expected more than piston_area_m2 * stroke_max_m = " + fmt(area) + " * " +
-                       fmt(stroke_max) + " = " + fmt(area * stroke_max) +
-                       " m^3 (the gas volume at full stroke must stay positive), got " + fmt(v0));
-      elements.push_back(construct(gas, p, [&] {
-        return std::make_shared<const gear::PolytropicGasSpring>(area, p0, v0, n, stroke_max);
-      }));
-    }
-    if (const toml::table* o = r_.opt_table(s, sp, "orifice")) {
-      const std::string p = child(sp, "orifice");
-      r_.allow_keys(*o, p, {"oil_density_kg_m3", "hydraulic_area_m2", "discharge_coefficient",
-                            "orifice_area_compression_m2", "orifice_area_extension_m2"});
-      const double rho = r_.number(*o, p, "oil_density_kg_m3", Sign::positive);
-      const double ah = r_.number(*o, p, "hydraulic_area_m2", Sign::positive);
-      const double cd = r_.number(*o, p, "discharge_coefficient", Sign::positive);
-      if (cd > 1.0)
-        r_.fail_at(o->get("discharge_coefficient"), child(p, "discharge_coefficient"),
-                   "expected a discharge coefficient in (0, 1], got " + fmt(cd));
-      const double ac = r_.number(*o, p, "orifice_area_compression_m2", Sign::positive);
-      const double ae = r_.number(*o, p, "orifice_area_extension_m2", Sign::positive);
-      elements.push_back(construct(o, p, [&] {
-        return std::make_shared<const gear::OrificeDamper>(rho, ah, cd, ac, ae);
-      }));
-    }
-    if (const toml::table* l = r_.opt_table(s, sp, "linear")) {
-      const std::string p = child(sp, "linear");
-      r_.allow_keys(*l, p, {"preload_n", "stiffness_n_per_m", "damping_n_s_per_m"});
-      const double f0 = r_.number_or(*l, p, "preload_n", Sign::non_negative, 0.0);
-      const double k = r_.number_or(*l, p, "stiffness_n_per_m", Sign::non_negative, 0.0);
-      const double c = r_.number_or(*l, p, "damping_n_s_per_m", Sign::non_negative, 0.0);
-      if (k == 0.0 && c == 0.0)
-        r_.fail_at(l, p, "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0");
-      elements.push_back(construct(l, p, [&] {
-        return std::make_shared<const gear::LinearSpringDamper>(f0, k, c);
-      }));
-    }
-    if (elements.empty())
-      r_.fail_at(&s, sp, "expected at least one strut element: " + child(sp, "gas") + ", " +
-                             child(sp, "orifice") + " or " + child(sp, "linear"));
-    out.strut = construct(&s, sp, [&] { return gear::StrutLaw(std::move(elements), stroke_max); });
-
-    // Tyre.
-    const std::string tp = child(path, "tyre");
-    const toml::table& t = r_.table(g, path, "tyre");
-    r_.allow_keys(t, tp, {"force_n_of_deflection_m", "stiffness_n_per_m", "damping_n_s_per_m"});
-    const toml::node* poly = t.get("force_n_of_deflection_m");
-    const toml::node* lin = t.get("stiffness_n_per_m");
-    if (poly && lin)
-      r_.fail_at(lin, tp, "give either force_n_of_deflection_m or stiffness_n_per_m, not both");
-    if (!poly && !lin)
-      r_.fail_at(&t, tp,
-                 "missing required key, expected force_n_of_deflection_m (a polynomial in d, "
-                 "e.g. \"5.0e5*d + 3.0e6*d^2\") or stiffness_n_per_m (a positive number)");
-    std::vector<double> coefficients;
-    if (poly) {
-      const std::string key = child(tp, "force_n_of_deflection_m");
-      const std::string text = r_.as_string(*poly, key);
-      coefficients = construct(poly, key, [&] { return gear::parse_tyre_polynomial(text); });
-      if (coefficients.empty())
-        r_.fail_at(poly, key, "expected a polynomial with at least one term, got \"" + text + "\"");
-      for (double c : coefficients)
-        if (!std::isfinite(c))
-          r_.fail_at(poly, key, "expected finite coefficients, got \"" + text + "\"");
-    } else {
-      coefficients = {r_.as_number(*lin, child(tp, "stiffness_n_per_m"), Sign::positive)};
-    }
-    const double damping = r_.number_or(t, tp, "damping_n_s_per_m", Sign::non_negative, 0.0);
-    out.tyre = construct(&t, tp, [&] { return gear::TyreLaw(coefficients, damping); });
-    return out;
   }
 
   // --- [outputs] -----------------------------------------------------------------------------

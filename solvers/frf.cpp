@@ -1,5 +1,7 @@
 #include "solvers/frf.hpp"
 
+#include "solvers/harmonic_balance.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -182,13 +184,33 @@ std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz)
   return f;
 }
 
+std::string resolve_method(const Aircraft& aircraft, const FrfSettings& s) {
+  if (s.method == "auto")
+    return has_nonlinear_gear(aircraft, s.configuration) ? "harmonic-balance" : "pole-residue";
+  return s.method;
+}
+
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
   const StaticState st = solve_static_equilibrium(aircraft);
+  const std::string method = resolve_method(aircraft, s);
+  if (method == "harmonic-balance") {
+    FrfResult r = frf_harmonic_balance(aircraft, st, s);
+    r.settings.method = method;
+    return r;
+  }
   const LinearSystem sys =
       assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
-  if (s.method == "direct") return frf_direct(aircraft, sys, s);
-  if (s.method == "pole-residue") return frf_pole_residue(aircraft, sys, s);
-  throw std::invalid_argument("FRF method '" + s.method + "': expected direct or pole-residue");
+  FrfResult r;
+  if (method == "direct") {
+    r = frf_direct(aircraft, sys, s);
+  } else if (method == "pole-residue") {
+    r = frf_pole_residue(aircraft, sys, s);
+  } else {
+    throw std::invalid_argument("FRF method '" + s.method +
+                                "': expected auto, direct, pole-residue or harmonic-balance");
+  }
+  r.settings.method = method;
+  return r;
 }
 
 }  // namespace taxi::solvers

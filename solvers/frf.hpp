@@ -41,7 +41,11 @@ class PoleResidueModel {
 // The frequency grid fmin, fmin + df, ..., ≤ fmax (+ round-off). Throws on bad bounds.
 std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz);
 
-// Static state, linear gear, assembly, FRF by the method of the settings: the whole job.
+// "auto" → harmonic balance when the configuration's gears are nonlinear, else pole-residue.
+std::string resolve_method(const Aircraft& aircraft, const FrfSettings& s);
+
+// Static state, gear linearization or harmonic balance, FRF by the method of the settings:
+// the whole job. The result's settings.method is the method actually used.
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s);
 
 }  // namespace taxi::solvers

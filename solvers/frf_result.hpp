@@ -17,7 +17,9 @@ struct FrfSettings {
   double amplitude_m = 0.01;              // shaker displacement amplitude
   std::vector<double> freq_hz;
   std::vector<std::string> channels;      // "point.quantity"
-  std::string method = "pole-residue";    // "direct" or "pole-residue"
+  // "auto", "direct", "pole-residue" (linearized gear) or "harmonic-balance" (amplitude-
+  // dependent, describing functions at amplitude_m).
+  std::string method = "auto";
 };
 
 struct FrfResult {

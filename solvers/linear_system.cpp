@@ -12,8 +12,8 @@ std::vector<gear::LinearGear> linearize_gears(const Aircraft& aircraft, const St
   std::vector<gear::LinearGear> out;
   for (int i = 0; i < aircraft.num_gears(); ++i) {
     const auto& gs = st.gears[static_cast<size_t>(i)];
-    out.push_back(gear::linearize(aircraft.gears()[static_cast<size_t>(i)], gs.stroke_m,
-                                  gs.tyre_deflection_m));
+    out.push_back(gear::linearize(aircraft.gears()[static_cast<size_t>(i)], gs.wheel_travel_m,
+                                  gs.tyre_deflection_m, gs.tyre_force_N));
   }
   return out;
 }
@@ -131,7 +131,7 @@ OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys,
                                   "' carries no gear, so it has no " + quantity);
     const auto& gear_def = aircraft.gears()[static_cast<size_t>(g)];
     const auto& lg = sys.gears[static_cast<size_t>(g)];
-    const double r = gear_def.strut_to_wheel_ratio;
+    const double r = lg.ratio;
     double c_t = lg.tyre_stiffness_N_per_m, d_t = lg.tyre_damping_N_s_per_m;
     if (sys.configuration == Configuration::gvt) {
       c_t = modal.suspension_at_points()(p);
@@ -157,9 +157,9 @@ OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys,
       out.units.push_back("N/m");
     } else {  // strut_force
       if (unlocked) {
-        // F_s = r F_w, F_w = c_L Δq + d_L Δq̇ at the wheel
-        out.cx(c, n + g) = r * lg.strut_stiffness_N_per_m;
-        out.cv(c, n + g) = r * lg.strut_damping_N_s_per_m;
+        // ΔF_s = k_s Δs + c_s Δṡ along the strut, Δs = Δq / r
+        out.cx(c, n + g) = lg.strut_axis_stiffness_N_per_m / r;
+        out.cv(c, n + g) = lg.strut_axis_damping_N_s_per_m / r;
       } else {
         // Locked strut carries the tyre force less the wheel's inertia: F_w = F_t − m_u z̈_u.
         out.cx.row(c) = -r * c_t * wheel;

@@ -32,11 +32,10 @@ void residual(const Problem& p, const double* x, double* f) {
   const Eigen::VectorXd structure_z = a.gear_shapes() * q;
   for (int i = 0; i < m; ++i) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
-    const double s = x[n + i];
-    const double d = -structure_z(i) - g.strut_to_wheel_ratio * s;
+    const double u = x[n + i];
+    const double d = -structure_z(i) - u;
     tyre_force(i) = g.tyre.force_N(d, 0.0);
-    f[n + i] = tyre_force(i) - g.strut.force_N(s, 0.0) / g.strut_to_wheel_ratio -
-               g.unsprung_mass_kg * a.gravity_m_per_s2();
+    f[n + i] = tyre_force(i) - g.wheel_force_N(u, 0.0) - g.unsprung_mass_kg * a.gravity_m_per_s2();
   }
   fq = a.modal().stiffness() * q - a.gear_shapes().transpose() * tyre_force - p.gravity_force;
 }
@@ -51,15 +50,14 @@ void jacobian(const Problem& p, const double* x, Eigen::Ref<Eigen::MatrixXd> jac
   jac.topLeftCorner(n, n) = a.modal().stiffness();
   for (int i = 0; i < m; ++i) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
-    const double r = g.strut_to_wheel_ratio;
-    const double s = x[n + i];
-    const double kt = g.tyre.tangent(-structure_z(i) - r * s, 0.0).stiffness_N_per_m;
-    const double ks = g.strut.tangent(s, 0.0).stiffness_N_per_m;
-    // ∂d/∂q = −Φ_Li, ∂d/∂s = −r
+    const double u = x[n + i];
+    const double kt = g.tyre.tangent(-structure_z(i) - u, 0.0).stiffness_N_per_m;
+    const double kw = g.wheel_stiffness_N_per_m(u);
+    // ∂d/∂q = −Φ_Li, ∂d/∂u = −1
     jac.topLeftCorner(n, n) += kt * phi.row(i).transpose() * phi.row(i);
-    jac.block(0, n + i, n, 1) = kt * r * phi.row(i).transpose();
+    jac.block(0, n + i, n, 1) = kt * phi.row(i).transpose();
     jac.block(n + i, 0, 1, n) = -kt * phi.row(i);
-    jac(n + i, n + i) = -kt * r - ks / r;
+    jac(n + i, n + i) = -kt - kw;
   }
 }
 
@@ -76,16 +74,15 @@ int kin_jacobian(N_Vector x, N_Vector /*f*/, SUNMatrix jac, void* user, N_Vector
   return 0;
 }
 
-// Strut stroke at which the static strut force carries wheel load F_w (bisection on the
-// monotonic spring part); clamps to [0, stroke_max].
-double stroke_for_load(const gear::Gear& g, double wheel_load_N) {
-  const double target = wheel_load_N * g.strut_to_wheel_ratio;
-  double lo = 0.0, hi = g.strut.stroke_max_m();
-  if (g.strut.force_N(lo, 0.0) >= target) return lo;
-  if (g.strut.force_N(hi, 0.0) <= target) return hi;
+// Wheel travel at which the static strut force carries wheel load F_w (bisection on the
+// monotonic spring part); clamps to full extension and full stroke.
+double travel_for_load(const gear::Gear& g, double wheel_load_N) {
+  double lo = 0.0, hi = g.geometry.travel_m(g.strut.stroke_max_m());
+  if (g.wheel_force_N(lo, 0.0) >= wheel_load_N) return lo;
+  if (g.wheel_force_N(hi, 0.0) <= wheel_load_N) return hi;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (g.strut.force_N(mid, 0.0) < target ? lo : hi) = mid;
+    (g.wheel_force_N(mid, 0.0) < wheel_load_N ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -139,9 +136,9 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   for (int i = 0; i < m; ++i) {
     const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
     const double d = gi.tyre.static_deflection_m(start_load(i));
-    const double s = stroke_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
-    x0[static_cast<size_t>(n + i)] = s;
-    target_structure_z(i) = -d - gi.strut_to_wheel_ratio * s;
+    const double u = travel_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
+    x0[static_cast<size_t>(n + i)] = u;
+    target_structure_z(i) = -d - u;
   }
   // Rigid-body sink: q = N c with Φ_L q ≈ target (min-norm over the heave direction family).
   {
@@ -200,8 +197,8 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   for (int i = 0; i < m; ++i) {
     const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
     GearStaticState gs;
-    gs.stroke_m = xs[n + i];
-    gs.wheel_travel_m = gi.strut_to_wheel_ratio * gs.stroke_m;
+    gs.wheel_travel_m = xs[n + i];
+    gs.stroke_m = gi.geometry.stroke_m(gs.wheel_travel_m);
     gs.tyre_deflection_m = -structure_z(i) - gs.wheel_travel_m;
     gs.tyre_force_N = gi.tyre.force_N(gs.tyre_deflection_m, 0.0);
     gs.strut_force_N = gi.strut.force_N(gs.stroke_m, 0.0);

@@ -1,9 +1,10 @@
 #pragma once
-// Static equilibrium on a flat runway under gravity (unlocked struts; locking the struts at
-// this stroke changes nothing statically). Unknowns: modal coordinates q and strut strokes s.
+// Static equilibrium on a flat runway under gravity (unlocked struts, friction zero at rest;
+// locking the struts at this stroke changes nothing statically). Unknowns: modal coordinates q
+// and wheel travels u (strut stroke s = s(u), geometry.hpp).
 //   K q − Φ_Lᵀ F_t(d) − Q_g = 0           (airframe; Q_g = −g M a, a = unit heave)
-//   F_t(d) − F_s(s, 0)/r − m_u g = 0       (each wheel)
-// with tyre deflection d = −Φ_L q − r s: q = 0, s = 0 is the weightless aircraft standing with
+//   F_t(d) − F_w(u) − m_u g = 0            (each wheel; F_w = F_s(s(u), 0) / r(u))
+// with tyre deflection d = −Φ_L q − u: q = 0, u = 0 is the weightless aircraft standing with
 // fully extended struts on tyres that just touch the ground. Solved with KINSOL (Newton with
 // line search, analytic Jacobian).
 #include <Eigen/Core>
@@ -19,7 +20,7 @@ struct GearStaticState {
   double tyre_deflection_m = 0.0;
   double tyre_force_N = 0.0;         // vertical ground load
   double strut_force_N = 0.0;        // axial strut force
-  double wheel_travel_m = 0.0;       // r s
+  double wheel_travel_m = 0.0;       // u, with s = s(u)
 };
 
 struct StaticState {

@@ -56,7 +56,7 @@ TEST(Frf, OneDofOscillatorEqualsClosedForm) {
   const double m = 1000.0, f0 = 1.0, zeta = 0.1;
   // The case file states k and c to 10 digits; use its values in the closed form, and check
   // they are Olsen's f0 = 1 Hz, ζ = 0.1 to those digits.
-  const double k = b.aircraft.gears()[0].tyre.coefficients()[0];
+  const double k = b.aircraft.gears()[0].tyre.spring().slope_N_per_m(0.0);
   const double c = b.aircraft.gears()[0].tyre.damping_N_s_per_m();
   EXPECT_NEAR(k, m * std::pow(2.0 * std::numbers::pi * f0, 2), 1e-9 * k);
   EXPECT_NEAR(c, 2.0 * zeta * std::sqrt(k * m), 1e-9 * c);
@@ -140,7 +140,10 @@ TEST(Frf, StiffStrutConvergesToLocked) {
   double previous = 1.0;
   for (double factor : {1e2, 1e4, 1e6}) {
     auto stiff = b.gears;
-    for (auto& g : stiff) g.strut_stiffness_N_per_m = factor * g.tyre_stiffness_N_per_m;
+    for (auto& g : stiff) {
+      g.strut_stiffness_N_per_m = factor * g.tyre_stiffness_N_per_m;
+      g.strut_axis_stiffness_N_per_m = g.strut_stiffness_N_per_m * g.ratio * g.ratio;
+    }
     auto s = s_locked;
     s.configuration = solvers::Configuration::unlocked;
     const auto unlocked = solvers::frf_direct(

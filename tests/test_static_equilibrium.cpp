@@ -44,7 +44,7 @@ TEST(StaticEquilibrium, Yf16StrokesAndTyreDeflectionsMatchTheData) {
   // Strut carries the tyre load less the unsprung weight: F_s / r = F_t − m_u g.
   for (size_t i = 0; i < 3; ++i) {
     const auto& g = aircraft.gears()[i];
-    EXPECT_NEAR(st.gears[i].strut_force_N / g.strut_to_wheel_ratio,
+    EXPECT_NEAR(st.gears[i].strut_force_N / g.geometry.ratio(st.gears[i].wheel_travel_m),
                 st.gears[i].tyre_force_N - g.unsprung_mass_kg * 9.81, 1e-6);
   }
 }

@@ -1,0 +1,76 @@
+// taxi import-gvt: the modal part of a case (modes, points, mode shapes, suspension) from a GVT's
+// UFF export and a map of (node, direction) to point name.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "cases/case.hpp"
+#include "cases/gvt_map.hpp"
+#include "modal/gvt_tables.hpp"
+#include "modal/gvt_uff.hpp"
+
+namespace taxi::app {
+namespace {
+
+struct ImportGvtOptions {
+  std::vector<std::string> uff;
+  std::string map, output;
+};
+
+int run_import_gvt(const ImportGvtOptions& o) {
+  const cases::GvtMap map = cases::load_gvt_map(o.map);
+  // Several files: datasets in order, each file's own units (SI where it has no 164).
+  modal::uff::File all;
+  std::string names;
+  for (const auto& path : o.uff) {
+    modal::uff::File f = modal::uff::read(path);
+    if (!f.has_units()) all.datasets.push_back({164, 0, modal::uff::Units164{}});
+    for (auto& d : f.datasets) all.datasets.push_back(std::move(d));
+    names += (names.empty() ? "" : " + ") + path;
+  }
+  std::vector<std::string> notes;
+  const modal::ModalData data = modal::modal_data_from_uff(all, names, map.modal, notes);
+  (void)modal::ModalModel(data);  // validates (positive masses, finite shapes, suspension points)
+  const modal::GvtTableFiles files = modal::write_gvt_tables(data, o.output);
+  for (const auto& n : notes) std::cerr << "note: " << n << "\n";
+  std::fprintf(stderr, "taxi import-gvt: %zu modes at %zu points -> %s, %s, %s%s%s\n", data.modes.size(),
+               data.points.size(), files.modes.string().c_str(), files.points.string().c_str(),
+               files.mode_shapes.string().c_str(), files.suspension.empty() ? "" : ", ",
+               files.suspension.string().c_str());
+  const std::filesystem::path case_file = std::filesystem::path(o.output) / "case.toml";
+  if (std::filesystem::exists(case_file)) {
+    const cases::Case c = cases::load_case(case_file);
+    std::fprintf(stderr, "taxi import-gvt: %s loads with the new tables (%d modes)\n", case_file.string().c_str(),
+                 c.modal.num_modes());
+  } else {
+    std::fprintf(stderr,
+                 "taxi import-gvt: no case.toml in %s yet; its [modes], [points], [mode_shapes]%s sections "
+                 "are file = \"modes.csv\", \"points.csv\", \"mode_shapes.csv\"%s (cases/README.md)\n",
+                 o.output.c_str(), files.suspension.empty() ? "" : " and [suspension]",
+                 files.suspension.empty() ? "" : ", \"suspension.csv\"");
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_import_gvt_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ImportGvtOptions>();
+  auto* cmd = app.add_subcommand(
+      "import-gvt", "Build the modal part of a case (modes, points, shapes, suspension) from GVT UFF files");
+  cmd->add_option("--uff", o->uff, "UFF file(s) with datasets 55 (modes) and 15/2411 (nodes); repeat for several")
+      ->required();
+  cmd->add_option("--map", o->map, "Map (TOML): [[point]] node/direction -> point name, [[mode]] names, "
+                                   "[suspension] (docs/gvt-import.md)")
+      ->required();
+  cmd->add_option("-o,--output", o->output, "Case folder to write modes.csv, points.csv, mode_shapes.csv, "
+                                            "suspension.csv into (created if needed)")
+      ->required();
+  cmd->footer("Examples:\n  taxi import-gvt --uff gvt_modes.uff --map gvt_map.toml -o cases/my_aircraft\n"
+              "  taxi import-gvt --uff nodes.uff --uff modes.uff --map gvt_map.toml -o my_case");
+  cmd->callback([&action, o] { action = [o] { return run_import_gvt(*o); }; });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,69 @@
+#pragma once
+// Static force-deflection laws of a tyre, P(d) for deflection d > 0 (m, compression).
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace taxi::gear {
+
+class TyreSpring {
+ public:
+  virtual ~TyreSpring() = default;
+  [[nodiscard]] virtual double force_N(double d) const = 0;
+  [[nodiscard]] virtual double slope_N_per_m(double d) const = 0;
+  [[nodiscard]] virtual std::string describe() const = 0;
+};
+
+// P(d) = Σ_k a_k d^k (k from 0: a constant term is the force at first contact, as in Daniels'
+// fit), used up to max_fit_deflection_m and extrapolated linearly beyond with the slope there
+// (Daniels' cubic softens beyond its fitted range, which is unphysical).
+class PolynomialTyreSpring final : public TyreSpring {
+ public:
+  PolynomialTyreSpring(std::vector<double> coefficients_from_d0,
+                       double max_fit_deflection_m = std::numeric_limits<double>::infinity());
+  [[nodiscard]] double force_N(double d) const override;
+  [[nodiscard]] double slope_N_per_m(double d) const override;
+  [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] const std::vector<double>& coefficients() const { return a_; }
+  [[nodiscard]] double max_fit_deflection_m() const { return d_max_; }
+
+ private:
+  [[nodiscard]] double poly(double d) const;
+  [[nodiscard]] double dpoly(double d) const;
+  std::vector<double> a_;
+  double d_max_;
+};
+
+// Batill's segmented tyre: F = a_i d + b_i on [from_i, from_{i+1}), first segment from 0.
+struct TyreSegment {
+  double from_m = 0.0, slope_N_per_m = 0.0, intercept_N = 0.0;
+};
+class PiecewiseLinearTyreSpring final : public TyreSpring {
+ public:
+  explicit PiecewiseLinearTyreSpring(std::vector<TyreSegment> segments);
+  [[nodiscard]] double force_N(double d) const override;
+  [[nodiscard]] double slope_N_per_m(double d) const override;
+  [[nodiscard]] std::string describe() const override;
+
+ private:
+  [[nodiscard]] const TyreSegment& segment(double d) const;
+  std::vector<TyreSegment> s_;
+};
+
+// F = a d^b (Batill's "exponential" tyre), b ≥ 1 so the slope stays finite at contact.
+class PowerLawTyreSpring final : public TyreSpring {
+ public:
+  PowerLawTyreSpring(double coefficient, double exponent);
+  [[nodiscard]] double force_N(double d) const override;
+  [[nodiscard]] double slope_N_per_m(double d) const override;
+  [[nodiscard]] std::string describe() const override;
+
+ private:
+  double a_, b_;
+};
+
+// Parses "5.0e5*d + 3.0e6*d^2" (the gear.json notation; a bare number is the constant term)
+// into coefficients from d^0. Throws std::invalid_argument naming the offending term.
+std::vector<double> parse_tyre_polynomial(const std::string& text);
+
+}  // namespace taxi::gear

@@ -1,0 +1,208 @@
+// LSFD: with the poles λ_r fixed, every FRF is linear in its residues and residual terms, and all
+// FRFs share one basis: one real least-squares problem (real and imaginary parts stacked, lines
+// weighted alike for every FRF, columns scaled to unit norm) with one right-hand side per FRF,
+// solved by a single column-pivoting QR. Shapes and participation vectors then come from the
+// rank-one fit (SVD) of each mode's residue matrix.
+#include "modal/lsfd.hpp"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace taxi::modal {
+namespace {
+
+using cd = std::complex<double>;
+
+std::pair<Eigen::Index, Eigen::Index> band(const FrfSet& h, double f_min, double f_max) {
+  const double lo = f_min > 0.0 ? f_min : h.freq_hz.front();
+  const double hi = f_max > 0.0 ? f_max : h.freq_hz.back();
+  Eigen::Index first = -1, count = 0;
+  for (size_t k = 0; k < h.freq_hz.size(); ++k)
+    if (h.freq_hz[k] >= lo && h.freq_hz[k] <= hi) {
+      if (first < 0) first = static_cast<Eigen::Index>(k);
+      ++count;
+    }
+  return {first, count};
+}
+
+}  // namespace
+
+LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSettings& s) {
+  frfs.validate();
+  if (poles.empty()) throw std::invalid_argument("LSFD: no poles");
+  const Eigen::Index m = frfs.num_inputs();
+  const Eigen::Index l = frfs.num_outputs();
+  const Eigen::Index nfrf = l * m;
+  const auto n = static_cast<Eigen::Index>(poles.size());
+  const auto [first, nf] = band(frfs, s.f_min_hz, s.f_max_hz);
+  const Eigen::Index ncol = 2 * n + (s.lower_residual ? 1 : 0) + (s.upper_residual ? 1 : 0);
+  if (nf < 1 || 2 * nf < ncol)
+    throw std::invalid_argument("LSFD: too few spectral lines in the band for " + std::to_string(n) + " modes");
+  for (const auto& p : poles)
+    if (p.participation.size() != 0 && p.participation.size() != m)
+      throw std::invalid_argument("LSFD: a participation vector does not have one entry per input");
+
+  // FRFs in receptance form, and the line weights (1 / rms over all FRFs at the line).
+  Eigen::MatrixXcd hd = frfs.h.middleRows(first, nf);
+  Eigen::VectorXcd iw(nf);
+  for (Eigen::Index k = 0; k < nf; ++k)
+    iw(k) = cd(0.0, 2.0 * std::numbers::pi * frfs.freq_hz[static_cast<size_t>(first + k)]);
+  for (Eigen::Index o = 0; o < l; ++o) {
+    const int d = frfs.output_derivative[static_cast<size_t>(o)];
+    if (d == 0) continue;
+    for (Eigen::Index i = 0; i < m; ++i) hd.col(o * m + i).array() /= iw.array().pow(d);
+  }
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(nf);
+  if (s.weighting == LsfdWeighting::line_rms) {
+    const Eigen::VectorXd e = hd.rowwise().squaredNorm() / static_cast<double>(nfrf);
+    const double floor = 1e-12 * e.mean() + std::numeric_limits<double>::min();
+    w = (e.array() + floor).rsqrt();
+  }
+  // Per FRF scaling (does not change each FRF's solution, keeps the numbers O(1)).
+  Eigen::VectorXd col_scale(nfrf);
+  for (Eigen::Index c = 0; c < nfrf; ++c) {
+    const double rms = std::sqrt((hd.col(c).cwiseAbs2().array() * w.array().square()).mean());
+    col_scale(c) = rms > 0.0 ? rms : 1.0;
+  }
+
+  const Eigen::Index rows = 2 * nf;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, ncol);
+  Eigen::MatrixXd B(rows, nfrf);
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    const double wk = w(k);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      const cd lambda = poles[static_cast<size_t>(r)].lambda;
+      const cd g = 1.0 / (iw(k) - lambda), gc = 1.0 / (iw(k) - std::conj(lambda));
+      const cd b1 = g + gc;                        // real part of the residue
+      const cd b2 = cd(0.0, 1.0) * (g - gc);       // imaginary part
+      A(2 * k, 2 * r) = wk * b1.real();
+      A(2 * k + 1, 2 * r) = wk * b1.imag();
+      A(2 * k, 2 * r + 1) = wk * b2.real();
+      A(2 * k + 1, 2 * r + 1) = wk * b2.imag();
+    }
+    Eigen::Index c = 2 * n;
+    if (s.lower_residual) A(2 * k, c++) = wk * (1.0 / (iw(k) * iw(k))).real();
+    if (s.upper_residual) A(2 * k, c) = wk;
+    for (Eigen::Index j = 0; j < nfrf; ++j) {
+      const cd h = hd(k, j) * (wk / col_scale(j));
+      B(2 * k, j) = h.real();
+      B(2 * k + 1, j) = h.imag();
+    }
+  }
+  Eigen::VectorXd scale = A.colwise().norm().transpose();
+  for (Eigen::Index c = 0; c < ncol; ++c)
+    if (scale(c) > 0.0) A.col(c) /= scale(c);
+    else scale(c) = 1.0;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  Eigen::MatrixXd X = qr.solve(B);
+  for (Eigen::Index c = 0; c < ncol; ++c) X.row(c) /= scale(c);
+  for (Eigen::Index j = 0; j < nfrf; ++j) X.col(j) *= col_scale(j);
+
+  LsfdResult out;
+  out.output_derivative = frfs.output_derivative;
+  out.residues.resize(n, nfrf);
+  for (Eigen::Index r = 0; r < n; ++r)
+    for (Eigen::Index j = 0; j < nfrf; ++j) out.residues(r, j) = cd(X(2 * r, j), X(2 * r + 1, j));
+  out.lower = Eigen::MatrixXd::Zero(l, m);
+  out.upper = Eigen::MatrixXd::Zero(l, m);
+  Eigen::Index c = 2 * n;
+  for (Eigen::Index o = 0; o < l; ++o)
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (s.lower_residual) out.lower(o, i) = X(c, o * m + i);
+      if (s.upper_residual) out.upper(o, i) = X(c + (s.lower_residual ? 1 : 0), o * m + i);
+    }
+  // Shapes and participation vectors: the best rank-one fit of each mode's residue matrix,
+  // R_r ≈ ψ_r l_rᵀ with |l_r| = 1.
+  out.shapes.resize(l, n);
+  out.participation.resize(m, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    out.poles.push_back(poles[static_cast<size_t>(r)].lambda);
+    Eigen::MatrixXcd R(l, m);
+    for (Eigen::Index o = 0; o < l; ++o)
+      for (Eigen::Index i = 0; i < m; ++i) R(o, i) = out.residues(r, o * m + i);
+    const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(R, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    out.shapes.col(r) = svd.singularValues()(0) * svd.matrixU().col(0);
+    out.participation.col(r) = svd.matrixV().col(0).conjugate();
+  }
+  return out;
+}
+
+Eigen::MatrixXcd synthesize(const LsfdResult& model, const std::vector<double>& freq_hz) {
+  const Eigen::Index l = model.shapes.rows(), m = model.participation.rows();
+  const auto n = static_cast<Eigen::Index>(model.poles.size());
+  const auto nf = static_cast<Eigen::Index>(freq_hz.size());
+  Eigen::MatrixXcd G(nf, n), Gc(nf, n);
+  Eigen::VectorXcd iw(nf);
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    iw(k) = cd(0.0, 2.0 * std::numbers::pi * freq_hz[static_cast<size_t>(k)]);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      G(k, r) = 1.0 / (iw(k) - model.poles[static_cast<size_t>(r)]);
+      Gc(k, r) = 1.0 / (iw(k) - std::conj(model.poles[static_cast<size_t>(r)]));
+    }
+  }
+  const Eigen::MatrixXcd& res = model.residues;
+  Eigen::MatrixXcd H = G * res + Gc * res.conjugate();
+  for (Eigen::Index o = 0; o < l; ++o)
+    for (Eigen::Index i = 0; i < m; ++i) {
+      auto col = H.col(o * m + i);
+      for (Eigen::Index k = 0; k < nf; ++k) {
+        col(k) += model.lower(o, i) / (iw(k) * iw(k)) + model.upper(o, i);
+        const int d = model.output_derivative.empty() ? 0 : model.output_derivative[static_cast<size_t>(o)];
+        if (d != 0) col(k) *= std::pow(iw(k), d);
+      }
+    }
+  return H;
+}
+
+std::vector<ModeEstimate> mode_estimates(const FrfSet& frfs, const LsfdResult& model) {
+  std::vector<ModeEstimate> out;
+  const Eigen::Index l = model.shapes.rows(), m = model.participation.rows();
+  for (size_t r = 0; r < model.poles.size(); ++r) {
+    const auto ri = static_cast<Eigen::Index>(r);
+    const cd lambda = model.poles[r];
+    ModeEstimate e;
+    e.freq_hz = std::abs(lambda) / (2.0 * std::numbers::pi);
+    e.damping = -lambda.real() / std::abs(lambda);
+    const Eigen::VectorXcd psi = model.shapes.col(ri);
+    const cd sum_sq = (psi.array() * psi.array()).sum();
+    const double energy = psi.squaredNorm();
+    e.mpc = energy > 0.0 ? std::norm(sum_sq) / (energy * energy) : 0.0;
+    const cd rot = std::polar(1.0, -0.5 * std::arg(sum_sq));
+    Eigen::VectorXcd rotated = psi * rot;
+    Eigen::Index imax = 0;
+    rotated.real().cwiseAbs().maxCoeff(&imax);
+    const double c = rotated(imax).real();
+    if (c == 0.0) {
+      e.shape = Eigen::VectorXd::Zero(l);
+      e.complex_shape = rotated;
+      out.push_back(std::move(e));
+      continue;
+    }
+    e.complex_shape = rotated / c;
+    e.shape = e.complex_shape.real();
+    // Modal mass: φ_o² = M A_oo at the driving points, A_oi = 2iω_d ψ_o l_i.
+    if (frfs.force_input) {
+      cd num = 0.0;
+      double den = 0.0;
+      for (Eigen::Index o = 0; o < l; ++o)
+        for (Eigen::Index i = 0; i < m; ++i) {
+          if (frfs.outputs[static_cast<size_t>(o)].name != frfs.inputs[static_cast<size_t>(i)].name) continue;
+          const cd a = cd(0.0, 2.0 * lambda.imag()) * model.residues(ri, o * m + i);
+          const double phi = e.shape(o);
+          num += std::conj(a) * phi * phi;
+          den += std::norm(a);
+          ++e.driving_points;
+        }
+      if (den > 0.0) e.modal_mass = (num / den).real();
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace taxi::modal

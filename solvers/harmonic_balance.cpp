@@ -1,0 +1,138 @@
+#include "solvers/harmonic_balance.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "solvers/frf.hpp"
+#include "solvers/linear_system.hpp"
+
+namespace taxi::solvers {
+
+using cd = std::complex<double>;
+
+bool has_nonlinear_gear(const Aircraft& aircraft, Configuration configuration) {
+  if (configuration == Configuration::gvt) return false;
+  for (const auto& g : aircraft.gears()) {
+    if (!g.tyre.is_linear_spring()) return true;
+    if (configuration == Configuration::unlocked && !(g.strut.is_linear() && g.geometry.is_constant()))
+      return true;
+  }
+  return false;
+}
+
+namespace {
+
+struct Amplitudes {
+  std::vector<double> stroke, tyre;
+};
+
+// Complex response X of the linear system at ω to the drive A ξ̂.
+Eigen::VectorXcd solve_at(const LinearSystem& sys, double w, const Eigen::VectorXcd& drive) {
+  const cd iw(0.0, w);
+  const Eigen::MatrixXcd dyn = sys.stiffness.cast<cd>() - (w * w) * sys.mass.cast<cd>() + iw * sys.damping.cast<cd>();
+  return dyn.partialPivLu().solve(sys.input_stiffness.cast<cd>() * drive + iw * (sys.input_damping.cast<cd>() * drive));
+}
+
+// First-harmonic stroke and tyre-deflection amplitudes of every gear from the response.
+Amplitudes amplitudes_of(const Aircraft& a, const LinearSystem& sys, const Eigen::VectorXcd& x,
+                         const Eigen::VectorXcd& drive) {
+  const int n = a.num_modes(), m = a.num_gears();
+  const bool unlocked = sys.configuration == Configuration::unlocked;
+  Amplitudes amp{std::vector<double>(static_cast<size_t>(m)), std::vector<double>(static_cast<size_t>(m))};
+  const Eigen::VectorXcd structure = a.gear_shapes().cast<cd>() * x.head(n);
+  for (int g = 0; g < m; ++g) {
+    const cd travel = unlocked ? x(n + g) : cd(0.0, 0.0);
+    amp.stroke[static_cast<size_t>(g)] = std::abs(travel) / sys.gears[static_cast<size_t>(g)].ratio;
+    amp.tyre[static_cast<size_t>(g)] = std::abs(drive(g) - structure(g) - travel);
+  }
+  return amp;
+}
+
+std::vector<gear::LinearGear> describing_gears(const Aircraft& a, const StaticState& st,
+                                               const Amplitudes& amp, double w) {
+  std::vector<gear::LinearGear> out;
+  for (int g = 0; g < a.num_gears(); ++g) {
+    const auto& gs = st.gears[static_cast<size_t>(g)];
+    out.push_back(gear::describing_gear(a.gears()[static_cast<size_t>(g)], gs.wheel_travel_m,
+                                        gs.tyre_deflection_m, gs.tyre_force_N,
+                                        amp.stroke[static_cast<size_t>(g)], amp.tyre[static_cast<size_t>(g)], w));
+  }
+  return out;
+}
+
+}  // namespace
+
+FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                               const HarmonicBalanceOptions& opt, HarmonicBalanceReport* report) {
+  if (!(s.amplitude_m > 0.0) || !std::isfinite(s.amplitude_m))
+    throw std::invalid_argument("harmonic balance: the shaker amplitude must be a positive length");
+  if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0))
+    throw std::invalid_argument("harmonic balance: relaxation must be in (0, 1]");
+  const int m = aircraft.num_gears();
+  const std::vector<cd> xi_unit = drive_vector(aircraft, s);
+  Eigen::VectorXcd drive(m);
+  for (int g = 0; g < m; ++g) drive(g) = s.amplitude_m * xi_unit[static_cast<size_t>(g)];
+  const std::vector<std::string> channels = s.channels.empty() ? default_channels(aircraft) : s.channels;
+
+  // Amplitudes start from the linearized gear at the first frequency, then continue.
+  const std::vector<gear::LinearGear> linear = linearize_gears(aircraft, st);
+  HarmonicBalanceReport rep;
+  FrfResult result;
+  result.settings = s;
+  Amplitudes amp;
+  bool have_amp = false;
+  // A floor keeps Coulomb friction's c = 4F/(πωX) finite when a strut stays stuck: at 1 nm the
+  // stuck strut's damper (~1e11 N s/m) is rigid to ~1e-5 against tyre and structure, while the
+  // dynamic matrix stays well conditioned (~1e7).
+  const double floor_m = std::max(1e-9, 1e-6 * s.amplitude_m);
+  for (size_t k = 0; k < s.freq_hz.size(); ++k) {
+    const double w = 2.0 * std::numbers::pi * s.freq_hz[k];
+    if (!have_amp) {
+      const LinearSystem sys = assemble_linear_system(aircraft, linear, s.configuration);
+      amp = amplitudes_of(aircraft, sys, solve_at(sys, w, drive), drive);
+      have_amp = true;
+    }
+    LinearSystem sys;
+    Eigen::VectorXcd x;
+    double change = 0.0;
+    int it = 0;
+    for (; it < opt.max_iterations; ++it) {
+      for (auto* v : {&amp.stroke, &amp.tyre})
+        for (double& a : *v) a = std::max(a, floor_m);
+      sys = assemble_linear_system(aircraft, describing_gears(aircraft, st, amp, w), s.configuration);
+      x = solve_at(sys, w, drive);
+      const Amplitudes next = amplitudes_of(aircraft, sys, x, drive);
+      change = 0.0;
+      for (size_t g = 0; g < amp.stroke.size(); ++g) {
+        for (auto [cur, nxt] : {std::pair{&amp.stroke[g], next.stroke[g]}, std::pair{&amp.tyre[g], next.tyre[g]}}) {
+          const double target = std::max(nxt, floor_m);
+          change = std::max(change, std::abs(target - *cur) / std::max(target, floor_m));
+          // Geometric relaxation: amplitudes span decades between stuck and sliding.
+          *cur = std::pow(*cur, 1.0 - opt.relaxation) * std::pow(target, opt.relaxation);
+        }
+      }
+      if (change <= opt.relative_tolerance) break;
+    }
+    rep.max_iterations_used = std::max(rep.max_iterations_used, it + 1);
+    rep.worst_relative_change = std::max(rep.worst_relative_change, change);
+    if (change > opt.relative_tolerance) ++rep.unconverged_frequencies;
+    // Outputs with the converged describing-function gear: its first harmonic of every force.
+    const OutputMap out = build_output_map(aircraft, sys, channels);
+    if (k == 0) {
+      result.settings.channels = out.names;
+      result.channel_units = out.units;
+      result.response.assign(out.names.size(), std::vector<cd>(s.freq_hz.size()));
+    }
+    const cd iw(0.0, w);
+    const Eigen::VectorXcd y = out.cx.cast<cd>() * x + iw * (out.cv.cast<cd>() * x) - (w * w) * (out.ca.cast<cd>() * x) +
+                               out.ek.cast<cd>() * drive + iw * (out.ed.cast<cd>() * drive);
+    for (Eigen::Index c = 0; c < y.size(); ++c)
+      result.response[static_cast<size_t>(c)][k] = y(c) / s.amplitude_m;
+  }
+  if (report) *report = rep;
+  return result;
+}
+
+}  // namespace taxi::solvers

@@ -1,0 +1,102 @@
+// Harmonic balance: its linear limit, and the amplitude dependence a friction strut must show.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gear/friction.hpp"
+#include "solvers/aircraft.hpp"
+#include "solvers/frf.hpp"
+#include "solvers/harmonic_balance.hpp"
+#include "solvers/linear_system.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "test_support.hpp"
+
+using namespace taxi;
+using cd = std::complex<double>;
+
+namespace {
+double relative_error(const std::vector<cd>& a, const std::vector<cd>& b) {
+  double err = 0.0, peak = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    err = std::max(err, std::abs(a[k] - b[k]));
+    peak = std::max(peak, std::abs(b[k]));
+  }
+  return err / peak;
+}
+}  // namespace
+
+TEST(HarmonicBalance, LinearGearGivesTheLinearFrf) {
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.freq_hz = solvers::frequency_grid(0.2, 25.0, 0.1);
+  s.amplitude_m = 1e-4;  // tyre deflection amplitude stays far below its 15 mm static value: no lift-off
+  s.channels = {"wheel.acc_z", "wheel.strut_stroke", "wheel.tyre_force", "wheel.strut_force"};
+  solvers::HarmonicBalanceReport rep;
+  const auto hb = solvers::frf_harmonic_balance(a, st, s, {}, &rep);
+  const auto lin = solvers::frf_direct(
+      a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  EXPECT_EQ(rep.unconverged_frequencies, 0);
+  for (size_t c = 0; c < s.channels.size(); ++c)
+    EXPECT_LT(relative_error(hb.response[c], lin.response[c]), 1e-12) << s.channels[c];
+  EXPECT_FALSE(solvers::has_nonlinear_gear(a, s.configuration));
+}
+
+TEST(HarmonicBalance, StuckFrictionStrutRespondsLikeTheLockedGear) {
+  // YF-16 with strut friction: at a shaker amplitude far too small to break the struts loose the
+  // unlocked aircraft must answer like the locked one; at large amplitude the struts slide and
+  // the response moves away from it.
+  auto c = testing_support::load_shipped("yf16");
+  for (auto& g : c.gears)
+    g.strut = gear::StrutLaw(g.strut.elements(), g.strut.stroke_max_m(),
+                             gear::StrutFriction({.breakaway_N = 1500.0, .sliding_N = 1000.0}));
+  const solvers::Aircraft a(c);
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.freq_hz = solvers::frequency_grid(1.0, 15.0, 0.25);
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.tyre_force"};
+  s.amplitude_m = 1e-6;
+  s.configuration = solvers::Configuration::locked;
+  const auto locked = solvers::frf_harmonic_balance(a, st, s);
+  s.configuration = solvers::Configuration::unlocked;
+  solvers::HarmonicBalanceReport rep;
+  const auto tiny = solvers::frf_harmonic_balance(a, st, s, {}, &rep);
+  EXPECT_EQ(rep.unconverged_frequencies, 0);
+  s.amplitude_m = 0.02;
+  const auto large = solvers::frf_harmonic_balance(a, st, s);
+  for (size_t ch = 0; ch < s.channels.size(); ++ch) {
+    // Coulomb's equivalent damping 4F/(πωX) at X ~ 1e-9 m makes the strut rigid to ~1e-4.
+    EXPECT_LT(relative_error(tiny.response[ch], locked.response[ch]), 1e-3) << s.channels[ch];
+    EXPECT_GT(relative_error(large.response[ch], locked.response[ch]), 0.05) << s.channels[ch];
+  }
+}
+
+TEST(HarmonicBalance, OrificeDampingGrowsWithAmplitude) {
+  // The shipped gears without their friction, so the orifice's amplitude dependence shows alone.
+  auto c = testing_support::load_shipped("yf16");
+  for (auto& g : c.gears) g.strut = gear::StrutLaw(g.strut.elements(), g.strut.stroke_max_m());
+  const solvers::Aircraft a(c);
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.freq_hz = solvers::frequency_grid(0.5, 20.0, 0.1);
+  s.channels = {"cg.acc_z", "left_main.strut_stroke"};
+  ASSERT_TRUE(solvers::has_nonlinear_gear(a, s.configuration));
+  std::vector<std::vector<cd>> stroke;
+  for (double amp : {0.002, 0.02}) {
+    s.amplitude_m = amp;
+    solvers::HarmonicBalanceReport rep;
+    const auto r = solvers::frf_harmonic_balance(a, st, s, {}, &rep);
+    EXPECT_EQ(rep.unconverged_frequencies, 0) << amp;
+    stroke.push_back(r.response[1]);
+  }
+  // The orifice's equivalent damping grows with amplitude: the stroke resonance per metre of
+  // shaker motion is lower at 20 mm than at 2 mm.
+  const auto peak = [](const std::vector<cd>& v) {
+    double p = 0.0;
+    for (const auto& x : v) p = std::max(p, std::abs(x));
+    return p;
+  };
+  EXPECT_LT(peak(stroke[1]), 0.9 * peak(stroke[0]));
+}
