@@ -2,4 +2,4 @@ file(GLOB TAXI_CASES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(taxi_cases ${TAXI_CASES_SOURCES})
 target_include_directories(taxi_cases PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(taxi_cases PRIVATE TAXI_CASES_DIR="${TAXI_CASES_DIR}")
-target_link_libraries(taxi_cases PUBLIC taxi_modal taxi_gear PRIVATE tomlplusplus::tomlplusplus taxi_warnings)
+target_link_libraries(taxi_cases PUBLIC taxi_modal taxi_gear taxi_runway PRIVATE tomlplusplus::tomlplusplus taxi_warnings)

@@ -6,8 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "gear/gear.hpp"
 #include "modal/modal_model.hpp"
+#include "runway/shaker_input.hpp"
 
 namespace taxi::cases {
 
@@ -20,6 +23,15 @@ struct MassProperties {
   double gravity_m_per_s2 = 9.81;
 };
 
+// A shaker test of the case ([shaker]): what drives the tyres in a rig run (time domain).
+struct ShakerSpec {
+  std::string kind;                              // "swept_sine" or "time_file"
+  runway::SweptSine sweep;                       // kind == "swept_sine"
+  std::optional<runway::ShakerHistory> history;  // kind == "time_file"
+  std::string file;                              // the CSV path as resolved
+  std::vector<std::string> driven_gears;         // empty: every gear
+};
+
 struct Case {
   std::filesystem::path source;  // the case file it was read from
   std::string name;              // [case] name
@@ -28,6 +40,7 @@ struct Case {
   std::vector<gear::Gear> gears;  // one per gear point, in the order of the case file
   MassProperties mass;
   std::vector<std::string> output_channels;  // default channel list ("point.quantity"); may be empty
+  std::optional<ShakerSpec> shaker;           // [shaker], optional
 };
 
 // Reads and validates a case file. Throws CaseError with file, key and (where known) line.

@@ -75,7 +75,7 @@ class CaseLoader {
     const toml::table root = parse();
     r_.allow_keys(root, "",
                   {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear",
-                   "outputs"});
+                   "outputs", "shaker"});
 
     const toml::table& case_tbl = r_.table(root, "", "case");
     r_.allow_keys(case_tbl, "case", {"name", "description"});
@@ -91,9 +91,12 @@ class CaseLoader {
     std::vector<std::string> channels;
     if (const toml::table* o = r_.opt_table(root, "", "outputs")) channels = read_outputs(*o);
 
+    std::optional<ShakerSpec> shaker;
+    if (const toml::table* sh = r_.opt_table(root, "", "shaker")) shaker = read_shaker(*sh, gears);
+
     modal::ModalModel model = build_model();
-    return Case{path_, std::move(name), std::move(description), std::move(model),
-                std::move(gears), mass, std::move(channels)};
+    return Case{path_,        std::move(name), std::move(description), std::move(model),
+                std::move(gears), mass,        std::move(channels),    std::move(shaker)};
   }
 
  private:
@@ -519,6 +522,37 @@ class CaseLoader {
     for (const auto& g : gears) names.push_back(g.point);
     if (names.empty()) names.emplace_back("(none)");
     return names;
+  }
+
+  // --- [shaker] ------------------------------------------------------------------------------
+  ShakerSpec read_shaker(const toml::table& t, const std::vector<gear::Gear>& gears) {
+    ShakerSpec spec;
+    spec.kind = r_.string(t, "shaker", "kind");
+    if (spec.kind == "swept_sine") {
+      r_.allow_keys(t, "shaker", {"kind", "amplitude_m", "f_start_hz", "f_end_hz", "duration_s", "driven_gears"});
+      spec.sweep.amplitude_m = r_.number(t, "shaker", "amplitude_m", Sign::positive);
+      spec.sweep.f_start_hz = r_.number(t, "shaker", "f_start_hz", Sign::positive);
+      spec.sweep.f_end_hz = r_.number(t, "shaker", "f_end_hz", Sign::positive);
+      spec.sweep.duration_s = r_.number(t, "shaker", "duration_s", Sign::positive);
+    } else if (spec.kind == "time_file") {
+      r_.allow_keys(t, "shaker", {"kind", "file", "driven_gears"});
+      spec.file = (path_.parent_path() / r_.string(t, "shaker", "file")).string();
+      try {
+        spec.history = runway::ShakerHistory::from_csv(spec.file);
+      } catch (const std::invalid_argument& e) {
+        r_.fail_at(t.get("file"), "shaker.file", e.what());
+      }
+    } else {
+      r_.fail_at(t.get("kind"), "shaker.kind", "expected \"swept_sine\" or \"time_file\", got \"" + spec.kind + "\"");
+    }
+    if (const toml::node* n = t.get("driven_gears")) {
+      for (const auto& [g, node] : r_.string_list(*n, "shaker.driven_gears")) {
+        const bool known = std::any_of(gears.begin(), gears.end(), [&](const gear::Gear& x) { return x.point == g; });
+        if (!known) r_.fail_at(node, "shaker.driven_gears", "\"" + g + "\" is not a gear of the case");
+        spec.driven_gears.push_back(g);
+      }
+    }
+    return spec;
   }
 
   // --- [outputs] -----------------------------------------------------------------------------

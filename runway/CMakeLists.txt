@@ -1,3 +1,4 @@
-# Runway profiles arrive with the time-domain issue; the target exists so the layering is fixed.
-add_library(taxi_runway INTERFACE)
-target_include_directories(taxi_runway INTERFACE ${PROJECT_SOURCE_DIR})
+file(GLOB TAXI_RUNWAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(taxi_runway ${TAXI_RUNWAY_SOURCES})
+target_include_directories(taxi_runway PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(taxi_runway PRIVATE taxi_warnings)
