@@ -10,26 +10,14 @@
 
 #include "solvers/measured_data.hpp"
 #include "solvers/results_file.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandRun {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun run(const std::string& args) {
-  const std::string cmd = std::string(TAXI_BINARY) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), out};
-}
+using taxi::testing_support::CommandRun;
+CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi(args); }
 
 fs::path temp_dir() {
   const fs::path d = fs::temp_directory_path() /

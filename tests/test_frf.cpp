@@ -39,15 +39,7 @@ solvers::FrfSettings settings(solvers::Configuration config, std::vector<std::st
   return s;
 }
 
-// Largest |a − b| over a channel relative to the channel's peak |b|.
-double relative_error(const std::vector<cd>& a, const std::vector<cd>& b) {
-  double err = 0.0, peak = 0.0;
-  for (size_t k = 0; k < a.size(); ++k) {
-    err = std::max(err, std::abs(a[k] - b[k]));
-    peak = std::max(peak, std::abs(b[k]));
-  }
-  return err / peak;
-}
+using testing_support::relative_error;
 
 }  // namespace
 

@@ -15,14 +15,7 @@ using namespace taxi;
 using cd = std::complex<double>;
 
 namespace {
-double relative_error(const std::vector<cd>& a, const std::vector<cd>& b) {
-  double err = 0.0, peak = 0.0;
-  for (size_t k = 0; k < a.size(); ++k) {
-    err = std::max(err, std::abs(a[k] - b[k]));
-    peak = std::max(peak, std::abs(b[k]));
-  }
-  return err / peak;
-}
+using testing_support::relative_error;
 }  // namespace
 
 TEST(HarmonicBalance, LinearGearGivesTheLinearFrf) {

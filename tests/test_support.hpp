@@ -1,6 +1,13 @@
 #pragma once
-// Helpers shared by the test suites: the shipped cases by name.
+// Helpers shared by the test suites: the shipped cases by name, running the taxi program, and
+// the error measure of two sampled responses.
+#include <array>
+#include <complex>
+#include <cstdio>
+#include <memory>
 #include <string>
+#include <sys/wait.h>
+#include <vector>
 
 #include "cases/case.hpp"
 
@@ -8,6 +15,34 @@ namespace taxi::testing_support {
 
 inline cases::Case load_shipped(const std::string& name) {
   return cases::load_case(std::string(TAXI_CASES_DIR) + "/" + name + "/case.toml");
+}
+
+struct CommandRun {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `taxi ARGS` and collects its exit status and everything it printed.
+inline CommandRun run_taxi(const std::string& args) {
+  const std::string cmd = std::string(TAXI_BINARY) + " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  std::array<char, 4096> buf{};
+  size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
+  const int status = pclose(pipe.release());
+  return {WEXITSTATUS(status), out};
+}
+
+// Largest |a − b| over a sampled response relative to the peak |b|.
+inline double relative_error(const std::vector<std::complex<double>>& a,
+                             const std::vector<std::complex<double>>& b) {
+  double err = 0.0, peak = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    err = std::max(err, std::abs(a[k] - b[k]));
+    peak = std::max(peak, std::abs(b[k]));
+  }
+  return err / peak;
 }
 
 }  // namespace taxi::testing_support
