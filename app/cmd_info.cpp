@@ -1,4 +1,5 @@
 // taxi info: what the case holds and what follows from it (static state, system frequencies).
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -48,10 +49,12 @@ int run_info(const std::string& case_arg) {
   for (auto config : {solvers::Configuration::gvt, solvers::Configuration::locked,
                       solvers::Configuration::unlocked}) {
     const auto modes = solvers::system_modes(solvers::assemble_linear_system(aircraft, lin, config));
-    std::printf("%s configuration: %zu modes\n  f [Hz]  ", solvers::to_string(config), modes.size());
+    std::printf("%s configuration: %zu oscillatory modes (overdamped and rigid roots not listed)\n  f [Hz]  ",
+                solvers::to_string(config), modes.size());
     for (const auto& m : modes) std::printf(" %7.3f", m.freq_hz);
     std::printf("\n  zeta [%%]");
-    for (const auto& m : modes) std::printf(" %7.2f", 100.0 * m.damping_ratio);
+    // |ζ| below display resolution prints as 0.00, not -0.00.
+    for (const auto& m : modes) std::printf(" %7.2f", std::abs(m.damping_ratio) < 5e-5 ? 0.0 : 100.0 * m.damping_ratio);
     std::printf("\n\n");
   }
   return 0;
