@@ -62,15 +62,17 @@ FrfResult frf_direct(const Aircraft& aircraft, const LinearSystem& sys, const Fr
   FrfResult r = make_result(s, out);
   const Eigen::VectorXcd force_k = sys.input_stiffness * xi, force_d = sys.input_damping * xi;
   const Eigen::VectorXcd direct_k = out.ek * xi, direct_d = out.ed * xi;
+  // Complex copies once, not per frequency.
+  const Eigen::MatrixXcd k_c = sys.stiffness.cast<cd>(), m_c = sys.mass.cast<cd>(), d_c = sys.damping.cast<cd>();
+  const Eigen::MatrixXcd cx = out.cx.cast<cd>(), cv = out.cv.cast<cd>(), ca = out.ca.cast<cd>();
+  Eigen::MatrixXcd dyn(k_c.rows(), k_c.cols());
   for (size_t k = 0; k < s.freq_hz.size(); ++k) {
     const double w = 2.0 * std::numbers::pi * s.freq_hz[k];
     const cd iw(0.0, w);
     // (K − ω² M + iω D) X = (B_k + iω B_d) ξ̂
-    const Eigen::MatrixXcd dyn = sys.stiffness.cast<cd>() - (w * w) * sys.mass.cast<cd>() +
-                                 iw * sys.damping.cast<cd>();
+    dyn = k_c - (w * w) * m_c + iw * d_c;
     const Eigen::VectorXcd x = dyn.partialPivLu().solve(force_k + iw * force_d);
-    const Eigen::VectorXcd y = out.cx.cast<cd>() * x + iw * (out.cv.cast<cd>() * x) -
-                               (w * w) * (out.ca.cast<cd>() * x) + direct_k + iw * direct_d;
+    const Eigen::VectorXcd y = cx * x + iw * (cv * x) - (w * w) * (ca * x) + direct_k + iw * direct_d;
     for (Eigen::Index c = 0; c < y.size(); ++c) r.response[static_cast<size_t>(c)][k] = y(c);
   }
   return r;
