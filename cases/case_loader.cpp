@@ -19,6 +19,7 @@
 
 #include "cases/case.hpp"
 #include "cases/csv_table.hpp"
+#include "cases/shaker_history_csv.hpp"
 #include "cases/gear_section.hpp"
 #include "cases/toml_reader.hpp"
 
@@ -538,8 +539,8 @@ class CaseLoader {
       r_.allow_keys(t, "shaker", {"kind", "file", "driven_gears"});
       spec.file = (path_.parent_path() / r_.string(t, "shaker", "file")).string();
       try {
-        spec.history = runway::ShakerHistory::from_csv(spec.file);
-      } catch (const std::invalid_argument& e) {
+        spec.history = read_shaker_history(spec.file);
+      } catch (const CaseError& e) {
         r_.fail_at(t.get("file"), "shaker.file", e.what());
       }
     } else {

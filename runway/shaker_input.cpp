@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 namespace taxi::runway {
@@ -47,62 +45,6 @@ ShakerHistory::ShakerHistory(std::vector<double> t, std::vector<double> z) : t_(
     if (i > 0 && !(t_[i] > t_[i - 1]))
       throw std::invalid_argument("shaker history: t_s must increase (sample " + std::to_string(i + 1) + ")");
   }
-}
-
-ShakerHistory ShakerHistory::from_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the shaker time history");
-  std::string line;
-  int line_no = 0, col_t = -1, col_z = -1;
-  std::vector<std::string> header;
-  std::vector<double> t, z;
-  const auto split = [](const std::string& s) {
-    std::vector<std::string> cells;
-    std::stringstream ss(s);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
-      cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-    }
-    return cells;
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = split(line);
-    if (header.empty()) {
-      header = cells;
-      for (size_t c = 0; c < cells.size(); ++c) {
-        if (cells[c] == "t_s") col_t = static_cast<int>(c);
-        if (cells[c] == "z_m") col_z = static_cast<int>(c);
-      }
-      if (col_t < 0 || col_z < 0)
-        throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": header must name the columns t_s and z_m");
-      continue;
-    }
-    if (cells.size() != header.size())
-      throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
-                                  " cells, got " + std::to_string(cells.size()));
-    for (int c : {col_t, col_z}) {
-      const std::string& cell = cells[static_cast<size_t>(c)];
-      size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(cell, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != cell.size() || cell.empty() || !std::isfinite(v))
-        throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": column " + header[static_cast<size_t>(c)] +
-                                    ": expected a finite number, got '" + cell + "'");
-      (c == col_t ? t : z).push_back(v);
-    }
-    if (t.size() > 1 && !(t.back() > t[t.size() - 2]))
-      throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": column t_s: times must increase (" +
-                                  std::to_string(t.back()) + " after " + std::to_string(t[t.size() - 2]) + ")");
-  }
-  if (t.size() < 2) throw std::invalid_argument(path + ": needs at least two samples");
-  return ShakerHistory(std::move(t), std::move(z));
 }
 
 double ShakerHistory::elevation_m(double t) const {

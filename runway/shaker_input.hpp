@@ -2,7 +2,6 @@
 // Ground (shaker-head) displacement under a tyre as a function of time: a generated swept sine
 // (Daniels' A-6 tuning sweep: 1.0 in, 0.75-3.75 Hz in 40 s) or a measured time history.
 // Elevation z up, m; rate m/s. Outside its time range an input holds its end value at rest.
-#include <string>
 #include <vector>
 
 namespace taxi::runway {
@@ -22,9 +21,6 @@ struct SweptSine {
 class ShakerHistory {
  public:
   ShakerHistory(std::vector<double> t_s, std::vector<double> z_m);  // validates
-  // CSV with a header naming the columns t_s and z_m (any order, other columns ignored).
-  // Errors name the file, the line and the column.
-  static ShakerHistory from_csv(const std::string& path);
   [[nodiscard]] double elevation_m(double t_s) const;
   [[nodiscard]] double rate_m_per_s(double t_s) const;
   [[nodiscard]] double start_s() const { return t_.front(); }

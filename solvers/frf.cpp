@@ -50,11 +50,11 @@ FrfResult make_result(const FrfSettings& s, const OutputMap& out) {
   return r;
 }
 
+}  // namespace
+
 std::vector<std::string> channels_or_default(const Aircraft& a, const FrfSettings& s) {
   return s.channels.empty() ? default_channels(a) : s.channels;
 }
-
-}  // namespace
 
 FrfResult frf_direct(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s) {
   const OutputMap out = build_output_map(aircraft, sys, channels_or_default(aircraft, s));

@@ -11,6 +11,9 @@
 
 namespace taxi::solvers {
 
+// The settings' channels, or default_channels() when none are given.
+std::vector<std::string> channels_or_default(const Aircraft& aircraft, const FrfSettings& s);
+
 // Complex drive vector per gear from the settings (unit amplitude, phases in degrees).
 // Throws std::invalid_argument for an unknown or duplicated gear or a phase count mismatch.
 std::vector<std::complex<double>> drive_vector(const Aircraft& aircraft, const FrfSettings& s);

@@ -14,11 +14,9 @@ using cd = std::complex<double>;
 
 bool has_nonlinear_gear(const Aircraft& aircraft, Configuration configuration) {
   if (configuration == Configuration::gvt) return false;
-  for (const auto& g : aircraft.gears()) {
-    if (!g.tyre.is_linear_spring()) return true;
-    if (configuration == Configuration::unlocked && !(g.strut.is_linear() && g.geometry.is_constant()))
-      return true;
-  }
+  // Locked, only the tyres move; unlocked, the whole gear.
+  for (const auto& g : aircraft.gears())
+    if (configuration == Configuration::locked ? !g.tyre.is_linear_spring() : !g.is_linear()) return true;
   return false;
 }
 
@@ -74,7 +72,7 @@ FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, 
   const std::vector<cd> xi_unit = drive_vector(aircraft, s);
   Eigen::VectorXcd drive(m);
   for (int g = 0; g < m; ++g) drive(g) = s.amplitude_m * xi_unit[static_cast<size_t>(g)];
-  const std::vector<std::string> channels = s.channels.empty() ? default_channels(aircraft) : s.channels;
+  const std::vector<std::string> channels = channels_or_default(aircraft, s);
 
   // Amplitudes start from the linearized gear at the first frequency, then continue.
   const std::vector<gear::LinearGear> linear = linearize_gears(aircraft, st);

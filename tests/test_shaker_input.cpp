@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "cases/case.hpp"
+#include "cases/shaker_history_csv.hpp"
 #include "runway/shaker_input.hpp"
 
 using namespace taxi;
@@ -36,14 +37,14 @@ TEST(ShakerHistory, InterpolatesAndRejectsBadRows) {
     std::ofstream(dir / name) << text;
     return (dir / name).string();
   };
-  const auto h = runway::ShakerHistory::from_csv(write("ok.csv", "t_s,z_m\n0,0\n1,0.01\n3,-0.01\n"));
+  const auto h = cases::read_shaker_history(write("ok.csv", "t_s,z_m\n0,0\n1,0.01\n3,-0.01\n"));
   EXPECT_DOUBLE_EQ(h.elevation_m(0.5), 0.005);
   EXPECT_DOUBLE_EQ(h.rate_m_per_s(2.0), -0.01);
   EXPECT_DOUBLE_EQ(h.elevation_m(10.0), -0.01);  // held after the end
   const auto message = [&](const std::string& text) {
     try {
-      runway::ShakerHistory::from_csv(write("bad.csv", text));
-    } catch (const std::invalid_argument& e) {
+      cases::read_shaker_history(write("bad.csv", text));
+    } catch (const cases::CaseError& e) {
       return std::string(e.what());
     }
     return std::string("(accepted)");
