@@ -192,9 +192,28 @@ std::string resolve_method(const Aircraft& aircraft, const FrfSettings& s) {
   return s.method;
 }
 
+bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, const LinearSystem& sys,
+                               const FrfSettings& s) {
+  if (s.configuration == Configuration::gvt) return false;
+  FrfSettings check = s;
+  check.channels.clear();
+  for (const auto& g : aircraft.gears()) check.channels.push_back(g.point + ".tyre_force");
+  const auto r = PoleResidueModel(aircraft, sys, check).evaluate(s.freq_hz);
+  for (size_t g = 0; g < r.size(); ++g)
+    for (const cd& h : r[g])
+      if (s.amplitude_m * std::abs(h) >= st.gears[g].tyre_force_N) return true;
+  return false;
+}
+
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
   const StaticState st = solve_static_equilibrium(aircraft);
-  const std::string method = resolve_method(aircraft, s);
+  std::string method = resolve_method(aircraft, s);
+  // A linear gear is still unilateral: where the linear tyre-force amplitude would exceed the
+  // static load, the tyre lifts off and only harmonic balance sees it.
+  if (s.method == "auto" && method == "pole-residue" &&
+      linear_response_lifts_off(aircraft, st,
+                                assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration), s))
+    method = "harmonic-balance";
   if (method == "harmonic-balance") {
     FrfResult r = frf_harmonic_balance(aircraft, st, s);
     r.settings.method = method;

@@ -44,8 +44,14 @@ class PoleResidueModel {
 // The frequency grid fmin, fmin + df, ..., ≤ fmax (+ round-off). Throws on bad bounds.
 std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz);
 
-// "auto" → harmonic balance when the configuration's gears are nonlinear, else pole-residue.
+// "auto" → harmonic balance when the configuration's gears are nonlinear, else pole-residue
+// (compute_frf also switches to harmonic balance when a linear tyre would lift off at the
+// shaker amplitude).
 std::string resolve_method(const Aircraft& aircraft, const FrfSettings& s);
+
+// True when the linear FRF's tyre-force amplitude reaches the static tyre load at some frequency.
+bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, const LinearSystem& sys,
+                               const FrfSettings& s);
 
 // Static state, gear linearization or harmonic balance, FRF by the method of the settings:
 // the whole job. The result's settings.method is the method actually used.

@@ -93,3 +93,29 @@ TEST(HarmonicBalance, OrificeDampingGrowsWithAmplitude) {
   };
   EXPECT_LT(peak(stroke[1]), 0.9 * peak(stroke[0]));
 }
+
+TEST(HarmonicBalance, AutoSwitchesToHarmonicBalanceWhenALinearTyreLiftsOff) {
+  // Quarter car, linear strut and tyre: static tyre load 250 kg · g. At 1e-4 m no frequency
+  // unloads the tyre and auto keeps the linear path; at 0.05 m the wheel-hop resonance would
+  // need tension, so auto must solve the unilateral contact.
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.freq_hz = solvers::frequency_grid(0.5, 20.0, 0.25);
+  s.channels = {"wheel.tyre_force"};
+  s.amplitude_m = 1e-4;
+  EXPECT_EQ(solvers::compute_frf(a, s).settings.method, "pole-residue");
+  s.amplitude_m = 0.05;
+  const auto r = solvers::compute_frf(a, s);
+  EXPECT_EQ(r.settings.method, "harmonic-balance");
+  // Lift-off clips the spring (its describing stiffness is below k, TyreDescribingFunction
+  // closed form): the resonant tyre-force peak per metre falls below the linear one.
+  s.method = "pole-residue";
+  const auto lin = solvers::compute_frf(a, s);
+  const auto peak = [](const std::vector<cd>& v) {
+    double p = 0.0;
+    for (const auto& x : v) p = std::max(p, std::abs(x));
+    return p;
+  };
+  EXPECT_LT(peak(r.response[0]), 0.95 * peak(lin.response[0]));
+}
