@@ -18,6 +18,8 @@ struct ProfileNode {
   [[nodiscard]] virtual double elevation(double x) const = 0;
   [[nodiscard]] virtual double slope(double x) const = 0;
   [[nodiscard]] virtual double integral(double a, double b) const = 0;  // ∫_a^b z dx
+  // Appends the x where z or one of its first two derivatives jumps.
+  virtual void kinks(std::vector<double>& out) const = 0;
 };
 
 }  // namespace detail
@@ -80,6 +82,7 @@ class PiecewiseLinear final : public ProfileNode {
     }
     return total;
   }
+  void kinks(std::vector<double>& out) const override { out.insert(out.end(), knot_.begin(), knot_.end()); }
 
  private:
   [[nodiscard]] std::ptrdiff_t region(double x) const {
@@ -109,6 +112,11 @@ class OneMinusCosine final : public ProfileNode {
     };
     return antiderivative(hi) - antiderivative(lo);
   }
+  // The curvature jumps where the train starts and ends.
+  void kinks(std::vector<double>& out) const override {
+    out.push_back(x0_);
+    out.push_back(end_);
+  }
 
  private:
   double x0_, lambda_, h_, end_;
@@ -134,6 +142,7 @@ class CosineSum final : public ProfileNode {
       total += a_[k] / omega_[k] * (std::sin(omega_[k] * b + phase_[k]) - std::sin(omega_[k] * a + phase_[k]));
     return total;
   }
+  void kinks(std::vector<double>& /*out*/) const override {}  // smooth everywhere
 
  private:
   std::vector<double> a_, omega_, phase_;
@@ -145,6 +154,10 @@ class Sum final : public ProfileNode {
   [[nodiscard]] double elevation(double x) const override { return a_->elevation(x) + b_->elevation(x); }
   [[nodiscard]] double slope(double x) const override { return a_->slope(x) + b_->slope(x); }
   [[nodiscard]] double integral(double a, double b) const override { return a_->integral(a, b) + b_->integral(a, b); }
+  void kinks(std::vector<double>& out) const override {
+    a_->kinks(out);
+    b_->kinks(out);
+  }
 
  private:
   std::shared_ptr<const ProfileNode> a_, b_;
@@ -156,6 +169,11 @@ class Shift final : public ProfileNode {
   [[nodiscard]] double elevation(double x) const override { return p_->elevation(x - d_); }
   [[nodiscard]] double slope(double x) const override { return p_->slope(x - d_); }
   [[nodiscard]] double integral(double a, double b) const override { return p_->integral(a - d_, b - d_); }
+  void kinks(std::vector<double>& out) const override {
+    const auto first = out.size();
+    p_->kinks(out);
+    for (auto i = first; i < out.size(); ++i) out[i] += d_;
+  }
 
  private:
   std::shared_ptr<const ProfileNode> p_;
@@ -188,6 +206,15 @@ class Footprint final : public ProfileNode {
     }
     return 0.5 * h * total;
   }
+  // The average over [x − L/2, x + L/2] changes slope where either end crosses a kink.
+  void kinks(std::vector<double>& out) const override {
+    std::vector<double> inner;
+    p_->kinks(inner);
+    for (double k : inner) {
+      out.push_back(k - 0.5 * L_);
+      out.push_back(k + 0.5 * L_);
+    }
+  }
 
  private:
   std::shared_ptr<const ProfileNode> p_;
@@ -197,6 +224,14 @@ class Footprint final : public ProfileNode {
 }  // namespace
 
 Profile::Profile() : node_(std::make_shared<PiecewiseLinear>()) {}
+
+std::vector<double> Profile::kinks_m() const {
+  std::vector<double> k;
+  node_->kinks(k);
+  std::sort(k.begin(), k.end());
+  k.erase(std::unique(k.begin(), k.end()), k.end());
+  return k;
+}
 Profile::Profile(std::shared_ptr<const detail::ProfileNode> node) : node_(std::move(node)) {
   if (!node_) throw std::invalid_argument("runway profile: null element");
 }

@@ -38,6 +38,10 @@ class Profile {
   // by a footprint of a footprint) is composite 8-point Gauss–Legendre on panels ≤ L/16
   // (error ~1e-8 of a step's height).
   [[nodiscard]] double integral_m2(double a_m, double b_m) const;
+  // Runway distances where z, its slope or its curvature jumps (ramp corners, steps, ends of a
+  // (1−cos) train, both edges of a footprint over each), increasing, without repeats. A time
+  // integrator stops there so that no step straddles one.
+  [[nodiscard]] std::vector<double> kinks_m() const;
 
   [[nodiscard]] const std::shared_ptr<const detail::ProfileNode>& node() const { return node_; }
 

@@ -25,6 +25,7 @@ class ShakerHistory {
   [[nodiscard]] double rate_m_per_s(double t_s) const;
   [[nodiscard]] double start_s() const { return t_.front(); }
   [[nodiscard]] double end_s() const { return t_.back(); }
+  [[nodiscard]] const std::vector<double>& times_s() const { return t_; }
 
  private:
   std::vector<double> t_, z_;
