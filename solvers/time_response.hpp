@@ -10,6 +10,7 @@
 // step straddles a discontinuity. Output at a fixed rate (CVODE's dense interpolation).
 // Friction acts through its smoothed sliding law (tanh over smoothing_velocity, or over the
 // stick velocity when the law is a sign function); Karnopp sticking events are not yet resolved.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,13 +35,34 @@ struct TimeSettings {
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-10;
   std::vector<std::string> channels;  // empty: default_channels()
+  // Called now and then with the simulated time (for progress on stderr); may be empty.
+  std::function<void(double t_s)> progress;
+  // Friction with a sign law (no smoothing band): "karnopp" resolves stick/slip as events,
+  // "smoothed" uses tanh over the stick velocity. A law with a smoothing band is always smooth.
+  std::string friction = "karnopp";
+};
+
+// A named series of samples, one per output time.
+struct Series {
+  std::string name, unit;
+  std::vector<double> values;
 };
 
 struct TimeResult {
   std::vector<double> t_s;
   std::vector<std::string> channels, units;
   std::vector<std::vector<double>> values;  // [channel][sample]; forces/strokes minus static
-  long steps = 0, rhs_evaluations = 0, root_events = 0, reinitializations = 0;
+  // Gear internal states, absolute (not minus static): "<gear>.stroke" (m), "<gear>.stroke_rate"
+  // (m/s), "<gear>.tyre_deflection" (m), "<gear>.friction_force" (N), "<gear>.stuck" (0/1),
+  // "<gear>.in_contact" (0/1), in gear order.
+  std::vector<Series> gear_states;
+  // Energy since t = 0 (J): "ground_work" (done on the tyres by the moving ground),
+  // "dissipated" (modal, tyre, orifice, friction, stop damping), "kinetic", "potential"
+  // (strain, gas, tyre, gravity, all relative to t = 0). Balance: ground_work = kinetic +
+  // potential + dissipated.
+  std::vector<Series> energy;
+  long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, root_events = 0, reinitializations = 0;
+  long stick_events = 0, slip_events = 0;
 };
 
 TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
