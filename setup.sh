@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # taxi set-up on Debian: installs the missing packages, builds, then
-#   ./setup.sh         runs the main job on the built-in YF-16 case (out/)
+#   ./setup.sh         runs the main job: the built-in YF-16 taxiing over a repair mat (out/)
 #   ./setup.sh test    runs every test with ctest
 # Options through the environment: BUILD_DIR (default build), JOBS (default nproc),
 # CI=true turns warnings into errors.
@@ -36,7 +36,10 @@ if [ "$mode" = test ]; then
 else
   mkdir -p out
   "$build/app/taxi" info
+  # Main job: 25 m/s over the AM-2-like repair mat (1.5 in, 4 ft ramps, 70 ft flat), 4.31 s.
+  "$build/app/taxi" run -o out/yf16_repair_mat.h5 --plot
+  # Second job (a second or so): the unlocked-gear shaker FRF.
   "$build/app/taxi" frf --config unlocked -o out/yf16_unlocked_frf.h5
   "$build/app/taxi" plot out/yf16_unlocked_frf.h5 -o out/yf16_unlocked_frf.png
-  echo "main job done: out/yf16_unlocked_frf.h5 and out/yf16_unlocked_frf.png" >&2
+  echo "main job done: out/yf16_repair_mat.h5 + .png (taxi run), out/yf16_unlocked_frf.h5 + .png (taxi frf)" >&2
 fi

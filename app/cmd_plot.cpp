@@ -54,6 +54,13 @@ int run_plot(const PlotOptions& o) {
 
 }  // namespace
 
+int plot_result_file(const std::string& input, const std::string& output) {
+  PlotOptions o;
+  o.input = input;
+  o.output = output;
+  return run_plot(o);
+}
+
 void add_plot_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlotOptions>();
   auto* cmd = app.add_subcommand("plot", "Bode plots of a result or measured file (PNG)");

@@ -13,6 +13,10 @@ using Action = std::function<int()>;
 void add_info_command(CLI::App& app, Action& action);
 void add_frf_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_plot_command(CLI::App& app, Action& action);
+// Time response over a runway profile or the case's shaker input (taxi run).
+void add_run_command(CLI::App& app, Action& action, const std::string& command_line);
+// Plots a result file to a PNG as `taxi plot INPUT -o OUTPUT` does; returns the script's status.
+int plot_result_file(const std::string& input, const std::string& output);
 // GVT data: UFF listing, import of modes and of FRFs, modal-parameter extraction (docs/gvt-import.md).
 void add_uff_command(CLI::App& app, Action& action);
 void add_import_gvt_command(CLI::App& app, Action& action);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       "  taxi info                          modes, gears, static loads of the built-in YF-16\n"
       "  taxi frf -o yf16.h5                unlocked-gear FRF, every tyre driven in phase\n"
       "  taxi plot yf16.h5 -o yf16.png      Bode plot of the result\n"
+      "  taxi run -o mat.h5 --plot          taxi over a repair mat at 25 m/s, time histories\n"
       "  taxi uff gvt.uff                   datasets of a UFF file\n"
       "  taxi import-gvt --uff gvt.uff --map map.toml -o my_case   modal part of a case from a GVT\n"
       "  taxi fit-modes frfs.uff -o modes.uff                     modes from measured FRFs (PolyMAX)\n"
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   taxi::app::add_info_command(app, action);
   taxi::app::add_frf_command(app, action, command_line);
   taxi::app::add_plot_command(app, action);
+  taxi::app::add_run_command(app, action, command_line);
   taxi::app::add_uff_command(app, action);
   taxi::app::add_import_gvt_command(app, action);
   taxi::app::add_import_frf_command(app, action);

@@ -481,4 +481,45 @@ MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id
   return t;
 }
 
+MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuration configuration,
+                                          const TimeInputRecord& input, std::string id,
+                                          std::string description) {
+  if (!is_valid_test_id(id)) {
+    throw std::invalid_argument("test id '" + id + "' must be letters, digits, '_' and '-'");
+  }
+  if (configuration == Configuration::gvt) {
+    throw std::invalid_argument("test '" + id + "': measured tests are locked or unlocked, not gvt");
+  }
+  if (result.values.size() != result.channels.size()) {
+    throw std::invalid_argument("test '" + id + "': " + std::to_string(result.values.size()) +
+                                " value arrays for " + std::to_string(result.channels.size()) +
+                                " channels");
+  }
+  MeasuredTest t;
+  t.id = std::move(id);
+  t.kind = "time";
+  t.configuration = to_string(configuration);
+  t.description = std::move(description);
+  t.input = input.kind;
+  t.t_s = result.t_s;
+  if (input.kind == "runway") {
+    if (input.acceleration_mps2 != 0.0) {
+      throw std::invalid_argument("test '" + t.id + "': a taxi-measured runway test has a constant speed; "
+                                  "this run accelerates at " + h5::format_double(input.acceleration_mps2) +
+                                  " m/s^2");
+    }
+    t.speed_mps = input.speed_mps;
+    t.nose_gear_start_m = input.nose_gear_start_m;
+    t.profile_x_m = input.profile_x_m;
+    t.profile_z_m = input.profile_z_m;
+  } else if (input.kind == "shaker") {
+    for (const Series& g : input.ground) t.shaker_inputs.emplace_back(g.name, g.values);
+  } else {
+    throw std::invalid_argument("test '" + t.id + "': input kind '" + input.kind + "' is not runway or shaker");
+  }
+  t.channel_names = result.channels;
+  t.time_channels = result.values;
+  return t;
+}
+
 }  // namespace taxi::solvers

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solvers/frf_result.hpp"
+#include "solvers/time_result_file.hpp"
 
 namespace taxi::solvers {
 
@@ -60,6 +61,15 @@ MeasuredFile read_measured(const std::filesystem::path& path,
 // configuration must be locked or unlocked (std::invalid_argument for gvt or a bad id).
 MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id,
                                          std::string description);
+
+// A simulated time history standing in for a measurement (kind "time"). A runway input needs a
+// constant speed (acceleration 0: the format has no other motion) and its sampled profile
+// (input.profile_x_m/z_m, the runway without tyre footprint); a shaker input writes
+// inputs/<gear> from input.ground (every gear; undriven ones at 0). std::invalid_argument for
+// a gvt configuration, a bad id, an accelerating run or mismatched sizes.
+MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuration configuration,
+                                          const TimeInputRecord& input, std::string id,
+                                          std::string description);
 
 // ---- channel names ---------------------------------------------------------------------------
 // The quantities of the spec's channel table, in its order.

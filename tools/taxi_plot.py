@@ -1,7 +1,10 @@
 #!/usr/bin/python3
-"""Bode plots of taxi frequency responses.
+"""Bode plots of taxi frequency responses, and time histories of taxi runs.
 
     taxi_plot.py RESULT.h5 [--measured MEASURED.h5 [--test ID]] [--channels a,b] -o FIG.png
+
+A `taxi-result` of kind "time" (taxi run) is drawn as time histories: the ground under each
+tyre, the strut strokes, the tyre forces and a few accelerations (--channels chooses them).
 
 RESULT.h5 is a `taxi-result` file of kind "frf" (docs/results-format.md) or a `taxi-measured`
 file (its FRF tests are plotted). With --measured, the FRF tests of a taxi-measured file are drawn
@@ -292,6 +295,97 @@ def describe_excitation(info):
     return "   ·   ".join(parts)
 
 
+# ---- time histories (taxi-result kind "time") ------------------------------------------------
+
+# Points whose accelerations are drawn by default, in this order of preference.
+PREFERRED_ACC_POINTS = ("cg", "cockpit", "pilot", "nose_tip", "left_wingtip", "right_wingtip", "tail")
+
+
+def read_group_series(h5, group, path, n):
+    """{name: values} of a group of [N] datasets, in file order (empty if the group is missing)."""
+    out = {}
+    if group not in h5:
+        return out
+    for name, dset in h5[group].items():
+        values = np.asarray(dset[()], dtype=float)
+        if values.shape != (n,):
+            fail(f"{path}: {dset.name}: shape {values.shape}, expected ({n},)")
+        out[name] = values
+    return out
+
+
+def default_accelerations(channels):
+    acc = [c for c in channels if c.endswith(".acc_z")]
+    chosen = [f"{p}.acc_z" for p in PREFERRED_ACC_POINTS if f"{p}.acc_z" in acc]
+    chosen += [c for c in acc if c not in chosen]
+    return chosen[:4]
+
+
+def time_figure(h5, path, channels_option, title):
+    try:
+        t = np.asarray(h5["t_s"][()], dtype=float)
+        channels = read_group_series(h5, "channels", path, t.size)
+        states = read_group_series(h5, "gear_states", path, t.size)
+        ground = read_group_series(h5, "input/ground", path, t.size)
+        inp = h5["input"]
+        kind = attr_text(inp, "kind", "?")
+        description = attr_text(inp, "description", "")
+        speed = attr_number(inp, "speed_mps")
+        accel = attr_number(inp, "acceleration_mps2")
+    except KeyError as exc:
+        fail(f"{path}: malformed taxi-result of kind time: {exc}")
+    gears = list(ground)
+    if channels_option:
+        acc = [c.strip() for c in channels_option.split(",") if c.strip()]
+        missing = [c for c in acc if c not in channels]
+        if missing:
+            fail(f"{path}: no channel {', '.join(missing)} (channels: {', '.join(channels)})")
+    else:
+        acc = default_accelerations(channels)
+
+    # Stroke: the absolute gear state when present, else the channel (from static).
+    strokes = {g: (states[f"{g}.stroke"] * 1e3, "strut stroke [mm]") for g in gears if f"{g}.stroke" in states}
+    if not strokes:
+        strokes = {g: (channels[f"{g}.strut_stroke"] * 1e3, "strut stroke from static [mm]")
+                   for g in gears if f"{g}.strut_stroke" in channels}
+    forces = {g: channels[f"{g}.tyre_force"] * 1e-3 for g in gears if f"{g}.tyre_force" in channels}
+
+    panels = [("ground under each tyre [mm]", {g: ground[g] * 1e3 for g in gears})]
+    if strokes:
+        panels.append((next(iter(strokes.values()))[1], {g: v[0] for g, v in strokes.items()}))
+    if forces:
+        panels.append(("tyre force from static [kN]", forces))
+    if acc:
+        panels.append(("acceleration [m/s²]", {c: channels[c] for c in acc}))
+
+    height = 2.35 * len(panels) + 1.0
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, height), sharex=True, squeeze=False)
+    palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    gear_color = {g: palette[i % len(palette)] for i, g in enumerate(gears)}
+    for ax, (label, curves) in zip(axes[:, 0], panels):
+        for i, (name, values) in enumerate(curves.items()):
+            color = gear_color.get(name, palette[(i + len(gears)) % len(palette)])
+            # Styles alternate so that coincident curves (symmetric mains) stay visible.
+            ax.plot(t, values, color=color, linewidth=1.3, label=name, linestyle=("-", "--", "-.", ":")[i % 4])
+        ax.set_ylabel(label, fontsize=9)
+        ax.grid(True, color="0.85", linewidth=0.7)
+        ax.tick_params(labelsize=8)
+        ax.legend(fontsize=8, loc="upper right", frameon=False, ncol=min(4, len(curves)))
+    axes[-1, 0].set_xlabel("time [s]", fontsize=9)
+    axes[-1, 0].set_xlim(t[0], t[-1])
+    case = attr_text(h5, "case_name", "?")
+    configuration = attr_text(h5, "configuration", "?")
+    fig.suptitle(title or f"{case} — {configuration} gear, {kind} input", fontsize=12, fontweight="bold")
+    sub = description
+    if kind == "runway" and speed is not None:
+        sub += f"   ·   {speed:g} m/s" + (f", {accel:+g} m/s²" if accel else "")
+    fig.text(0.5, 1.0 - 0.62 / height, sub, ha="center", va="center", fontsize=8.5, color="0.3")
+    fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.75 / height))
+    return fig
+
+
+# ---- main ------------------------------------------------------------------------------------
+
 # ---- main ------------------------------------------------------------------------------------
 
 def main(argv):
@@ -307,6 +401,13 @@ def main(argv):
     parser.add_argument("--logx", action="store_true", help="logarithmic frequency axis")
     parser.add_argument("--dpi", type=float, default=110.0, help="resolution (default 110)")
     args = parser.parse_args(argv)
+
+    with open_h5(args.input) as h5:
+        if file_format(h5, args.input) == "taxi-result" and attr_text(h5, "kind") == "time":
+            if args.measured or args.test:
+                fail("--measured and --test apply to FRF results only")
+            fig = time_figure(h5, args.input, args.channels, args.title)
+            return save_figure(fig, args.output, args.dpi)
 
     series_list = []
     with open_h5(args.input) as h5:
@@ -371,13 +472,17 @@ def main(argv):
         fail(f"{args.input}: no channels to plot")
 
     fig = make_figure(channels, series_list, args.title or title, subtitle, args.logx)
-    out_dir = os.path.dirname(os.path.abspath(args.output))
+    return save_figure(fig, args.output, args.dpi)
+
+
+def save_figure(fig, output, dpi):
+    out_dir = os.path.dirname(os.path.abspath(output))
     if not os.path.isdir(out_dir):
-        fail(f"{args.output}: directory {out_dir} does not exist")
+        fail(f"{output}: directory {out_dir} does not exist")
     try:
-        fig.savefig(args.output, dpi=args.dpi)
+        fig.savefig(output, dpi=dpi)
     except (OSError, ValueError) as exc:
-        fail(f"{args.output}: cannot save the figure: {exc}")
+        fail(f"{output}: cannot save the figure: {exc}")
     plt.close(fig)
     return 0
 

@@ -1,0 +1,311 @@
+// taxi run: time-domain response of the aircraft on its nonlinear gears, taxiing over a runway
+// profile or standing on the case's shakers.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/commands.hpp"
+#include "cases/case.hpp"
+#include "solvers/aircraft.hpp"
+#include "solvers/ground_input.hpp"
+#include "solvers/measured_data.hpp"
+#include "solvers/runway_spec.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "solvers/time_response.hpp"
+#include "solvers/time_result_file.hpp"
+
+namespace taxi::app {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Free decay kept after the last gear leaves a finite profile (s): the slowest mode of interest
+// (heave/pitch on the gears, ~1-2 Hz, ~20 % damped) has decayed to a few per cent by then.
+constexpr double kDecay_s = 3.0;
+// Duration of a run over an endless profile (ramp, roughness) when --duration is not given.
+constexpr double kEndless_s = 5.0;
+// Free time after the end of a shaker signal.
+constexpr double kShakerTail_s = 2.0;
+
+struct RunOptions {
+  std::string case_arg;
+  std::string profile = "repair-mat";
+  double speed_mps = 25.0, accel_mps2 = 0.0, start_m = 0.0;
+  double duration_s = kNaN;
+  std::string config = "unlocked";
+  double rate_hz = 1000.0;
+  double rtol = 1e-6, atol = 1e-9;
+  double footprint_m = 0.0;
+  bool shaker = false;
+  std::vector<std::string> channels;
+  std::string friction = "karnopp";
+  std::string output;
+  std::string as_measured;
+  bool plot = false, quiet = false;
+  bool profile_given = false;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// The runway sampled so that linear interpolation reproduces it: a uniform grid of the spec's
+// spacing plus every kink and, just before each kink, its left-hand value (a step's foot).
+void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m, std::vector<double>& x,
+                    std::vector<double>& z) {
+  const double dx = spec.sample_spacing_m;
+  const auto n = static_cast<std::size_t>(std::ceil((to_m - from_m) / dx));
+  std::vector<double> xs;
+  xs.reserve(n + 1);
+  for (std::size_t k = 0; k <= n; ++k) xs.push_back(from_m + (to_m - from_m) * static_cast<double>(k) / static_cast<double>(n));
+  // 1 µm before a kink: a step then rises over 1 µm, far below any tyre footprint or output step.
+  constexpr double kLeft_m = 1e-6;
+  for (double k : spec.profile.kinks_m())
+    if (k > from_m + kLeft_m && k < to_m) {
+      xs.push_back(k);
+      xs.push_back(k - kLeft_m);
+    }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return b - a < 1e-9; }), xs.end());
+  x = xs;
+  z.clear();
+  for (double xi : xs) z.push_back(spec.profile.elevation_m(xi));
+}
+
+int run(const RunOptions& o, const std::string& command_line) {
+  const std::string path = resolve_case_path(o.case_arg);
+  const solvers::Aircraft aircraft(cases::load_case(path));
+  const cases::Case& c = aircraft.source();
+  if (o.output.empty()) throw std::invalid_argument("-o/--output: give the result file (e.g. -o run.h5)");
+  if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz))) throw std::invalid_argument("--rate must be a positive number of Hz");
+  if (!(o.rtol > 0.0) || !(o.atol > 0.0)) throw std::invalid_argument("--rtol and --atol must be positive");
+  if (!std::isnan(o.duration_s) && !(o.duration_s > 0.0 && std::isfinite(o.duration_s)))
+    throw std::invalid_argument("--duration must be a positive time in s");
+  if (!(o.footprint_m >= 0.0 && std::isfinite(o.footprint_m)))
+    throw std::invalid_argument("--footprint must be a length >= 0 in m");
+
+  solvers::TimeSettings s;
+  s.configuration = solvers::configuration_from_string(o.config);
+  s.output_rate_hz = o.rate_hz;
+  s.relative_tolerance = o.rtol;
+  s.absolute_tolerance = o.atol;
+  s.friction = o.friction;
+  s.channels = o.channels.empty() ? c.output_channels : o.channels;
+
+  solvers::TimeInputRecord input;
+  std::unique_ptr<solvers::GroundInput> ground;
+  std::unique_ptr<solvers::RunwayGround> runway_ground;  // also in `ground`'s place, for the record
+  solvers::ProfileSpec spec;
+  const int m = aircraft.num_gears();
+
+  if (o.shaker) {
+    if (o.profile_given) throw std::invalid_argument("--shaker and --profile exclude each other");
+    if (!c.shaker)
+      throw std::invalid_argument("--shaker: case '" + c.name + "' (" + path + ") has no [shaker] section");
+    const cases::ShakerSpec& sh = *c.shaker;
+    solvers::ShakerSignal signal;
+    double signal_end_s = 0.0;
+    if (sh.kind == "swept_sine") {
+      signal = solvers::ShakerSignal::swept_sine(sh.sweep);
+      signal_end_s = sh.sweep.duration_s;
+      input.description = "swept sine " + number(sh.sweep.amplitude_m) + " m, " + number(sh.sweep.f_start_hz) +
+                          " -> " + number(sh.sweep.f_end_hz) + " Hz in " + number(sh.sweep.duration_s) + " s";
+    } else {
+      signal = solvers::ShakerSignal::history(*sh.history);
+      signal_end_s = sh.history->end_s();
+      input.description = "shaker time history " + sh.file;
+    }
+    std::string driven;
+    for (const auto& g : sh.driven_gears) driven += (driven.empty() ? "" : ",") + g;
+    input.description += ", driven: " + (driven.empty() ? std::string("every gear") : driven);
+    s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + kShakerTail_s : o.duration_s;
+    ground = std::make_unique<solvers::ShakerGround>(solvers::ShakerGround::same_signal(aircraft, sh.driven_gears, signal));
+    input.kind = "shaker";
+  } else {
+    spec = solvers::parse_profile_spec(o.profile);
+    if (!(o.speed_mps >= 0.0 && std::isfinite(o.speed_mps))) throw std::invalid_argument("--speed must be >= 0 m/s");
+    if (!std::isfinite(o.accel_mps2)) throw std::invalid_argument("--accel must be a finite number of m/s^2");
+    if (!std::isfinite(o.start_m)) throw std::invalid_argument("--start must be a finite runway distance in m");
+    const std::vector<double> contact(static_cast<std::size_t>(m), o.footprint_m);
+    if (std::isnan(o.duration_s)) {
+      if (std::isnan(spec.end_m)) {
+        s.t_end_s = kEndless_s;
+      } else {
+        // Until every gear (its footprint's rear edge) is past the profile's last feature, plus
+        // the decay. Probe the encounter with a long motion to find that time.
+        const runway::Motion probe = runway::Motion::constant_acceleration(
+            o.start_m, o.speed_mps, o.accel_mps2, o.accel_mps2 < 0.0 ? o.speed_mps / -o.accel_mps2 : 1e6);
+        const solvers::RunwayGround g(aircraft, spec.profile, probe, contact);
+        double last = 0.0;
+        for (int i = 0; i < m; ++i)
+          last = std::max(last, g.encounter().time_at_m(static_cast<std::size_t>(i), spec.end_m + 0.5 * o.footprint_m));
+        if (!std::isfinite(last))
+          throw std::invalid_argument("the aircraft never gets past the profile's end at x = " + number(spec.end_m) +
+                                      " m (speed " + number(o.speed_mps) + " m/s, accel " + number(o.accel_mps2) +
+                                      " m/s^2); give --duration");
+        s.t_end_s = std::max(last, 0.0) + kDecay_s;
+      }
+    } else {
+      s.t_end_s = o.duration_s;
+    }
+    const runway::Motion motion =
+        runway::Motion::constant_acceleration(o.start_m, o.speed_mps, o.accel_mps2, s.t_end_s);
+    motion.validate();
+    runway_ground = std::make_unique<solvers::RunwayGround>(aircraft, spec.profile, motion, contact);
+    input.kind = "runway";
+    input.description = spec.text;
+    input.speed_mps = o.speed_mps;
+    input.acceleration_mps2 = o.accel_mps2;
+    input.nose_gear_start_m = o.start_m;
+    input.contact_length_m = contact;
+    // The runway under every gear over the run, with a metre of margin.
+    double max_offset = 0.0;
+    for (int i = 0; i < m; ++i)
+      max_offset = std::max(max_offset, runway_ground->encounter().offset_m(static_cast<std::size_t>(i)));
+    const double from = std::min(o.start_m, motion.position_m(s.t_end_s)) - max_offset - 1.0;
+    const double to = std::max(o.start_m, motion.position_m(s.t_end_s)) + 1.0;
+    sample_profile(spec, from, to, input.profile_x_m, input.profile_z_m);
+  }
+  const solvers::GroundInput& gi = runway_ground ? static_cast<const solvers::GroundInput&>(*runway_ground) : *ground;
+
+  // Progress on stderr every 10 % of the simulated time.
+  auto next = std::make_shared<double>(0.1 * s.t_end_s);
+  const double t_end = s.t_end_s;
+  if (!o.quiet)
+    s.progress = [next, t_end](double t) {
+      if (t + 1e-12 < *next) return;
+      std::fprintf(stderr, "taxi run: t = %.3g / %.3g s (%.0f %%)\n", t, t_end, 100.0 * t / t_end);
+      while (*next <= t + 1e-12) *next += 0.1 * t_end;
+    };
+
+  const solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
+  const auto t0 = std::chrono::steady_clock::now();
+  const solvers::TimeResult r = solvers::simulate(aircraft, st, gi, s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // What each gear stood on at every output time (after the footprint, as the integrator saw it).
+  std::vector<double> z(static_cast<std::size_t>(m)), zd(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) {
+    const std::string& point = aircraft.gears()[static_cast<std::size_t>(i)].point;
+    input.ground.push_back({point, "m", {}});
+    if (runway_ground) input.distance.push_back({point, "m", {}});
+  }
+  for (double t : r.t_s) {
+    gi.at(t, z.data(), zd.data());
+    for (int i = 0; i < m; ++i) {
+      input.ground[static_cast<std::size_t>(i)].values.push_back(z[static_cast<std::size_t>(i)]);
+      if (runway_ground)
+        input.distance[static_cast<std::size_t>(i)].values.push_back(
+            runway_ground->encounter().position_m(static_cast<std::size_t>(i), t));
+    }
+  }
+
+  solvers::RunMetadata meta;
+  meta.taxi_version = TAXI_VERSION;
+  meta.command_line = command_line;
+  meta.case_path = path;
+  meta.case_name = c.name;
+  meta.case_text = read_text(path);
+  meta.settings = {{"gear_model", "nonlinear gear laws in time (not linearized), CVODE BDF from the static state"},
+                   {"wall_time_s", number(seconds)}};
+  solvers::write_time_result(o.output, r, s, input, meta);
+
+  if (!o.as_measured.empty()) {
+    solvers::MeasuredFile mf;
+    mf.aircraft = c.name;
+    mf.description = "simulated by taxi " + std::string(TAXI_VERSION) + ": " + command_line;
+    mf.tests.push_back(solvers::time_result_as_measured_test(
+        r, s.configuration, input, "sim_" + input.kind,
+        "simulated " + o.config + " " + input.kind + " run: " + input.description));
+    solvers::write_measured(o.as_measured, mf);
+  }
+
+  // Summary: peak strut stroke and tyre force change of every gear.
+  std::fprintf(stderr, "taxi run: %s, %s configuration, %s '%s': %.3g s simulated in %.2f s (%ld steps) -> %s\n",
+               c.name.c_str(), o.config.c_str(), input.kind.c_str(), input.description.c_str(), s.t_end_s, seconds,
+               r.steps, o.output.c_str());
+  for (std::size_t k = 0; k < r.channels.size(); ++k) {
+    const std::string& name = r.channels[k];
+    const bool gear_peak = name.size() > 11 && (name.ends_with(".tyre_force") || name.ends_with(".strut_stroke"));
+    if (!gear_peak || r.values[k].empty()) continue;
+    const auto [lo, hi] = std::minmax_element(r.values[k].begin(), r.values[k].end());
+    std::fprintf(stderr, "  %-28s min %10.4g  max %10.4g %s\n", name.c_str(), *lo, *hi, r.units[k].c_str());
+  }
+  if (!o.as_measured.empty()) std::fprintf(stderr, "  as measured (test sim_%s) -> %s\n", input.kind.c_str(), o.as_measured.c_str());
+  if (o.plot) {
+    std::filesystem::path png(o.output);
+    png.replace_extension(".png");
+    const int status = plot_result_file(o.output, png.string());
+    if (status != 0) return status;
+    std::fprintf(stderr, "  plot -> %s\n", png.string().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action, const std::string& command_line) {
+  auto o = std::make_shared<RunOptions>();
+  auto* cmd = app.add_subcommand("run", "Time response: taxi over a runway profile, or the case's shaker input");
+  cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
+  CLI::Option* profile = cmd->add_option("--profile", o->profile, "Runway profile SPEC (see below)")->capture_default_str();
+  cmd->add_option("--speed", o->speed_mps, "Taxi speed at t = 0 [m/s]")->capture_default_str();
+  cmd->add_option("--accel", o->accel_mps2, "Constant acceleration [m/s^2] (negative: braking)")->capture_default_str();
+  cmd->add_option("--start", o->start_m, "Runway distance of the nose (lead) gear at t = 0 [m]")->capture_default_str();
+  cmd->add_option("--duration", o->duration_s,
+                  "Simulated time [s] (default: until every gear is past the profile's last feature + 3 s; "
+                  "5 s for an endless profile; shaker: signal + 2 s)");
+  cmd->add_option("--config", o->config, "Gear configuration")
+      ->check(CLI::IsMember({"locked", "unlocked"}))
+      ->capture_default_str();
+  cmd->add_option("--rate", o->rate_hz, "Output rate [Hz]")->capture_default_str();
+  cmd->add_option("--rtol", o->rtol, "Relative tolerance of the integrator")->capture_default_str();
+  cmd->add_option("--atol", o->atol, "Absolute tolerance of the integrator")->capture_default_str();
+  cmd->add_option("--footprint", o->footprint_m,
+                  "Tyre footprint length [m]: every tyre sees the profile averaged over it (0: point contact)")
+      ->capture_default_str();
+  cmd->add_flag("--shaker", o->shaker, "Drive the case's [shaker] input instead of a runway");
+  cmd->add_option("--channels", o->channels,
+                  "Channels <point>.<quantity>, comma-separated (default: the case's [outputs], else acc_z at "
+                  "every point and every gear channel)")
+      ->delimiter(',');
+  cmd->add_option("--friction", o->friction,
+                  "Strut friction with a sign law: karnopp (stick/slip events) or smoothed (tanh)")
+      ->check(CLI::IsMember({"karnopp", "smoothed"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Result file (taxi-result, kind time)")->required();
+  cmd->add_option("--as-measured", o->as_measured,
+                  "Also write the run as a taxi-measured time test (id sim_runway or sim_shaker) to this file");
+  cmd->add_flag("--plot", o->plot, "Plot the result to <output>.png afterwards");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress messages");
+  cmd->footer(solvers::profile_spec_help() +
+              "Default run: the built-in YF-16 at 25 m/s over the AM-2-like repair mat (1.5 in high, 4 ft ramps,\n"
+              "70 ft flat) starting 5 m ahead of the nose gear, until the mains are past it + 3 s (4.31 s).\n"
+              "Examples:\n"
+              "  taxi run -o yf16_mat.h5 --plot\n"
+              "  taxi run --profile 'mats:count=3,spacing=40' --speed 30 -o mats.h5\n"
+              "  taxi run --profile 'one-minus-cosine:wavelength=20,height=0.05' --speed 20 --duration 4 -o cos.h5\n"
+              "  taxi run --profile 'roughness:phi0=1e-6,seed=3' --speed 40 --accel -2 --duration 5 -o rough.h5\n"
+              "  taxi run cases/a6 --shaker --duration 10 -o a6_sweep.h5 --as-measured a6_sweep_measured.h5");
+  cmd->callback([&action, o, command_line, profile] {
+    o->profile_given = profile->count() > 0;
+    action = [o, command_line] { return run(*o, command_line); };
+  });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,324 @@
+#include "solvers/time_result_file.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+#include "solvers/atomic_file.hpp"
+#include "solvers/hdf5_util.hpp"
+#include "solvers/measured_data.hpp"
+
+namespace taxi::solvers {
+namespace {
+
+constexpr const char* kFormat = "taxi-result";
+constexpr int kVersion = 1;
+constexpr const char* kKindTime = "time";
+
+// /settings attributes filled from TimeSettings; extra RunMetadata pairs may not reuse them.
+constexpr std::array<const char*, 5> kReservedSettings = {"t_end_s", "output_rate_hz", "relative_tolerance",
+                                                          "absolute_tolerance", "friction"};
+
+// Solver statistics under /solver, in this order.
+constexpr std::array<const char*, 7> kStats = {"steps",        "rhs_evaluations",   "jacobian_evaluations",
+                                               "root_events",  "reinitializations", "stick_events",
+                                               "slip_events"};
+
+// Pointer to counter i of kStats (const for a const result).
+template <class Result>
+auto stat_field(Result& r, std::size_t i) {
+  std::array f = {&r.steps,       &r.rhs_evaluations,   &r.jacobian_evaluations, &r.root_events,
+                            &r.reinitializations, &r.stick_events, &r.slip_events};
+  return f[i];
+}
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+bool is_reserved(const std::string& key) {
+  return std::any_of(kReservedSettings.begin(), kReservedSettings.end(), [&](const char* r) { return key == r; });
+}
+
+void check_series(const std::vector<Series>& s, std::size_t n, const std::string& ctx, const std::string& group) {
+  std::vector<std::string> seen;
+  for (const auto& x : s) {
+    if (x.name.empty() || x.name.find('/') != std::string::npos)
+      h5::fail(ctx, group, "invalid series name '" + x.name + "'");
+    if (std::find(seen.begin(), seen.end(), x.name) != seen.end()) h5::fail(ctx, group + "/" + x.name, "given twice");
+    seen.push_back(x.name);
+    if (x.values.size() != n)
+      h5::fail(ctx, group + "/" + x.name,
+               std::to_string(x.values.size()) + " values for " + std::to_string(n) + " times");
+  }
+}
+
+// Size and value checks that need no file; ctx names the file.
+void check(const TimeResult& r, const TimeInputRecord& in, const std::string& ctx) {
+  const std::size_t n = r.t_s.size();
+  if (n == 0) h5::fail(ctx, "t_s", "is empty");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(r.t_s[k])) h5::fail(ctx, "t_s", "non-finite value at index " + std::to_string(k));
+    if (k > 0 && !(r.t_s[k] > r.t_s[k - 1])) h5::fail(ctx, "t_s", "not strictly increasing at index " + std::to_string(k));
+  }
+  if (r.values.size() != r.channels.size() || r.units.size() != r.channels.size())
+    h5::fail(ctx, "channels", std::to_string(r.channels.size()) + " channels, " + std::to_string(r.units.size()) +
+                                  " units, " + std::to_string(r.values.size()) + " value arrays");
+  for (std::size_t c = 0; c < r.channels.size(); ++c) {
+    try {
+      (void)split_channel_name(r.channels[c]);
+    } catch (const std::invalid_argument& e) {
+      h5::fail(ctx, "channels/" + r.channels[c], e.what());
+    }
+    if (std::count(r.channels.begin(), r.channels.end(), r.channels[c]) > 1)
+      h5::fail(ctx, "channels/" + r.channels[c], "channel given twice");
+    if (r.values[c].size() != n)
+      h5::fail(ctx, "channels/" + r.channels[c],
+               std::to_string(r.values[c].size()) + " values for " + std::to_string(n) + " times");
+  }
+  check_series(r.gear_states, n, ctx, "gear_states");
+  check_series(r.energy, n, ctx, "energy");
+  if (in.kind != "runway" && in.kind != "shaker") h5::fail(ctx, "input", "kind '" + in.kind + "' is not runway or shaker");
+  check_series(in.ground, n, ctx, "input/ground");
+  if (in.kind == "runway") {
+    check_series(in.distance, n, ctx, "input/distance");
+    if (in.profile_x_m.size() != in.profile_z_m.size())
+      h5::fail(ctx, "input/profile", std::to_string(in.profile_x_m.size()) + " x_m for " +
+                                         std::to_string(in.profile_z_m.size()) + " z_m");
+    for (std::size_t k = 1; k < in.profile_x_m.size(); ++k)
+      if (!(in.profile_x_m[k] > in.profile_x_m[k - 1]))
+        h5::fail(ctx, "input/profile/x_m", "not strictly increasing at index " + std::to_string(k));
+  }
+}
+
+// Scalar 64-bit integer attribute (solver counters can outgrow 32 bits on long runs).
+void write_int64_attribute(hid_t obj, const std::string& name, long long value, const std::string& ctx) {
+  h5::Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  h5::Handle attr(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!space.valid() || !attr.valid()) h5::fail_hdf5(ctx, name, "cannot create the attribute");
+  if (H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value) < 0) h5::fail_hdf5(ctx, name, "cannot write the attribute");
+}
+
+void write_series_group(hid_t loc, const std::string& group, const std::vector<Series>& s, const std::string& ctx) {
+  const std::string gctx = ctx + group + "/";
+  h5::Handle g = h5::create_group(loc, group, ctx);
+  for (const auto& x : s) {
+    h5::Handle d = h5::write_double_dataset(g.get(), x.name, x.values.data(), {x.values.size()}, true, gctx);
+    h5::write_string_attribute(d.get(), "unit", x.unit, gctx + x.name + "/");
+  }
+}
+
+void write_file(const std::filesystem::path& temp, const TimeResult& r, const TimeSettings& s,
+                const TimeInputRecord& in, const RunMetadata& m, const std::string& ctx) {
+  h5::Handle f = h5::create_file(temp, ctx);
+  {
+    h5::Handle root = h5::open_root(f.get(), ctx);
+    h5::write_string_attribute(root.get(), "format", kFormat, ctx);
+    h5::write_int_attribute(root.get(), "version", kVersion, ctx);
+    h5::write_string_attribute(root.get(), "kind", kKindTime, ctx);
+    h5::write_string_attribute(root.get(), "taxi_version", m.taxi_version, ctx);
+    h5::write_string_attribute(root.get(), "command_line", m.command_line, ctx);
+    h5::write_string_attribute(root.get(), "case_path", m.case_path, ctx);
+    h5::write_string_attribute(root.get(), "case_name", m.case_name, ctx);
+    h5::write_string_attribute(root.get(), "configuration", to_string(s.configuration), ctx);
+    h5::write_string_attribute(root.get(), "created_utc", utc_now(), ctx);
+    {
+      h5::Handle case_group = h5::create_group(f.get(), "case", ctx);
+      h5::write_string_dataset(case_group.get(), "text", m.case_text, ctx + "case/");
+    }
+    {
+      const std::string sctx = ctx + "settings/";
+      h5::Handle g = h5::create_group(f.get(), "settings", ctx);
+      h5::write_double_attribute(g.get(), "t_end_s", s.t_end_s, sctx);
+      h5::write_double_attribute(g.get(), "output_rate_hz", s.output_rate_hz, sctx);
+      h5::write_double_attribute(g.get(), "relative_tolerance", s.relative_tolerance, sctx);
+      h5::write_double_attribute(g.get(), "absolute_tolerance", s.absolute_tolerance, sctx);
+      h5::write_string_attribute(g.get(), "friction", s.friction, sctx);
+      std::vector<std::string> written;
+      for (const auto& [key, value] : m.settings) {
+        if (key.empty()) h5::fail(sctx, "", "a settings key is empty");
+        if (is_reserved(key)) continue;
+        if (std::find(written.begin(), written.end(), key) != written.end()) h5::fail(sctx, key, "settings key given twice");
+        h5::write_string_attribute(g.get(), key, value, sctx);
+        written.push_back(key);
+      }
+    }
+    (void)h5::write_double_dataset(f.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, ctx);
+    {
+      const std::string cctx = ctx + "channels/";
+      h5::Handle g = h5::create_group(f.get(), "channels", ctx);
+      for (std::size_t c = 0; c < r.channels.size(); ++c) {
+        h5::Handle d = h5::write_double_dataset(g.get(), r.channels[c], r.values[c].data(), {r.values[c].size()},
+                                                true, cctx);
+        h5::write_string_attribute(d.get(), "unit", r.units[c], cctx + r.channels[c] + "/");
+      }
+    }
+    write_series_group(f.get(), "gear_states", r.gear_states, ctx);
+    write_series_group(f.get(), "energy", r.energy, ctx);
+    {
+      h5::Handle g = h5::create_group(f.get(), "solver", ctx);
+      for (std::size_t i = 0; i < kStats.size(); ++i)
+        write_int64_attribute(g.get(), kStats[i], *stat_field(r, i), ctx + "solver/");
+    }
+    {
+      const std::string ictx = ctx + "input/";
+      h5::Handle g = h5::create_group(f.get(), "input", ctx);
+      h5::write_string_attribute(g.get(), "kind", in.kind, ictx);
+      h5::write_string_attribute(g.get(), "description", in.description, ictx);
+      if (in.kind == "runway") {
+        h5::write_double_attribute(g.get(), "speed_mps", in.speed_mps, ictx);
+        h5::write_double_attribute(g.get(), "acceleration_mps2", in.acceleration_mps2, ictx);
+        h5::write_double_attribute(g.get(), "nose_gear_start_m", in.nose_gear_start_m, ictx);
+        {
+          h5::Handle p = h5::create_group(g.get(), "profile", ictx);
+          (void)h5::write_double_dataset(p.get(), "x_m", in.profile_x_m.data(), {in.profile_x_m.size()}, true,
+                                         ictx + "profile/");
+          (void)h5::write_double_dataset(p.get(), "z_m", in.profile_z_m.data(), {in.profile_z_m.size()}, true,
+                                         ictx + "profile/");
+        }
+        (void)h5::write_double_dataset(g.get(), "contact_length_m", in.contact_length_m.data(),
+                                       {in.contact_length_m.size()}, false, ictx);
+        write_series_group(g.get(), "distance", in.distance, ictx);
+      }
+      write_series_group(g.get(), "ground", in.ground, ictx);
+    }
+  }
+  h5::close_file(f, ctx);
+}
+
+std::vector<Series> read_series_group(hid_t loc, const std::string& group, std::size_t n, const std::string& ctx) {
+  std::vector<Series> out;
+  const std::string gctx = ctx + group + "/";
+  h5::Handle g = h5::open_group(loc, group, ctx);
+  for (const std::string& name : h5::member_names(g.get(), ctx, group)) {
+    h5::DoubleArray a = h5::read_double_dataset(g.get(), name, gctx, name);
+    if (a.dims.size() != 1 || a.dims[0] != n) h5::fail(gctx, name, "shape is not [" + std::to_string(n) + "]");
+    h5::Handle d = h5::open_dataset(g.get(), name, gctx);
+    out.push_back({name, h5::read_string_attribute(d.get(), "unit", gctx + name + "/", "unit"), std::move(a.values)});
+  }
+  return out;
+}
+
+std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& ctx) {
+  h5::DoubleArray a = h5::read_double_dataset(loc, name, ctx, name);
+  if (a.dims.size() != 1) h5::fail(ctx, name, "rank " + std::to_string(a.dims.size()) + ", expected 1");
+  return std::move(a.values);
+}
+
+h5::Handle open_checked(const std::filesystem::path& path, const std::string& ctx, std::string& kind) {
+  h5::Handle f = h5::open_file_read(path, ctx);
+  h5::Handle root = h5::open_root(f.get(), ctx);
+  const std::string format = h5::read_string_attribute(root.get(), "format", ctx, "format");
+  if (format != kFormat) h5::fail(ctx, "format", "'" + format + "' is not '" + kFormat + "'");
+  const long long version = h5::read_integer_attribute(root.get(), "version", ctx, "version");
+  if (version != kVersion)
+    h5::fail(ctx, "version", "unsupported version " + std::to_string(version) + " (this reader reads version 1)");
+  kind = h5::read_string_attribute(root.get(), "kind", ctx, "kind");
+  return f;
+}
+
+}  // namespace
+
+void write_time_result(const std::filesystem::path& path, const TimeResult& result, const TimeSettings& settings,
+                       const TimeInputRecord& input, const RunMetadata& metadata) {
+  const std::string ctx = "cannot write '" + path.string() + "': ";
+  check(result, input, ctx);
+  h5::QuietErrors quiet;
+  write_atomically(path, [&](const std::filesystem::path& temp) { write_file(temp, result, settings, input, metadata, ctx); });
+}
+
+std::string result_file_kind(const std::filesystem::path& path) {
+  const std::string ctx = path.string() + ": ";
+  h5::QuietErrors quiet;
+  std::string kind;
+  (void)open_checked(path, ctx, kind);
+  return kind;
+}
+
+StoredTimeResult read_time_result(const std::filesystem::path& path) {
+  const std::string ctx = path.string() + ": ";
+  h5::QuietErrors quiet;
+  std::string kind;
+  h5::Handle f = open_checked(path, ctx, kind);
+  if (kind != kKindTime) h5::fail(ctx, "kind", "'" + kind + "' is not 'time'");
+  h5::Handle root = h5::open_root(f.get(), ctx);
+
+  StoredTimeResult out;
+  RunMetadata& m = out.metadata;
+  TimeSettings& s = out.settings;
+  TimeResult& r = out.result;
+  m.taxi_version = h5::read_string_attribute(root.get(), "taxi_version", ctx, "taxi_version");
+  m.command_line = h5::read_string_attribute(root.get(), "command_line", ctx, "command_line");
+  m.case_path = h5::read_string_attribute(root.get(), "case_path", ctx, "case_path");
+  m.case_name = h5::read_string_attribute(root.get(), "case_name", ctx, "case_name");
+  out.created_utc = h5::read_string_attribute(root.get(), "created_utc", ctx, "created_utc");
+  try {
+    s.configuration =
+        configuration_from_string(h5::read_string_attribute(root.get(), "configuration", ctx, "configuration"));
+  } catch (const std::invalid_argument& e) {
+    h5::fail(ctx, "configuration", e.what());
+  }
+  {
+    h5::Handle g = h5::open_group(f.get(), "case", ctx);
+    m.case_text = h5::read_string_dataset(g.get(), "text", ctx + "case/", "text");
+  }
+  {
+    const std::string sctx = ctx + "settings/";
+    h5::Handle g = h5::open_group(f.get(), "settings", ctx);
+    s.t_end_s = h5::read_double_attribute(g.get(), "t_end_s", sctx, "t_end_s");
+    s.output_rate_hz = h5::read_double_attribute(g.get(), "output_rate_hz", sctx, "output_rate_hz");
+    s.relative_tolerance = h5::read_double_attribute(g.get(), "relative_tolerance", sctx, "relative_tolerance");
+    s.absolute_tolerance = h5::read_double_attribute(g.get(), "absolute_tolerance", sctx, "absolute_tolerance");
+    s.friction = h5::read_string_attribute(g.get(), "friction", sctx, "friction");
+    for (const std::string& key : h5::attribute_names(g.get(), ctx, "settings")) {
+      if (is_reserved(key)) continue;
+      m.settings.emplace_back(key, h5::read_string_attribute(g.get(), key, sctx, key));
+    }
+  }
+  r.t_s = read_vector(f.get(), "t_s", ctx);
+  const std::size_t n = r.t_s.size();
+  for (auto& c : read_series_group(f.get(), "channels", n, ctx)) {
+    r.channels.push_back(c.name);
+    r.units.push_back(c.unit);
+    r.values.push_back(std::move(c.values));
+  }
+  s.channels = r.channels;
+  r.gear_states = read_series_group(f.get(), "gear_states", n, ctx);
+  r.energy = read_series_group(f.get(), "energy", n, ctx);
+  {
+    h5::Handle g = h5::open_group(f.get(), "solver", ctx);
+    for (std::size_t i = 0; i < kStats.size(); ++i)
+      *stat_field(r, i) = static_cast<long>(h5::read_integer_attribute(g.get(), kStats[i], ctx + "solver/", kStats[i]));
+  }
+  {
+    const std::string ictx = ctx + "input/";
+    h5::Handle g = h5::open_group(f.get(), "input", ctx);
+    TimeInputRecord& in = out.input;
+    in.kind = h5::read_string_attribute(g.get(), "kind", ictx, "kind");
+    if (in.kind != "runway" && in.kind != "shaker") h5::fail(ictx, "kind", "'" + in.kind + "' is not runway or shaker");
+    in.description = h5::read_string_attribute(g.get(), "description", ictx, "description");
+    if (in.kind == "runway") {
+      in.speed_mps = h5::read_double_attribute(g.get(), "speed_mps", ictx, "speed_mps");
+      in.acceleration_mps2 = h5::read_double_attribute(g.get(), "acceleration_mps2", ictx, "acceleration_mps2");
+      in.nose_gear_start_m = h5::read_double_attribute(g.get(), "nose_gear_start_m", ictx, "nose_gear_start_m");
+      h5::Handle p = h5::open_group(g.get(), "profile", ictx);
+      in.profile_x_m = read_vector(p.get(), "x_m", ictx + "profile/");
+      in.profile_z_m = read_vector(p.get(), "z_m", ictx + "profile/");
+      if (in.profile_x_m.size() != in.profile_z_m.size()) h5::fail(ictx, "profile/z_m", "length differs from x_m");
+      in.contact_length_m = read_vector(g.get(), "contact_length_m", ictx);
+      in.distance = read_series_group(g.get(), "distance", n, ictx);
+    }
+    in.ground = read_series_group(g.get(), "ground", n, ictx);
+  }
+  return out;
+}
+
+}  // namespace taxi::solvers
