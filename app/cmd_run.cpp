@@ -138,6 +138,8 @@ int run(const RunOptions& o, const std::string& command_line) {
     input.kind = "shaker";
   } else {
     spec = solvers::parse_profile_spec(o.profile);
+    if (!o.as_measured.empty() && o.accel_mps2 != 0.0)
+      throw std::invalid_argument("--as-measured: a taxi-measured runway test has a constant speed; drop --accel");
     if (!(o.speed_mps >= 0.0 && std::isfinite(o.speed_mps))) throw std::invalid_argument("--speed must be >= 0 m/s");
     if (!std::isfinite(o.accel_mps2)) throw std::invalid_argument("--accel must be a finite number of m/s^2");
     if (!std::isfinite(o.start_m)) throw std::invalid_argument("--start must be a finite runway distance in m");

@@ -23,10 +23,19 @@ using testing_support::run_taxi;
 
 namespace {
 
+// A scratch directory per test process, removed when the process ends.
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() / ("taxi_test_run_" + std::to_string(::getpid()));
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("taxi_test_run_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  static const ScratchDir dir;
+  fs::create_directories(dir.path);
+  return dir.path / name;
 }
 
 std::string invalid_message(const std::string& spec) {
@@ -187,6 +196,11 @@ TEST(TaxiRunCli, HelpDocumentsTheGrammarAndBadProfilesFailCleanly) {
   const auto bad = run_taxi("run --profile 'repair-mat:hieght=1' -o " + scratch("never.h5").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("unknown key 'hieght'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(scratch("never.h5")));
+  const auto accel = run_taxi("run --accel -1 --duration 0.1 -o " + scratch("never.h5").string() +
+                              " --as-measured " + scratch("never_m.h5").string());
+  EXPECT_EQ(accel.status, 2);
+  EXPECT_NE(accel.output.find("constant speed"), std::string::npos) << accel.output;
   EXPECT_FALSE(fs::exists(scratch("never.h5")));
   const auto no_shaker = run_taxi("run --shaker --duration 0.1 -o " + scratch("never.h5").string());
   EXPECT_EQ(no_shaker.status, 2);
