@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "solvers/compare_file.hpp"
 
 namespace taxi::app {
 namespace {
@@ -23,14 +24,18 @@ int run_plot(const PlotOptions& o) {
   const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
   // A modal fit (taxi fit-modes' <stem>.fit.json) goes to its own script.
   const bool modal_fit = o.input.size() > 9 && o.input.compare(o.input.size() - 9, 9, ".fit.json") == 0;
+  // A locked/unlocked comparison (taxi compare) also has its own script.
+  const bool comparison = !modal_fit && solvers::is_comparison_file(o.input);
   const std::filesystem::path script = std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) /
-                                       (modal_fit ? "taxi_plot_modes.py" : "taxi_plot.py");
+                                       (modal_fit ? "taxi_plot_modes.py" : comparison ? "taxi_plot_compare.py" : "taxi_plot.py");
   if (!std::filesystem::exists(script))
     throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
   if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
   std::vector<std::string> args = {python, script.string(), o.input, "-o", o.output};
   if (modal_fit && (!o.measured.empty() || !o.test.empty()))
     throw std::runtime_error("--measured and --test do not apply to a modal fit (.fit.json)");
+  if (comparison && (!o.measured.empty() || !o.test.empty()))
+    throw std::runtime_error("--measured and --test do not apply to a locked/unlocked comparison");
   if (!o.measured.empty()) args.insert(args.end(), {"--measured", o.measured});
   if (!o.test.empty()) args.insert(args.end(), {"--test", o.test});
   if (!o.channels.empty()) args.insert(args.end(), {"--channels", o.channels});

@@ -22,6 +22,8 @@ void add_uff_command(CLI::App& app, Action& action);
 void add_import_gvt_command(CLI::App& app, Action& action);
 void add_import_frf_command(CLI::App& app, Action& action);
 void add_fit_modes_command(CLI::App& app, Action& action);  // also registers `mac`
+void add_critical_speeds_command(CLI::App& app, Action& action);
+void add_compare_command(CLI::App& app, Action& action, const std::string& command_line);
 
 // The case file named on the command line, or the built-in YF-16 case when empty.
 std::string resolve_case_path(const std::string& given);

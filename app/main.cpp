@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   taxi::app::add_import_gvt_command(app, action);
   taxi::app::add_import_frf_command(app, action);
   taxi::app::add_fit_modes_command(app, action);
+  taxi::app::add_critical_speeds_command(app, action);
+  taxi::app::add_compare_command(app, action, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,24 @@
+#pragma once
+// A locked/unlocked comparison in one `taxi-result` v1 file of kind "compare" (layout in
+// docs/results-format.md and docs/studies.md): both FRFs, their difference, the peaks table and
+// the modal comparison.
+#include <filesystem>
+
+#include "solvers/compare.hpp"
+#include "solvers/run_metadata.hpp"
+
+namespace taxi::solvers {
+
+// Written atomically (atomic_file.hpp). Throws std::runtime_error naming the file and the field
+// for inconsistent sizes, different grids or channels in the two FRFs, or an HDF5 failure.
+void write_frf_comparison(const std::filesystem::path& path, const FrfComparison& cmp, const RunMetadata& metadata);
+
+// Reads it back (mode shapes are not stored: CoupledMode::airframe_shape stays empty). Throws
+// std::runtime_error naming the file and the field on anything malformed.
+FrfComparison read_frf_comparison(const std::filesystem::path& path);
+
+// True for a readable `taxi-result` file of kind "compare" (false for anything else, never throws):
+// lets `taxi plot` pick the comparison plot.
+bool is_comparison_file(const std::filesystem::path& path) noexcept;
+
+}  // namespace taxi::solvers
