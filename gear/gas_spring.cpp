@@ -78,6 +78,22 @@ Tangent PolytropicGasSpring::tangent(double s, double v) const {
 
 double PolytropicGasSpring::equivalent_damping_N_s_per_m(double, double) const { return 0.0; }
 
+double PolytropicGasSpring::elastic_force_N(double s) const { return area_ * pressure_with_n(s, n_c_); }
+double PolytropicGasSpring::potential_energy_J(double s) const {
+  // Work of compression −∫ p dV along p V^n = C from volume v_from to v_to.
+  const auto work = [](double c, double n, double v_from, double v_to) {
+    if (std::abs(n - 1.0) < 1e-12) return c * std::log(v_from / v_to);
+    return c * (std::pow(v_to, 1.0 - n) - std::pow(v_from, 1.0 - n)) / (n - 1.0);
+  };
+  const double n = n_c_;
+  const double c1 = s1_.p0_Pa * std::pow(s1_.v0_m3, n);
+  const double s2 = stage2_stroke_m(n);
+  if (!two_stage_ || s <= s2) return work(c1, n, s1_.v0_m3, s1_.v0_m3 - area_ * s);
+  const double mass_like = std::pow(s1_.p0_Pa, 1.0 / n) * s1_.v0_m3 + std::pow(s2_.p0_Pa, 1.0 / n) * s2_.v0_m3;
+  const double total = s1_.v0_m3 + s2_.v0_m3;
+  return work(c1, n, s1_.v0_m3, s1_.v0_m3 - area_ * s2) +
+         work(std::pow(mass_like, n), n, total - area_ * s2, total - area_ * s);
+}
 std::string PolytropicGasSpring::describe() const {
   std::ostringstream o;
   o << "polytropic gas spring A=" << area_ << " m2, p0=" << s1_.p0_Pa << " Pa, V0=" << s1_.v0_m3

@@ -34,6 +34,11 @@ class PolytropicGasSpring final : public StrutElement {
   // The gas law has no rate term.
   [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double v) const override;
   [[nodiscard]] std::string describe() const override;
+  // Elastic part: the compression curve (n of compression); a different extension exponent
+  // makes the difference dissipative (hysteresis). V(s) = ∫₀^s A p ds' = Σ over the active
+  // chambers of C (V_end^{1−n} − V_start^{1−n}) / (n − 1), C = p V^n (C ln(V_start/V_end) at n = 1).
+  [[nodiscard]] double elastic_force_N(double s) const override;
+  [[nodiscard]] double potential_energy_J(double s) const override;
   // Stroke where stage 2 joins (infinity for a single stage).
   [[nodiscard]] double stage2_stroke_m(double n) const;
 

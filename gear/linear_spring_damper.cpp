@@ -16,6 +16,8 @@ double LinearSpringDamper::force_N(double s, double v) const { return preload_N_
 Tangent LinearSpringDamper::tangent(double, double) const { return {k_, c_}; }
 Tangent LinearSpringDamper::describing_function(double, double, double) const { return {k_, c_}; }
 double LinearSpringDamper::equivalent_damping_N_s_per_m(double, double) const { return c_; }
+double LinearSpringDamper::elastic_force_N(double s) const { return preload_N_ + k_ * s; }
+double LinearSpringDamper::potential_energy_J(double s) const { return preload_N_ * s + 0.5 * k_ * s * s; }
 std::string LinearSpringDamper::describe() const {
   std::ostringstream o;
   o << "linear spring-damper F0=" << preload_N_ << " N, k=" << k_ << " N/m, c=" << c_ << " N s/m";

@@ -12,6 +12,9 @@ class LinearSpringDamper final : public StrutElement {
   [[nodiscard]] Tangent describing_function(double s0, double x, double omega) const override;
   [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double v) const override;
   [[nodiscard]] std::string describe() const override;
+  // F_e = F_0 + k s, V = F_0 s + k s²/2
+  [[nodiscard]] double elastic_force_N(double s) const override;
+  [[nodiscard]] double potential_energy_J(double s) const override;
 
  private:
   double preload_N_, k_, c_;

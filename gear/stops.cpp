@@ -22,6 +22,16 @@ Tangent StrutStops::tangent(double s, double v) const {
     return {k_, c_};
   return {0.0, 0.0};
 }
+double StrutStops::elastic_force_N(double s) const {
+  if (s < 0.0) return k_ * s;
+  if (s > s_max_) return k_ * (s - s_max_);
+  return 0.0;
+}
+double StrutStops::potential_energy_J(double s) const {
+  if (s < 0.0) return 0.5 * k_ * s * s;
+  if (s > s_max_) return 0.5 * k_ * (s - s_max_) * (s - s_max_);
+  return 0.0;
+}
 std::string StrutStops::describe() const {
   std::ostringstream o;
   o << "stops at 0 and " << s_max_ << " m, k=" << k_ << " N/m, c=" << c_ << " N s/m";

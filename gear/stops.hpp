@@ -13,6 +13,10 @@ class StrutStops final : public StrutElement {
   [[nodiscard]] double force_N(double s, double v) const override;
   [[nodiscard]] Tangent tangent(double s, double v) const override;
   [[nodiscard]] std::string describe() const override;
+  // Elastic part k s below 0, k (s − s_max) beyond s_max (the damper and the no-pull clamp
+  // dissipate); V = k s²/2, k (s − s_max)²/2.
+  [[nodiscard]] double elastic_force_N(double s) const override;
+  [[nodiscard]] double potential_energy_J(double s) const override;
   [[nodiscard]] double stroke_max_m() const { return s_max_; }
 
  private:

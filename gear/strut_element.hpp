@@ -33,6 +33,12 @@ class StrutElement {
     return tangent(s0_m, 0.0).stiffness_N_per_m;
   }
   [[nodiscard]] virtual std::string describe() const = 0;
+  // Energy bookkeeping of the time integrator. F_e(s): the conservative part of the law (the
+  // rest dissipates the power (F − F_e)·ṡ); the default is none (a purely dissipative law).
+  [[nodiscard]] virtual double elastic_force_N(double /*stroke_m*/) const { return 0.0; }
+  // ∫₀^s F_e ds' in closed form, or NaN when the law has none (the integrator then integrates
+  // the elastic power F_e ṡ as a quadrature).
+  [[nodiscard]] virtual double potential_energy_J(double /*stroke_m*/) const { return 0.0; }
 };
 
 }  // namespace taxi::gear

@@ -1,5 +1,7 @@
 #include "gear/tabulated_strut.hpp"
 
+#include <limits>
+
 #include <algorithm>
 #include <numbers>
 #include <sstream>
@@ -85,6 +87,8 @@ Tangent TabulatedStrut::lookup(double preload, double freq, double amp) const {
   return out;
 }
 
+double TabulatedStrut::elastic_force_N(double s) const { return static_force_N(s); }
+double TabulatedStrut::potential_energy_J(double) const { return std::numeric_limits<double>::quiet_NaN(); }
 double TabulatedStrut::force_N(double s, double v) const {
   return static_force_N(s) +
          lookup(static_force_N(s), t_.frequency_hz.front(), t_.amplitude_m.front()).damping_N_s_per_m * v;

@@ -27,6 +27,9 @@ class TabulatedStrut final : public StrutElement {
   [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double v) const override;
   [[nodiscard]] double linear_stiffness_N_per_m(double s0) const override;
   [[nodiscard]] std::string describe() const override;
+  // Elastic part: the static load-stroke curve (potential by quadrature, NaN here).
+  [[nodiscard]] double elastic_force_N(double s) const override;
+  [[nodiscard]] double potential_energy_J(double s) const override;
   [[nodiscard]] double static_force_N(double s) const;
   // Table lookup at (F0, f, Δx).
   [[nodiscard]] Tangent lookup(double preload_N, double frequency_hz, double amplitude_m) const;

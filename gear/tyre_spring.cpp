@@ -31,6 +31,15 @@ double PolynomialTyreSpring::force_N(double d) const {
   if (d <= d_max_) return poly(d);
   return poly(d_max_) + dpoly(d_max_) * (d - d_max_);
 }
+double PolynomialTyreSpring::potential_energy_J(double d) const {
+  const double x = std::min(d, d_max_);
+  double acc = 0.0;
+  for (size_t k = a_.size(); k-- > 0;) acc = acc * x + a_[k] / static_cast<double>(k + 1);
+  acc *= x;
+  if (d <= d_max_) return acc;
+  const double e = d - d_max_;
+  return acc + poly(d_max_) * e + 0.5 * dpoly(d_max_) * e * e;
+}
 double PolynomialTyreSpring::slope_N_per_m(double d) const { return dpoly(std::min(d, d_max_)); }
 std::string PolynomialTyreSpring::describe() const {
   std::ostringstream o;
@@ -71,6 +80,9 @@ std::string PiecewiseLinearTyreSpring::describe() const {
 PowerLawTyreSpring::PowerLawTyreSpring(double a, double b) : a_(a), b_(b) {
   detail::require_positive(a_, "tyre.power_law.coefficient");
   detail::require(std::isfinite(b_) && b_ >= 1.0, "tyre.power_law.exponent", "must be >= 1");
+}
+double PowerLawTyreSpring::potential_energy_J(double d) const {
+  return d > 0.0 ? a_ * std::pow(d, b_ + 1.0) / (b_ + 1.0) : 0.0;
 }
 double PowerLawTyreSpring::force_N(double d) const { return d > 0.0 ? a_ * std::pow(d, b_) : 0.0; }
 double PowerLawTyreSpring::slope_N_per_m(double d) const {

@@ -12,6 +12,11 @@ class TyreSpring {
   [[nodiscard]] virtual double force_N(double d) const = 0;
   [[nodiscard]] virtual double slope_N_per_m(double d) const = 0;
   [[nodiscard]] virtual std::string describe() const = 0;
+  // ∫₀^d P(d') dd' (J) in closed form, or NaN when the law has none (the time integrator then
+  // integrates the spring power P ḋ as a quadrature).
+  [[nodiscard]] virtual double potential_energy_J(double /*d*/) const {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 // P(d) = Σ_k a_k d^k (k from 0: a constant term is the force at first contact, as in Daniels'
@@ -24,6 +29,8 @@ class PolynomialTyreSpring final : public TyreSpring {
   [[nodiscard]] double force_N(double d) const override;
   [[nodiscard]] double slope_N_per_m(double d) const override;
   [[nodiscard]] std::string describe() const override;
+  // Σ a_k d^{k+1}/(k+1) up to max_fit_deflection_m, then the linear extrapolation's integral.
+  [[nodiscard]] double potential_energy_J(double d) const override;
   [[nodiscard]] const std::vector<double>& coefficients() const { return a_; }
   [[nodiscard]] double max_fit_deflection_m() const { return d_max_; }
 
@@ -57,6 +64,8 @@ class PowerLawTyreSpring final : public TyreSpring {
   [[nodiscard]] double force_N(double d) const override;
   [[nodiscard]] double slope_N_per_m(double d) const override;
   [[nodiscard]] std::string describe() const override;
+  // a d^{b+1} / (b + 1)
+  [[nodiscard]] double potential_energy_J(double d) const override;
 
  private:
   double a_, b_;

@@ -1,96 +1,49 @@
 #include "solvers/time_response.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>  // CVODES: CVODE with quadratures (the energy integrals)
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <sstream>
+#include <memory>
 #include <stdexcept>
 
 #include "solvers/linear_system.hpp"
 #include "solvers/sundials_context.hpp"
+#include "solvers/time_system.hpp"
 
 namespace taxi::solvers {
 namespace {
 
-// Everything the right-hand side needs, allocated once (no allocation per evaluation).
-struct Workspace {
-  const Aircraft* aircraft = nullptr;
-  const StaticState* st = nullptr;
-  const GroundInput* ground = nullptr;
-  bool unlocked = true;
-  int n = 0, m = 0, dof = 0;
-  Eigen::MatrixXd mass_inverse;       // M_c⁻¹
-  Eigen::VectorXd gravity_force;      // Q_g
-  std::vector<double> xi, xi_dot;     // ground under each gear
-  Eigen::VectorXd f, acc, tyre_force, wheel_force, deflection;
+struct UserData {
+  TimeSystem* sys;
   long rhs_calls = 0;
 };
 
-// Ground, tyre deflections and forces of the state y = [x; ẋ] at t.
-void gear_forces(Workspace& w, double t, const double* y) {
-  const Aircraft& a = *w.aircraft;
-  w.ground->at(t, w.xi.data(), w.xi_dot.data());
-  Eigen::Map<const Eigen::VectorXd> q(y, w.n), qd(y + w.dof, w.n);
-  for (int g = 0; g < w.m; ++g) {
-    const auto& gear = a.gears()[static_cast<size_t>(g)];
-    const double u = w.unlocked ? y[w.n + g] : w.st->gears[static_cast<size_t>(g)].wheel_travel_m;
-    const double ud = w.unlocked ? y[w.dof + w.n + g] : 0.0;
-    const double z = a.gear_shapes().row(g).dot(q), zd = a.gear_shapes().row(g).dot(qd);
-    const double d = w.xi[static_cast<size_t>(g)] - z - u;
-    const double dd = w.xi_dot[static_cast<size_t>(g)] - zd - ud;
-    w.deflection(g) = d;
-    w.tyre_force(g) = gear.tyre.force_N(d, dd);
-    if (w.unlocked) {
-      double fw = gear.wheel_force_N(u, ud);
-      if (const auto& fr = gear.strut.friction()) {
-        // Smoothed sliding friction (see header); referred to the wheel like every strut force.
-        const auto& p = fr->parameters();
-        const double r = gear.geometry.ratio(u), v = ud / r;
-        const double band = p.smoothing_velocity_m_per_s > 0.0 ? p.smoothing_velocity_m_per_s : p.stick_velocity_m_per_s;
-        fw += fr->sliding_level_N(gear.geometry.stroke_m(u), w.tyre_force(g)) * std::tanh(v / band) / r;
-      }
-      w.wheel_force(g) = fw;
-    }
-  }
-}
-
-// ẍ = M_c⁻¹ f(x, ẋ, t)
-void accelerations(Workspace& w, double t, const double* y) {
-  const Aircraft& a = *w.aircraft;
-  gear_forces(w, t, y);
-  Eigen::Map<const Eigen::VectorXd> q(y, w.n), qd(y + w.dof, w.n);
-  w.f.head(w.n).noalias() = -(a.modal().stiffness() * q);
-  w.f.head(w.n) -= a.modal().modal_damping().cwiseProduct(qd);
-  w.f.head(w.n) += w.gravity_force;
-  w.f.head(w.n).noalias() += a.gear_shapes().transpose() * w.tyre_force;
-  if (w.unlocked)
-    for (int g = 0; g < w.m; ++g)
-      w.f(w.n + g) = w.tyre_force(g) - w.wheel_force(g) -
-                     a.gears()[static_cast<size_t>(g)].unsprung_mass_kg * a.gravity_m_per_s2();
-  w.acc.noalias() = w.mass_inverse * w.f;
-}
-
 int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
-  auto& w = *static_cast<Workspace*>(user);
-  ++w.rhs_calls;
-  const double* yy = N_VGetArrayPointer(y);
-  double* out = N_VGetArrayPointer(ydot);
-  accelerations(w, t, yy);
-  std::copy(yy + w.dof, yy + 2 * w.dof, out);
-  std::copy(w.acc.data(), w.acc.data() + w.dof, out + w.dof);
+  auto& u = *static_cast<UserData*>(user);
+  ++u.rhs_calls;
+  u.sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   return 0;
 }
 
-// Roots: tyre deflection of every gear (touch-down and lift-off).
+int jacobian(double t, N_Vector y, N_Vector, SUNMatrix jac, void* user, N_Vector, N_Vector, N_Vector) {
+  auto& u = *static_cast<UserData*>(user);
+  u.sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
+  return 0;
+}
+
 int roots(double t, N_Vector y, double* g, void* user) {
-  auto& w = *static_cast<Workspace*>(user);
-  gear_forces(w, t, N_VGetArrayPointer(y));
-  for (int i = 0; i < w.m; ++i) g[i] = w.deflection(i);
+  static_cast<UserData*>(user)->sys->roots(t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+
+int quadrature(double t, N_Vector y, N_Vector q, void* user) {
+  static_cast<UserData*>(user)->sys->energy_rates(t, N_VGetArrayPointer(y), N_VGetArrayPointer(q));
   return 0;
 }
 
@@ -102,6 +55,8 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("time integration: ") + what + " failed (CVODE flag " + std::to_string(flag) + ")");
 }
 
+int sign_of(double v) { return v > 0.0 ? 1 : -1; }
+
 }  // namespace
 
 TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
@@ -110,29 +65,20 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     throw std::invalid_argument("time integration: the gvt configuration has no ground input; use locked or unlocked");
   if (!(s.t_end_s > 0.0) || !(s.output_rate_hz > 0.0))
     throw std::invalid_argument("time integration: t_end_s and output_rate_hz must be positive");
-  Workspace w;
-  w.aircraft = &aircraft;
-  w.st = &st;
-  w.ground = &ground;
-  w.unlocked = s.configuration == Configuration::unlocked;
-  w.n = aircraft.num_modes();
-  w.m = aircraft.num_gears();
-  w.dof = w.n + (w.unlocked ? w.m : 0);
-  // The constant mass matrix of the configuration (the linear assembly holds it).
-  const LinearSystem sys = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
-  w.mass_inverse = sys.mass.inverse();
-  w.gravity_force = -aircraft.gravity_m_per_s2() * (aircraft.modal().generalized_mass().asDiagonal() * aircraft.unit_heave());
-  w.xi.assign(static_cast<size_t>(w.m), 0.0);
-  w.xi_dot.assign(static_cast<size_t>(w.m), 0.0);
-  w.f = Eigen::VectorXd::Zero(w.dof);
-  w.acc = w.f;
-  w.tyre_force = Eigen::VectorXd::Zero(w.m);
-  w.wheel_force = w.tyre_force;
-  w.deflection = w.tyre_force;
+  if (s.friction != "karnopp" && s.friction != "smoothed")
+    throw std::invalid_argument("time integration: friction = \"" + s.friction + "\", expected \"karnopp\" or \"smoothed\"");
+  if (s.jacobian != "analytic" && s.jacobian != "difference_quotient")
+    throw std::invalid_argument("time integration: jacobian = \"" + s.jacobian +
+                                "\", expected \"analytic\" or \"difference_quotient\"");
+  TimeSystem sys(aircraft, st, ground, s.configuration, s.friction == "karnopp");
+  UserData user{&sys};
+  const int n = sys.num_modes(), m = sys.num_gears(), dof = sys.dof();
+  const bool unlocked = sys.unlocked();
 
   // Outputs: the channels' rows act on [x, ẋ, ẍ]; gear quantities are computed from the forces.
+  const LinearSystem lin = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
   const std::vector<std::string> names = s.channels.empty() ? default_channels(aircraft) : s.channels;
-  const OutputMap map = build_output_map(aircraft, sys, names);  // validates names, gives units
+  const OutputMap map = build_output_map(aircraft, lin, names);  // validates names, gives units
   TimeResult res;
   res.channels = map.names;
   for (const auto& name : map.names) {
@@ -140,40 +86,68 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     res.units.push_back(q == "acc_z" || q == "axle_acc_z" ? "m/s^2" : (q == "tyre_force" || q == "strut_force" ? "N" : "m"));
   }
   res.values.assign(names.size(), {});
+  static const std::array<std::pair<const char*, const char*>, 6> kStates = {{{"stroke", "m"},
+                                                                              {"stroke_rate", "m/s"},
+                                                                              {"tyre_deflection", "m"},
+                                                                              {"friction_force", "N"},
+                                                                              {"stuck", "1"},
+                                                                              {"in_contact", "1"}}};
+  for (const auto& gear : aircraft.gears())
+    for (const auto& [q, unit] : kStates) res.gear_states.push_back({gear.point + "." + q, unit, {}});
+  for (const char* e : {"ground_work", "dissipated", "kinetic", "potential"}) res.energy.push_back({e, "J", {}});
 
   SundialsContext ctx;
-  const auto size = static_cast<sunindextype>(2 * w.dof);
+  const auto size = static_cast<sunindextype>(sys.size());
   N_Vector y = N_VNew_Serial(size, ctx);
+  N_Vector yq = N_VNew_Serial(TimeSystem::kQuadratures, ctx);
   SUNMatrix jac = SUNDenseMatrix(size, size, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(y, jac, ctx);
   std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(CV_BDF, ctx));
   struct Cleanup {
-    N_Vector y;
+    N_Vector y, q;
     SUNMatrix j;
     SUNLinearSolver l;
     ~Cleanup() {
       SUNLinSolFree(l);
       SUNMatDestroy(j);
+      N_VDestroy(q);
       N_VDestroy(y);
     }
-  } cleanup{y, jac, ls};
+  } cleanup{y, yq, jac, ls};
   double* yy = N_VGetArrayPointer(y);
-  std::fill(yy, yy + 2 * w.dof, 0.0);
-  for (int i = 0; i < w.n; ++i) yy[i] = st.q(i);
-  if (w.unlocked)
-    for (int g = 0; g < w.m; ++g) yy[w.n + g] = st.gears[static_cast<size_t>(g)].wheel_travel_m;
+  double* qq = N_VGetArrayPointer(yq);
+  sys.initial_state(yy);
+  std::fill(qq, qq + TimeSystem::kQuadratures, 0.0);
+
+  // Stuck at the static state, unless the state given holds a gear beyond its break-away force.
+  sys.evaluate(0.0, yy);
+  for (int g = 0; g < m; ++g)
+    if (sys.mode(g) == FrictionMode::stuck && std::abs(sys.friction_force_N(g)) > sys.breakaway_N(g)) {
+      sys.set_sliding(g, sign_of(sys.friction_force_N(g)));
+      ++res.slip_events;
+    }
+  sys.evaluate(0.0, yy);
+  const double potential0 = sys.potential_energy_J(yy), kinetic0 = sys.kinetic_energy_J(yy);
 
   check(CVodeInit(mem.get(), rhs, 0.0, y), "CVodeInit");
-  check(CVodeSetUserData(mem.get(), &w), "CVodeSetUserData");
+  check(CVodeSetUserData(mem.get(), &user), "CVodeSetUserData");
   check(CVodeSStolerances(mem.get(), s.relative_tolerance, s.absolute_tolerance), "CVodeSStolerances");
   check(CVodeSetLinearSolver(mem.get(), ls, jac), "CVodeSetLinearSolver");
+  if (s.jacobian == "analytic") check(CVodeSetJacFn(mem.get(), jacobian), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps");
-  check(CVodeRootInit(mem.get(), w.m, roots), "CVodeRootInit");
+  check(CVodeRootInit(mem.get(), sys.num_roots(), roots), "CVodeRootInit");
+  // Energies are quadratures with error control: their accuracy is what the balance measures.
+  // Absolute tolerance in J: far below any energy of interest of an aircraft on its gears.
+  check(CVodeQuadInit(mem.get(), quadrature, yq), "CVodeQuadInit");
+  check(CVodeQuadSStolerances(mem.get(), s.relative_tolerance, 1e-9), "CVodeQuadSStolerances");
+  check(CVodeSetQuadErrCon(mem.get(), SUNTRUE), "CVodeSetQuadErrCon");
   CVodeSetErrHandlerFn(mem.get(), [](int, const char*, const char*, char*, void*) {}, nullptr);
 
+  double next_progress = 0.0;
   const auto record = [&](double t) {
-    accelerations(w, t, yy);
-    Eigen::Map<const Eigen::VectorXd> x(yy, w.dof), xd(yy + w.dof, w.dof);
+    sys.evaluate(t, yy);
+    const Eigen::VectorXd& acc = sys.accelerations();
+    Eigen::Map<const Eigen::VectorXd> x(yy, dof);
     res.t_s.push_back(t);
     for (size_t c = 0; c < names.size(); ++c) {
       const std::string& name = map.names[c];
@@ -181,29 +155,89 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       const int g = aircraft.gear_index(name.substr(0, name.find('.')));
       double v = 0.0;
       if (quantity == "acc_z" || quantity == "axle_acc_z") {
-        v = map.ca.row(static_cast<Eigen::Index>(c)).dot(w.acc);
+        v = map.ca.row(static_cast<Eigen::Index>(c)).dot(acc);
       } else if (quantity == "disp_z") {
-        v = map.cx.row(static_cast<Eigen::Index>(c)).head(w.n).dot(x.head(w.n) - st.q);
+        v = map.cx.row(static_cast<Eigen::Index>(c)).head(n).dot(x.head(n) - st.q);
       } else if (quantity == "tyre_force") {
-        v = w.tyre_force(g) - st.gears[static_cast<size_t>(g)].tyre_force_N;
+        v = sys.tyre_force_N(g) - st.gears[static_cast<size_t>(g)].tyre_force_N;
       } else {
         const auto& gear = aircraft.gears()[static_cast<size_t>(g)];
         const auto& gs = st.gears[static_cast<size_t>(g)];
-        if (!w.unlocked) {
+        if (!unlocked) {
           // Locked strut carries the tyre force less the wheel's inertia (as in the FRF).
-          const double z_acc = aircraft.gear_shapes().row(g).dot(w.acc.head(w.n));
+          const double z_acc = aircraft.gear_shapes().row(g).dot(acc.head(n));
           v = quantity == "strut_stroke"
                   ? 0.0
                   : gear.geometry.ratio(gs.wheel_travel_m) *
-                            (w.tyre_force(g) - gear.unsprung_mass_kg * (z_acc + aircraft.gravity_m_per_s2())) -
+                            (sys.tyre_force_N(g) - gear.unsprung_mass_kg * (z_acc + aircraft.gravity_m_per_s2())) -
                         gs.strut_force_N;
         } else {
-          const double u = x(w.n + g);
-          v = quantity == "strut_stroke" ? gear.geometry.stroke_m(u) - gs.stroke_m
-                                         : w.wheel_force(g) * gear.geometry.ratio(u) - gs.strut_force_N;
+          const double u = x(n + g);
+          v = quantity == "strut_stroke" ? sys.stroke_m(g) - gs.stroke_m
+                                         : sys.wheel_force_N(g) * gear.geometry.ratio(u) - gs.strut_force_N;
         }
       }
       res.values[c].push_back(v);
+    }
+    for (int g = 0; g < m; ++g) {
+      const std::array<double, 6> values = {sys.stroke_m(g),
+                                            sys.stroke_rate_m_per_s(g),
+                                            sys.tyre_deflection_m(g),
+                                            sys.friction_force_N(g),
+                                            sys.mode(g) == FrictionMode::stuck ? 1.0 : 0.0,
+                                            sys.tyre_deflection_m(g) > 0.0 ? 1.0 : 0.0};
+      for (size_t k = 0; k < values.size(); ++k)
+        res.gear_states[static_cast<size_t>(g) * kStates.size() + k].values.push_back(values[k]);
+    }
+    res.energy[0].values.push_back(qq[0]);
+    res.energy[1].values.push_back(qq[1]);
+    res.energy[2].values.push_back(sys.kinetic_energy_J(yy) - kinetic0);
+    res.energy[3].values.push_back(sys.potential_energy_J(yy) + qq[2] - potential0);
+    // At most ten calls per simulated second.
+    if (s.progress && t >= next_progress) {
+      s.progress(t);
+      next_progress = t + 0.1;
+    }
+  };
+
+  // Counters restart at a re-initialization: collect them first.
+  const auto collect = [&] {
+    long v = 0;
+    CVodeGetNumSteps(mem.get(), &v);
+    res.steps += v;
+    v = 0;
+    CVodeGetNumJacEvals(mem.get(), &v);
+    res.jacobian_evaluations += v;
+  };
+  const auto reinit = [&](double t) {
+    ++res.reinitializations;
+    collect();
+    check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
+    check(CVodeQuadReInit(mem.get(), yq), "CVodeQuadReInit");
+  };
+
+  // Karnopp events at a root: a stuck gear whose sticking force reaches ±break-away slides in
+  // that force's direction; a sliding gear whose stroke rate reaches zero sticks if the force
+  // that would hold it is within break-away, else slides the other way.
+  std::vector<int> found(static_cast<size_t>(sys.num_roots()));
+  const auto friction_events = [&](double t) {
+    CVodeGetRootInfo(mem.get(), found.data());
+    for (int g = 0; g < m; ++g) {
+      const size_t k = static_cast<size_t>(TimeSystem::kRootsPerGear * g);
+      if (found[k + 3] == 0 && found[k + 4] == 0) continue;
+      if (sys.mode(g) == FrictionMode::stuck) {
+        sys.evaluate(t, yy);
+        sys.set_sliding(g, sign_of(sys.friction_force_N(g)));
+        ++res.slip_events;
+      } else if (sys.mode(g) == FrictionMode::sliding) {
+        yy[dof + n + g] = 0.0;  // the root's residual rate (~ the root tolerance)
+        sys.set_stuck(g);
+        sys.evaluate(t, yy);
+        if (std::abs(sys.friction_force_N(g)) <= sys.breakaway_N(g))
+          ++res.stick_events;
+        else
+          sys.set_sliding(g, sign_of(sys.friction_force_N(g)));
+      }
     }
   };
 
@@ -227,13 +261,13 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       const int flag = CVode(mem.get(), t_out, y, &t_ret, CV_NORMAL);
       check(flag, "CVode");
       t = t_ret;
+      double t_quad = t;
+      check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
       if (flag == CV_ROOT_RETURN) {
         ++res.root_events;
-        ++res.reinitializations;
-        long seg_steps = 0;
-        CVodeGetNumSteps(mem.get(), &seg_steps);  // the count restarts at a re-initialization
-        res.steps += seg_steps;
-        check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
+        friction_events(t);
+        reinit(t);
+        check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
         continue;
       }
       if (k <= n_out && std::abs(t - static_cast<double>(k) * dt) <= 1e-12 * std::max(1.0, t)) {
@@ -241,18 +275,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         ++k;
       }
     }
-    if (t_stop < s.t_end_s) {
-      ++res.reinitializations;
-      long seg_steps = 0;
-      CVodeGetNumSteps(mem.get(), &seg_steps);
-      res.steps += seg_steps;
-      check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
-    }
+    if (t_stop < s.t_end_s) reinit(t);
   }
-  long steps = 0;
-  CVodeGetNumSteps(mem.get(), &steps);
-  res.steps += steps;
-  res.rhs_evaluations = w.rhs_calls;
+  collect();
+  res.rhs_evaluations = user.rhs_calls;
   return res;
 }
 

@@ -3,13 +3,28 @@
 // gear force laws, not linearized), integrated by SUNDIALS CVODE (BDF), starting from the
 // static equilibrium:
 //   M_c ẍ = f(x, ẋ, t),  x = [q; u] unlocked (u: wheel travels), x = q locked,
-//   f_q = −D q̇ − K q + Φ_Lᵀ F_t + Q_g,   f_u = F_t − F_w(u, u̇) − F_f(u̇) − m_u g,
+//   f_q = −D q̇ − K q + Φ_Lᵀ F_t + Q_g,   f_u = F_t − F_w(u, u̇) − F_f/r − m_u g,
 //   F_t = tyre(d, ḋ), d = ξ(t) − Φ_L q − u  (ξ: ground elevation under each tyre).
-// M_c is constant, factorized once. Tyre touch-down/lift-off are located by root finding and
-// the integrator is re-initialized there and at every breakpoint of the ground input, so no
-// step straddles a discontinuity. Output at a fixed rate (CVODE's dense interpolation).
-// Friction acts through its smoothed sliding law (tanh over smoothing_velocity, or over the
-// stick velocity when the law is a sign function); Karnopp sticking events are not yet resolved.
+// M_c is constant. Tyre touch-down/lift-off, the strut stops (stroke 0 and stroke_max) and the
+// friction events are located by root finding, and the integrator is re-initialized there and
+// at every breakpoint of the ground input, so no step straddles a discontinuity. Output at a
+// fixed rate (CVODE's dense interpolation).
+// Friction (time_system.hpp has the equations): a sign law (smoothing_velocity 0) with
+// friction = "karnopp" is Karnopp stick-slip as events. Stuck: u̇ = ü = 0, the other rows are
+// solved with u as a constraint and the friction is the force that holds it (from the u-row of
+// M_c ẍ = f); it slips when that force reaches ±break-away (root), sliding with the level and
+// the sign fixed for the segment until the stroke rate crosses zero (root), where it sticks if
+// the holding force is within break-away and otherwise slides the other way. Every gear starts
+// stuck at the static state. friction = "smoothed", or a law with a smoothing band: tanh.
+// Jacobian: analytic and dense, [[0, I], [M⁻¹∂f/∂x, M⁻¹∂f/∂ẋ]] from the modal matrices and the
+// gear-law tangents (strut, tyre, contact, friction level), M⁻¹ of the current stick mode. The
+// modal system is dense (every mode couples to every gear through Φ_L, and M_c⁻¹ fills it),
+// so dense LU is right; a sparse solver (KLU) would only pay for sparse systems.
+// Energy (TimeResult::energy): ground work ∫ Σ F_t ξ̇ dt and the dissipation are CVODE
+// quadratures with error control; kinetic ½ẋᵀM_cẋ and the potentials (½qᵀKq, gravity, gas
+// spring, tyre, stops) come from the state in closed form, laws without one (piecewise tyres,
+// tabulated struts) by a quadrature of their elastic power.
+// Progress: TimeSettings::progress at most ten times per simulated second.
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,6 +55,9 @@ struct TimeSettings {
   // Friction with a sign law (no smoothing band): "karnopp" resolves stick/slip as events,
   // "smoothed" uses tanh over the stick velocity. A law with a smoothing band is always smooth.
   std::string friction = "karnopp";
+  // Newton-matrix Jacobian: "analytic" (from the system matrices and the gear-law tangents) or
+  // "difference_quotient" (CVODE's dense DQ approximation; kept for comparison).
+  std::string jacobian = "analytic";
 };
 
 // A named series of samples, one per output time.

@@ -1,0 +1,346 @@
+#include "solvers/time_system.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "gear/stops.hpp"
+#include "solvers/linear_system.hpp"
+
+namespace taxi::solvers {
+namespace {
+
+// Friction level's normal-load part μ ma |F_t| / max(s + stp, stp) and its derivatives (the
+// law in gear/friction.cpp, differentiated for the Jacobian).
+struct Level {
+  double value, d_stroke, d_tyre_force;
+};
+Level friction_level(const gear::StrutFriction& fr, double s, double tyre_force) {
+  const auto& p = fr.parameters();
+  Level l{fr.sliding_level_N(s, tyre_force), 0.0, 0.0};
+  if (p.bearing_mu > 0.0) {
+    const double sep = std::max(s + p.bearing_separation_m, p.bearing_separation_m);
+    const double b = p.bearing_mu * p.moment_arm_m;
+    l.d_tyre_force = b * (tyre_force > 0.0 ? 1.0 : (tyre_force < 0.0 ? -1.0 : 0.0)) / sep;
+    if (s > 0.0) l.d_stroke = -b * std::abs(tyre_force) / (sep * sep);
+  }
+  return l;
+}
+
+double smoothing_band(const gear::StrutFriction& fr) {
+  const auto& p = fr.parameters();
+  return p.smoothing_velocity_m_per_s > 0.0 ? p.smoothing_velocity_m_per_s : p.stick_velocity_m_per_s;
+}
+
+bool closed_form(double v) { return !std::isnan(v); }
+
+}  // namespace
+
+TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
+                       Configuration configuration, bool karnopp)
+    : aircraft_(&aircraft),
+      st_(&st),
+      ground_(&ground),
+      unlocked_(configuration == Configuration::unlocked),
+      n_(aircraft.num_modes()),
+      m_(aircraft.num_gears()),
+      dof_(n_ + (unlocked_ ? m_ : 0)) {
+  // The constant mass matrix of the configuration (the linear assembly holds it).
+  mass_ = assemble_linear_system(aircraft, linearize_gears(aircraft, st), configuration).mass;
+  gravity_force_ = -aircraft.gravity_m_per_s2() *
+                   (aircraft.modal().generalized_mass().asDiagonal() * aircraft.unit_heave());
+  const auto mg = static_cast<size_t>(m_);
+  mode_.assign(mg, FrictionMode::none);
+  sign_.assign(mg, 0);
+  has_stops_.assign(mg, 0);
+  stop_max_.assign(mg, 0.0);
+  for (size_t g = 0; g < mg; ++g) {
+    const auto& gear = aircraft.gears()[g];
+    if (unlocked_ && gear.strut.friction()) {
+      const bool sign_law = gear.strut.friction()->parameters().smoothing_velocity_m_per_s == 0.0;
+      // Start stuck at the static state: its friction force is zero there (equilibrium).
+      mode_[g] = sign_law && karnopp ? FrictionMode::stuck : FrictionMode::smooth;
+    }
+    for (const auto& e : gear.strut.elements())
+      if (const auto* stops = dynamic_cast<const gear::StrutStops*>(e.get())) {
+        has_stops_[g] = unlocked_ ? 1 : 0;
+        stop_max_[g] = stops->stroke_max_m();
+      }
+  }
+  xi_.assign(mg, 0.0);
+  xi_dot_.assign(mg, 0.0);
+  const Eigen::VectorXd zm = Eigen::VectorXd::Zero(m_);
+  z_ = z_dot_ = deflection_ = deflection_rate_ = tyre_force_ = stroke_ = stroke_rate_ = strut_force_ = zm;
+  friction_ = wheel_force_ = level_ = zm;
+  ratio_ = Eigen::VectorXd::Ones(m_);
+  f_ = acc_ = grad_x_ = grad_v_ = Eigen::VectorXd::Zero(dof_);
+  dfdx_ = dfdv_ = Eigen::MatrixXd::Zero(dof_, dof_);
+  update_mass_inverse();
+}
+
+void TimeSystem::initial_state(double* y) const {
+  std::fill(y, y + size(), 0.0);
+  for (int i = 0; i < n_; ++i) y[i] = st_->q(i);
+  if (unlocked_)
+    for (int g = 0; g < m_; ++g) y[n_ + g] = st_->gears[static_cast<size_t>(g)].wheel_travel_m;
+}
+
+void TimeSystem::set_stuck(int g) {
+  mode_[static_cast<size_t>(g)] = FrictionMode::stuck;
+  sign_[static_cast<size_t>(g)] = 0;
+  update_mass_inverse();
+}
+
+void TimeSystem::set_sliding(int g, int sign) {
+  mode_[static_cast<size_t>(g)] = FrictionMode::sliding;
+  sign_[static_cast<size_t>(g)] = sign >= 0 ? 1 : -1;
+  update_mass_inverse();
+}
+
+// M⁻¹ of the mode: rows and columns of stuck wheel travels zero, M_FF⁻¹ in the free block.
+void TimeSystem::update_mass_inverse() {
+  std::vector<Eigen::Index> free;
+  for (int i = 0; i < dof_; ++i)
+    if (i < n_ || mode_[static_cast<size_t>(i - n_)] != FrictionMode::stuck) free.push_back(i);
+  const auto nf = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd mff(nf, nf);
+  for (Eigen::Index i = 0; i < nf; ++i)
+    for (Eigen::Index j = 0; j < nf; ++j) mff(i, j) = mass_(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]);
+  const Eigen::MatrixXd inv = mff.ldlt().solve(Eigen::MatrixXd::Identity(nf, nf));
+  mass_inverse_ = Eigen::MatrixXd::Zero(dof_, dof_);
+  for (Eigen::Index i = 0; i < nf; ++i)
+    for (Eigen::Index j = 0; j < nf; ++j) mass_inverse_(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = inv(i, j);
+}
+
+double TimeSystem::travel(const double* y, int g) const {
+  return unlocked_ ? y[n_ + g] : st_->gears[static_cast<size_t>(g)].wheel_travel_m;
+}
+double TimeSystem::travel_rate(const double* y, int g) const { return unlocked_ ? y[dof_ + n_ + g] : 0.0; }
+
+double TimeSystem::breakaway_N(int g) const {
+  const auto& fr = aircraft_->gears()[static_cast<size_t>(g)].strut.friction();
+  return fr ? fr->breakaway_N(stroke_(g), tyre_force_(g)) : 0.0;
+}
+
+// f_q = −K q − D q̇ + Q_g + Φ_Lᵀ F_t,  f_u = F_t − F_s/r − F_f/r − m_u g,  ẍ = M⁻¹ f;
+// stuck: F_f/r = f_u(without friction) − M_u· ẍ.
+void TimeSystem::evaluate(double t, const double* y) {
+  ++evaluations_;
+  const Aircraft& a = *aircraft_;
+  ground_->at(t, xi_.data(), xi_dot_.data());
+  Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + dof_, n_);
+  z_.noalias() = a.gear_shapes() * q;
+  z_dot_.noalias() = a.gear_shapes() * qd;
+  for (int g = 0; g < m_; ++g) {
+    const auto gs = static_cast<size_t>(g);
+    const auto& gear = a.gears()[gs];
+    const double u = travel(y, g), ud = travel_rate(y, g);
+    deflection_(g) = xi_[gs] - z_(g) - u;
+    deflection_rate_(g) = xi_dot_[gs] - z_dot_(g) - ud;
+    tyre_force_(g) = gear.tyre.force_N(deflection_(g), deflection_rate_(g));
+    if (!unlocked_) {
+      stroke_(g) = st_->gears[gs].stroke_m;
+      continue;
+    }
+    const double r = gear.geometry.ratio(u);
+    ratio_(g) = r;
+    stroke_(g) = gear.geometry.stroke_m(u);
+    stroke_rate_(g) = ud / r;
+    strut_force_(g) = gear.strut.force_N(stroke_(g), stroke_rate_(g));
+    double fr = 0.0;
+    const auto& law = gear.strut.friction();
+    switch (mode_[gs]) {
+      case FrictionMode::none:
+      case FrictionMode::stuck:  // found below, from the accelerations
+        break;
+      case FrictionMode::smooth:
+        fr = law->sliding_level_N(stroke_(g), tyre_force_(g)) * std::tanh(stroke_rate_(g) / smoothing_band(*law));
+        break;
+      case FrictionMode::sliding:
+        fr = sign_[gs] * law->sliding_level_N(stroke_(g), tyre_force_(g));
+        break;
+    }
+    friction_(g) = fr;
+    wheel_force_(g) = (strut_force_(g) + fr) / r;
+  }
+  f_.head(n_).noalias() = -(a.modal().stiffness() * q);
+  f_.head(n_) -= a.modal().modal_damping().cwiseProduct(qd);
+  f_.head(n_) += gravity_force_;
+  f_.head(n_).noalias() += a.gear_shapes().transpose() * tyre_force_;
+  if (unlocked_)
+    for (int g = 0; g < m_; ++g)
+      f_(n_ + g) = tyre_force_(g) - wheel_force_(g) - a.gears()[static_cast<size_t>(g)].unsprung_mass_kg * a.gravity_m_per_s2();
+  acc_.noalias() = mass_inverse_ * f_;
+  if (unlocked_)
+    for (int g = 0; g < m_; ++g)
+      if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) {
+        const double fw = f_(n_ + g) - mass_.row(n_ + g).dot(acc_);
+        friction_(g) = fw * ratio_(g);
+        wheel_force_(g) += fw;
+      }
+}
+
+void TimeSystem::rhs(double t, const double* y, double* ydot) {
+  evaluate(t, y);
+  std::copy(y + dof_, y + 2 * dof_, ydot);
+  std::copy(acc_.data(), acc_.data() + dof_, ydot + dof_);
+  if (unlocked_)
+    for (int g = 0; g < m_; ++g)
+      if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) ydot[n_ + g] = 0.0;
+}
+
+void TimeSystem::jacobian(double t, const double* y, double* jac) {
+  evaluate(t, y);
+  const Aircraft& a = *aircraft_;
+  dfdx_.setZero();
+  dfdv_.setZero();
+  dfdx_.topLeftCorner(n_, n_) = -a.modal().stiffness();
+  dfdv_.topLeftCorner(n_, n_).diagonal() = -a.modal().modal_damping();
+  for (int g = 0; g < m_; ++g) {
+    const auto gs = static_cast<size_t>(g);
+    const auto& gear = a.gears()[gs];
+    // Tyre: F_t(d, ḋ), d = ξ − Φ_g q − u, so ∂F_t/∂q = −k_t Φ_g, ∂F_t/∂u = −k_t (and c_t for rates).
+    const gear::Tangent tt = gear.tyre.tangent(deflection_(g), deflection_rate_(g));
+    grad_x_.setZero();
+    grad_v_.setZero();
+    grad_x_.head(n_) = -tt.stiffness_N_per_m * a.gear_shapes().row(g).transpose();
+    grad_v_.head(n_) = -tt.damping_N_s_per_m * a.gear_shapes().row(g).transpose();
+    if (unlocked_) {
+      grad_x_(n_ + g) = -tt.stiffness_N_per_m;
+      grad_v_(n_ + g) = -tt.damping_N_s_per_m;
+    }
+    // f_q += Φ_gᵀ F_t
+    for (int i = 0; i < n_; ++i) {
+      const double phi = a.gear_shapes()(g, i);
+      if (phi == 0.0) continue;
+      dfdx_.row(i) += phi * grad_x_.transpose();
+      dfdv_.row(i) += phi * grad_v_.transpose();
+    }
+    if (!unlocked_) continue;
+    const int row = n_ + g;
+    dfdx_.row(row) += grad_x_.transpose();
+    dfdv_.row(row) += grad_v_.transpose();
+    // Strut at the wheel, F_w = F_s(s(u), u̇/r(u)) / r(u):
+    //   ∂F_w/∂u = (k_s − c_s ṡ r') / r² − F_s r' / r²,  ∂F_w/∂u̇ = c_s / r².
+    const double u = travel(y, g), r = ratio_(g), rp = gear.geometry.ratio_slope_per_m(u);
+    const double sd = stroke_rate_(g);
+    const gear::Tangent ts = gear.strut.tangent(stroke_(g), sd);
+    dfdx_(row, row) -= (ts.stiffness_N_per_m - ts.damping_N_s_per_m * sd * rp) / (r * r) - strut_force_(g) * rp / (r * r);
+    dfdv_(row, row) -= ts.damping_N_s_per_m / (r * r);
+    // Friction at the wheel F_f/r with F_f = L(s, F_t) φ(ṡ), φ = σ or tanh(ṡ/v_s); stuck: its
+    // row is not integrated (ü = 0), so nothing.
+    const FrictionMode mode = mode_[gs];
+    if (mode != FrictionMode::sliding && mode != FrictionMode::smooth) continue;
+    const auto& law = *gear.strut.friction();
+    const Level lv = friction_level(law, stroke_(g), tyre_force_(g));
+    double phi = sign_[gs], dphi = 0.0;
+    if (mode == FrictionMode::smooth) {
+      const double band = smoothing_band(law), th = std::tanh(sd / band);
+      phi = th;
+      dphi = (1.0 - th * th) / band;
+    }
+    // ∂F_f/∂u = L_s φ / r − L φ' ṡ r' / r,  ∂F_f/∂u̇ = L φ' / r,  ∂F_f/∂F_t = L_t φ
+    const double dff_du = lv.d_stroke * phi / r - lv.value * dphi * sd * rp / r;
+    const double dff_dud = lv.value * dphi / r;
+    dfdx_(row, row) -= dff_du / r - friction_(g) * rp / (r * r);
+    dfdv_(row, row) -= dff_dud / r;
+    const double via_tyre = lv.d_tyre_force * phi / r;
+    if (via_tyre != 0.0) {
+      dfdx_.row(row) -= via_tyre * grad_x_.transpose();
+      dfdv_.row(row) -= via_tyre * grad_v_.transpose();
+    }
+  }
+  const auto nn = static_cast<Eigen::Index>(size());
+  Eigen::Map<Eigen::MatrixXd> j(jac, nn, nn);
+  j.setZero();
+  j.topRightCorner(dof_, dof_).setIdentity();
+  if (unlocked_)
+    for (int g = 0; g < m_; ++g)
+      if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) j(n_ + g, dof_ + n_ + g) = 0.0;
+  j.bottomLeftCorner(dof_, dof_).noalias() = mass_inverse_ * dfdx_;
+  j.bottomRightCorner(dof_, dof_).noalias() = mass_inverse_ * dfdv_;
+}
+
+void TimeSystem::roots(double t, const double* y, double* out) {
+  evaluate(t, y);
+  for (int g = 0; g < m_; ++g) {
+    const auto gs = static_cast<size_t>(g);
+    double* r = out + kRootsPerGear * g;
+    r[0] = deflection_(g);
+    r[1] = has_stops_[gs] ? stroke_(g) : 1.0;
+    r[2] = has_stops_[gs] ? stroke_(g) - stop_max_[gs] : 1.0;
+    r[3] = r[4] = 1.0;
+    if (mode_[gs] == FrictionMode::stuck) {
+      const double fb = breakaway_N(g);
+      r[3] = friction_(g) - fb;
+      r[4] = friction_(g) + fb;
+    } else if (mode_[gs] == FrictionMode::sliding) {
+      r[3] = stroke_rate_(g);
+    }
+  }
+}
+
+// Rates of the energy quadratures. With ẋᵀ M_c ẍ = ẋᵀ f and ż + u̇ = ξ̇ − ḋ:
+//   dT/dt = Σ F_t ξ̇ − q̇ᵀ D q̇ − d(½qᵀKq − Q_gᵀq + Σ m_u g u)/dt − Σ F_t ḋ − Σ (F_s + F_f) ṡ,
+// and F_t ḋ = P(d) ḋ + (F_t − P) ḋ (d > 0), F_s ṡ = Σ_i F_e,i ṡ + (F_i − F_e,i) ṡ, so
+//   dissipation = q̇ᵀ D q̇ + Σ (F_t − P) ḋ + Σ (F_s − Σ F_e,i) ṡ + Σ F_f ṡ   (F_f ṡ = 0 stuck),
+// and the elastic powers P ḋ, F_e,i ṡ are the rates of the potentials (by quadrature where a
+// law has no closed form).
+void TimeSystem::energy_rates(double t, const double* y, double* rates) {
+  evaluate(t, y);
+  const Aircraft& a = *aircraft_;
+  Eigen::Map<const Eigen::VectorXd> qd(y + dof_, n_);
+  double ground = 0.0, dissipation = 0.0, elastic_quadrature = 0.0;
+  for (int i = 0; i < n_; ++i) dissipation += a.modal().modal_damping()(i) * qd(i) * qd(i);
+  for (int g = 0; g < m_; ++g) {
+    const auto gs = static_cast<size_t>(g);
+    const auto& gear = a.gears()[gs];
+    ground += tyre_force_(g) * xi_dot_[gs];
+    const double d = deflection_(g), dd = deflection_rate_(g);
+    if (d > 0.0) {
+      const double p = gear.tyre.spring().force_N(d);
+      dissipation += (tyre_force_(g) - p) * dd;
+      if (!closed_form(gear.tyre.spring().potential_energy_J(0.0))) elastic_quadrature += p * dd;
+    }
+    if (!unlocked_) continue;
+    const double s = stroke_(g), sd = stroke_rate_(g);
+    double elastic = 0.0;
+    for (const auto& e : gear.strut.elements()) {
+      const double fe = e->elastic_force_N(s);
+      elastic += fe;
+      if (!closed_form(e->potential_energy_J(0.0))) elastic_quadrature += fe * sd;
+    }
+    dissipation += (strut_force_(g) - elastic) * sd + friction_(g) * sd;
+  }
+  rates[0] = ground;
+  rates[1] = dissipation;
+  rates[2] = elastic_quadrature;
+}
+
+double TimeSystem::kinetic_energy_J(const double* y) const {
+  Eigen::Map<const Eigen::VectorXd> xd(y + dof_, dof_);
+  return 0.5 * xd.dot(mass_ * xd);
+}
+
+double TimeSystem::potential_energy_J(const double* y) const {
+  const Aircraft& a = *aircraft_;
+  Eigen::Map<const Eigen::VectorXd> q(y, n_);
+  double v = 0.5 * q.dot(a.modal().stiffness() * q) - gravity_force_.dot(q);
+  for (int g = 0; g < m_; ++g) {
+    const auto& gear = a.gears()[static_cast<size_t>(g)];
+    const double d = deflection_(g);
+    if (d > 0.0) {
+      const double vt = gear.tyre.spring().potential_energy_J(d);
+      if (closed_form(vt)) v += vt;
+    }
+    if (!unlocked_) continue;
+    v += gear.unsprung_mass_kg * a.gravity_m_per_s2() * y[n_ + g];
+    for (const auto& e : gear.strut.elements()) {
+      const double ve = e->potential_energy_J(stroke_(g));
+      if (closed_form(ve)) v += ve;
+    }
+  }
+  return v;
+}
+
+}  // namespace taxi::solvers

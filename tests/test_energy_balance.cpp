@@ -1,0 +1,119 @@
+// Energy balance of the time integrator: the work the moving ground does on the tyres equals the
+// kinetic energy, the potential energy (modal strain, gravity, gas, tyre, stops) and what was
+// dissipated (modal, tyre and orifice damping, friction). Ground work and dissipation are CVODE
+// quadratures; kinetic and potential energy come from the state in closed form, so the balance
+// checks the equations of motion, the events and the quadratures against each other.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "runway/encounter.hpp"
+#include "runway/profile.hpp"
+#include "solvers/aircraft.hpp"
+#include "solvers/ground_input.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "solvers/time_response.hpp"
+#include "test_support.hpp"
+
+using namespace taxi;
+
+namespace {
+
+const std::vector<double>& energy(const solvers::TimeResult& r, const std::string& name) {
+  for (const auto& s : r.energy)
+    if (s.name == name) return s.values;
+  throw std::runtime_error("no energy series " + name);
+}
+
+// max_t |W − T − V − D| / max_t |W|
+double balance_error(const solvers::TimeResult& r) {
+  const auto &w = energy(r, "ground_work"), &t = energy(r, "kinetic"), &v = energy(r, "potential"),
+             &d = energy(r, "dissipated");
+  double err = 0.0, peak = 0.0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    err = std::max(err, std::abs(w[i] - t[i] - v[i] - d[i]));
+    peak = std::max(peak, std::abs(w[i]));
+  }
+  return err / peak;
+}
+
+// The static state of cases/coulomb_1dof in closed form (its rigid tyre is too stiff for the
+// Newton solver's residual scale): the tyre carries the whole modal mass, the strut all but the
+// wheel, the heave puts the tyre deflection under the wheel (d = −q − u, unit mode shape).
+solvers::StaticState coulomb_static_state(const solvers::Aircraft& a) {
+  const auto& gear = a.gears()[0];
+  const double g = a.gravity_m_per_s2();
+  solvers::StaticState st;
+  st.q = Eigen::VectorXd::Zero(1);
+  solvers::GearStaticState gs;
+  gs.tyre_force_N = a.modal().generalized_mass()(0) * g;
+  gs.tyre_deflection_m = gear.tyre.static_deflection_m(gs.tyre_force_N);
+  gs.strut_force_N = gs.tyre_force_N - gear.unsprung_mass_kg * g;
+  const double f0 = gear.strut.force_N(0.0, 0.0), k = gear.strut.force_N(1.0, 0.0) - f0;
+  gs.stroke_m = (gs.strut_force_N - f0) / k;
+  gs.wheel_travel_m = gear.geometry.travel_m(gs.stroke_m);
+  st.q(0) = -gs.tyre_deflection_m - gs.wheel_travel_m;
+  st.gears.push_back(gs);
+  return st;
+}
+
+class Flat final : public solvers::GroundInput {
+ public:
+  void at(double, double* z, double* zd) const override { z[0] = zd[0] = 0.0; }
+};
+
+}  // namespace
+
+TEST(EnergyBalance, Yf16OverARepairMatWithAndWithoutStickSlip) {
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  const solvers::RunwayGround ground(a, runway::repair_mat(5.0, 1.2192, 21.336, 0.0381),
+                                     runway::Motion::constant_speed(0.0, 25.0, 10.0));
+  for (const char* friction : {"karnopp", "smoothed"}) {
+    solvers::TimeSettings s;
+    s.t_end_s = 10.0;
+    s.output_rate_hz = 200.0;
+    s.channels = {"cg.acc_z"};
+    s.friction = friction;
+    const auto r = solvers::simulate(a, st, ground, s);
+    // Integrated at rtol 1e-8 (the default) on state and quadratures: the balance closes to a
+    // few rtol; 1e-6 (issue 4) leaves a margin of ~10 and catches any missing power term (the
+    // smallest, the strut friction, is ~1 % of the ground work).
+    const double err = balance_error(r);
+    std::printf("%s: balance error %.3g of max ground work %.6g J; dissipated %.6g J; stick %ld slip %ld\n",
+                friction, err, *std::max_element(energy(r, "ground_work").begin(), energy(r, "ground_work").end()),
+                energy(r, "dissipated").back(), r.stick_events, r.slip_events);
+    EXPECT_LT(err, 1e-6) << friction;
+    EXPECT_GT(energy(r, "ground_work").back(), 0.0);
+    EXPECT_GT(energy(r, "dissipated").back(), 0.0);
+  }
+}
+
+TEST(EnergyBalance, CoulombOscillatorDissipatesFTimesThePathLength) {
+  // The 1-DOF Coulomb oscillator of tests/test_time_events.cpp released from x0 = 9.8 F/k:
+  // turning points 9.8, −7.8, 5.8, −3.8, 1.8, 0.2 (in F/k), path 48 F/k, so friction
+  // dissipates 48 F²/k and the spring gives up ½ k (x0² − x5²) = 48 F²/k; the ground does no
+  // work and the mass ends at rest.
+  const solvers::Aircraft a(testing_support::load_shipped("coulomb_1dof"));
+  solvers::StaticState st = coulomb_static_state(a);
+  const double k = 3.947841760e4, f = 500.0, x0 = 9.8 * f / k;
+  st.q(0) -= x0;
+  st.gears[0].wheel_travel_m += x0;
+  const Flat ground;
+  solvers::TimeSettings s;
+  s.t_end_s = 4.0;
+  s.output_rate_hz = 100.0;
+  s.relative_tolerance = 1e-10;
+  s.absolute_tolerance = 1e-12;
+  const auto r = solvers::simulate(a, st, ground, s);
+  const double expected = 48.0 * f * f / k;
+  // The wheel's tyre compliance (k/k_t = 4e-6) and its damper take a share of order 1e-6 of the
+  // energy; 1e-5 relative is above that and the integration error.
+  EXPECT_NEAR(energy(r, "dissipated").back(), expected, 1e-5 * expected);
+  EXPECT_NEAR(energy(r, "potential").back(), -expected, 1e-5 * expected);
+  EXPECT_NEAR(energy(r, "kinetic").back(), 0.0, 1e-9 * expected);
+  EXPECT_NEAR(energy(r, "ground_work").back(), 0.0, 1e-12);
+}
