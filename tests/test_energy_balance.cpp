@@ -9,7 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
+#include <vector>
 
+#include "gear/gas_spring.hpp"
+#include "gear/linear_spring_damper.hpp"
+#include "gear/stops.hpp"
+#include "gear/tyre_spring.hpp"
 #include "runway/encounter.hpp"
 #include "runway/profile.hpp"
 #include "solvers/aircraft.hpp"
@@ -116,4 +122,44 @@ TEST(EnergyBalance, CoulombOscillatorDissipatesFTimesThePathLength) {
   EXPECT_NEAR(energy(r, "potential").back(), -expected, 1e-5 * expected);
   EXPECT_NEAR(energy(r, "kinetic").back(), 0.0, 1e-9 * expected);
   EXPECT_NEAR(energy(r, "ground_work").back(), 0.0, 1e-12);
+}
+
+TEST(EnergyBalance, ClosedFormPotentialsAreTheIntegralsOfTheElasticForces) {
+  // V(x) = ∫₀^x F_e against composite Simpson (2000 panels per piece), split at the laws' kinks
+  // (the second gas stage joining, the tyre fit's end, the stops) so that every piece is smooth:
+  // Simpson's error is then ~1e-12 of V; 1e-7 relative leaves room for round-off.
+  const auto simpson = [](const auto& f, double x, std::vector<double> kinks) {
+    std::vector<double> at = {0.0};
+    for (double k : kinks)
+      if (k > std::min(0.0, x) && k < std::max(0.0, x)) at.push_back(k);
+    at.push_back(x);
+    if (x < 0) std::sort(at.rbegin(), at.rend()); else std::sort(at.begin(), at.end());
+    double total = 0.0;
+    for (size_t p = 0; p + 1 < at.size(); ++p) {
+      const int n = 2000;
+      const double a = at[p], h = (at[p + 1] - a) / n;
+      double acc = f(a) + f(at[p + 1]);
+      for (int i = 1; i < n; ++i) acc += (i % 2 ? 4.0 : 2.0) * f(a + i * h);
+      total += acc * h / 3.0;
+    }
+    return total;
+  };
+  const gear::PolytropicGasSpring two_stage(0.005, {2.0e6, 1.0e-3}, 1.3, 1.3, 0.15, true, {6.0e6, 1.0e-3});
+  const gear::PolytropicGasSpring isothermal(0.002, {2.0e6, 5.0e-4}, 1.0, 1.0, 0.2);
+  const gear::StrutStops stops(0.2, 1e8, 1e4);
+  const gear::LinearSpringDamper linear(500.0, 2e5, 10.0);
+  ASSERT_LT(two_stage.stage2_stroke_m(1.3), 0.14);  // the second stage joins inside the range
+  for (const gear::StrutElement* e : std::initializer_list<const gear::StrutElement*>{&two_stage, &isothermal, &stops, &linear})
+    for (double s : {-0.01, 0.05, 0.14, 0.21}) {
+      if (e == &isothermal && s > 0.2) continue;
+      const double v = simpson([&](double x) { return e->elastic_force_N(x); }, s, {two_stage.stage2_stroke_m(1.3), 0.2});
+      EXPECT_NEAR(e->potential_energy_J(s), v, 1e-7 * std::abs(v) + 1e-12) << e->describe() << " s=" << s;
+    }
+  const gear::PolynomialTyreSpring poly({100.0, 5e5, 3e6, -1e7}, 0.05);
+  const gear::PowerLawTyreSpring power(2e6, 1.4);
+  for (const gear::TyreSpring* t : std::initializer_list<const gear::TyreSpring*>{&poly, &power})
+    for (double d : {0.01, 0.05, 0.08}) {
+      const double v = simpson([&](double x) { return t->force_N(x); }, d, {0.05});
+      EXPECT_NEAR(t->potential_energy_J(d), v, 1e-7 * std::abs(v)) << t->describe() << " d=" << d;
+    }
 }
