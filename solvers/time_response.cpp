@@ -252,7 +252,8 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   long k = 0;
   record(0.0);
   ++k;
-  double t = 0.0;
+  double t = 0.0, last_root_t = -1.0;
+  int roots_at_instant = 0;
   for (double t_stop : stops) {
     check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
     while (t < t_stop) {
@@ -265,6 +266,15 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
       if (flag == CV_ROOT_RETURN) {
         ++res.root_events;
+        // Events piling up at one instant (e.g. break-away equal to the sliding level with the
+        // holding force at that level) would never let time advance: stop with a message.
+        if (t > last_root_t + 1e-12 * std::max(1.0, t)) {
+          last_root_t = t;
+          roots_at_instant = 0;
+        } else if (++roots_at_instant > 1000) {
+          throw std::runtime_error("time integration: more than 1000 events at t = " + std::to_string(t) +
+                                   " s without progress (friction chattering?); try friction = \"smoothed\"");
+        }
         friction_events(t);
         reinit(t);
         check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
