@@ -1,6 +1,7 @@
 #include "solvers/frf.hpp"
 
 #include "solvers/harmonic_balance.hpp"
+#include "solvers/stepped_sine.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -219,6 +220,8 @@ FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
     r.settings.method = method;
     return r;
   }
+  // Stepped sine: the nonlinear gears in time, first harmonic at steady state (default options).
+  if (method == "stepped-sine") return frf_stepped_sine(aircraft, st, s);
   const LinearSystem sys =
       assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
   FrfResult r;
@@ -228,7 +231,7 @@ FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
     r = frf_pole_residue(aircraft, sys, s);
   } else {
     throw std::invalid_argument("FRF method '" + s.method +
-                                "': expected auto, direct, pole-residue or harmonic-balance");
+                                "': expected auto, direct, pole-residue, harmonic-balance or stepped-sine");
   }
   r.settings.method = method;
   return r;

@@ -54,7 +54,9 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
                                const FrfSettings& s);
 
 // Static state, gear linearization or harmonic balance, FRF by the method of the settings:
-// the whole job. The result's settings.method is the method actually used.
+// the whole job. The result's settings.method is the method actually used. "stepped-sine"
+// (never chosen by "auto") integrates the nonlinear gears in time at every frequency with the
+// default SteppedSineOptions (solvers/stepped_sine.hpp).
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s);
 
 }  // namespace taxi::solvers

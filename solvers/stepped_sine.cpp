@@ -1,0 +1,272 @@
+#include "solvers/stepped_sine.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "solvers/frf.hpp"
+#include "solvers/ground_input.hpp"
+#include "solvers/linear_system.hpp"
+#include "solvers/time_response.hpp"
+
+namespace taxi::solvers {
+
+using cd = std::complex<double>;
+
+void SteppedSineOptions::validate() const {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("stepped sine: " + what); };
+  if (samples_per_period < 8) fail("samples_per_period must be at least 8 (got " + std::to_string(samples_per_period) + ")");
+  if (ramp_periods < 0) fail("ramp_periods must be >= 0");
+  if (average_periods < 1) fail("average_periods must be >= 1");
+  if (min_periods < average_periods + 2)
+    fail("min_periods must be at least average_periods + 2 (two successive periods are compared)");
+  if (max_periods < min_periods) fail("max_periods must be >= min_periods");
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) fail("tolerance must be a positive number");
+  if (threads < 0) fail("threads must be >= 0 (0: one per core)");
+  if (!(relative_tolerance > 0.0) || !(absolute_tolerance > 0.0)) fail("integrator tolerances must be positive");
+}
+
+Harmonic first_harmonic(const double* y, int n, double t0_s, double dt_s, double w) {
+  Harmonic h;
+  if (n <= 0) return h;
+  cd sum(0.0, 0.0);
+  double mean = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = t0_s + k * dt_s;
+    sum += y[k] * cd(std::cos(w * t), -std::sin(w * t));
+    mean += y[k];
+  }
+  h.first = sum * (2.0 / n);
+  h.mean = mean / n;
+  // Residual outside the mean and the first harmonic: y − mean − Re(Y e^{iωt}).
+  double residual2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = t0_s + k * dt_s;
+    const double r = y[k] - h.mean - (h.first * cd(std::cos(w * t), std::sin(w * t))).real();
+    residual2 += r * r;
+  }
+  const double rms_residual = std::sqrt(residual2 / n), rms_first = std::abs(h.first) / std::numbers::sqrt2;
+  h.distortion = rms_first > 0.0 ? rms_residual / rms_first
+                                 : (rms_residual > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+  return h;
+}
+
+namespace {
+
+// z = A w(t) cos(ωt + φ) with the raised-cosine ramp w of the header, and its exact rate
+// ż = A (w' cos(ωt + φ) − ω w sin(ωt + φ)), w' = (π / 2T_r) sin(π t / T_r) on the ramp.
+ShakerSignal ramped_cosine(double amplitude_m, double w, double phase_rad, double ramp_s) {
+  const auto envelope = [ramp_s](double t, double* rate) {
+    if (t <= 0.0) {
+      *rate = 0.0;
+      return 0.0;
+    }
+    if (t >= ramp_s) {
+      *rate = 0.0;
+      return 1.0;
+    }
+    const double a = std::numbers::pi / ramp_s;
+    *rate = 0.5 * a * std::sin(a * t);
+    return 0.5 * (1.0 - std::cos(a * t));
+  };
+  ShakerSignal s;
+  s.elevation_m = [=](double t) {
+    double r = 0.0;
+    return amplitude_m * envelope(t, &r) * std::cos(w * t + phase_rad);
+  };
+  s.rate_m_per_s = [=](double t) {
+    double r = 0.0;
+    const double e = envelope(t, &r);
+    return amplitude_m * (r * std::cos(w * t + phase_rad) - w * e * std::sin(w * t + phase_rad));
+  };
+  // The envelope's curvature jumps at the end of the ramp: a breakpoint keeps steps off it.
+  if (ramp_s > 0.0) s.breakpoints_s = {ramp_s};
+  return s;
+}
+
+struct Job {
+  const Aircraft* aircraft;
+  const StaticState* st;
+  const FrfSettings* settings;
+  const SteppedSineOptions* opt;
+  std::vector<cd> xi;                 // unit drive per gear
+  std::vector<std::string> channels;
+  std::vector<int> unit_group;        // channel → index of its unit
+  int groups = 0;
+};
+
+struct Outcome {
+  std::vector<cd> response;  // per channel, per metre of shaker amplitude
+  SteppedSineFrequency info;
+};
+
+// One frequency: simulate (again, longer, if not steady), then the harmonic of the last
+// average_periods periods.
+Outcome run_frequency(const Job& job, double f) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const SteppedSineOptions& o = *job.opt;
+  const double w = 2.0 * std::numbers::pi * f, period = 1.0 / f, amp = job.settings->amplitude_m;
+  const int P = o.samples_per_period, R = o.ramp_periods;
+  const size_t nc = job.channels.size();
+
+  std::vector<ShakerSignal> signals(job.xi.size());
+  for (size_t g = 0; g < job.xi.size(); ++g)
+    if (std::abs(job.xi[g]) > 0.0)
+      signals[g] = ramped_cosine(amp * std::abs(job.xi[g]), w, std::arg(job.xi[g]), R * period);
+  const ShakerGround ground(std::move(signals));
+
+  TimeSettings ts;
+  ts.configuration = job.settings->configuration;
+  ts.output_rate_hz = f * P;
+  ts.relative_tolerance = o.relative_tolerance;
+  ts.absolute_tolerance = o.absolute_tolerance;
+  ts.channels = job.channels;
+  ts.friction = o.friction;
+
+  Outcome out;
+  out.info.freq_hz = f;
+  int periods = o.min_periods;
+  for (;;) {
+    ts.t_end_s = (R + periods) * period;
+    const TimeResult r = simulate(*job.aircraft, *job.st, ground, ts);
+    ++out.info.attempts;
+    out.info.steps += r.steps;
+    const size_t first = static_cast<size_t>(R) * static_cast<size_t>(P);
+    if (r.t_s.size() < first + static_cast<size_t>(periods) * static_cast<size_t>(P))
+      throw std::runtime_error("stepped sine: the integrator returned fewer samples than asked at " +
+                               std::to_string(f) + " Hz");
+    const double dt = 1.0 / (f * P);
+    // Y_c^(j) for every period j after the ramp.
+    std::vector<std::vector<cd>> y(static_cast<size_t>(periods), std::vector<cd>(nc));
+    for (int j = 0; j < periods; ++j)
+      for (size_t c = 0; c < nc; ++c) {
+        const size_t k0 = first + static_cast<size_t>(j) * static_cast<size_t>(P);
+        y[static_cast<size_t>(j)][c] = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first;
+      }
+    std::vector<double> change(static_cast<size_t>(periods), std::numeric_limits<double>::infinity());
+    for (int j = 1; j < periods; ++j) {
+      const auto& a = y[static_cast<size_t>(j)];
+      const auto& b = y[static_cast<size_t>(j - 1)];
+      std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0);
+      for (size_t c = 0; c < nc; ++c)
+        group_peak[static_cast<size_t>(job.unit_group[c])] =
+            std::max(group_peak[static_cast<size_t>(job.unit_group[c])], std::abs(a[c]));
+      double worst = 0.0;
+      for (size_t c = 0; c < nc; ++c) {
+        const double scale = std::max({std::abs(a[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
+                                       std::numeric_limits<double>::min()});
+        worst = std::max(worst, std::abs(a[c] - b[c]) / scale);
+      }
+      change[static_cast<size_t>(j)] = worst;
+    }
+    int steady_at = -1;
+    for (int j = 2; j < periods; ++j)
+      if (change[static_cast<size_t>(j)] <= o.tolerance && change[static_cast<size_t>(j - 1)] <= o.tolerance) {
+        steady_at = j + 1;
+        break;
+      }
+    const bool done = steady_at > 0 || periods >= o.max_periods;
+    if (done) {
+      out.info.converged = steady_at > 0;
+      out.info.periods_to_steady = steady_at;
+      out.info.periods_simulated = periods;
+      out.info.relative_change = change.back();
+      const size_t k0 = first + static_cast<size_t>(periods - o.average_periods) * static_cast<size_t>(P);
+      const int n = o.average_periods * P;
+      out.response.resize(nc);
+      out.info.distortion.resize(nc);
+      out.info.mean.resize(nc);
+      for (size_t c = 0; c < nc; ++c) {
+        const Harmonic h = first_harmonic(r.values[c].data() + k0, n, r.t_s[k0], dt, w);
+        out.response[c] = h.first / amp;
+        out.info.distortion[c] = h.distortion;
+        out.info.mean[c] = h.mean;
+      }
+      break;
+    }
+    periods = std::min(2 * periods, o.max_periods);
+  }
+  out.info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return out;
+}
+
+}  // namespace
+
+FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                           const SteppedSineOptions& opt, SteppedSineReport* report) {
+  opt.validate();
+  if (s.configuration == Configuration::gvt)
+    throw std::invalid_argument("stepped sine: the gvt configuration has no shaker input under the tyres; use locked or unlocked");
+  if (!(s.amplitude_m > 0.0) || !std::isfinite(s.amplitude_m))
+    throw std::invalid_argument("stepped sine: the shaker amplitude must be a positive length in m");
+  for (double f : s.freq_hz)
+    if (!(f > 0.0) || !std::isfinite(f))
+      throw std::invalid_argument("stepped sine: every frequency must be positive (got " + std::to_string(f) + " Hz)");
+
+  Job job{&aircraft, &st, &s, &opt, drive_vector(aircraft, s), channels_or_default(aircraft, s), {}, 0};
+  // The FRF's own channel names and units (per metre of shaker), as every other method.
+  const LinearSystem sys = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
+  const OutputMap map = build_output_map(aircraft, sys, job.channels);
+  job.channels = map.names;
+  std::map<std::string, int> units;
+  for (const auto& u : map.units) {
+    const auto it = units.emplace(u, static_cast<int>(units.size())).first;
+    job.unit_group.push_back(it->second);
+  }
+  job.groups = static_cast<int>(units.size());
+
+  const size_t nf = s.freq_hz.size();
+  std::vector<Outcome> outcomes(nf);
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto worker = [&] {
+    for (size_t k = next++; k < nf; k = next++) {
+      try {
+        outcomes[k] = run_frequency(job, s.freq_hz[k]);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = nf;  // stop handing out work
+      }
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const size_t n_threads = std::min<size_t>(nf, opt.threads > 0 ? static_cast<size_t>(opt.threads) : hw);
+  if (n_threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+
+  FrfResult result;
+  result.settings = s;
+  result.settings.channels = map.names;
+  result.settings.method = "stepped-sine";
+  result.channel_units = map.units;
+  result.response.assign(map.names.size(), std::vector<cd>(nf));
+  SteppedSineReport rep;
+  for (size_t k = 0; k < nf; ++k) {
+    for (size_t c = 0; c < map.names.size(); ++c) result.response[c][k] = outcomes[k].response[c];
+    const auto& info = outcomes[k].info;
+    if (!info.converged) ++rep.unconverged_frequencies;
+    rep.max_periods_used = std::max(rep.max_periods_used, info.periods_simulated);
+    for (double d : info.distortion) rep.worst_distortion = std::max(rep.worst_distortion, d);
+    rep.frequencies.push_back(info);
+  }
+  if (report) *report = std::move(rep);
+  return result;
+}
+
+}  // namespace taxi::solvers

@@ -1,0 +1,87 @@
+#pragma once
+// Stepped-sine frequency response of the aircraft on its nonlinear gears, measured in time as a
+// shaker test would: at every frequency f the driven shakers play
+//   ξ_g(t) = A w(t) |ξ̂_g| cos(ωt + arg ξ̂_g),   ω = 2πf,  ξ̂ = drive_vector(settings),
+//   w(t) = ½ (1 − cos(π t / T_r)) for t < T_r, 1 after (a raised-cosine ramp-in over
+//   ramp_periods, so the start excites the free modes far less than a sudden sine),
+// the nonlinear equations (solvers::simulate) are integrated until the response is periodic,
+// and the first harmonic of every channel over whole periods is
+//   Y_c = (2/N) Σ_k y_c(t_k) e^{−iωt_k},   t_k = k / (f P), N = P × (number of periods),
+// (the rectangle rule on equally spaced samples of a periodic signal: exact for every harmonic
+// below P/2, and harmonics n ≡ ±1 mod P alias onto the first). H_c = Y_c / A is the true
+// amplitude-dependent unlocked (or locked) FRF, per metre of shaker amplitude, as the
+// harmonic-balance FRF approximates it with describing functions: same FrfResult layout.
+//
+// Steady state: Y_c^(j), the first harmonic over period j after the ramp, is computed for every
+// period; the response is steady at period j when, for two successive periods,
+//   max_c |Y_c^(j) − Y_c^(j−1)| / scale_c ≤ tolerance,
+//   scale_c = max(|Y_c^(j)|, 1e-3 · max over the channels of c's unit of |Y^(j)|)
+// (the floor keeps a channel that hardly responds from never converging on round-off). A
+// transient decaying at rate σ leaves an error ≈ change / (1 − e^{−σT}) in Y, so the tolerance
+// is not the error bound for a lightly damped mode (see the tests).
+// simulate() starts from the static state and has no initial-state option, so there is no warm
+// start: a frequency that is not steady after the simulated periods is simulated again from rest
+// for twice as many (up to max_periods), at most twice the cost of knowing the length up front.
+// Frequencies are independent and run on `threads` threads (one integrator each).
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "solvers/frf_result.hpp"
+#include "solvers/static_equilibrium.hpp"
+
+namespace taxi::solvers {
+
+struct SteppedSineOptions {
+  int samples_per_period = 64;  // P, output samples per period (≥ 8)
+  int ramp_periods = 3;         // T_r = ramp_periods / f (≥ 0)
+  int min_periods = 12;         // periods simulated after the ramp at the first attempt
+  int max_periods = 200;        // cap on periods after the ramp
+  int average_periods = 4;      // the harmonic is taken over the last average_periods periods
+  double tolerance = 1e-4;      // steady-state test above
+  int threads = 0;              // 0: std::thread::hardware_concurrency()
+  double relative_tolerance = 1e-8;   // integrator (TimeSettings)
+  double absolute_tolerance = 1e-10;
+  std::string friction = "karnopp";   // TimeSettings::friction
+  void validate() const;  // throws std::invalid_argument naming the option
+};
+
+// First harmonic of samples y_k = y(t0 + k dt), k = 0..n−1, n a whole number of periods of ω:
+// Y = (2/n) Σ y_k e^{−iω t_k}, mean = (1/n) Σ y_k, and the distortion
+//   D = rms(y − mean − Re(Y e^{iωt})) / (|Y| / √2),
+// the RMS of everything outside the mean and the first harmonic relative to the RMS of the
+// first harmonic (0 for a pure sine; the square root of the energy fraction outside it).
+struct Harmonic {
+  std::complex<double> first{0.0, 0.0};
+  double mean = 0.0;
+  double distortion = 0.0;  // +inf when Y = 0 and the signal is not constant
+};
+Harmonic first_harmonic(const double* y, int n, double t0_s, double dt_s, double omega_rad_per_s);
+
+struct SteppedSineFrequency {
+  double freq_hz = 0.0;
+  bool converged = false;
+  int periods_to_steady = -1;   // periods after the ramp until the test first held (−1: never)
+  int periods_simulated = 0;    // after the ramp, last attempt
+  int attempts = 0;             // simulations run (1 unless the first was too short)
+  double relative_change = 0.0; // the steady-state measure at the last period
+  std::vector<double> distortion;  // per channel, over the averaging window
+  std::vector<double> mean;        // per channel, mean offset from the static state (channel unit)
+  long steps = 0;                  // integrator steps, all attempts
+  double seconds = 0.0;            // wall time, all attempts
+};
+
+struct SteppedSineReport {
+  std::vector<SteppedSineFrequency> frequencies;  // in settings.freq_hz order
+  int unconverged_frequencies = 0;
+  double worst_distortion = 0.0;  // over frequencies and channels
+  int max_periods_used = 0;
+};
+
+// settings.amplitude_m is the shaker amplitude A; the result is per metre of it, method
+// "stepped-sine". Throws std::invalid_argument for the gvt configuration (no shaker input), a
+// non-positive amplitude or frequency, bad options.
+FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
+                           const SteppedSineOptions& options = {}, SteppedSineReport* report = nullptr);
+
+}  // namespace taxi::solvers

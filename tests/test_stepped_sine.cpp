@@ -1,0 +1,216 @@
+// Stepped-sine FRF (solvers/stepped_sine.hpp): the harmonic extraction against closed forms, the
+// linear limit against frf_direct, the nonlinear YF-16 against harmonic balance where the
+// response is nearly harmonic, and `taxi frf --method stepped-sine`.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "solvers/aircraft.hpp"
+#include "solvers/frf.hpp"
+#include "solvers/harmonic_balance.hpp"
+#include "solvers/linear_system.hpp"
+#include "solvers/results_file.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "solvers/stepped_sine.hpp"
+#include "test_support.hpp"
+
+using namespace taxi;
+using cd = std::complex<double>;
+constexpr double kPi = std::numbers::pi;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+TEST(SteppedSine, FirstHarmonicAndDistortionOfASampledSignal) {
+  // y = m + a cos(ωt + φ) + b cos(3ωt + ψ) over 3 whole periods, 32 samples each, starting at an
+  // arbitrary t0: Y = a e^{iφ}, mean m, distortion = (b/√2)/(a/√2) = b/a, all exact (the
+  // rectangle rule integrates every harmonic below P/2 exactly); 1e-12 is round-off.
+  const double w = 2 * kPi * 1.7, a = 0.3, phi = 0.8, b = 0.045, psi = -1.1, m = 2.5;
+  const int n = 3 * 32;
+  const double dt = 1.0 / (1.7 * 32), t0 = 4.321;
+  std::vector<double> y(n);
+  for (int k = 0; k < n; ++k) {
+    const double t = t0 + k * dt;
+    y[static_cast<size_t>(k)] = m + a * std::cos(w * t + phi) + b * std::cos(3 * w * t + psi);
+  }
+  const auto h = solvers::first_harmonic(y.data(), n, t0, dt, w);
+  EXPECT_NEAR(std::abs(h.first - std::polar(a, phi)), 0.0, 1e-12);
+  EXPECT_NEAR(h.mean, m, 1e-12);
+  EXPECT_NEAR(h.distortion, b / a, 1e-12);
+}
+
+TEST(SteppedSine, LinearGearEqualsTheDirectFrf) {
+  // Quarter car with a linear strut and tyre (oscillator_2dof), 1 mm shaker: the steady response
+  // of a linear system to a cosine is exactly Re(A H e^{iωt}), so the stepped sine must equal
+  // frf_direct. Error budget, per channel relative to its peak over the grid:
+  //  - integrator: CVODE relative tolerance 1e-10 (global error ~1e-8);
+  //  - transient: the least damped mode (body, ζ ≈ 0.26 at 1.2 Hz, σ ≈ 2 /s) leaves an error
+  //    ≈ change / (1 − e^{−σT}) ≤ 1e-6 / (1 − e^{−2/12}) ≈ 7e-6 at the highest frequency;
+  //  - sampling: exact for the pure sine (no other harmonic at steady state).
+  // So 1e-3 (issue 4's figure) holds with a wide margin; the measured error is printed.
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 1e-3;
+  s.freq_hz = {0.5, 1.0, 1.25, 2.0, 4.0, 8.0, 10.5, 14.0};
+  s.channels = {"wheel.acc_z", "wheel.axle_acc_z", "wheel.strut_stroke", "wheel.strut_force", "wheel.tyre_force"};
+  solvers::SteppedSineOptions opt;
+  opt.tolerance = 1e-6;
+  opt.relative_tolerance = 1e-10;
+  opt.absolute_tolerance = 1e-13;
+  solvers::SteppedSineReport rep;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto ss = solvers::frf_stepped_sine(a, st, s, opt, &rep);
+  const double seconds = seconds_since(t0);
+  const auto ref = solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  EXPECT_EQ(ss.settings.method, "stepped-sine");
+  EXPECT_EQ(ss.settings.channels, ref.settings.channels);
+  EXPECT_EQ(ss.channel_units, ref.channel_units);
+  EXPECT_EQ(rep.unconverged_frequencies, 0);
+  ASSERT_EQ(rep.frequencies.size(), s.freq_hz.size());
+  double worst = 0.0;
+  for (size_t c = 0; c < s.channels.size(); ++c) {
+    const double e = testing_support::relative_error(ss.response[c], ref.response[c]);
+    worst = std::max(worst, e);
+    EXPECT_LT(e, 1e-3) << s.channels[c];
+  }
+  // A linear response is a pure sine: the distortion is the integration error only.
+  EXPECT_LT(rep.worst_distortion, 1e-4);
+  std::printf("linear limit: worst relative error %.2e, worst distortion %.2e, periods <= %d, %.1f s\n", worst,
+              rep.worst_distortion, rep.max_periods_used, seconds);
+}
+
+TEST(SteppedSine, ComputeFrfDispatchesAndBadInputIsRejected) {
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_1dof"));
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::locked;
+  s.amplitude_m = 1e-3;
+  s.freq_hz = {0.8};
+  s.method = "stepped-sine";
+  const auto r = solvers::compute_frf(a, s);
+  EXPECT_EQ(r.settings.method, "stepped-sine");
+  ASSERT_FALSE(r.response.empty());
+  ASSERT_EQ(r.response[0].size(), 1u);
+
+  const auto st = solvers::solve_static_equilibrium(a);
+  const auto message = [&](const solvers::FrfSettings& bad, const solvers::SteppedSineOptions& o) {
+    try {
+      (void)solvers::frf_stepped_sine(a, st, bad, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  solvers::FrfSettings gvt = s;
+  gvt.configuration = solvers::Configuration::gvt;
+  EXPECT_NE(message(gvt, {}).find("gvt"), std::string::npos);
+  solvers::FrfSettings zero = s;
+  zero.freq_hz = {0.0};
+  EXPECT_NE(message(zero, {}).find("frequency"), std::string::npos);
+  solvers::FrfSettings no_amp = s;
+  no_amp.amplitude_m = -1.0;
+  EXPECT_NE(message(no_amp, {}).find("amplitude"), std::string::npos);
+  solvers::SteppedSineOptions few;
+  few.samples_per_period = 4;
+  EXPECT_NE(message(s, few).find("samples_per_period"), std::string::npos);
+  solvers::SteppedSineOptions cap;
+  cap.max_periods = 5;
+  EXPECT_NE(message(s, cap).find("max_periods"), std::string::npos);
+}
+
+TEST(SteppedSine, CommandLineWritesTheUsualResultFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "taxi_test_stepped_sine";
+  std::filesystem::create_directories(dir);
+  const auto out = dir / "osc2_stepped.h5";
+  std::filesystem::remove(out);
+  const auto run = testing_support::run_taxi("frf " + std::string(TAXI_CASES_DIR) +
+                                             "/oscillator_2dof --method stepped-sine --fmin 1 --fmax 3 --df 1 "
+                                             "--amplitude 0.001 -o " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("stepped sine"), std::string::npos) << run.output;
+  const auto r = solvers::read_frf_result(out);
+  EXPECT_EQ(r.settings.method, "stepped-sine");
+  ASSERT_EQ(r.settings.freq_hz.size(), 3u);
+  // The file holds the stepped-sine FRF: compare with the direct one at 2 Hz (linear case).
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s = r.settings;
+  s.method = "direct";
+  const auto ref = solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  for (size_t c = 0; c < r.response.size(); ++c)
+    EXPECT_LT(testing_support::relative_error(r.response[c], ref.response[c]), 1e-2) << r.settings.channels[c];
+  const auto bad = testing_support::run_taxi("frf " + std::string(TAXI_CASES_DIR) +
+                                             "/oscillator_2dof --method stepped-sine --max-periods 3 -o " +
+                                             (dir / "bad.h5").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("max_periods"), std::string::npos) << bad.output;
+}
+
+TEST(SteppedSine, Yf16AgreesWithHarmonicBalanceWhereNearlyHarmonic) {
+  // YF-16 on its nonlinear gears (gas springs, asymmetric orifices, Coulomb strut friction,
+  // polynomial tyres), all three shakers in phase, at a small (5 mm) and a moderate (10 mm)
+  // amplitude. (At 2 mm the struts stick and slip: break-away 1500 N above sliding 1000 N, which
+  // the Coulomb describing function does not hold, and the strokes differ by ~16 % at 2 Hz even
+  // where they look harmonic (D ≈ 0.06); that regime is the stepped sine's to answer.) Harmonic balance keeps only the first harmonic and holds the mean at the static
+  // state; the stepped sine keeps everything. A channel is compared at a frequency only where it
+  // is nearly harmonic in time: distortion D (RMS outside the first harmonic / RMS of it) ≤ 0.10,
+  // and steady. Tolerance 0.15 of the channel's peak over the grid: even for a harmonic stroke the
+  // orifice force ∝ ṡ|ṡ| carries a third harmonic 1/5 of its first and Coulomb friction a square
+  // wave (third harmonic 1/3), which harmonic balance drops and which feed back into the first
+  // harmonic, and the orifice asymmetry jacks the mean stroke by millimetres (printed), moving
+  // the gas springs' tangent stiffness, which harmonic balance ignores. At least a quarter of the
+  // (channel, frequency) pairs must qualify at each amplitude, else the comparison proves nothing.
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.freq_hz = {2.0, 3.0, 4.0, 5.0, 6.0, 8.0};
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.strut_stroke",
+                "nose_gear.tyre_force", "left_main.tyre_force"};
+  solvers::SteppedSineOptions opt;
+  opt.tolerance = 1e-3;
+  opt.max_periods = 120;
+  for (double amp : {0.005, 0.01}) {
+    s.amplitude_m = amp;
+    solvers::SteppedSineReport rep;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto ss = solvers::frf_stepped_sine(a, st, s, opt, &rep);
+    const double seconds = seconds_since(t0);
+    const auto hb = solvers::frf_harmonic_balance(a, st, s);
+    std::vector<double> peak(s.channels.size(), 0.0);
+    for (size_t c = 0; c < s.channels.size(); ++c)
+      for (const cd& h : hb.response[c]) peak[c] = std::max(peak[c], std::abs(h));
+    int compared = 0, pairs = 0;
+    double worst = 0.0, worst_d = 0.0;
+    for (size_t k = 0; k < s.freq_hz.size(); ++k) {
+      const auto& info = rep.frequencies[k];
+      std::printf("  A = %.3f m, %4.1f Hz: periods %3d%s, left_main stroke mean %+.2e m; D / diff:", amp,
+                  s.freq_hz[k], info.periods_to_steady, info.converged ? "" : " (not steady)", info.mean[3]);
+      for (size_t c = 0; c < s.channels.size(); ++c) {
+        ++pairs;
+        const double d = info.distortion[c], diff = std::abs(ss.response[c][k] - hb.response[c][k]) / peak[c];
+        std::printf(" %.3f/%.3f", d, diff);
+        if (d > 0.10 || !info.converged) continue;
+        ++compared;
+        worst = std::max(worst, diff);
+        worst_d = std::max(worst_d, d);
+        EXPECT_LT(diff, 0.15) << s.channels[c] << " at " << s.freq_hz[k] << " Hz, A = " << amp;
+      }
+      std::printf("\n");
+    }
+    std::printf("YF-16 A = %.3f m: %d of %d (channel, frequency) pairs nearly harmonic (D <= %.3f), worst "
+                "|SS - HB| / peak there %.3f; stepped sine %.1f s\n",
+                amp, compared, pairs, worst_d, worst, seconds);
+    EXPECT_GE(4 * compared, pairs) << "amplitude " << amp;
+  }
+}
