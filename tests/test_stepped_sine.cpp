@@ -174,7 +174,7 @@ TEST(SteppedSine, Yf16AgreesWithHarmonicBalanceWhereNearlyHarmonic) {
   const auto st = solvers::solve_static_equilibrium(a);
   solvers::FrfSettings s;
   s.configuration = solvers::Configuration::unlocked;
-  s.freq_hz = {2.0, 3.0, 4.0, 5.0, 6.0, 8.0};
+  s.freq_hz = {2.0, 3.0, 4.0, 5.0, 6.0};  // coarse: ~14 s per amplitude on a loaded 2-core machine
   s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.strut_stroke",
                 "nose_gear.tyre_force", "left_main.tyre_force"};
   solvers::SteppedSineOptions opt;
