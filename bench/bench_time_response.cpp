@@ -7,9 +7,12 @@
 // Two modes:
 //   bench_time_response [Google Benchmark flags]
 //       BM_TimeResponse/<k>: simulate() at rtol = 10^-k, atol = 10^-(k+3); counters: steps,
-//       rhs evaluations, Jacobian evaluations, root events, and "x_real_time" (simulated over
-//       wall time). The static equilibrium is solved once, outside the timed loop.
-//   bench_time_response --dump <file.csv> [--rtol r] [--atol a] [--repeat n]
+//       rhs evaluations, Jacobian evaluations, root events, and "x_real_time" (simulated time
+//       over CPU time). BM_TimeResponseDQ: CVODE's difference-quotient Jacobian instead of the
+//       analytic one; BM_TimeResponseKarnopp: the case's Karnopp stick-slip friction (different
+//       equations, not compared with the peer). The static equilibrium is solved once, outside
+//       the timed loop.
+//   bench_time_response --dump <file.csv> [--rtol r] [--atol a] [--repeat n] [--friction f] [--jacobian j]
 //       one configuration: runs simulate() n times (default 5), prints the best wall time and the
 //       counters as one JSON line on stdout, and writes the channels of the last run to the CSV
 //       (columns t_s then the channels of channels() below, minus static; written atomically).
@@ -62,7 +65,8 @@ struct Scenario {
   solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
   solvers::RunwayGround ground{aircraft, runway::repair_mat(kMatStart_m, kRamp_m, kFlat_m, kHeight_m),
                                runway::Motion::constant_speed(0.0, kSpeed_m_per_s, kDuration_s)};
-  [[nodiscard]] solvers::TimeSettings settings(double rtol, double atol) const {
+  [[nodiscard]] solvers::TimeSettings settings(double rtol, double atol, const std::string& friction = "smoothed",
+                                              const std::string& jacobian = "analytic") const {
     solvers::TimeSettings s;
     s.configuration = solvers::Configuration::unlocked;
     s.t_end_s = kDuration_s;
@@ -70,7 +74,8 @@ struct Scenario {
     s.relative_tolerance = rtol;
     s.absolute_tolerance = atol;
     s.channels = channels();
-    s.friction = "smoothed";
+    s.friction = friction;
+    s.jacobian = jacobian;
     return s;
   }
 };
@@ -80,11 +85,11 @@ Scenario& scenario() {
   return s;
 }
 
-void BM_TimeResponse(benchmark::State& state) {
+void run_benchmark(benchmark::State& state, const std::string& friction, const std::string& jacobian) {
   auto& sc = scenario();
   const int k = static_cast<int>(state.range(0));
   const double rtol = std::pow(10.0, -k), atol = std::pow(10.0, -(k + 3));
-  const solvers::TimeSettings settings = sc.settings(rtol, atol);
+  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian);
   solvers::TimeResult last;
   for (auto _ : state) {
     last = solvers::simulate(sc.aircraft, sc.st, sc.ground, settings);
@@ -95,15 +100,24 @@ void BM_TimeResponse(benchmark::State& state) {
   state.counters["jac_evals"] = static_cast<double>(last.jacobian_evaluations);
   state.counters["roots"] = static_cast<double>(last.root_events);
   state.counters["samples"] = static_cast<double>(last.t_s.size());
-  // Simulated seconds per wall second.
+  state.counters["stick_slip_events"] = static_cast<double>(last.stick_events + last.slip_events);
+  // Simulated seconds per second of CPU time (Google Benchmark's rates use CPU time).
   state.counters["x_real_time"] =
       benchmark::Counter(kDuration_s, benchmark::Counter::kIsIterationInvariantRate);
 }
+
+// The equations the SciPy peer solves: smoothed friction, analytic Jacobian.
+void BM_TimeResponse(benchmark::State& state) { run_benchmark(state, "smoothed", "analytic"); }
+// The same with CVODE's difference-quotient Jacobian (what the analytic one saves).
+void BM_TimeResponseDQ(benchmark::State& state) { run_benchmark(state, "smoothed", "difference_quotient"); }
+// The case's own friction: Karnopp stick-slip events (other equations; not compared with the peer).
+void BM_TimeResponseKarnopp(benchmark::State& state) { run_benchmark(state, "karnopp", "analytic"); }
 
 int dump(int argc, char** argv) {
   std::string path;
   double rtol = 1e-8, atol = 1e-11;
   int repeat = 5;
+  std::string friction = "smoothed", jacobian = "analytic";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -118,14 +132,20 @@ int dump(int argc, char** argv) {
       atol = std::stod(value());
     } else if (a == "--repeat") {
       repeat = std::stoi(value());
+    } else if (a == "--friction") {
+      friction = value();
+    } else if (a == "--jacobian") {
+      jacobian = value();
     } else {
-      throw std::invalid_argument("unknown option '" + a + "' (dump mode: --dump FILE [--rtol R] [--atol A] [--repeat N])");
+      throw std::invalid_argument("unknown option '" + a +
+                                  "' (dump mode: --dump FILE [--rtol R] [--atol A] [--repeat N] [--friction smoothed|karnopp] "
+                                  "[--jacobian analytic|difference_quotient])");
     }
   }
   if (!(rtol > 0.0) || !(atol > 0.0) || repeat < 1)
     throw std::invalid_argument("--rtol and --atol must be positive and --repeat at least 1");
   auto& sc = scenario();
-  const solvers::TimeSettings settings = sc.settings(rtol, atol);
+  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian);
   solvers::TimeResult res;
   // Best of the repeats, wall clock and process CPU time (the machine is shared: CPU time is
   // the steadier figure when other jobs run).
@@ -156,7 +176,7 @@ int dump(int argc, char** argv) {
   std::cout << std::setprecision(9) << "{\"rtol\": " << rtol << ", \"atol\": " << atol << ", \"wall_s\": " << best_s << ", \"cpu_s\": " << best_cpu_s
             << ", \"repeat\": " << repeat << ", \"steps\": " << res.steps << ", \"rhs_evals\": " << res.rhs_evaluations
             << ", \"jac_evals\": " << res.jacobian_evaluations << ", \"roots\": " << res.root_events
-            << ", \"reinits\": " << res.reinitializations << ", \"samples\": " << res.t_s.size()
+            << ", \"reinits\": " << res.reinitializations << ", \"stick_slip_events\": " << res.stick_events + res.slip_events << ", \"samples\": " << res.t_s.size()
             << ", \"static_q\": [";
   for (Eigen::Index i = 0; i < sc.st.q.size(); ++i) std::cout << (i ? ", " : "") << std::setprecision(17) << sc.st.q(i);
   std::cout << "], \"static_u\": [";
@@ -169,6 +189,8 @@ int dump(int argc, char** argv) {
 }  // namespace
 
 BENCHMARK(BM_TimeResponse)->Arg(4)->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeResponseDQ)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeResponseKarnopp)->Arg(6)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)

@@ -12,8 +12,9 @@ peer (yf16_taxi_scipy.py) on the YF-16 repair-mat taxi run, at equal accuracy.
 
 Usage: bench/peers/compare.py --cpp <build>/bench/bench_time_response [--work DIR] [--quick]
 Prints markdown tables and writes DIR/compare.json. Every run is a fresh process; times are the
-best of the repeats, wall clock and process CPU time (CPU time is the steadier figure on a
-shared machine).
+best of the repeats, process CPU time and wall clock. The fastest run at each level and the
+ratios are taken on CPU time: on a shared machine the wall clock also counts the other jobs (and
+the SciPy runs, cached with --reuse-peer, may have met a different load than the C++ runs).
 """
 import argparse
 import json
@@ -28,6 +29,7 @@ PEER = os.path.join(HERE, "yf16_taxi_scipy.py")
 SIM_S = 10.0
 
 CPP_RTOLS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+CPP_DQ_RTOLS = [1e-4, 1e-6, 1e-8]  # CVODE's difference-quotient Jacobian, for what the analytic one saves
 PEER_RUNS = {  # explicit methods are stability-bound (stiff smoothed friction): a few tolerances
     "RK45": [1e-3, 1e-5, 1e-7],
     "DOP853": [1e-3, 1e-5, 1e-7, 1e-9],
@@ -46,17 +48,18 @@ def env1():
     return e
 
 
-def run_cpp(exe, work, rtol, atol, repeat):
-    out = os.path.join(work, f"cpp_{rtol:.0e}.csv")
-    p = subprocess.run([exe, "--dump", out, "--rtol", repr(rtol), "--atol", repr(atol), "--repeat", str(repeat)],
-                       capture_output=True, text=True, env=env1())
+def run_cpp(exe, work, rtol, atol, repeat, jacobian="analytic"):
+    out = os.path.join(work, f"cpp_{jacobian}_{rtol:.0e}.csv")
+    p = subprocess.run([exe, "--dump", out, "--rtol", repr(rtol), "--atol", repr(atol), "--repeat", str(repeat),
+                        "--jacobian", jacobian], capture_output=True, text=True, env=env1())
     if p.returncode != 0:
         raise RuntimeError(f"{exe} failed: {p.stderr}")
     info = json.loads(p.stdout.strip().splitlines()[-1])
     with open(out) as f:
         names = f.readline().strip().split(",")[1:]
     data = np.loadtxt(out, delimiter=",", skiprows=1)
-    info.update(side="C++ CVODE BDF", method="CVODE", t=data[:, 0], values=data[:, 1:].T, channels=names)
+    label = "C++ CVODE BDF" + ("" if jacobian == "analytic" else " (DQ Jacobian)")
+    info.update(side="C++", label=label, method="CVODE", t=data[:, 0], values=data[:, 1:].T, channels=names)
     return info
 
 
@@ -138,6 +141,9 @@ def main():
     for rtol in CPP_RTOLS:
         print(f"C++ rtol {rtol:g}", file=sys.stderr)
         runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat))
+    for rtol in CPP_DQ_RTOLS:
+        print(f"C++ DQ Jacobian rtol {rtol:g}", file=sys.stderr)
+        runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat, "difference_quotient"))
     for method, rtols in peer_plan.items():
         for rtol in rtols:
             print(f"SciPy {method} rtol {rtol:g}", file=sys.stderr)
@@ -151,11 +157,11 @@ def main():
     print("|---|---|---|")
     for c, pk, e in zip(ref["channels"], peaks, per_val):
         print(f"| {c} | {pk:.4g} | {e:.2e} |")
-    print(f"\nC++ reference: {ref['steps']} steps, {ref['rhs_evals']} rhs evaluations, {fmt_t(ref['wall_s'])}; "
-          f"SciPy Radau 1e-10: {fmt_t(peer_ref['wall_s'])}, nfev {peer_ref['nfev']}.")
+    print(f"\nC++ reference: {ref['steps']} steps, {ref['rhs_evals']} rhs evaluations, CPU {fmt_t(ref['cpu_s'])}; "
+          f"SciPy Radau 1e-10: CPU {fmt_t(peer_ref['cpu_s'])}, nfev {peer_ref['nfev']}.")
 
     print("\n### Error against the reference vs time (10 s simulated, 1 kHz output)\n")
-    print("| solver | rtol | error (max over channels, / peak) | worst channel | wall | CPU | rhs evals | x real time (wall) |")
+    print("| solver | rtol | error (max over channels, / peak) | worst channel | CPU | wall | rhs calls | x real time (CPU) |")
     print("|---|---|---|---|---|---|---|---|")
     for r in runs:
         if r.get("gave_up"):
@@ -163,27 +169,28 @@ def main():
             print(f"| SciPy {r['method']} | {r['rtol']:g} | {why} | | | | | |")
             continue
         nfev = r.get("rhs_evals", r.get("nfev"))
-        name = "C++ CVODE BDF" if r["side"].startswith("C++") else f"SciPy {r['method']}"
-        print(f"| {name} | {r['rtol']:g} | {r['error']:.2e} | {r['worst']} | {fmt_t(r['wall_s'])} | "
-              f"{fmt_t(r['cpu_s'])} | {nfev} | {SIM_S / r['wall_s']:.0f} |")
+        name = r["label"] if r["side"] == "C++" else f"SciPy {r['method']}"
+        print(f"| {name} | {r['rtol']:g} | {r['error']:.2e} | {r['worst']} | {fmt_t(r['cpu_s'])} | {fmt_t(r['wall_s'])} | "
+              f"{nfev} | {SIM_S / r['cpu_s']:.3g} |")
 
     print("\n### Equal accuracy: fastest run of each side reaching the level\n")
-    print("| error <= | C++ (rtol, wall, CPU) | best SciPy (method, rtol, wall, CPU) | ratio wall | ratio CPU | C++ x real time |")
+    print("| error <= | C++ (rtol, CPU, wall) | best SciPy (method, rtol, CPU, wall) | ratio CPU | ratio wall | C++ x real time (CPU) |")
     print("|---|---|---|---|---|---|")
     summary = []
     for lev in LEVELS:
         ok = [r for r in runs if not r.get("gave_up") and r["error"] <= lev]
-        c = min((r for r in ok if r["side"].startswith("C++")), key=lambda r: r["wall_s"], default=None)
-        s = min((r for r in ok if r["side"] == "SciPy"), key=lambda r: r["wall_s"], default=None)
+        # fastest by CPU time: on a shared machine the wall clock counts the other jobs too
+        c = min((r for r in ok if r["side"] == "C++"), key=lambda r: r["cpu_s"], default=None)
+        s = min((r for r in ok if r["side"] == "SciPy"), key=lambda r: r["cpu_s"], default=None)
         if c is None or s is None:
             print(f"| {lev:g} | {'-' if c is None else c['rtol']} | {'-' if s is None else s['method']} | | | |")
             continue
         rw, rc = s["wall_s"] / c["wall_s"], s["cpu_s"] / c["cpu_s"]
-        summary.append(dict(level=lev, cpp_rtol=c["rtol"], cpp_wall_s=c["wall_s"], cpp_cpu_s=c["cpu_s"],
+        summary.append(dict(level=lev, cpp=c["label"], cpp_rtol=c["rtol"], cpp_wall_s=c["wall_s"], cpp_cpu_s=c["cpu_s"],
                             scipy_method=s["method"], scipy_rtol=s["rtol"], scipy_wall_s=s["wall_s"],
                             scipy_cpu_s=s["cpu_s"], ratio_wall=rw, ratio_cpu=rc))
-        print(f"| {lev:g} | {c['rtol']:g}, {fmt_t(c['wall_s'])}, {fmt_t(c['cpu_s'])} | {s['method']} {s['rtol']:g}, "
-              f"{fmt_t(s['wall_s'])}, {fmt_t(s['cpu_s'])} | **{rw:.0f}x** | {rc:.0f}x | {SIM_S / c['wall_s']:.0f} |")
+        print(f"| {lev:g} | {c['label'][4:]} {c['rtol']:g}, {fmt_t(c['cpu_s'])}, {fmt_t(c['wall_s'])} | {s['method']} {s['rtol']:g}, "
+              f"{fmt_t(s['cpu_s'])}, {fmt_t(s['wall_s'])} | **{rc:.0f}x** | {rw:.0f}x | {SIM_S / c['cpu_s']:.0f} |")
 
     def strip(r):
         return {k: v for k, v in r.items() if k not in ("t", "values")}
