@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 #include "solvers/frf.hpp"
 #include "solvers/linear_system.hpp"
@@ -165,6 +167,64 @@ FrfComparison compare_frf(const Aircraft& aircraft, const FrfSettings& settings,
   const StaticState st = solve_static_equilibrium(aircraft);
   out.modes = compare_modes(coupled_modes(aircraft, st, Configuration::locked, top),
                             coupled_modes(aircraft, st, Configuration::unlocked, top), match);
+  return out;
+}
+
+std::vector<PeakRow> time_peaks(const TimeResult& locked, const TimeResult& unlocked) {
+  if (locked.channels != unlocked.channels) throw std::invalid_argument("time_peaks: the two runs have different channels");
+  if (locked.t_s != unlocked.t_s) throw std::invalid_argument("time_peaks: the two runs have different output times");
+  std::vector<PeakRow> out;
+  for (size_t c = 0; c < locked.channels.size(); ++c) {
+    PeakRow row;
+    row.channel = locked.channels[c];
+    row.unit = locked.units[c];
+    for (size_t k = 0; k < locked.t_s.size(); ++k) {
+      const double a = std::abs(locked.values[c][k]), b = std::abs(unlocked.values[c][k]);
+      if (a > row.locked_peak) row.locked_peak = a, row.locked_at = locked.t_s[k];
+      if (b > row.unlocked_peak) row.unlocked_peak = b, row.unlocked_at = unlocked.t_s[k];
+    }
+    if (row.locked_peak > 0.0) row.ratio = row.unlocked_peak / row.locked_peak;
+    out.push_back(row);
+  }
+  return out;
+}
+
+TimeComparison compare_time(const Aircraft& aircraft, const GroundInput& ground, const TimeSettings& settings,
+                            double fmax_hz, const ModeMatchSettings& match) {
+  TimeComparison out;
+  out.settings = settings;
+  if (out.settings.channels.empty()) out.settings.channels = default_channels(aircraft);
+  out.settings.configuration = Configuration::unlocked;
+  const StaticState st = solve_static_equilibrium(aircraft);
+  TimeSettings locked_settings = out.settings;
+  locked_settings.configuration = Configuration::locked;
+  // The progress callback is the caller's and not thread-safe: only the unlocked run reports.
+  locked_settings.progress = nullptr;
+  std::exception_ptr locked_error;
+  std::thread locked_run([&] {
+    try {
+      out.locked = simulate(aircraft, st, ground, locked_settings);
+    } catch (...) {
+      locked_error = std::current_exception();
+    }
+  });
+  std::exception_ptr unlocked_error;
+  try {
+    out.unlocked = simulate(aircraft, st, ground, out.settings);
+  } catch (...) {
+    unlocked_error = std::current_exception();
+  }
+  locked_run.join();
+  if (locked_error) std::rethrow_exception(locked_error);
+  if (unlocked_error) std::rethrow_exception(unlocked_error);
+  out.peaks = time_peaks(out.locked, out.unlocked);
+  for (size_t c = 0; c < out.locked.values.size(); ++c) {
+    std::vector<double> d(out.locked.values[c].size());
+    for (size_t k = 0; k < d.size(); ++k) d[k] = out.unlocked.values[c][k] - out.locked.values[c][k];
+    out.difference.push_back(std::move(d));
+  }
+  out.modes = compare_modes(coupled_modes(aircraft, st, Configuration::locked, fmax_hz),
+                            coupled_modes(aircraft, st, Configuration::unlocked, fmax_hz), match);
   return out;
 }
 

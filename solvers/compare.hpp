@@ -12,6 +12,7 @@
 #include "solvers/aircraft.hpp"
 #include "solvers/frf_result.hpp"
 #include "solvers/static_equilibrium.hpp"
+#include "solvers/time_response.hpp"
 
 namespace taxi::solvers {
 
@@ -87,5 +88,24 @@ FrfComparison compare_frf(const Aircraft& aircraft, const FrfSettings& settings,
 // Peaks of two FRFs over the same grid and channels; throws std::invalid_argument naming the
 // mismatch otherwise.
 std::vector<PeakRow> frf_peaks(const FrfResult& locked, const FrfResult& unlocked);
+
+// The same ground input (a taxi run over a profile, or shakers) in time, locked and unlocked.
+struct TimeComparison {
+  TimeSettings settings;               // as run (configuration: unlocked; locked differs only there)
+  TimeResult locked, unlocked;         // same output times and channels
+  std::vector<std::vector<double>> difference;  // unlocked − locked, [channel][sample]
+  std::vector<PeakRow> peaks;          // largest |value| and its time (s)
+  ModalComparison modes;
+};
+
+// simulate() in both configurations (the two runs on two threads: the aircraft, static state and
+// ground are shared read-only, each run has its own integrator). Channels: the settings', else
+// default_channels(). Modes up to fmax_hz.
+TimeComparison compare_time(const Aircraft& aircraft, const GroundInput& ground, const TimeSettings& settings,
+                            double fmax_hz, const ModeMatchSettings& match = {});
+
+// Peaks of two time histories on the same output times and channels; throws
+// std::invalid_argument naming the mismatch otherwise.
+std::vector<PeakRow> time_peaks(const TimeResult& locked, const TimeResult& unlocked);
 
 }  // namespace taxi::solvers

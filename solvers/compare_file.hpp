@@ -17,6 +17,14 @@ void write_frf_comparison(const std::filesystem::path& path, const FrfComparison
 // std::runtime_error naming the file and the field on anything malformed.
 FrfComparison read_frf_comparison(const std::filesystem::path& path);
 
+// Kind "compare" with domain "time": /t_s, /locked|unlocked|difference/channels/<ch> float64 [N],
+// peaks at times (s). input_description and the settings go to /settings. Atomic like the above.
+void write_time_comparison(const std::filesystem::path& path, const TimeComparison& cmp,
+                           const std::string& input_description, const RunMetadata& metadata);
+// Reads it back: times, channels, units, values, difference, peaks, modes (no shapes, no gear
+// states or energy).
+TimeComparison read_time_comparison(const std::filesystem::path& path);
+
 // True for a readable `taxi-result` file of kind "compare" (false for anything else, never throws):
 // lets `taxi plot` pick the comparison plot.
 bool is_comparison_file(const std::filesystem::path& path) noexcept;

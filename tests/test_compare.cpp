@@ -11,7 +11,10 @@
 #include "solvers/compare.hpp"
 #include "solvers/compare_file.hpp"
 #include "solvers/frf.hpp"
+#include "solvers/ground_input.hpp"
 #include "solvers/linear_system.hpp"
+#include "solvers/time_response.hpp"
+#include "runway/profile.hpp"
 #include "test_support.hpp"
 
 using namespace taxi;
@@ -200,4 +203,81 @@ TEST(Compare, YF16CommandWritesAValidFileAndThePeaksTable) {
     }
   }
   EXPECT_GT(checked, 0);
+}
+
+TEST(Compare, TimeModeIsBothRunsTheirDifferenceAndTheDecay) {
+  // Quarter car over a (1 − cos) bump, 2 cm high and 5 m long, at 10 m/s: the bump is passed by
+  // t = 0.6 s. Locked, the tyre is undamped, so the 4.03 Hz bounce rings on undiminished; unlocked,
+  // the strut damps the body mode (ζ ≈ 0.3, e^{−ζωt} ≈ e^{−5} two seconds later).
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const solvers::RunwayGround ground(a, runway::one_minus_cosine(1.0, 5.0, 0.02), runway::Motion::constant_speed(0.0, 10.0, 4.0));
+  solvers::TimeSettings s;
+  s.t_end_s = 4.0;
+  s.output_rate_hz = 200.0;
+  s.channels = a.source().output_channels;
+  const auto c = solvers::compare_time(a, ground, s, 50.0);
+  // Each run is exactly the single-configuration simulation.
+  const auto st = solvers::solve_static_equilibrium(a);
+  s.configuration = solvers::Configuration::locked;
+  const auto lk = solvers::simulate(a, st, ground, s);
+  s.configuration = solvers::Configuration::unlocked;
+  const auto ul = solvers::simulate(a, st, ground, s);
+  ASSERT_EQ(c.locked.t_s, lk.t_s);
+  EXPECT_EQ(c.locked.values, lk.values);
+  EXPECT_EQ(c.unlocked.values, ul.values);
+  for (size_t ch = 0; ch < c.difference.size(); ++ch)
+    for (size_t k = 0; k < c.difference[ch].size(); ++k)
+      EXPECT_EQ(c.difference[ch][k], ul.values[ch][k] - lk.values[ch][k]);
+  // Peaks: the largest |value| of each run, at its time.
+  for (size_t ch = 0; ch < c.peaks.size(); ++ch) {
+    double worst = 0.0;
+    for (double v : ul.values[ch]) worst = std::max(worst, std::abs(v));
+    EXPECT_EQ(c.peaks[ch].unlocked_peak, worst);
+  }
+  // The decay: RMS of the wheel acceleration over the last second.
+  auto tail_rms = [&](const solvers::TimeResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (size_t k = 0; k < r.t_s.size(); ++k)
+      if (r.t_s[k] > 3.0) sum += r.values[0][k] * r.values[0][k], ++n;
+    return std::sqrt(sum / n);
+  };
+  ASSERT_EQ(c.locked.channels[0], "wheel.acc_z");
+  EXPECT_LT(tail_rms(c.unlocked), 0.05 * tail_rms(c.locked));
+  ASSERT_EQ(c.modes.pairs.size(), 2u);
+  EXPECT_EQ(c.modes.pairs[1].classification, "added by the gear");
+
+  const auto path = std::filesystem::path(::testing::TempDir()) / "quarter_car_time_compare.h5";
+  solvers::RunMetadata meta;
+  meta.case_name = "oscillator_2dof";
+  solvers::write_time_comparison(path, c, "one-minus-cosine at 10 m/s", meta);
+  EXPECT_TRUE(solvers::is_comparison_file(path));
+  const auto back = solvers::read_time_comparison(path);
+  EXPECT_EQ(back.locked.t_s, c.locked.t_s);
+  EXPECT_EQ(back.locked.channels, c.locked.channels);
+  EXPECT_EQ(back.unlocked.values, c.unlocked.values);
+  EXPECT_EQ(back.difference, c.difference);
+  ASSERT_EQ(back.peaks.size(), c.peaks.size());
+  EXPECT_EQ(back.peaks[0].locked_at, c.peaks[0].locked_at);
+  EXPECT_THROW((void)solvers::read_frf_comparison(path), std::runtime_error);
+}
+
+TEST(Compare, TimeModeCommandAndPlot) {
+  const auto out = std::filesystem::path(::testing::TempDir()) / "qc_time.h5";
+  const auto png = std::filesystem::path(::testing::TempDir()) / "qc_time.png";
+  std::filesystem::remove(png);
+  const auto run = testing_support::run_taxi("compare " + std::string(TAXI_CASES_DIR) +
+                                             "/oscillator_2dof --profile one-minus-cosine:wavelength=5,height=0.02,start=1 "
+                                             "--speed 10 --rate 200 -o " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("wheel.acc_z"), std::string::npos) << run.output;
+  const auto c = solvers::read_time_comparison(out);
+  // Default duration: until the wheel is past the bump's end (x = 6 m at 0.6 s), + 3 s.
+  EXPECT_NEAR(c.locked.t_s.back(), 3.6, 0.01);
+  const auto plot = testing_support::run_taxi("plot " + out.string() + " -o " + png.string());
+  ASSERT_EQ(plot.status, 0) << plot.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const auto bad = testing_support::run_taxi("compare " + std::string(TAXI_CASES_DIR) +
+                                             "/oscillator_2dof --profile nonsense:height=1 -o " + out.string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
 }

@@ -3,9 +3,9 @@
 
     taxi_plot_compare.py COMPARE.h5 [--channels a,b] [--max-panels N] -o FIG.png
 
-COMPARE.h5 is a `taxi-result` file of kind "compare" (docs/studies.md). One magnitude (log) /
-phase pair per channel, locked dashed, unlocked solid, the difference (unlocked - locked) dotted
-on the magnitude axis; below them the peaks table (peak, where, unlocked/locked). Exit status 2
+COMPARE.h5 is a `taxi-result` file of kind "compare" (docs/studies.md). FRF domain: one magnitude
+(log) / phase pair per channel, locked dashed, unlocked solid, the difference (unlocked - locked)
+dotted on the magnitude axis; time domain: the three time histories per channel; below them the peaks table (peak, where, unlocked/locked). Exit status 2
 for a missing file, another format or kind, or an unknown channel.
 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
@@ -54,16 +54,19 @@ def read(path):
             fail(f"{path}: not a taxi-result file")
         if text(h5.attrs.get("kind", "")) != "compare":
             fail(f"{path}: kind '{text(h5.attrs.get('kind', ''))}' is not 'compare'")
-        if text(h5.attrs.get("domain", "")) != "frf":
-            fail(f"{path}: domain '{text(h5.attrs.get('domain', ''))}': only FRF comparisons are drawn")
-        data = {"case": text(h5.attrs.get("case_name", "")), "freq": h5["freq_hz"][()], "channels": []}
+        domain = text(h5.attrs.get("domain", ""))
+        if domain not in ("frf", "time"):
+            fail(f"{path}: domain '{domain}' is neither 'frf' nor 'time'")
+        axis = h5["freq_hz" if domain == "frf" else "t_s"][()]
+        data = {"case": text(h5.attrs.get("case_name", "")), "domain": domain, "freq": axis, "channels": []}
         for name, dset in h5["unlocked/channels"].items():
             entry = {"name": name, "unit": text(dset.attrs.get("unit", ""))}
             for group in ("locked", "unlocked", "difference"):
                 raw = np.asarray(h5[f"{group}/channels/{name}"][()], dtype=float)
-                if raw.shape != (data["freq"].size, 2):
-                    fail(f"{path}: {group}/channels/{name}: shape {raw.shape}, expected ({data['freq'].size}, 2)")
-                entry[group] = raw[:, 0] + 1j * raw[:, 1]
+                expected = (axis.size, 2) if domain == "frf" else (axis.size,)
+                if raw.shape != expected:
+                    fail(f"{path}: {group}/channels/{name}: shape {raw.shape}, expected {expected}")
+                entry[group] = raw[:, 0] + 1j * raw[:, 1] if domain == "frf" else raw
             peak = h5[f"peaks/{name}"].attrs
             entry["peak"] = {k: float(np.asarray(peak[k]).reshape(-1)[0]) for k in
                              ("locked_peak", "locked_at", "unlocked_peak", "unlocked_at", "ratio")}
@@ -107,6 +110,19 @@ def main(argv):
     panels = outer[0].subgridspec(rows, cols, hspace=0.45, wspace=0.3)
     f = data["freq"]
     for i, ch in enumerate(channels):
+        if data["domain"] == "time":
+            ax = fig.add_subplot(panels[i // cols, i % cols])
+            ax.plot(f, ch["locked"], "--", lw=1.0, label="locked")
+            ax.plot(f, ch["unlocked"], "-", lw=1.0, label="unlocked")
+            ax.plot(f, ch["difference"], ":", lw=1.0, label="unlocked - locked")
+            ax.set_title(ch["name"], fontsize=10)
+            ax.set_ylabel(f"[{ch['unit']}] minus static", fontsize=8)
+            ax.set_xlabel("time [s]", fontsize=8)
+            ax.grid(True, alpha=0.3)
+            ax.tick_params(labelsize=8)
+            if i == 0:
+                ax.legend(fontsize=7, loc="best")
+            continue
         cell = panels[i // cols, i % cols].subgridspec(2, 1, height_ratios=[2, 1], hspace=0.05)
         ax_m = fig.add_subplot(cell[0])
         ax_p = fig.add_subplot(cell[1], sharex=ax_m)
@@ -139,7 +155,8 @@ def main(argv):
         ratio = "-" if not math.isfinite(p["ratio"]) else f"{p['ratio']:.3f}"
         cells.append([ch["name"], f"{p['locked_peak']:.4g}", f"{p['locked_at']:.3f}", f"{p['unlocked_peak']:.4g}",
                       f"{p['unlocked_at']:.3f}", ratio])
-    table = ax_t.table(cellText=cells, colLabels=["channel", "locked peak", "at [Hz]", "unlocked peak", "at [Hz]",
+    at = "at [Hz]" if data["domain"] == "frf" else "at [s]"
+    table = ax_t.table(cellText=cells, colLabels=["channel", "locked peak", at, "unlocked peak", at,
                                                   "unlocked/locked"], loc="center", cellLoc="center")
     table.auto_set_font_size(False)
     table.set_fontsize(8)
