@@ -46,6 +46,14 @@ struct Case {
 // Reads and validates a case file. Throws CaseError with file, key and (where known) line.
 Case load_case(const std::filesystem::path& path);
 
+// As load_case(path), with overrides "key = value" applied to the parsed TOML before it is
+// validated (so an overridden value is checked like one of the file). key: dotted path of a key
+// the file has, array elements by 1-based index as in the loader's messages
+// ("mass.mass_kg = 6000", "gear[2].strut.gas.p0_pa = 4.5e6", "modes.table[1].gen_mass_kg = 900");
+// value: a TOML value. A key the file does not have, or a value that is not TOML, is a CaseError
+// naming the override. Values in CSV tables cannot be overridden.
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+
 // The built-in YF-16 case shipped in cases/yf16/.
 std::filesystem::path builtin_case_path(const std::string& name = "yf16");
 

@@ -70,10 +70,12 @@ struct Sourced {
 
 class CaseLoader {
  public:
-  explicit CaseLoader(const fs::path& path) : path_(path), r_(path.string()) {}
+  explicit CaseLoader(const fs::path& path, std::vector<std::string> overrides = {})
+      : path_(path), r_(path.string()), overrides_(std::move(overrides)) {}
 
   Case load() {
-    const toml::table root = parse();
+    toml::table root = parse();
+    for (const auto& o : overrides_) apply_override(root, o);
     r_.allow_keys(root, "",
                   {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear",
                    "outputs", "shaker"});
@@ -123,6 +125,99 @@ class CaseLoader {
       if (b.column > 0) msg += " at column " + std::to_string(b.column);
       throw CaseError(msg + ": " + std::string(e.description()));
     }
+  }
+
+  // --- overrides ("key = value", applied to the parsed file before validation) ----------------
+  // key: dotted path of an existing key; an array element is selected by a 1-based index in
+  // brackets, as in the loader's messages (gear[2].strut.gas.p0_pa). value: a TOML value. The
+  // override replaces the node, so the loader then checks it like any value of the file.
+  [[noreturn]] void override_fail(const std::string& text, const std::string& what) const {
+    throw CaseError(r_.file() + ": override '" + text + "': " + what);
+  }
+
+  void apply_override(toml::table& root, const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) override_fail(text, "expected \"key = value\"");
+    const auto trim = [](std::string s) {
+      const auto b = s.find_first_not_of(" \t");
+      const auto e = s.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+    };
+    const std::string key = trim(text.substr(0, eq)), value_text = trim(text.substr(eq + 1));
+    if (key.empty()) override_fail(text, "empty key before '='");
+    if (value_text.empty()) override_fail(text, "empty value after '='");
+    toml::table parsed;
+    try {
+      parsed = toml::parse(std::string_view("value = " + value_text), std::string_view("override"));
+    } catch (const toml::parse_error& e) {
+      override_fail(text, "the value is not a TOML value: " + std::string(e.description()));
+    }
+
+    // Walk the path: segments "name" or "name[i]".
+    toml::node* node = &root;
+    std::string where;  // the path walked so far, for messages
+    size_t pos = 0;
+    toml::table* parent_table = nullptr;
+    std::string parent_key;
+    toml::array* parent_array = nullptr;
+    size_t parent_index = 0;
+    while (pos <= key.size()) {
+      const auto dot = key.find('.', pos);
+      std::string seg = key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+      pos = dot == std::string::npos ? key.size() + 1 : dot + 1;
+      std::optional<size_t> index;
+      if (const auto br = seg.find('['); br != std::string::npos) {
+        const std::string inner = seg.substr(br + 1, seg.size() - br - 2);
+        size_t i = 0;
+        const auto res = std::from_chars(inner.data(), inner.data() + inner.size(), i);
+        if (seg.back() != ']' || inner.empty() || res.ec != std::errc() ||
+            res.ptr != inner.data() + inner.size() || i == 0)
+          override_fail(text, "bad element '" + seg + "'; expected name[i] with a 1-based index i");
+        index = i;
+        seg = seg.substr(0, br);
+      }
+      if (seg.empty()) override_fail(text, "empty name in the key '" + key + "'");
+      toml::table* t = node->as_table();
+      if (!t)
+        override_fail(text, (where.empty() ? std::string("the top level") : where) +
+                                " is not a table, so it has no key '" + seg + "'");
+      toml::node* next = t->get(seg);
+      if (!next) {
+        std::vector<std::string> keys;
+        for (auto&& [k, v] : *t) keys.emplace_back(k.str());
+        std::string what = "no key '" + seg + "' in " +
+                           (where.empty() ? std::string("the top level") : where);
+        if (auto s = suggestion(seg, keys)) what += " (did you mean '" + *s + "'?)";
+        override_fail(text, what + "; keys there: " + (keys.empty() ? "(none)" : join(keys)) +
+                                ". An override can only change a key the case file has");
+      }
+      where = child(where, seg);
+      parent_table = t;
+      parent_key = seg;
+      parent_array = nullptr;
+      node = next;
+      if (index) {
+        toml::array* a = next->as_array();
+        if (!a) override_fail(text, where + " is not an array, so it has no element [" +
+                                        std::to_string(*index) + "]");
+        if (*index > a->size())
+          override_fail(text, where + " has " + std::to_string(a->size()) +
+                                  " element(s), got [" + std::to_string(*index) + "]");
+        parent_array = a;
+        parent_index = *index - 1;
+        node = a->get(parent_index);
+        where = indexed(where, parent_index);
+      } else if (next->is_array_of_tables() && pos <= key.size()) {
+        override_fail(text, where + " is an array of tables; select an element, e.g. " + where + "[1]");
+      }
+    }
+    const toml::node* value = parsed.get("value");
+    if (parent_array) {
+      parent_array->replace(parent_array->cbegin() + static_cast<std::ptrdiff_t>(parent_index), *value);
+    } else if (parent_table) {
+      parent_table->insert_or_assign(parent_key, *value);
+    }
+    (void)node;
   }
 
   fs::path resolve(const std::string& rel) const {
@@ -625,11 +720,16 @@ class CaseLoader {
   std::vector<std::pair<std::string, double>> suspension_;
   std::optional<std::vector<std::string>> selection_;
   Where selection_where_;
+  std::vector<std::string> overrides_;
 };
 
 }  // namespace
 
 Case load_case(const std::filesystem::path& path) { return CaseLoader(path).load(); }
+
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  return CaseLoader(path, overrides).load();
+}
 
 std::filesystem::path builtin_case_path(const std::string& name) {
   namespace fs = std::filesystem;

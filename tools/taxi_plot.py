@@ -386,7 +386,89 @@ def time_figure(h5, path, channels_option, title):
 
 # ---- main ------------------------------------------------------------------------------------
 
-# ---- main ------------------------------------------------------------------------------------
+# ---- sweep response maps (taxi-sweep, docs/sweep.md) ------------------------------------------
+
+def is_sweep_file(path):
+    try:
+        with h5py.File(path, "r") as h5:
+            return attr_text(h5, "format") == "taxi-sweep"
+    except (OSError, ValueError):
+        return False
+
+
+def sweep_figure(path, channels_option, title):
+    """Peak |channel| over speed; one panel per bump height, one line per combination of the
+    other swept parameters (rows: channels)."""
+    with open_h5(path) as h5:
+        cases = h5["cases"]
+        rows = int(cases.attrs["rows"])
+        names = as_text(cases.attrs["parameters"]).split("\n")
+        channels = as_text(cases.attrs["channels"]).split(",")
+        units = as_text(cases.attrs["units"]).split(",")
+        labels = {}
+        for ds in h5["axes"].values():
+            text = as_text(ds.attrs["labels"])
+            if text:
+                labels[as_text(ds.attrs["name"])] = text.split("\n")
+        params = np.asarray(cases["parameters"][:rows], dtype=float).reshape(rows, len(names))
+        status = np.asarray(cases["status"][:rows])
+        peak = np.asarray(cases["peak"][:rows], dtype=float).reshape(rows, len(channels))
+        complete = int(h5.attrs.get("complete", 0)) == 1
+        case_count = int(h5.attrs.get("case_count", rows))
+    if channels_option:
+        chosen = [c.strip() for c in channels_option.split(",") if c.strip()]
+        for c in chosen:
+            if c not in channels:
+                fail(f"{path}: no channel '{c}' (channels: {', '.join(channels)})")
+    else:
+        chosen = [c for c in channels if c.endswith(".tyre_force")] or channels[:1]
+    if "speed_m_per_s" not in names:
+        fail(f"{path}: no speed_m_per_s parameter")
+    ok = status == 0
+    if not ok.any():
+        fail(f"{path}: no successful case to plot")
+    i_speed = names.index("speed_m_per_s")
+    i_height = names.index("profile.height_m") if "profile.height_m" in names else None
+    heights = np.unique(params[ok, i_height]) if i_height is not None else [None]
+    # The other parameters that vary: one line per combination.
+    others = [i for i, n in enumerate(names)
+              if i not in (i_speed, i_height) and len(np.unique(params[:, i])) > 1]
+
+    def describe(values):
+        parts = []
+        for i, v in zip(others, values):
+            n = names[i]
+            text = labels[n][int(v)] if n in labels else f"{v:g}"
+            parts.append(f"{n.replace('profile.', '')}={text}")
+        return ", ".join(parts) or "all cases"
+
+    ncol = len(heights)
+    fig, axes = plt.subplots(len(chosen), ncol, figsize=(4.2 * ncol + 1.5, 3.2 * len(chosen) + 1.0),
+                             squeeze=False, sharex=True)
+    for r, ch in enumerate(chosen):
+        c = channels.index(ch)
+        for k, h in enumerate(heights):
+            ax = axes[r][k]
+            sel = ok if h is None else ok & (params[:, i_height] == h)
+            combos = sorted({tuple(params[j, others]) for j in np.nonzero(sel)[0]})
+            for combo in combos:
+                m = sel.copy()
+                for i, v in zip(others, combo):
+                    m &= params[:, i] == v
+                order = np.argsort(params[m, i_speed])
+                ax.plot(params[m, i_speed][order], np.abs(peak[m, c])[order], marker="o", ms=3,
+                        label=describe(combo))
+            ax.set_title(ch + ("" if h is None else f" — height {h * 1000:g} mm"), fontsize=9)
+            ax.set_xlabel("speed (m/s)")
+            ax.set_ylabel(f"peak |{ch.split('.')[-1]}| ({pretty_unit(units[c])})")
+            ax.grid(True, alpha=0.3)
+            if r == 0 and k == ncol - 1 and len(combos) > 1:
+                ax.legend(fontsize=7, loc="best")
+    status_text = "" if complete else f" (incomplete: {rows} of {case_count} cases)"
+    fig.suptitle((title or f"Sweep {os.path.basename(path)}") + status_text)
+    fig.tight_layout()
+    return fig
+
 
 def main(argv):
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0],
@@ -401,6 +483,10 @@ def main(argv):
     parser.add_argument("--logx", action="store_true", help="logarithmic frequency axis")
     parser.add_argument("--dpi", type=float, default=110.0, help="resolution (default 110)")
     args = parser.parse_args(argv)
+    if is_sweep_file(args.input):
+        if args.measured or args.test:
+            fail("--measured and --test do not apply to a sweep")
+        return save_figure(sweep_figure(args.input, args.channels, args.title), args.output, args.dpi)
 
     with open_h5(args.input) as h5:
         if file_format(h5, args.input) == "taxi-result" and attr_text(h5, "kind") == "time":

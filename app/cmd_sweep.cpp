@@ -1,0 +1,104 @@
+// taxi sweep: a Cartesian product of runs (docs/sweep.md) over threads, or over MPI ranks in a
+// build with -DTAXI_MPI=ON started by mpirun; results stream to one taxi-sweep HDF5 file.
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "solvers/sweep_runner.hpp"
+
+#ifdef TAXI_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace taxi::app {
+namespace {
+
+struct SweepCliOptions {
+  std::string spec, output, csv;
+  int threads = 1;
+  long long stop_after = -1;
+  bool overwrite = false, quiet = false;
+};
+
+extern "C" void on_stop_signal(int) { solvers::request_sweep_stop(); }
+
+void install_stop_handlers() {
+  // First SIGINT/SIGTERM: stop taking cases, write what is done, exit. SA_RESETHAND: a second
+  // one kills at once (the file keeps every committed batch).
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int run_sweep_command(const SweepCliOptions& o, const std::string& command_line) {
+  int rank = 0, size = 1;
+#ifdef TAXI_HAVE_MPI
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  int provided = 0;
+  if (!initialized) MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  struct Finalize {
+    ~Finalize() { MPI_Finalize(); }
+  } finalize;
+#endif
+  if (o.threads < 1) throw std::runtime_error("--threads: expected at least 1, got " + std::to_string(o.threads));
+  const solvers::SweepSpec spec = solvers::load_sweep_spec(o.spec);
+  solvers::SweepOptions opt;
+  opt.threads = o.threads;
+  opt.stop_after = o.stop_after;
+  opt.overwrite = o.overwrite;
+  opt.progress = !o.quiet && rank == 0;
+  opt.command_line = command_line;
+  opt.taxi_version = TAXI_VERSION;
+  install_stop_handlers();
+  solvers::SweepSummary s;
+#ifdef TAXI_HAVE_MPI
+  if (size > 1) s = solvers::run_sweep_mpi(spec, o.output, opt);
+  else s = solvers::run_sweep(spec, o.output, opt);
+#else
+  s = solvers::run_sweep(spec, o.output, opt);
+#endif
+  if (rank != 0) return 0;
+  std::cerr << "sweep: " << s.case_count << " cases";
+  if (size > 1) std::cerr << " over " << size << " ranks";
+  std::cerr << ": " << s.already_done << " already in the file, " << s.run_now << " run now (" << s.failed_now
+            << " failed) in " << s.wall_s << " s; " << s.rows << " rows in " << o.output << "\n";
+  if (!s.complete) {
+    std::cerr << "sweep: incomplete (" << (s.case_count - s.rows)
+              << " cases left); rerun the same command to resume\n";
+    if (!o.csv.empty()) std::cerr << "sweep: CSV not written (the sweep is incomplete)\n";
+    return solvers::sweep_stop_requested() ? 130 : 0;
+  }
+  if (!o.csv.empty()) {
+    solvers::write_sweep_csv(solvers::read_sweep_file(o.output), o.csv);
+    std::cerr << "sweep: wrote " << o.csv << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, Action& action, const std::string& command_line) {
+  auto o = std::make_shared<SweepCliOptions>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Run a Cartesian product of taxi runs (docs/sweep.md)");
+  cmd->add_option("spec", o->spec, "Sweep spec (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->output, "taxi-sweep HDF5 file (resumed when it holds part of this sweep)")
+      ->required();
+  cmd->add_option("--threads", o->threads, "Worker threads (per MPI rank), default 1");
+  cmd->add_option("--csv", o->csv, "Also export the per-case table as CSV (when complete)");
+  cmd->add_flag("--overwrite", o->overwrite, "Start again even if the output holds a sweep");
+  cmd->add_option("--stop-after", o->stop_after, "Stop after this many new cases (as if interrupted)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  cmd->footer("Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"
+              "  mpirun -n 4 taxi sweep mats.toml -o mats.h5     (build with -DTAXI_MPI=ON)\n"
+              "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force");
+  cmd->callback([&action, o, command_line] { action = [o, command_line] { return run_sweep_command(*o, command_line); }; });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,459 @@
+// taxi-sweep v1 (docs/sweep.md). Extendible chunked datasets under /cases, one row per
+// finished case in completion order; histories under /histories/<index>.
+#include "solvers/sweep_file.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+#include <stdexcept>
+
+#include "solvers/atomic_file.hpp"
+#include "solvers/hdf5_util.hpp"
+
+namespace taxi::solvers {
+namespace {
+
+namespace fs = std::filesystem;
+using h5::Handle;
+
+constexpr const char* kFormat = "taxi-sweep";
+constexpr int kVersion = 1;
+constexpr hsize_t kChunkRows = 256;
+
+std::string join_lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
+  return s;
+}
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  if (s.empty()) return out;
+  std::size_t pos = 0;
+  while (true) {
+    const auto nl = s.find('\n', pos);
+    out.push_back(s.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos));
+    if (nl == std::string::npos) break;
+    pos = nl + 1;
+  }
+  return out;
+}
+
+Handle check(hid_t id, Handle::Closer closer, const std::string& ctx, const std::string& field,
+             const std::string& what) {
+  if (id < 0) h5::fail_hdf5(ctx, field, what);
+  return Handle(id, closer);
+}
+void check(herr_t s, const std::string& ctx, const std::string& field, const std::string& what) {
+  if (s < 0) h5::fail_hdf5(ctx, field, what);
+}
+
+// (Re)writes a scalar 64-bit integer attribute.
+void set_int64_attribute(hid_t obj, const char* name, std::int64_t v, const std::string& ctx) {
+  if (H5Aexists(obj, name) > 0) check(H5Adelete(obj, name), ctx, name, "cannot replace the attribute");
+  Handle space = check(H5Screate(H5S_SCALAR), H5Sclose, ctx, name, "H5Screate failed");
+  Handle attr = check(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                      ctx, name, "cannot create the attribute");
+  check(H5Awrite(attr.get(), H5T_NATIVE_INT64, &v), ctx, name, "cannot write the attribute");
+}
+
+hid_t vlen_string_type() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+// One extendible table column: dims [rows, cols], or [rows] when cols = 0 (a sweep always has
+// parameters and channels, so a 2-D column never has zero columns).
+struct Column {
+  const char* name;
+  hid_t file_type;  // for creation
+  hid_t mem_type;
+  hsize_t cols;
+};
+
+void create_column(hid_t group, const Column& c, const std::string& ctx) {
+  const int rank = c.cols ? 2 : 1;
+  const hsize_t dims[2] = {0, c.cols};
+  const hsize_t maxdims[2] = {H5S_UNLIMITED, c.cols};
+  const hsize_t chunk[2] = {kChunkRows, std::max<hsize_t>(c.cols, 1)};
+  Handle space = check(H5Screate_simple(rank, dims, maxdims), H5Sclose, ctx, c.name, "H5Screate failed");
+  Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, ctx, c.name, "H5Pcreate failed");
+  check(H5Pset_chunk(dcpl.get(), rank, chunk), ctx, c.name, "H5Pset_chunk failed");
+  Handle type;
+  hid_t ftype = c.file_type;
+  if (ftype < 0) {
+    type = Handle(vlen_string_type(), H5Tclose);
+    ftype = type.get();
+  }
+  Handle ds = check(H5Dcreate2(group, c.name, ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
+                    ctx, c.name, "cannot create the dataset");
+}
+
+// Appends `n` rows at row `at` of a column.
+void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t at, hsize_t n,
+                 const void* data, const std::string& ctx) {
+  Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
+  const int rank = cols ? 2 : 1;
+  const hsize_t size[2] = {at + n, cols};
+  check(H5Dset_extent(ds.get(), size), ctx, name, "cannot extend the dataset");
+  if (n == 0) return;
+  Handle fspace = check(H5Dget_space(ds.get()), H5Sclose, ctx, name, "H5Dget_space failed");
+  const hsize_t start[2] = {at, 0}, count[2] = {n, cols};
+  check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), ctx, name,
+        "hyperslab failed");
+  Handle mspace = check(H5Screate_simple(rank, count, nullptr), H5Sclose, ctx, name, "H5Screate failed");
+  check(H5Dwrite(ds.get(), mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, data), ctx, name,
+          "cannot write the rows");
+}
+
+void truncate_column(hid_t group, const char* name, hsize_t cols, hsize_t rows, const std::string& ctx) {
+  Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
+  const hsize_t size[2] = {rows, cols};
+  check(H5Dset_extent(ds.get(), size), ctx, name, "cannot truncate the dataset");
+}
+
+// Reads rows [0, rows) of a column into `out` (resized).
+template <class T>
+void read_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t rows, std::vector<T>& out,
+               const std::string& ctx) {
+  out.assign(static_cast<std::size_t>(rows * std::max<hsize_t>(cols, 1)), T{});
+  if (rows == 0) return;
+  Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
+  Handle fspace = check(H5Dget_space(ds.get()), H5Sclose, ctx, name, "H5Dget_space failed");
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(fspace.get(), dims, nullptr);
+  if (rank < 1 || dims[0] < rows || (cols && (rank != 2 || dims[1] != cols)))
+    h5::fail(ctx, name, "expected at least " + std::to_string(rows) + " rows of " + std::to_string(cols) +
+                            " columns");
+  const hsize_t start[2] = {0, 0}, count[2] = {rows, cols};
+  check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), ctx, name,
+        "hyperslab failed");
+  Handle mspace = check(H5Screate_simple(cols ? 2 : 1, count, nullptr), H5Sclose, ctx, name, "H5Screate failed");
+  check(H5Dread(ds.get(), mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, out.data()), ctx, name,
+        "cannot read the rows");
+}
+
+std::string history_name(std::int64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%09lld", static_cast<long long>(index));
+  return buf;
+}
+
+struct Layout {
+  hsize_t params = 0, channels = 0;
+  [[nodiscard]] std::vector<Column> columns() const {
+    return {{"index", H5T_STD_I64LE, H5T_NATIVE_INT64, 0},
+            {"parameters", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, params},
+            {"status", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
+            {"error", -1, -1, 0},
+            {"peak", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+            {"peak_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+            {"peak_position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+            {"rms", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+            {"tyre_left_ground", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
+            {"duration_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0},
+            {"solver_stats", H5T_STD_I64LE, H5T_NATIVE_INT64, kSweepStats},
+            {"wall_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0}};
+  }
+};
+
+}  // namespace
+
+struct SweepFileWriter::Impl {
+  std::string ctx;
+  Handle file, cases, histories;
+  Layout layout;
+  std::int64_t rows = 0, case_count = 0;
+  std::vector<std::int64_t> done;
+  bool resumed = false;
+};
+
+SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, const SweepFileInfo& info,
+                                 bool overwrite)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.ctx = path.string() + ": ";
+  m.layout.params = spec.axes.size();
+  m.layout.channels = info.channels.size();
+  m.case_count = spec.case_count();
+  const h5::QuietErrors quiet;
+  std::error_code ec;
+  if (overwrite) fs::remove(path, ec);
+  if (fs::exists(path, ec)) {
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      h5::fail(m.ctx, "", "exists and is not a sweep file (HDF5); remove it or pass --overwrite");
+    m.file = check(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, m.ctx, "",
+                   "cannot open the sweep file to resume it");
+    const auto format = h5::read_optional_string_attribute(m.file.get(), "format", m.ctx, "format");
+    if (format.value_or("") != kFormat)
+      h5::fail(m.ctx, "format", "exists and is not a taxi-sweep file; remove it or pass --overwrite");
+    const std::string hash = h5::read_string_attribute(m.file.get(), "spec_hash", m.ctx, "spec_hash");
+    if (hash != spec.hash)
+      h5::fail(m.ctx, "spec_hash",
+               "was written for another spec (hash " + hash + ", this spec " + spec.hash +
+                   "); refusing to resume. Remove it or pass --overwrite to start again");
+    m.cases = check(H5Gopen2(m.file.get(), "cases", H5P_DEFAULT), H5Gclose, m.ctx, "cases", "cannot open");
+    const auto channels = h5::split_list(h5::read_string_attribute(m.cases.get(), "channels", m.ctx, "cases/channels"));
+    if (channels != info.channels)
+      h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
+    m.rows = h5::read_integer_attribute(m.cases.get(), "rows", m.ctx, "cases/rows");
+    // Rows after the last commit (an interrupted batch) are dropped and their cases rerun.
+    for (const auto& c : m.layout.columns())
+      truncate_column(m.cases.get(), c.name, c.cols, static_cast<hsize_t>(m.rows), m.ctx + "cases/");
+    read_rows(m.cases.get(), "index", H5T_NATIVE_INT64, 0, static_cast<hsize_t>(m.rows), m.done, m.ctx + "cases/");
+    m.histories = check(H5Gopen2(m.file.get(), "histories", H5P_DEFAULT), H5Gclose, m.ctx, "histories", "cannot open");
+    set_int64_attribute(m.file.get(), "complete", 0, m.ctx);
+    m.resumed = true;
+    return;
+  }
+  m.file = h5::create_file(path, m.ctx);
+  const hid_t f = m.file.get();
+  h5::write_string_attribute(f, "format", kFormat, m.ctx);
+  h5::write_int_attribute(f, "version", kVersion, m.ctx);
+  h5::write_string_attribute(f, "spec_hash", spec.hash, m.ctx);
+  set_int64_attribute(f, "case_count", m.case_count, m.ctx);
+  set_int64_attribute(f, "complete", 0, m.ctx);
+  h5::write_string_attribute(f, "taxi_version", info.taxi_version, m.ctx);
+  h5::write_string_attribute(f, "command_line", info.command_line, m.ctx);
+  h5::write_string_attribute(f, "spec_path", spec.source.string(), m.ctx);
+  h5::write_string_attribute(f, "case_path", spec.case_path.string(), m.ctx);
+  h5::write_string_dataset(f, "spec", spec.text, m.ctx);
+  {
+    Handle axes = h5::create_group(f, "axes", m.ctx);
+    const auto names = spec.parameter_names();
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      char nm[32];
+      std::snprintf(nm, sizeof nm, "axis_%02zu", a);
+      const auto& ax = spec.axes[a];
+      Handle ds = h5::write_double_dataset(axes.get(), nm, ax.values.data(), {ax.values.size()}, false, m.ctx);
+      h5::write_string_attribute(ds.get(), "name", names[a], m.ctx);
+      h5::write_string_attribute(ds.get(), "labels", join_lines(ax.labels), m.ctx);
+    }
+  }
+  m.cases = h5::create_group(f, "cases", m.ctx);
+  h5::write_string_attribute(m.cases.get(), "parameters", join_lines(spec.parameter_names()), m.ctx);
+  h5::write_string_attribute(m.cases.get(), "channels", h5::join_list(info.channels), m.ctx);
+  h5::write_string_attribute(m.cases.get(), "units", h5::join_list(info.units), m.ctx);
+  std::vector<std::string> stat_names(kSweepStatNames.begin(), kSweepStatNames.end());
+  h5::write_string_attribute(m.cases.get(), "solver_stats", h5::join_list(stat_names), m.ctx);
+  for (const auto& c : m.layout.columns()) create_column(m.cases.get(), c, m.ctx + "cases/");
+  set_int64_attribute(m.cases.get(), "rows", 0, m.ctx);
+  m.histories = h5::create_group(f, "histories", m.ctx);
+  check(H5Fflush(f, H5F_SCOPE_GLOBAL), m.ctx, "", "cannot flush");
+}
+
+SweepFileWriter::~SweepFileWriter() = default;
+
+const std::vector<std::int64_t>& SweepFileWriter::done() const { return impl_->done; }
+bool SweepFileWriter::resumed() const { return impl_->resumed; }
+std::int64_t SweepFileWriter::rows() const { return impl_->rows; }
+
+void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
+  if (batch.empty()) return;
+  Impl& m = *impl_;
+  const h5::QuietErrors quiet;
+  const std::string ctx = m.ctx + "cases/";
+  const auto n = static_cast<hsize_t>(batch.size());
+  const auto at = static_cast<hsize_t>(m.rows);
+  const std::size_t np = m.layout.params, nc = m.layout.channels;
+  std::vector<std::int64_t> index, stats;
+  std::vector<std::int8_t> status, lifted;
+  std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
+  std::vector<const char*> errors;
+  for (const auto& r : batch) {
+    if (r.parameters.size() != np) throw std::logic_error("sweep record: wrong parameter count");
+    index.push_back(r.index);
+    params.insert(params.end(), r.parameters.begin(), r.parameters.end());
+    status.push_back(static_cast<std::int8_t>(r.status));
+    errors.push_back(r.error.c_str());
+    const auto put = [&](std::vector<double>& dst, const std::vector<double>& src) {
+      if (src.size() == nc) dst.insert(dst.end(), src.begin(), src.end());
+      else dst.insert(dst.end(), nc, std::numeric_limits<double>::quiet_NaN());  // failed case
+    };
+    put(peak, r.peak);
+    put(peak_t, r.peak_time_s);
+    put(peak_x, r.peak_position_m);
+    put(rms, r.rms);
+    lifted.push_back(r.tyre_left_ground);
+    duration.push_back(r.duration_s);
+    stats.insert(stats.end(), r.stats.begin(), r.stats.end());
+    wall.push_back(r.wall_time_s);
+  }
+  const hid_t g = m.cases.get();
+  append_rows(g, "index", H5T_NATIVE_INT64, 0, at, n, index.data(), ctx);
+  append_rows(g, "parameters", H5T_NATIVE_DOUBLE, np, at, n, params.data(), ctx);
+  append_rows(g, "status", H5T_NATIVE_INT8, 0, at, n, status.data(), ctx);
+  {
+    Handle t(vlen_string_type(), H5Tclose);
+    append_rows(g, "error", t.get(), 0, at, n, errors.data(), ctx);
+  }
+  append_rows(g, "peak", H5T_NATIVE_DOUBLE, nc, at, n, peak.data(), ctx);
+  append_rows(g, "peak_time_s", H5T_NATIVE_DOUBLE, nc, at, n, peak_t.data(), ctx);
+  append_rows(g, "peak_position_m", H5T_NATIVE_DOUBLE, nc, at, n, peak_x.data(), ctx);
+  append_rows(g, "rms", H5T_NATIVE_DOUBLE, nc, at, n, rms.data(), ctx);
+  append_rows(g, "tyre_left_ground", H5T_NATIVE_INT8, 0, at, n, lifted.data(), ctx);
+  append_rows(g, "duration_s", H5T_NATIVE_DOUBLE, 0, at, n, duration.data(), ctx);
+  append_rows(g, "solver_stats", H5T_NATIVE_INT64, kSweepStats, at, n, stats.data(), ctx);
+  append_rows(g, "wall_time_s", H5T_NATIVE_DOUBLE, 0, at, n, wall.data(), ctx);
+  for (const auto& r : batch) {
+    if (r.t_s.empty()) continue;
+    const std::string name = history_name(r.index);
+    // A group left by an interrupted batch (its row was not committed) is replaced.
+    if (H5Lexists(m.histories.get(), name.c_str(), H5P_DEFAULT) > 0)
+      check(H5Ldelete(m.histories.get(), name.c_str(), H5P_DEFAULT), m.ctx, "histories/" + name, "cannot replace");
+    Handle hg = h5::create_group(m.histories.get(), name, m.ctx + "histories/");
+    h5::write_double_dataset(hg.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, m.ctx);
+    h5::write_double_dataset(hg.get(), "values", r.history.data(), {nc, r.t_s.size()}, true, m.ctx);
+  }
+  // Commit: the row count moves only once every column holds the batch, then flush to disk.
+  m.rows += static_cast<std::int64_t>(n);
+  set_int64_attribute(g, "rows", m.rows, m.ctx);
+  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.ctx, "", "cannot flush the sweep file");
+}
+
+void SweepFileWriter::finish(bool complete) {
+  Impl& m = *impl_;
+  const h5::QuietErrors quiet;
+  set_int64_attribute(m.file.get(), "complete", complete ? 1 : 0, m.ctx);
+  m.histories.close();
+  m.cases.close();
+  h5::close_file(m.file, m.ctx);
+}
+
+SweepTable read_sweep_file(const fs::path& path) {
+  const std::string ctx = path.string() + ": ";
+  const h5::QuietErrors quiet;
+  Handle f = h5::open_file_read(path, ctx);
+  const auto format = h5::read_optional_string_attribute(f.get(), "format", ctx, "format");
+  if (format.value_or("") != kFormat) h5::fail(ctx, "format", "not a taxi-sweep file");
+  SweepTable t;
+  t.spec_hash = h5::read_string_attribute(f.get(), "spec_hash", ctx, "spec_hash");
+  t.spec_text = h5::read_string_dataset(f.get(), "spec", ctx, "spec");
+  t.case_count = h5::read_integer_attribute(f.get(), "case_count", ctx, "case_count");
+  t.complete = h5::read_integer_attribute(f.get(), "complete", ctx, "complete") != 0;
+  {
+    Handle axes = h5::open_group(f.get(), "axes", ctx);
+    for (const auto& nm : h5::member_names(axes.get(), ctx, "axes")) {
+      Handle ds = h5::open_dataset(axes.get(), nm, ctx);
+      t.parameter_names.push_back(h5::read_string_attribute(ds.get(), "name", ctx, "axes/" + nm + "/name"));
+      t.parameter_labels.push_back(split_lines(h5::read_string_attribute(ds.get(), "labels", ctx, "axes/" + nm + "/labels")));
+    }
+  }
+  Handle g = h5::open_group(f.get(), "cases", ctx);
+  t.channels = h5::split_list(h5::read_string_attribute(g.get(), "channels", ctx, "cases/channels"));
+  t.units = h5::split_list(h5::read_string_attribute(g.get(), "units", ctx, "cases/units"));
+  const auto rows = static_cast<hsize_t>(h5::read_integer_attribute(g.get(), "rows", ctx, "cases/rows"));
+  const hsize_t np = t.parameter_names.size(), nc = t.channels.size();
+  const std::string cctx = ctx + "cases/";
+  std::vector<std::int64_t> index, stats;
+  std::vector<std::int8_t> status, lifted;
+  std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
+  std::vector<char*> errors;
+  read_rows(g.get(), "index", H5T_NATIVE_INT64, 0, rows, index, cctx);
+  read_rows(g.get(), "parameters", H5T_NATIVE_DOUBLE, np, rows, params, cctx);
+  read_rows(g.get(), "status", H5T_NATIVE_INT8, 0, rows, status, cctx);
+  {
+    Handle st(vlen_string_type(), H5Tclose);
+    read_rows(g.get(), "error", st.get(), 0, rows, errors, cctx);
+  }
+  read_rows(g.get(), "peak", H5T_NATIVE_DOUBLE, nc, rows, peak, cctx);
+  read_rows(g.get(), "peak_time_s", H5T_NATIVE_DOUBLE, nc, rows, peak_t, cctx);
+  read_rows(g.get(), "peak_position_m", H5T_NATIVE_DOUBLE, nc, rows, peak_x, cctx);
+  read_rows(g.get(), "rms", H5T_NATIVE_DOUBLE, nc, rows, rms, cctx);
+  read_rows(g.get(), "tyre_left_ground", H5T_NATIVE_INT8, 0, rows, lifted, cctx);
+  read_rows(g.get(), "duration_s", H5T_NATIVE_DOUBLE, 0, rows, duration, cctx);
+  read_rows(g.get(), "solver_stats", H5T_NATIVE_INT64, kSweepStats, rows, stats, cctx);
+  read_rows(g.get(), "wall_time_s", H5T_NATIVE_DOUBLE, 0, rows, wall, cctx);
+  t.records.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    SweepRecord& r = t.records[i];
+    r.index = index[i];
+    r.parameters.assign(params.begin() + static_cast<std::ptrdiff_t>(i * np), params.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
+    r.status = static_cast<SweepStatus>(status[i]);
+    r.error = errors[i] ? errors[i] : "";
+    std::free(errors[i]);  // NOLINT: HDF5 allocated the variable-length strings with malloc
+    if (r.status == SweepStatus::ok) {
+      const auto slice = [&](const std::vector<double>& v) {
+        return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(i * nc), v.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc));
+      };
+      r.peak = slice(peak);
+      r.peak_time_s = slice(peak_t);
+      r.peak_position_m = slice(peak_x);
+      r.rms = slice(rms);
+    }
+    r.tyre_left_ground = lifted[i];
+    r.duration_s = duration[i];
+    for (std::size_t k = 0; k < kSweepStats; ++k) r.stats[k] = stats[i * kSweepStats + k];
+    r.wall_time_s = wall[i];
+  }
+  std::sort(t.records.begin(), t.records.end(),
+            [](const SweepRecord& a, const SweepRecord& b) { return a.index < b.index; });
+  return t;
+}
+
+void read_sweep_history(const fs::path& path, std::int64_t index, std::vector<double>& t_s,
+                        std::vector<double>& history) {
+  const std::string ctx = path.string() + ": ";
+  const h5::QuietErrors quiet;
+  Handle f = h5::open_file_read(path, ctx);
+  Handle hs = h5::open_group(f.get(), "histories", ctx);
+  t_s.clear();
+  history.clear();
+  const std::string name = history_name(index);
+  if (h5::object_kind(hs.get(), name) != h5::ObjectKind::group) return;
+  Handle g = h5::open_group(hs.get(), name, ctx);
+  t_s = h5::read_double_dataset(g.get(), "t_s", ctx, "histories/" + name + "/t_s").values;
+  history = h5::read_double_dataset(g.get(), "values", ctx, "histories/" + name + "/values").values;
+}
+
+namespace {
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+}  // namespace
+
+void write_sweep_csv(const SweepTable& t, const fs::path& csv_path) {
+  write_atomically(csv_path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error(csv_path.string() + ": cannot create the CSV file");
+    out << "case_index";
+    for (const auto& p : t.parameter_names) out << "," << csv_cell(p);
+    out << ",status,error,tyre_left_ground,duration_s";
+    for (const char* s : kSweepStatNames) out << "," << s;
+    out << ",wall_time_s";
+    for (const auto& c : t.channels)
+      for (const char* q : {".peak", ".peak_time_s", ".peak_position_m", ".rms"}) out << "," << csv_cell(c + q);
+    out << "\n";
+    const auto num = [](double v) { return sweep_number_text(v); };
+    for (const auto& r : t.records) {
+      out << r.index;
+      for (std::size_t a = 0; a < r.parameters.size(); ++a) {
+        const auto& labels = t.parameter_labels[a];
+        const auto li = static_cast<std::size_t>(r.parameters[a]);
+        out << "," << (labels.empty() || li >= labels.size() ? num(r.parameters[a]) : csv_cell(labels[li]));
+      }
+      out << "," << (r.status == SweepStatus::ok ? "ok" : "failed") << "," << csv_cell(r.error) << ","
+          << static_cast<int>(r.tyre_left_ground) << "," << num(r.duration_s);
+      for (auto s : r.stats) out << "," << s;
+      out << "," << num(r.wall_time_s);
+      for (std::size_t c = 0; c < t.channels.size(); ++c) {
+        if (r.status != SweepStatus::ok || r.peak.size() != t.channels.size()) {
+          out << ",,,,";
+          continue;
+        }
+        out << "," << num(r.peak[c]) << "," << num(r.peak_time_s[c]) << "," << num(r.peak_position_m[c]) << ","
+            << num(r.rms[c]);
+      }
+      out << "\n";
+    }
+    out.close();
+    if (!out) throw std::runtime_error(csv_path.string() + ": write error");
+  });
+}
+
+}  // namespace taxi::solvers

@@ -1,0 +1,299 @@
+// Sweeps (docs/sweep.md): spec and product order, case overrides, the per-case reduction against
+// the closed-form step response of Olsen's 1-DOF oscillator, threads 1 vs 2 bit-identical,
+// resume after an interruption, failed cases, CSV = HDF5, bounded memory.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "cases/case.hpp"
+#include "solvers/sweep_runner.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace taxi;
+using namespace taxi::solvers;
+
+namespace {
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("taxi_test_sweep_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write_spec(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string kCase = std::string(TAXI_CASES_DIR) + "/oscillator_1dof/case.toml";
+
+// 2 masses x 2 heights x 3 speeds = 12 oscillator cases over a repair mat, strut locked.
+std::string small_spec(const std::string& extra_case = "") {
+  return "[case]\nfile = \"" + kCase + "\"\n" +
+         "[case.parameters]\n\"modes.table[1].gen_mass_kg\" = [1000.0, 800.0]\n" + extra_case +
+         "[profile]\nkind = \"repair_mat\"\nheight_m = [0.01, 0.03]\nramp_length_m = 0.5\nflat_length_m = 1.0\n"
+         "[run]\nspeed_m_per_s = { from = 5.0, to = 15.0, count = 3 }\nconfiguration = \"locked\"\n"
+         "settle_s = 0.5\noutput_rate_hz = 200.0\n";
+}
+
+SweepOptions quiet(int threads) {
+  SweepOptions o;
+  o.threads = threads;
+  o.progress = false;
+  o.overwrite = true;
+  return o;
+}
+
+// Everything of a record that must be reproducible (not wall_time_s).
+void expect_same(const SweepRecord& a, const SweepRecord& b) {
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.parameters, b.parameters);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.error, b.error);
+  // vector<double> == compares exactly: bit-identical results (no NaN in an ok record).
+  EXPECT_EQ(a.peak, b.peak) << "case " << a.index;
+  EXPECT_EQ(a.peak_time_s, b.peak_time_s);
+  EXPECT_EQ(a.peak_position_m, b.peak_position_m);
+  EXPECT_EQ(a.rms, b.rms);
+  EXPECT_EQ(a.tyre_left_ground, b.tyre_left_ground);
+  EXPECT_EQ(a.duration_s, b.duration_s);
+  EXPECT_EQ(a.stats, b.stats);
+}
+
+}  // namespace
+
+TEST(SweepSpec, ProductOrderSpeedFastestCaseParametersSlowest) {
+  const SweepSpec s = load_sweep_spec(write_spec("order.toml", small_spec()));
+  ASSERT_EQ(s.case_count(), 12);
+  const auto names = s.parameter_names();
+  EXPECT_EQ(names.front(), "modes.table[1].gen_mass_kg");
+  EXPECT_EQ(names.back(), "speed_m_per_s");
+  // index = ((mass * 2 + height) * 3 + speed): decode every index independently.
+  for (std::int64_t i = 0; i < 12; ++i) {
+    const SweepPoint p = s.point(i);
+    EXPECT_DOUBLE_EQ(p.speed_m_per_s, 5.0 + 5.0 * static_cast<double>(i % 3));
+    EXPECT_DOUBLE_EQ(p.height_m, (i / 3) % 2 == 0 ? 0.01 : 0.03);
+    EXPECT_EQ(p.case_variant, i / 6);
+    EXPECT_EQ(p.overrides.at(0), std::string("modes.table[1].gen_mass_kg = ") + (i < 6 ? "1000.0" : "800.0"));
+    EXPECT_EQ(p.configuration, Configuration::locked);
+  }
+  EXPECT_THROW((void)s.point(12), std::out_of_range);
+}
+
+TEST(SweepSpec, ErrorsNameTheKey) {
+  const auto message = [](const std::string& text) {
+    try {
+      (void)load_sweep_spec(write_spec("bad.toml", text));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string spec = small_spec();
+  const std::string typo = message(spec + "sped_m_per_s = 3\n");
+  EXPECT_NE(typo.find("run.sped_m_per_s: unknown key 'sped_m_per_s' (did you mean 'speed_m_per_s'?)"), std::string::npos) << typo;
+  std::string no_flat = spec;
+  no_flat.replace(no_flat.find("flat_length_m = 1.0\n"), 20, "");
+  EXPECT_NE(message(no_flat).find("profile.flat_length_m"), std::string::npos) << message(no_flat);
+  std::string unused = spec;
+  unused.replace(unused.find("flat_length_m = 1.0\n"), 20, "flat_length_m = 1.0\nwavelength_m = 3.0\n");
+  EXPECT_NE(message(unused).find("profile.wavelength_m: not a parameter"), std::string::npos) << message(unused);
+  std::string bad_kind = spec;
+  bad_kind.replace(bad_kind.find("\"repair_mat\""), 12, "\"repair_mta\"");
+  EXPECT_NE(message(bad_kind).find("did you mean \"repair_mat\""), std::string::npos) << message(bad_kind);
+}
+
+TEST(CaseOverrides, ReplaceExistingKeysOnly) {
+  const cases::Case c = cases::load_case(kCase, {"mass.mass_kg = 1234.5", "modes.table[1].gen_mass_kg = 900",
+                                                 "gear[1].tyre.stiffness_n_per_m = 5.0e4"});
+  EXPECT_EQ(c.mass.mass_kg, 1234.5);
+  EXPECT_EQ(c.modal.generalized_mass()(0), 900.0);
+  const auto expect_error = [](const std::vector<std::string>& o, const std::string& part) {
+    try {
+      (void)cases::load_case(kCase, o);
+      ADD_FAILURE() << "no error for " << o.front();
+    } catch (const cases::CaseError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  expect_error({"mass.mass_kgg = 1"}, "no key 'mass_kgg' in mass (did you mean 'mass_kg'?)");
+  expect_error({"gear[2].unsprung_mass_kg = 1"}, "gear has 1 element(s), got [2]");
+  expect_error({"mass.mass_kg = [1"}, "not a TOML value");
+  expect_error({"mass.mass_kg"}, "expected \"key = value\"");
+  // The overridden value is validated like one of the file.
+  expect_error({"modes.table[1].gen_mass_kg = -5.0"}, "gen_mass_kg");
+}
+
+// Olsen's 1-DOF oscillator (strut locked) over a step of height h met at t0 = start / v. With a
+// point contact the step moves the tyre spring's base only (no c·δ impulse), so
+//   x(t) = h [1 − e^{−ζω(t−t0)} (cos ω_d (t−t0) + ζ/√(1−ζ²) sin ω_d (t−t0))],
+// first peak at t0 + π/ω_d with overshoot x_max = h (1 + e^{−πζ/√(1−ζ²)}). Locked, the mass is the
+// heave mode's generalized mass (Freymann's M already holds the wheel): m = 1000 kg, so
+// f0 = 1 Hz and ζ = 0.1 as the case file states (ω = √(k/m), ζ = c / (2√(k m))).
+TEST(SweepCase, PeakOfTheOscillatorStepResponseMatchesClosedForm) {
+  const std::string text = "[case]\nfile = \"" + kCase + "\"\n[profile]\nkind = \"step\"\nstart_m = 2.0\n"
+                           "height_m = 0.01\n[run]\nspeed_m_per_s = 10.0\nconfiguration = \"locked\"\n"
+                           "duration_s = 2.0\noutput_rate_hz = 2000.0\nrelative_tolerance = 1e-9\n"
+                           "absolute_tolerance = 1e-12\nchannels = [\"wheel.disp_z\"]\nhistories = true\n";
+  const SweepSpec spec = load_sweep_spec(write_spec("step.toml", text));
+  SweepWorker w(spec, {"wheel.disp_z"});
+  const SweepRecord r = w.run(0);
+  ASSERT_EQ(r.status, SweepStatus::ok) << r.error;
+  const double m = 1000.0, k = 3.947841760e4, c = 1.256637061e3, h = 0.01, t0 = 0.2;
+  const double omega = std::sqrt(k / m), zeta = c / (2.0 * std::sqrt(k * m));
+  const double omega_d = omega * std::sqrt(1.0 - zeta * zeta);
+  const double t_peak = t0 + std::numbers::pi / omega_d;
+  const double x_peak = h * (1.0 + std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)));
+  // Sampling at 2 kHz misses the true maximum by at most ½ x'' (Δt/2)² ~ 2e-8 m (x'' ≈ ω² h ≈ 0.4
+  // m/s²), the integrator's tolerance adds ~1e-9 relative: 1e-6 relative is far above both.
+  EXPECT_NEAR(r.peak.at(0), x_peak, 1e-6 * x_peak);
+  EXPECT_NEAR(r.peak_time_s.at(0), t_peak, 0.5 / 2000.0 + 1e-9);  // within half a sample
+  EXPECT_NEAR(r.peak_position_m.at(0), 10.0 * r.peak_time_s.at(0), 1e-12);
+  EXPECT_EQ(r.tyre_left_ground, 0);
+  // RMS of the stored history, recomputed here.
+  ASSERT_EQ(r.history.size(), r.t_s.size());
+  double sum = 0.0;
+  for (double v : r.history) sum += v * v;
+  EXPECT_DOUBLE_EQ(r.rms.at(0), std::sqrt(sum / static_cast<double>(r.history.size())));
+}
+
+TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
+  const SweepSpec spec = load_sweep_spec(write_spec("threads.toml", small_spec()));
+  const fs::path one = temp_dir() / "one.h5", two = temp_dir() / "two.h5";
+  const SweepSummary s1 = run_sweep(spec, one, quiet(1));
+  const SweepSummary s2 = run_sweep(spec, two, quiet(2));
+  EXPECT_TRUE(s1.complete && s2.complete);
+  EXPECT_EQ(s1.run_now, 12);
+  const SweepTable a = read_sweep_file(one), b = read_sweep_file(two);
+  ASSERT_EQ(a.records.size(), 12u);
+  ASSERT_EQ(b.records.size(), 12u);
+  EXPECT_TRUE(a.complete);
+  for (size_t i = 0; i < 12; ++i) {
+    EXPECT_EQ(a.records[i].index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(a.records[i].status, SweepStatus::ok) << a.records[i].error;
+    expect_same(a.records[i], b.records[i]);
+  }
+  // Higher bump, same speed and mass: larger peak tyre force (a sanity check of the mapping).
+  const auto tyre = static_cast<size_t>(std::find(a.channels.begin(), a.channels.end(), "wheel.tyre_force") - a.channels.begin());
+  ASSERT_LT(tyre, a.channels.size());
+  EXPECT_GT(std::abs(a.records[3].peak[tyre]), std::abs(a.records[0].peak[tyre]));
+
+  // CSV: every number reads back to the HDF5 value (shortest round-trip text).
+  const fs::path csv = temp_dir() / "one.csv";
+  write_sweep_csv(a, csv);
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> cols;
+  for (std::stringstream hs(header); std::getline(hs, line, ',');) cols.push_back(line);
+  const auto col = [&](const std::string& n) { return static_cast<size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin()); };
+  size_t row = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream ls(line); std::getline(ls, header, ',');) cells.push_back(header);
+    ASSERT_EQ(cells.size(), cols.size());
+    const SweepRecord& r = a.records[row];
+    EXPECT_EQ(std::stoll(cells[col("case_index")]), r.index);
+    EXPECT_EQ(cells[col("configuration")], "locked");
+    EXPECT_EQ(std::stod(cells[col("speed_m_per_s")]), r.parameters.back());
+    for (size_t c = 0; c < a.channels.size(); ++c) {
+      EXPECT_EQ(std::stod(cells[col(a.channels[c] + ".peak")]), r.peak[c]);
+      EXPECT_EQ(std::stod(cells[col(a.channels[c] + ".rms")]), r.rms[c]);
+      EXPECT_EQ(std::stod(cells[col(a.channels[c] + ".peak_position_m")]), r.peak_position_m[c]);
+    }
+    EXPECT_EQ(std::stoll(cells[col("steps")]), r.stats[0]);
+    ++row;
+  }
+  EXPECT_EQ(row, 12u);
+}
+
+TEST(SweepRun, ResumeAfterInterruptionEqualsCleanRunAndRefusesOtherSpec) {
+  const fs::path spec_path = write_spec("resume.toml", small_spec());
+  const SweepSpec spec = load_sweep_spec(spec_path);
+  const fs::path clean = temp_dir() / "clean.h5", part = temp_dir() / "part.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  SweepOptions first = quiet(2);
+  first.stop_after = 5;
+  const SweepSummary s1 = run_sweep(spec, part, first);
+  EXPECT_FALSE(s1.complete);
+  EXPECT_EQ(s1.rows, 5);
+  EXPECT_FALSE(read_sweep_file(part).complete);
+  SweepOptions again = quiet(2);
+  again.overwrite = false;
+  const SweepSummary s2 = run_sweep(spec, part, again);
+  EXPECT_TRUE(s2.complete);
+  EXPECT_EQ(s2.already_done, 5);
+  EXPECT_EQ(s2.run_now, 7);
+  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
+  ASSERT_EQ(b.records.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) expect_same(a.records[i], b.records[i]);
+
+  // Another spec (one more speed) must not resume this file.
+  std::string other = small_spec();
+  other.replace(other.find("count = 3"), 9, "count = 4");
+  const SweepSpec spec2 = load_sweep_spec(write_spec("resume2.toml", other));
+  try {
+    (void)run_sweep(spec2, part, again);
+    ADD_FAILURE() << "resumed a file of another spec";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("refusing to resume"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SweepRun, FailingCaseIsRecordedAndTheSweepGoesOn) {
+  std::string text = small_spec();
+  text.replace(text.find("[1000.0, 800.0]"), 15, "[1000.0, -5.0]");
+  const SweepSpec spec = load_sweep_spec(write_spec("fail.toml", text));
+  const fs::path out = temp_dir() / "fail.h5";
+  const SweepSummary s = run_sweep(spec, out, quiet(2));
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.failed_now, 6);
+  const SweepTable t = read_sweep_file(out);
+  for (const auto& r : t.records) {
+    if (r.index < 6) {
+      EXPECT_EQ(r.status, SweepStatus::ok) << r.error;
+    } else {
+      EXPECT_EQ(r.status, SweepStatus::failed);
+      EXPECT_NE(r.error.find("gen_mass_kg"), std::string::npos) << r.error;
+      EXPECT_TRUE(r.peak.empty());
+    }
+  }
+}
+
+// Streaming: the peak RSS of `taxi sweep` grows by less than 10 MB from 1,000 to 5,000 cases
+// (everything per case is streamed to the file; the case list costs 8 bytes per case).
+TEST(SweepRun, MemoryDoesNotGrowWithTheNumberOfCases) {
+  const auto spec_with = [&](int n_speeds) {
+    return "[case]\nfile = \"" + kCase + "\"\n[profile]\nkind = \"step\"\nstart_m = 0.5\n"
+           "height_m = 0.01\n[run]\nspeed_m_per_s = { from = 5.0, to = 50.0, count = " + std::to_string(n_speeds) +
+           " }\nconfiguration = \"locked\"\nduration_s = 0.05\noutput_rate_hz = 100.0\n";
+  };
+  const auto peak_rss_kb = [&](int n) {
+    const fs::path spec = write_spec("mem" + std::to_string(n) + ".toml", spec_with(n));
+    const fs::path out = temp_dir() / ("mem" + std::to_string(n) + ".h5");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(TAXI_BINARY, TAXI_BINARY, "sweep", spec.c_str(), "-o", out.c_str(), "--overwrite", "-q", "--threads", "2",
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    int status = 0;
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    EXPECT_EQ(read_sweep_file(out).records.size(), static_cast<size_t>(n));
+    return ru.ru_maxrss;
+  };
+  const long small = peak_rss_kb(1000), large = peak_rss_kb(5000);
+  RecordProperty("rss_1000_kB", std::to_string(small));
+  RecordProperty("rss_5000_kB", std::to_string(large));
+  EXPECT_LT(large - small, 10 * 1024) << small << " kB -> " << large << " kB";
+}
