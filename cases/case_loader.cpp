@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "cases/case.hpp"
+#include "cases/case_document_internal.hpp"
 #include "cases/csv_table.hpp"
 #include "cases/shaker_history_csv.hpp"
 #include "cases/gear_section.hpp"
@@ -78,7 +79,7 @@ class CaseLoader {
     for (const auto& o : overrides_) apply_override(root, o);
     r_.allow_keys(root, "",
                   {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear",
-                   "outputs", "shaker"});
+                   "outputs", "shaker", "extra_mode"});
 
     const toml::table& case_tbl = r_.table(root, "", "case");
     r_.allow_keys(case_tbl, "case", {"name", "description"});
@@ -88,6 +89,7 @@ class CaseLoader {
     read_modes(r_.table(root, "", "modes"));
     read_points(r_.table(root, "", "points"));
     read_mode_shapes(r_.table(root, "", "mode_shapes"));
+    if (const toml::node* x = root.get("extra_mode")) read_extra_modes(*x);
     if (const toml::table* s = r_.opt_table(root, "", "suspension")) read_suspension(*s);
     const MassProperties mass = read_mass(r_.table(root, "", "mass"));
     std::vector<gear::Gear> gears = read_gears(root);
@@ -105,6 +107,7 @@ class CaseLoader {
  private:
   // --- file and syntax --------------------------------------------------------------------------
   toml::table parse() {
+    if (given_root_) return std::move(*given_root_);  // CaseDocument::load: parsed and edited
     const std::string file = path_.string();
     std::error_code ec;
     if (!fs::exists(path_, ec)) throw CaseError(file + ": case file not found");
@@ -704,9 +707,9 @@ class CaseLoader {
     } catch (const std::invalid_argument& e) {
       throw CaseError(r_.file() + ": modal model: " + e.what());
     }
-    if (!selection_) return std::move(*full);
+    if (!selection_) return with_extra_modes(std::move(*full));
     try {
-      return full->subset(*selection_);
+      return with_extra_modes(full->subset(*selection_));
     } catch (const std::invalid_argument& e) {
       fail(selection_where_, std::string("mode subset: ") + e.what());
     }
@@ -720,12 +723,96 @@ class CaseLoader {
   std::vector<std::pair<std::string, double>> suspension_;
   std::optional<std::vector<std::string>> selection_;
   Where selection_where_;
+  std::optional<toml::table> given_root_;  // set by load_parsed_case
+  std::vector<Sourced<modal::Mode>> extra_modes_;
+  std::vector<Eigen::VectorXd> extra_shapes_;  // per extra mode, one value per point
+
+ public:
+  // A document parsed (and possibly edited) elsewhere, reported as the file at `path`.
+  CaseLoader(const fs::path& path, toml::table root) : CaseLoader(path) {
+    given_root_.emplace(std::move(root));
+  }
+
+ private:
+  // --- [[extra_mode]] (a mode the GVT table lacks, appended after the [modes] subset) -----------
+  void read_extra_modes(const toml::node& n) {
+    const toml::array* a = n.as_array();
+    if (!a || a->empty() || !a->is_array_of_tables())
+      r_.fail_at(&n, "extra_mode",
+                 "expected one or more [[extra_mode]] tables, got " + TomlReader::describe(n));
+    for (size_t i = 0; i < a->size(); ++i) {
+      const toml::table& e = *a->get(i)->as_table();
+      const std::string p = indexed("extra_mode", i);
+      r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg",
+                           "damping_pct_crit", "shape"});
+      modal::Mode m;
+      m.name = r_.string(e, p, "name");
+      m.description = r_.opt_string(e, p, "description").value_or("");
+      m.symmetry = r_.opt_string(e, p, "symmetry").value_or("");
+      m.freq_hz = r_.number(e, p, "freq_hz", Sign::non_negative);
+      m.gen_mass_kg = r_.number(e, p, "gen_mass_kg", Sign::positive);
+      m.damping_ratio = percent(r_.number(e, p, "damping_pct_crit", Sign::non_negative),
+                                r_.at(e.get("damping_pct_crit"), child(p, "damping_pct_crit")));
+      const Where where = r_.at(e.get("name"), child(p, "name"));
+      if (m.symmetry != "S" && m.symmetry != "A" && !m.symmetry.empty())
+        r_.fail_at(e.get("symmetry"), child(p, "symmetry"),
+                   "expected \"S\", \"A\" or empty, got \"" + m.symmetry + "\"");
+      for (const auto* list : {&modes_, &extra_modes_})
+        for (const auto& prev : *list)
+          if (prev.value.name == m.name)
+            fail(where, "mode name '" + m.name + "' is already used (at " +
+                            short_where(prev.where) + "); an extra mode needs a new name");
+      // Shape: { point = value, ... }; points not listed do not move in this mode.
+      const std::string sp = child(p, "shape");
+      const toml::node* sn = e.get("shape");
+      if (!sn) r_.missing(e, p, "shape", "a table { point = displacement, ... } (points not listed: 0)");
+      const toml::table* st = sn->as_table();
+      if (!st || st->empty())
+        r_.fail_at(sn, sp, "expected a non-empty table { point = displacement, ... }, got " +
+                               TomlReader::describe(*sn));
+      Eigen::VectorXd shape = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(points_.size()));
+      for (auto&& [k, v] : *st) {
+        const std::string key = child(sp, k.str());
+        const int pt = point_index(std::string(k.str()));
+        if (pt < 0)
+          r_.fail_at(&v, key, "unknown point '" + std::string(k.str()) +
+                                  "'; points of the point table: " + join(point_names()));
+        shape(pt) = r_.as_number(v, key, Sign::any);
+      }
+      extra_modes_.push_back({std::move(m), where});
+      extra_shapes_.push_back(std::move(shape));
+    }
+  }
+
+  // The model with the extra modes appended: same points and suspension, one more column of
+  // shapes each, so eq. 8 (K = diag(ω² M) − Φ_Lᵀ c_S Φ_L) treats them like the GVT's modes.
+  modal::ModalModel with_extra_modes(modal::ModalModel model) const {
+    if (extra_modes_.empty()) return model;
+    modal::ModalData data = model.data();
+    const Eigen::Index n = data.shapes.cols();
+    data.shapes.conservativeResize(Eigen::NoChange, n + static_cast<Eigen::Index>(extra_modes_.size()));
+    for (size_t i = 0; i < extra_modes_.size(); ++i) {
+      data.modes.push_back(extra_modes_[i].value);
+      data.shapes.col(n + static_cast<Eigen::Index>(i)) = extra_shapes_[i];
+    }
+    try {
+      return modal::ModalModel(std::move(data));
+    } catch (const std::invalid_argument& e) {
+      fail(extra_modes_.front().where, std::string("modal model with the extra modes: ") + e.what());
+    }
+  }
   std::vector<std::string> overrides_;
 };
 
 }  // namespace
 
 Case load_case(const std::filesystem::path& path) { return CaseLoader(path).load(); }
+
+namespace detail {
+Case load_parsed_case(const std::filesystem::path& path, toml::table root) {
+  return CaseLoader(path, std::move(root)).load();
+}
+}  // namespace detail
 
 Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   return CaseLoader(path, overrides).load();

@@ -108,6 +108,9 @@ class GearReader {
         r_.number_or(g_, path_, "reference_stroke_rate_m_per_s", Sign::positive, 0.05);
     out.strut = read_strut();
     out.tyre = read_tyre();
+    // Footprint length: a property of the contact patch, used by runway inputs only.
+    out.footprint_length_m = r_.number_or(r_.table(g_, path_, "tyre"), child(path_, "tyre"),
+                                          "footprint_length_m", Sign::non_negative, 0.0);
     return out;
   }
 
@@ -443,7 +446,9 @@ class GearReader {
 
   Element read_linear(const toml::table& t, const std::string& p) const {
     r_.allow_keys(t, p, {"preload_n", "stiffness_n_per_m", "damping_n_s_per_m"});
-    const double f0 = r_.number_or(t, p, "preload_n", Sign::non_negative, 0.0);
+    // Any sign: a negative preload is the tangent line of a stiffer-than-secant spring about
+    // its static point (the linear baseline cases/yf16_linear), which crosses s = 0 below zero.
+    const double f0 = r_.number_or(t, p, "preload_n", Sign::any, 0.0);
     const double k = r_.number_or(t, p, "stiffness_n_per_m", Sign::non_negative, 0.0);
     const double c = r_.number_or(t, p, "damping_n_s_per_m", Sign::non_negative, 0.0);
     if (k == 0.0 && c == 0.0)
@@ -574,7 +579,7 @@ class GearReader {
     const toml::table& t = r_.table(g_, path_, "tyre");
     r_.allow_keys(t, tp,
                   {"force_n_of_deflection_m", "stiffness_n_per_m", "segments", "power_law",
-                   "max_fit_deflection_m", "damping_n_s_per_m"});
+                   "max_fit_deflection_m", "damping_n_s_per_m", "tension", "footprint_length_m"});
     static const std::vector<std::string> laws = {"force_n_of_deflection_m", "stiffness_n_per_m",
                                                   "segments", "power_law"};
     std::vector<std::string> given;
@@ -635,7 +640,16 @@ class GearReader {
       });
     }
     const double damping = r_.number_or(t, tp, "damping_n_s_per_m", Sign::non_negative, 0.0);
-    return build(keys, [&] { return gear::TyreLaw(spring, damping); });
+    bool tension = false;
+    if (const toml::node* n = t.get("tension")) {
+      const auto* b = n->as_boolean();
+      if (!b)
+        r_.fail_at(n, child(tp, "tension"),
+                   "expected true (a bilateral tyre, no lift-off) or false, got " +
+                       TomlReader::describe(*n));
+      tension = b->get();
+    }
+    return build(keys, [&] { return gear::TyreLaw(spring, damping, tension); });
   }
 
   std::shared_ptr<const gear::TyreSpring> read_segments(const toml::table& t, const std::string& tp,

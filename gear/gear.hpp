@@ -17,6 +17,9 @@ struct Gear {
   // Stroke-rate amplitude (m/s) at which rate-dependent laws (orifice, friction) are replaced by
   // their equivalent linear dampers in linear analyses that have no amplitude; see linearize().
   double reference_stroke_rate_m_per_s = 0.05;
+  // Tyre footprint length along the runway (m); 0 = point contact. The gear laws do not use it:
+  // runway inputs average the profile over it (solvers::gear_contact_lengths_m, RunwayGround).
+  double footprint_length_m = 0.0;
 
   // Strut force referred to the wheel, F_w = F_s(s(u), u̇/r) / r, for wheel travel u.
   [[nodiscard]] double wheel_force_N(double travel_m, double travel_rate_m_per_s) const;

@@ -14,17 +14,32 @@ TyreLaw::TyreLaw(std::shared_ptr<const TyreSpring> spring, double damping)
   detail::require_non_negative(damping_, "tyre.damping_n_s_per_m");
 }
 
+TyreLaw::TyreLaw(std::shared_ptr<const TyreSpring> spring, double damping, bool tension)
+    : TyreLaw(std::move(spring), damping) {
+  tension_ = tension;
+}
+
+double TyreLaw::elastic_force_N(double d) const {
+  if (d > 0.0) return spring_->force_N(d);
+  // Below contact: the tangent at d = 0 with tension, nothing without (lift-off).
+  return tension_ ? spring_->force_N(0.0) + spring_->slope_N_per_m(0.0) * d : 0.0;
+}
+
 double TyreLaw::force_N(double d, double v) const {
+  // Bilateral: F = P(d) + c ḋ (tangent continuation below contact), never clipped.
+  if (tension_) return elastic_force_N(d) + damping_ * v;
   if (d <= 0.0) return 0.0;
   return std::max(0.0, spring_->force_N(d) + damping_ * v);
 }
 
 Tangent TyreLaw::tangent(double d, double v) const {
+  if (tension_) return {spring_->slope_N_per_m(d > 0.0 ? d : 0.0), damping_};
   if (d <= 0.0 || spring_->force_N(d) + damping_ * v <= 0.0) return {0.0, 0.0};
   return {spring_->slope_N_per_m(d), damping_};
 }
 
 Tangent TyreLaw::describing_function(double d0, double x, double omega) const {
+  // force_N honours tension: a bilateral tyre's first harmonic is its tangent law exactly.
   return first_harmonic([this](double d, double v) { return force_N(d, v); }, d0, x, omega);
 }
 
@@ -57,7 +72,8 @@ bool TyreLaw::is_linear_spring() const {
 
 std::string TyreLaw::describe() const {
   std::ostringstream o;
-  o << spring_->describe() << ", c=" << damping_ << " N s/m, no tension";
+  o << spring_->describe() << ", c=" << damping_ << " N s/m, "
+    << (tension_ ? "tension (bilateral, no lift-off)" : "no tension");
   return o.str();
 }
 

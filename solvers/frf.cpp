@@ -202,7 +202,7 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
   const auto r = PoleResidueModel(aircraft, sys, check).evaluate(s.freq_hz);
   for (size_t g = 0; g < r.size(); ++g)
     for (const cd& h : r[g])
-      if (s.amplitude_m * std::abs(h) >= st.gears[g].tyre_force_N) return true;
+      if (aircraft.gears()[g].tyre.lifts_off() && s.amplitude_m * std::abs(h) >= st.gears[g].tyre_force_N) return true;
   return false;
 }
 

@@ -34,6 +34,12 @@ void sort_unique(std::vector<double>& v) {
 
 }  // namespace
 
+std::vector<double> gear_contact_lengths_m(const Aircraft& aircraft) {
+  std::vector<double> lengths;
+  for (const auto& g : aircraft.gears()) lengths.push_back(g.footprint_length_m);
+  return lengths;
+}
+
 RunwayGround::RunwayGround(const Aircraft& aircraft, runway::Profile profile, runway::Motion motion,
                            std::vector<double> contact_length_m)
     : encounter_(std::move(profile), motion, lead_x(aircraft), stations(aircraft, contact_length_m)),

@@ -32,6 +32,11 @@ class RunwayGround final : public GroundInput {
   double lead_x_m_ = 0.0;
 };
 
+// Per gear, in gear order, the tyre footprint length of the case ([gear.tyre] footprint_length_m,
+// gear::Gear::footprint_length_m; 0 = point contact): the contact_length_m a runway run passes
+// to RunwayGround, so that a case's footprint is used without the caller restating it.
+std::vector<double> gear_contact_lengths_m(const Aircraft& aircraft);
+
 // One shaker's displacement z(t) (m, up) and rate, with the times where it is not smooth.
 struct ShakerSignal {
   std::function<double(double)> elevation_m;
