@@ -38,9 +38,9 @@ void print_table(const char* title, const std::vector<solvers::CriticalSpeed>& r
                 m.damping_ratio, c.extremum.n, c.extremum.maximum ? "max " : "min ", c.extremum.lambda_approx,
                 c.speed_approx_m_per_s, c.extremum.lambda_exact, c.speed_exact_m_per_s, c.extremum.multiplier);
     if (confirmed && std::isfinite(c.simulated_speed_m_per_s))
-      std::printf("   %11.3f  %+6.2f%%  %9.4f  %4d", c.simulated_speed_m_per_s,
+      std::printf("   %11.3f  %+6.2f%%  %9.4f  %4d%s", c.simulated_speed_m_per_s,
                   100.0 * (c.simulated_speed_m_per_s / c.speed_exact_m_per_s - 1.0), c.simulated_multiplier,
-                  c.simulations);
+                  c.simulations, c.at_span_edge ? "  at span edge: not confirmed" : "");
     std::printf("\n");
   }
   if (rows.empty()) std::printf("  (no extremum within the speed range)\n");
@@ -56,7 +56,7 @@ void speeds_json(Json& j, const std::vector<solvers::CriticalSpeed>& rows) {
     j.field("lambda_exact", c.extremum.lambda_exact).field("speed_exact_m_per_s", c.speed_exact_m_per_s);
     j.field("multiplier", c.extremum.multiplier);
     j.field("simulated_speed_m_per_s", c.simulated_speed_m_per_s).field("simulated_multiplier", c.simulated_multiplier);
-    j.field("simulations", c.simulations);
+    j.field("simulations", c.simulations).field("at_span_edge", c.at_span_edge);
     j.end_object();
   }
   j.end_array();

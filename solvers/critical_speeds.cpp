@@ -428,6 +428,7 @@ void confirm_critical_speeds(const Aircraft& aircraft, CriticalSpeedResult& resu
         size_t best = 0;
         for (size_t k = 1; k < vs.size(); ++k)
           if (better(gs[k], gs[best])) best = k;
+        row.at_span_edge = best == 0 || best + 1 == vs.size();
         // Golden section on the grid cell pair around the best grid point.
         double lo = vs[best == 0 ? 0 : best - 1], hi = vs[std::min(best + 1, vs.size() - 1)];
         const double gr = (std::sqrt(5.0) - 1.0) / 2.0;

@@ -82,6 +82,9 @@ struct CriticalSpeed {
   double simulated_speed_m_per_s = std::numeric_limits<double>::quiet_NaN();
   double simulated_multiplier = std::numeric_limits<double>::quiet_NaN();
   int simulations = 0;
+  // The best grid point was an end of the span: the simulated extremum lies beyond it (or there
+  // is none), so simulated_speed is only the best speed within the span.
+  bool at_span_edge = false;
 };
 
 struct CriticalSpeedResult {

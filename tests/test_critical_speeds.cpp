@@ -126,6 +126,7 @@ TEST(CriticalSpeeds, ConfirmFindsTheSimulatedOptimumAtTheListedSpeed) {
         << "n = " << row.extremum.n;
     EXPECT_NEAR(row.simulated_multiplier, row.extremum.multiplier, 0.005 * row.extremum.multiplier);
     EXPECT_GT(row.simulations, 10);
+    EXPECT_FALSE(row.at_span_edge);
   }
   EXPECT_LT(seconds, 30.0);
 }
