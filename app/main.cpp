@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   taxi::app::add_import_gvt_command(app, action);
   taxi::app::add_import_frf_command(app, action);
   taxi::app::add_fit_modes_command(app, action);
+  taxi::app::add_diagnose_command(app, action);
   taxi::app::add_sweep_command(app, action, command_line);
   taxi::app::add_critical_speeds_command(app, action);
   taxi::app::add_compare_command(app, action, command_line);

@@ -1,4 +1,5 @@
-# Measured-versus-simulated comparison and diagnosis arrive with the diagnosis issue.
-add_library(taxi_validation INTERFACE)
-target_include_directories(taxi_validation INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(taxi_validation INTERFACE taxi_solvers)
+# Measured-versus-simulated comparison and the diagnosis (docs/diagnosis.md).
+file(GLOB TAXI_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(taxi_validation ${TAXI_VALIDATION_SOURCES})
+target_include_directories(taxi_validation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(taxi_validation PUBLIC taxi_solvers PRIVATE taxi_warnings)

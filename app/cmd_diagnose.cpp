@@ -1,0 +1,71 @@
+// taxi diagnose: what the model gets wrong against measured data, why, and what fixing it gains
+// (/work/shared/spec/diagnosis.md, docs/diagnosis.md).
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#include "app/commands.hpp"
+#include "validation/diagnose.hpp"
+
+namespace taxi::app {
+namespace {
+
+struct DiagnoseCliOptions {
+  std::string case_arg, measured, out;
+  std::string method = "auto";
+  bool no_plots = false;
+  bool no_candidates = false;
+};
+
+int run_diagnose(const DiagnoseCliOptions& o) {
+  const std::string case_path = resolve_case_path(o.case_arg);
+  if (!std::filesystem::exists(case_path)) throw std::runtime_error("--case: no such file: " + case_path);
+  if (!std::filesystem::exists(o.measured)) throw std::runtime_error("--measured: no such file: " + o.measured);
+  validation::DiagnoseOptions opt;
+  opt.replay.frf_method = o.method;
+  if (o.no_candidates) opt.candidates.clear();
+  opt.progress = [](const std::string& m) { std::cerr << "diagnose: " << m << "\n"; };
+  if (!o.no_plots) {
+    const char* env_python = std::getenv("TAXI_PYTHON");
+    const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
+    opt.python = env_python ? env_python : "/usr/bin/python3";
+    opt.plot_script = std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / "taxi_plot_diagnosis.py";
+  }
+  const validation::Diagnosis d = validation::diagnose(case_path, o.measured, o.out, opt);
+  std::cout << "cause: " << d.cause << "\n"
+            << d.cause_sentence << "\n"
+            << "held-out error " << d.gain.before << " -> " << d.gain.after << " (ratio " << d.gain.ratio << ")\n"
+            << "wrote " << d.json_path.string() << ", " << d.report_path.string() << "\n";
+  if (!d.plot_status.empty() && !o.no_plots) std::cerr << "diagnose: note: " << d.plot_status << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_diagnose_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<DiagnoseCliOptions>();
+  auto* cmd = app.add_subcommand(
+      "diagnose",
+      "Compare a case with measured data: replay every test, show the discrepancies, name the cause");
+  cmd->add_option("--case", o->case_arg, "case file (default: the built-in YF-16)");
+  cmd->add_option("--measured", o->measured, "taxi-measured HDF5 file (../shared/spec/measured-data.md)")->required();
+  cmd->add_option("--out", o->out, "output folder: diagnosis.json, report.md, plots/, extended_case/")->required();
+  cmd->add_option("--method", o->method, "FRF replay method: auto, direct, pole-residue, harmonic-balance, stepped-sine")
+      ->check(CLI::IsMember({"auto", "direct", "pole-residue", "harmonic-balance", "stepped-sine"}));
+  cmd->add_flag("--no-plots", o->no_plots, "skip the PNG plots (the report says so)");
+  cmd->add_flag("--no-candidates", o->no_candidates,
+                "replay and discrepancies only: no candidate is fitted, the cause is none");
+  cmd->footer(
+      "Replays every test of the measured file with the case as measured, scores each test and\n"
+      "channel (error figure in diagnosis.json's error_metric, noise floor from the data), finds\n"
+      "the band or window of the error, fits the candidate extensions on some tests and scores\n"
+      "them on held-out ones (a single test is split into frequency bands or time windows), and\n"
+      "writes DIR/diagnosis.json (format taxi-diagnosis v1), DIR/report.md, DIR/plots/*.png,\n"
+      "DIR/replay.h5 (the simulated tests) and the extended case. Exit 0 when the diagnosis ran.\n"
+      "Example: taxi diagnose --case cases/yf16/case.toml --measured agile.h5 --out diag");
+  cmd->callback([o, &action] { action = [o] { return run_diagnose(*o); }; });
+}
+
+}  // namespace taxi::app

@@ -1,0 +1,294 @@
+#include "validation/diagnose.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "validation/diagnosis_json.hpp"
+#include "validation/report.hpp"
+
+namespace taxi::validation {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Parts grouped by test: one merged selection per test, in order of first appearance.
+std::vector<std::pair<std::size_t, Selection>> merge_parts(const solvers::MeasuredFile& file,
+                                                           const std::vector<TestPart>& parts) {
+  std::vector<std::pair<std::size_t, Selection>> out;
+  for (const auto& p : parts) {
+    if (p.test >= file.tests.size())
+      throw std::invalid_argument("test part '" + p.label + "': test index beyond the measured file");
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == p.test; });
+    if (it == out.end()) {
+      out.emplace_back(p.test, p.selection);
+      continue;
+    }
+    if (it->second.everything) continue;
+    if (p.selection.everything) {
+      it->second = Selection::all();
+      continue;
+    }
+    std::set<std::size_t> merged(it->second.indices.begin(), it->second.indices.end());
+    merged.insert(p.selection.indices.begin(), p.selection.indices.end());
+    it->second = Selection::of({merged.begin(), merged.end()});
+  }
+  return out;
+}
+
+// The lines/samples of a full replay (indices 0..n−1) on a selection, without simulating again.
+ReplayResult restrict_replay(const ReplayResult& full, const Selection& sel) {
+  if (sel.everything) return full;
+  ReplayResult r = full;
+  const std::vector<std::size_t> idx = sel.resolve(full.abscissa.size());
+  r.indices = idx;
+  r.abscissa.clear();
+  for (std::size_t i : idx) r.abscissa.push_back(full.abscissa[i]);
+  for (auto& ch : r.frf) {
+    std::vector<std::complex<double>> v;
+    for (std::size_t i : idx) v.push_back(ch[i]);
+    ch = std::move(v);
+  }
+  for (auto& ch : r.time) {
+    std::vector<double> v;
+    for (std::size_t i : idx) v.push_back(ch[i]);
+    ch = std::move(v);
+  }
+  return r;
+}
+
+}  // namespace
+
+DiagnosisContext::DiagnosisContext(fs::path case_path, cases::Case base_case, fs::path measured_path,
+                                   solvers::MeasuredFile measured, fs::path out_dir, Split split, ReplayOptions replay,
+                                   std::function<void(const std::string&)> progress)
+    : case_path_(std::move(case_path)),
+      base_case_(std::move(base_case)),
+      measured_path_(std::move(measured_path)),
+      measured_(std::move(measured)),
+      out_dir_(std::move(out_dir)),
+      split_(std::move(split)),
+      replay_(std::move(replay)),
+      progress_(std::move(progress)) {
+  for (const auto& t : measured_.tests) noise_.push_back(estimate_noise(t));
+  baseline_ = std::make_unique<Replayer>(base_case_, replay_);
+}
+
+fs::path DiagnosisContext::candidate_dir(const std::string& cause) const {
+  const fs::path dir = out_dir_ / "candidates" / cause;
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<TestError> DiagnosisContext::score_parts(const Replayer& replayer, const std::vector<TestPart>& parts) const {
+  std::vector<TestError> out;
+  for (const auto& [t, sel] : merge_parts(measured_, parts)) {
+    const solvers::MeasuredTest& test = measured_.tests[t];
+    out.push_back(score(test, noise_[t], replayer.replay(test, sel)));
+  }
+  return out;
+}
+
+double DiagnosisContext::error_on(const Replayer& replayer, const std::vector<TestPart>& parts) const {
+  return rms_error(score_parts(replayer, parts));
+}
+
+std::vector<double> DiagnosisContext::residuals(const Replayer& replayer, const std::vector<TestPart>& parts) const {
+  std::vector<double> r;
+  append_residuals(score_parts(replayer, parts), r);
+  return r;
+}
+
+std::string choose_cause(std::vector<CandidateResult>& c, double floor) {
+  for (auto& x : c)
+    if (x.gain == 0.0) x.gain = x.error_after > 0.0 ? x.error_before / x.error_after : std::numeric_limits<double>::infinity();
+  // Best first: lowest held-out error after the fit; a NaN error sorts last.
+  std::stable_sort(c.begin(), c.end(), [](const CandidateResult& a, const CandidateResult& b) {
+    const double ea = std::isnan(a.error_after) ? std::numeric_limits<double>::infinity() : a.error_after;
+    const double eb = std::isnan(b.error_after) ? std::numeric_limits<double>::infinity() : b.error_after;
+    return ea < eb;
+  });
+  if (c.empty()) return "none";
+  const CandidateResult& best = c.front();
+  if (std::isfinite(best.error_after) && best.error_before - best.error_after > floor) return best.cause;
+  return "none";
+}
+
+fs::path copy_case(const fs::path& case_path, const fs::path& dir) {
+  const fs::path src = fs::absolute(case_path);
+  const fs::path folder = src.parent_path();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  if (fs::equivalent(folder, dir, ec)) throw std::runtime_error("copy_case: " + dir.string() + " is the case's own folder");
+  for (const auto& e : fs::directory_iterator(folder)) {
+    if (!e.is_regular_file()) continue;
+    fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing, ec);
+    if (ec) throw std::runtime_error("cannot copy " + e.path().string() + " to " + dir.string() + ": " + ec.message());
+  }
+  const fs::path copy = dir / src.filename();
+  try {
+    (void)cases::load_case(copy);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("the copied case " + copy.string() + " does not load (" + e.what() +
+                             "): it refers to files outside its folder");
+  }
+  return copy;
+}
+
+Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, const fs::path& out_dir,
+                   const DiagnoseOptions& o) {
+  const auto say = [&](const std::string& m) {
+    if (o.progress) o.progress(m);
+  };
+  Diagnosis d;
+  d.case_path = case_path;
+  d.measured_path = measured_path;
+  d.out_dir = out_dir;
+  d.error_metric = error_metric_description();
+
+  say("reading case " + case_path.string());
+  if (!fs::exists(case_path)) throw std::runtime_error("case file not found: " + case_path.string());
+  cases::Case c = cases::load_case(case_path);
+  std::vector<std::string> points;
+  for (const auto& p : c.modal.points()) points.push_back(p.name);
+  say("reading measured file " + measured_path.string());
+  if (!fs::exists(measured_path)) throw std::runtime_error("measured file not found: " + measured_path.string());
+  solvers::MeasuredFile mf = solvers::read_measured(measured_path, points);
+  if (mf.tests.empty()) throw std::runtime_error(measured_path.string() + ": the file holds no test");
+  d.aircraft = mf.aircraft;
+  if (!mf.aircraft.empty() && mf.aircraft != c.name)
+    d.notes.push_back("the measured file is of aircraft '" + mf.aircraft + "', the case is '" + c.name + "'");
+  fs::create_directories(out_dir);
+
+  Split split = choose_split(mf, o.split_blocks);
+  d.split = split;
+  if (split.kind != "tests") d.notes.push_back(split.description);
+  const std::string case_name = c.name;
+  DiagnosisContext ctx(case_path, std::move(c), measured_path, mf, out_dir, split, o.replay, o.progress);
+
+  // 1. Replay every test as measured.
+  for (std::size_t t = 0; t < mf.tests.size(); ++t) {
+    const auto& test = mf.tests[t];
+    say("replaying test " + test.id + " (" + test.kind + ", " + std::to_string(t + 1) + "/" +
+        std::to_string(mf.tests.size()) + ")");
+    d.replays.push_back(ctx.baseline().replay(test));
+    for (const auto& n : d.replays.back().notes) d.notes.push_back("test " + test.id + ": " + n);
+    d.test_errors.push_back(score(test, ctx.noise()[t], d.replays.back()));
+    // 2. What is wrong, per channel.
+    for (auto& x : describe(test, ctx.noise()[t], d.replays.back(), d.test_errors.back(), o.discrepancy))
+      d.discrepancies.push_back(std::move(x));
+  }
+  // Baseline errors of the split, from the full replays.
+  const auto baseline_on = [&](const std::vector<TestPart>& parts) {
+    std::vector<TestError> e;
+    for (const auto& [t, sel] : merge_parts(mf, parts))
+      e.push_back(score(mf.tests[t], ctx.noise()[t], restrict_replay(d.replays[t], sel)));
+    return e;
+  };
+  const std::vector<TestError> fit_before = baseline_on(split.fit), held_before = baseline_on(split.held_out);
+  d.fit_error_before = rms_error(fit_before);
+  d.held_out_noise_floor = rms_noise_floor(held_before);
+  const double held_error_before = rms_error(held_before);
+  ctx.set_baseline(d.fit_error_before, held_error_before, rms_noise_floor(fit_before), d.held_out_noise_floor);
+
+  // The simulated tests, for the plots (and anyone comparing by hand).
+  d.replay_path = out_dir / "replay.h5";
+  {
+    solvers::MeasuredFile sim;
+    sim.aircraft = mf.aircraft.empty() ? case_name : mf.aircraft;
+    sim.description = "taxi diagnose: replay of " + measured_path.string() + " with " + case_path.string();
+    for (std::size_t t = 0; t < mf.tests.size(); ++t) sim.tests.push_back(as_measured_test(mf.tests[t], d.replays[t]));
+    solvers::write_measured(d.replay_path, sim);
+  }
+
+  // 3. Candidates.
+  if (o.candidates.empty()) say("no candidate extension registered: cause none");
+  for (const auto& cand : o.candidates) {
+    say("candidate " + cand.cause + ": fitting on " + std::to_string(split.fit.size()) + " part(s)");
+    CandidateResult r;
+    try {
+      r = cand.run(ctx);
+      if (r.cause.empty()) r.cause = cand.cause;
+    } catch (const std::exception& e) {
+      r = CandidateResult{};
+      r.cause = cand.cause;
+      r.applicable = false;
+      r.note = std::string("failed: ") + e.what();
+    }
+    if (!r.applicable) {
+      say("candidate " + r.cause + ": not scored (" + r.note + ")");
+      d.skipped.push_back(std::move(r));
+    } else {
+      say("candidate " + r.cause + ": held-out error " + std::to_string(r.error_before) + " -> " +
+          std::to_string(r.error_after));
+      d.candidates.push_back(std::move(r));
+    }
+  }
+  d.cause = choose_cause(d.candidates, d.held_out_noise_floor);
+
+  // 4. Extended case and gain.
+  d.gain.before = held_error_before;
+  d.gain.held_out_tests = split.held_out_ids();
+  const CandidateResult* chosen = nullptr;
+  for (const auto& x : d.candidates)
+    if (x.cause == d.cause) chosen = &x;
+  if (chosen) {
+    d.extended_case = chosen->extended_case;
+    d.gain.after = chosen->error_after;
+    try {
+      say("replaying the extended case " + d.extended_case.string());
+      const Replayer ext(cases::load_case(d.extended_case), chosen->replay_options.value_or(o.replay));
+      solvers::MeasuredFile sim;
+      sim.aircraft = mf.aircraft.empty() ? case_name : mf.aircraft;
+      sim.description = "taxi diagnose: replay of " + measured_path.string() + " with the extended case " +
+                        d.extended_case.string();
+      for (const auto& test : mf.tests) sim.tests.push_back(as_measured_test(test, ext.replay(test)));
+      d.extended_replay_path = out_dir / "replay_extended.h5";
+      solvers::write_measured(d.extended_replay_path, sim);
+    } catch (const std::exception& e) {
+      d.notes.push_back(std::string("the extended case could not be replayed for the plots: ") + e.what());
+      d.extended_replay_path.clear();
+    }
+  } else {
+    d.gain.after = d.gain.before;
+    // No extension: the extended case is the input case, copied (a CaseDocument editor for case
+    // files is not in this build; the candidates write their own extended cases).
+    try {
+      d.extended_case = copy_case(case_path, out_dir / "extended_case");
+      d.extended_case_note = "a copy of the input case: no extension was found worth adding";
+    } catch (const std::exception& e) {
+      d.extended_case = case_path;
+      d.extended_case_note = std::string("the input case itself (") + e.what() + ")";
+    }
+  }
+  d.gain.ratio = d.gain.after > 0.0 ? d.gain.before / d.gain.after : (d.gain.before > 0.0 ? std::numeric_limits<double>::infinity() : 1.0);
+  d.cause_sentence = cause_sentence(d);
+
+  // 5. diagnosis.json, plots, report.
+  d.json_path = out_dir / "diagnosis.json";
+  write_diagnosis_json(d.json_path, d);
+  const fs::path plot_dir = out_dir / "plots";
+  std::error_code ec;
+  if (fs::exists(plot_dir))
+    for (const auto& e : fs::directory_iterator(plot_dir, ec))
+      if (e.path().extension() == ".png") fs::remove(e.path(), ec);
+  if (!o.plot_script.empty()) {
+    say("plotting");
+    const PlotOutcome po = make_plots(o.python, o.plot_script, measured_path, d.replay_path, d.extended_replay_path,
+                                      d.json_path, plot_dir);
+    d.plots = po.plots;
+    d.plot_status = po.status;
+  } else {
+    d.plot_status = "plots not requested";
+  }
+  d.report_path = out_dir / "report.md";
+  write_report(d.report_path, d);
+  say("wrote " + d.json_path.string() + " and " + d.report_path.string());
+  return d;
+}
+
+}  // namespace taxi::validation

@@ -1,0 +1,179 @@
+#pragma once
+// The diagnosis of /work/shared/spec/diagnosis.md: replay every measured test with the case, show
+// where simulation and measurement disagree, name the cause from candidate extensions fitted on
+// some tests and scored on held-out ones, write the extended case, the gain, diagnosis.json and
+// a Markdown report with plots.
+//
+// Candidates plug in through Candidate / CandidateRunner: diagnose() builds a DiagnosisContext
+// (the case, the measured file, the split, the noise, the baseline replays and errors, scoring
+// helpers) and calls every runner with it. A runner fits its parameters on context.split().fit
+// (e.g. with Ceres on context.residuals()), writes its extended case under
+// context.candidate_dir(cause), scores it on context.split().held_out and returns the result.
+//
+// Cause rule (spec §3): the candidate with the lowest held-out error, provided its fall
+//   error_before − error_after > held-out noise floor
+// (a fall smaller than the error a perfect model would show in those tests cannot be told from
+// noise); otherwise "none". Gain: before = baseline held-out error, after = the chosen
+// candidate's held-out error (= before for "none"), ratio = before / after.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cases/case.hpp"
+#include "solvers/measured_data.hpp"
+#include "validation/discrepancy.hpp"
+#include "validation/error_metric.hpp"
+#include "validation/replay.hpp"
+#include "validation/split.hpp"
+
+namespace taxi::validation {
+
+// What a candidate returns. error_* are RMS test errors (error_metric.hpp) on the held-out parts
+// (error_*) and on the fitted parts (fit_error_*), before = the case as given.
+struct CandidateResult {
+  std::string cause;  // from the spec's vocabulary, e.g. "gear_asymmetry"
+  bool applicable = true;  // false: the case already contains this extension (not a candidate)
+  // Fitted parameters, "<where>.<name>" -> value in SI units, in the candidate's order
+  // (e.g. {"right_main.orifice_area_compression_m2", 1.5e-5}).
+  std::vector<std::pair<std::string, double>> parameters;
+  double error_before = 0.0, error_after = 0.0;
+  double fit_error_before = 0.0, fit_error_after = 0.0;
+  double gain = 0.0;  // error_before / error_after; filled by diagnose() when left 0
+  std::string note;   // one line: what was fitted, iterations, anything odd
+  std::filesystem::path extended_case;  // the case file with the extension (loadable by load_case)
+  // Optional: the extension's replay options when the case file cannot carry it (e.g. tyre
+  // footprint lengths); used when diagnose() replays the extended case for the plots.
+  std::optional<ReplayOptions> replay_options;
+};
+
+class DiagnosisContext;
+using CandidateRunner = std::function<CandidateResult(const DiagnosisContext&)>;
+struct Candidate {
+  std::string cause;
+  CandidateRunner run;
+};
+
+// The candidates this build knows (validation/candidates.cpp); empty today.
+std::vector<Candidate> default_candidates();
+
+// Everything a candidate needs, read-only. Lives for the duration of diagnose().
+class DiagnosisContext {
+ public:
+  DiagnosisContext(std::filesystem::path case_path, cases::Case base_case, std::filesystem::path measured_path,
+                   solvers::MeasuredFile measured, std::filesystem::path out_dir, Split split, ReplayOptions replay,
+                   std::function<void(const std::string&)> progress);
+
+  [[nodiscard]] const std::filesystem::path& case_path() const { return case_path_; }
+  [[nodiscard]] const cases::Case& base_case() const { return base_case_; }
+  [[nodiscard]] const std::filesystem::path& measured_path() const { return measured_path_; }
+  [[nodiscard]] const solvers::MeasuredFile& measured() const { return measured_; }
+  [[nodiscard]] const std::filesystem::path& out_dir() const { return out_dir_; }
+  [[nodiscard]] const Split& split() const { return split_; }
+  [[nodiscard]] const std::vector<TestNoise>& noise() const { return noise_; }  // per test, file order
+  [[nodiscard]] const ReplayOptions& replay_options() const { return replay_; }
+  [[nodiscard]] const Replayer& baseline() const { return *baseline_; }
+
+  // Baseline errors (the case as given), computed once.
+  [[nodiscard]] double fit_error_before() const { return fit_error_before_; }
+  [[nodiscard]] double held_out_error_before() const { return held_out_error_before_; }
+  [[nodiscard]] double held_out_noise_floor() const { return held_out_noise_floor_; }
+  [[nodiscard]] double fit_noise_floor() const { return fit_noise_floor_; }
+
+  // A folder for one candidate's files, DIR/candidates/<cause>/ (created).
+  [[nodiscard]] std::filesystem::path candidate_dir(const std::string& cause) const;
+
+  // Scores a replayer on parts: the parts of one test are merged into one selection and replayed
+  // once, so the result has one TestError per test, in file order of first appearance.
+  [[nodiscard]] std::vector<TestError> score_parts(const Replayer& replayer, const std::vector<TestPart>& parts) const;
+  // rms_error(score_parts(...)).
+  [[nodiscard]] double error_on(const Replayer& replayer, const std::vector<TestPart>& parts) const;
+  // Least-squares residuals of score_parts (append_residuals): Σ r² = error_on². Fixed length for
+  // fixed parts, so usable as a Ceres cost (numeric differentiation).
+  [[nodiscard]] std::vector<double> residuals(const Replayer& replayer, const std::vector<TestPart>& parts) const;
+
+  // Set by diagnose() once the baseline replays are scored (before any candidate runs).
+  void set_baseline(double fit_error, double held_out_error, double fit_floor, double held_out_floor) {
+    fit_error_before_ = fit_error;
+    held_out_error_before_ = held_out_error;
+    fit_noise_floor_ = fit_floor;
+    held_out_noise_floor_ = held_out_floor;
+  }
+
+  void progress(const std::string& message) const {
+    if (progress_) progress_(message);
+  }
+
+ private:
+  std::filesystem::path case_path_;
+  cases::Case base_case_;
+  std::filesystem::path measured_path_;
+  solvers::MeasuredFile measured_;
+  std::filesystem::path out_dir_;
+  Split split_;
+  ReplayOptions replay_;
+  std::function<void(const std::string&)> progress_;
+  std::vector<TestNoise> noise_;
+  std::unique_ptr<Replayer> baseline_;
+  double fit_error_before_ = 0.0, held_out_error_before_ = 0.0;
+  double held_out_noise_floor_ = 0.0, fit_noise_floor_ = 0.0;
+};
+
+struct DiagnoseOptions {
+  ReplayOptions replay;
+  std::vector<Candidate> candidates = default_candidates();
+  DiscrepancyOptions discrepancy;
+  int split_blocks = 8;  // single-test split (split.hpp)
+  // Plots: the interpreter and tools/taxi_plot_diagnosis.py; empty script = no plots.
+  std::string python = "/usr/bin/python3";
+  std::filesystem::path plot_script;
+  std::function<void(const std::string&)> progress;  // stderr lines; may be empty
+};
+
+struct Gain {
+  double before = 0.0, after = 0.0, ratio = 1.0;
+  std::vector<std::string> held_out_tests;
+};
+
+struct Diagnosis {
+  std::filesystem::path case_path, measured_path, out_dir;
+  std::string error_metric;
+  std::string aircraft;  // of the measured file
+  Split split;
+  std::vector<ReplayResult> replays;    // every test, all lines/samples, the case as given
+  std::vector<TestError> test_errors;   // the same, scored
+  std::vector<Discrepancy> discrepancies;
+  std::vector<CandidateResult> candidates;  // applicable ones, best (lowest held-out error) first
+  std::vector<CandidateResult> skipped;     // not applicable or failed (note says why)
+  std::string cause = "none";
+  std::string cause_sentence;
+  std::filesystem::path extended_case;
+  std::string extended_case_note;
+  Gain gain;
+  double fit_error_before = 0.0, held_out_noise_floor = 0.0;
+  std::vector<std::string> notes;
+  std::filesystem::path json_path, report_path, replay_path, extended_replay_path;
+  std::vector<std::filesystem::path> plots;  // written
+  std::string plot_status;                   // "" when the plots were made, else why not
+};
+
+// The whole job; writes DIR/diagnosis.json, DIR/report.md, DIR/replay.h5 (the simulated tests in
+// the taxi-measured layout), DIR/extended_case/, DIR/plots/*.png. Throws (std::runtime_error,
+// std::invalid_argument, cases::CaseError) with a clear message when the inputs are unusable:
+// missing or malformed files, channels whose point the case lacks, tests the case cannot run.
+Diagnosis diagnose(const std::filesystem::path& case_path, const std::filesystem::path& measured_path,
+                   const std::filesystem::path& out_dir, const DiagnoseOptions& options = {});
+
+// The spec's cause rule on a list of results (applicable ones), given the held-out noise floor:
+// sorts them best first and returns the cause ("none" when no fall beats the floor).
+std::string choose_cause(std::vector<CandidateResult>& candidates, double held_out_noise_floor);
+
+// Copies a case for editing or as the extended case: the case file and every regular file beside
+// it into dir (created), then loads the copy to check it. Returns the copied case file path;
+// throws std::runtime_error naming what failed.
+std::filesystem::path copy_case(const std::filesystem::path& case_path, const std::filesystem::path& dir);
+
+}  // namespace taxi::validation

@@ -1,0 +1,261 @@
+#include "validation/report.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "solvers/atomic_file.hpp"
+
+namespace taxi::validation {
+
+namespace fs = std::filesystem;
+
+PlotOutcome make_plots(const std::string& python, const fs::path& script, const fs::path& measured,
+                       const fs::path& replay, const fs::path& extended_replay, const fs::path& json,
+                       const fs::path& out_dir) {
+  PlotOutcome o;
+  if (script.empty()) {
+    o.status = "no plot script given";
+    return o;
+  }
+  if (!fs::exists(script)) {
+    o.status = "plot script not found: " + script.string();
+    return o;
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    o.status = "cannot create " + out_dir.string() + ": " + ec.message();
+    return o;
+  }
+  std::vector<std::string> args = {python,       script.string(), "--measured", measured.string(),
+                                   "--replay",   replay.string(), "--diagnosis", json.string(),
+                                   "--out-dir",  out_dir.string()};
+  if (!extended_replay.empty()) args.insert(args.end(), {"--extended", extended_replay.string()});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const fs::path log = out_dir / "plot.log";
+  const pid_t pid = fork();
+  if (pid < 0) {
+    o.status = "cannot start " + python;
+    return o;
+  }
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execv(python.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) {
+    o.status = "plot script was killed";
+  } else if (WEXITSTATUS(status) == 127) {
+    o.status = python + " could not be run (needs numpy, h5py, matplotlib)";
+  } else if (WEXITSTATUS(status) != 0) {
+    std::ifstream in(log);
+    std::string line, last;
+    while (std::getline(in, line))
+      if (!line.empty()) last = line;
+    o.status = "plot script failed (exit " + std::to_string(WEXITSTATUS(status)) + "): " + last;
+  }
+  for (const auto& e : fs::directory_iterator(out_dir, ec))
+    if (e.path().extension() == ".png") o.plots.push_back(e.path());
+  std::sort(o.plots.begin(), o.plots.end());
+  return o;
+}
+
+namespace {
+
+std::string num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// What each extension adds (the spec's vocabulary table).
+std::string adds(const std::string& cause) {
+  static const std::map<std::string, std::string> m = {
+      {"gear_asymmetry", "separate left/right gear parameters"},
+      {"strut_friction", "strut break-away and sliding friction"},
+      {"orifice_damping", "an orifice (velocity-squared) damping law"},
+      {"gas_spring", "a polytropic gas spring"},
+      {"tyre_liftoff", "no-tension tyre contact"},
+      {"tyre_stiffening", "a nonlinear tyre force law"},
+      {"missing_mode", "an added mode"},
+      {"tyre_footprint", "a finite tyre footprint"},
+  };
+  const auto it = m.find(cause);
+  return it == m.end() ? "the " + cause + " extension" : it->second;
+}
+
+std::string cell(std::string s) {
+  // Markdown table cell: no raw pipes or newlines.
+  std::string out;
+  for (char c : s) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string params(const CandidateResult& c) {
+  std::string s;
+  for (const auto& [k, v] : c.parameters) s += (s.empty() ? "" : ", ") + k + " = " + num(v, 4);
+  return s.empty() ? "–" : s;
+}
+
+std::string held_list(const Diagnosis& d) {
+  std::string s;
+  for (const auto& p : d.split.held_out) s += (s.empty() ? "" : ", ") + p.label;
+  return s;
+}
+
+}  // namespace
+
+std::string cause_sentence(const Diagnosis& d) {
+  std::ostringstream s;
+  if (d.cause != "none") {
+    const auto it = std::find_if(d.candidates.begin(), d.candidates.end(),
+                                 [&](const CandidateResult& c) { return c.cause == d.cause; });
+    s << "The cause is **" << d.cause << "**: adding " << adds(d.cause);
+    if (it != d.candidates.end() && !it->parameters.empty()) s << " (" << params(*it) << ")";
+    s << " and fitting it lowers the held-out error (" << held_list(d) << ") from " << num(d.gain.before) << " to "
+      << num(d.gain.after) << ", a gain of " << num(d.gain.ratio) << ", more than the held-out noise floor "
+      << num(d.held_out_noise_floor) << " explains.";
+    return s.str();
+  }
+  s << "No cause is named (**none**): ";
+  if (d.candidates.empty()) {
+    s << "no candidate extension " << (d.skipped.empty() ? "was tried (none registered, or --no-candidates)" : "applied to this case")
+      << ", so nothing was fitted";
+  } else {
+    const CandidateResult& b = d.candidates.front();
+    s << "the best candidate, " << b.cause << ", moves the held-out error from " << num(b.error_before) << " to "
+      << num(b.error_after) << ", a fall no larger than the held-out noise floor " << num(d.held_out_noise_floor);
+  }
+  // Point at the largest discrepancy so the sentence is still useful.
+  const Discrepancy* worst = nullptr;
+  for (const auto& x : d.discrepancies)
+    if (!worst || x.error > worst->error) worst = &x;
+  if (worst) {
+    s << ". The largest discrepancy is " << num(worst->error) << " (noise floor " << num(worst->noise_floor) << ") in test "
+      << worst->test << ", channel " << worst->channel;
+    if (worst->band_hz) s << ", " << num(worst->band_hz->first) << "-" << num(worst->band_hz->second) << " Hz";
+    if (worst->window_s) s << ", " << num(worst->window_s->first) << "-" << num(worst->window_s->second) << " s";
+  }
+  s << ".";
+  return s.str();
+}
+
+std::string report_markdown(const Diagnosis& d) {
+  std::ostringstream r;
+  r << "# Diagnosis: " << d.case_path.filename().string() << " against " << d.measured_path.filename().string()
+    << "\n\n";
+  r << "- case: `" << d.case_path.string() << "`\n- measured: `" << d.measured_path.string() << "`"
+    << (d.aircraft.empty() ? "" : " (aircraft " + d.aircraft + ")") << "\n- cause: **" << d.cause << "**\n\n";
+  r << (d.cause_sentence.empty() ? cause_sentence(d) : d.cause_sentence) << "\n\n";
+
+  r << "## Error figure\n\n" << d.error_metric
+    << ".\n\nThe noise floor is the error a perfect model would show, from the scatter of each record "
+       "about its neighbours (second differences, robust median). An error near its floor is "
+       "explained by the measurement noise.\n\n";
+
+  r << "## Tests\n\n| test | kind | error | noise floor | replayed with |\n|---|---|---|---|---|\n";
+  for (std::size_t t = 0; t < d.test_errors.size(); ++t)
+    r << "| " << d.test_errors[t].test_id << " | " << d.test_errors[t].kind << " | " << num(d.test_errors[t].error)
+      << " | " << num(d.test_errors[t].noise_floor) << " | " << cell(t < d.replays.size() ? d.replays[t].method : "")
+      << " |\n";
+
+  r << "\n## Discrepancies\n\nPer test and channel; the band or window is the smallest contiguous range "
+       "holding 80 % of the channel's squared error.\n\n"
+       "| test | channel | error | noise floor | band (Hz) / window (s) | note |\n|---|---|---|---|---|---|\n";
+  for (const auto& x : d.discrepancies) {
+    std::string where = "–";
+    if (x.band_hz) where = num(x.band_hz->first) + "-" + num(x.band_hz->second) + " Hz";
+    if (x.window_s) where = num(x.window_s->first) + "-" + num(x.window_s->second) + " s";
+    r << "| " << x.test << " | " << x.channel << " | " << num(x.error) << " | " << num(x.noise_floor) << " | " << where
+      << " | " << cell(x.note.empty() ? "–" : x.note) << " |\n";
+  }
+
+  r << "\n## Plots\n\nMeasured against simulated, with the residual (Bode plots for FRF tests, time "
+       "histories for time tests).\n\n";
+  if (d.plots.empty()) {
+    r << "No plots were made: " << (d.plot_status.empty() ? "none written" : d.plot_status) << ".\n";
+  } else {
+    if (!d.plot_status.empty()) r << "Plotting reported: " << d.plot_status << ".\n\n";
+    for (const auto& p : d.plots) {
+      const std::string rel = fs::relative(p, d.out_dir).string();
+      r << "![" << p.stem().string() << "](" << rel << ")\n\n";
+    }
+  }
+
+  r << "\n## Fitted and held-out data\n\n" << d.split.description << "\n\n";
+  r << "Baseline error: fitted parts " << num(d.fit_error_before) << ", held-out parts " << num(d.gain.before)
+    << " (noise floor " << num(d.held_out_noise_floor) << ").\n\n";
+
+  r << "## Candidates\n\n";
+  if (d.candidates.empty()) {
+    r << "No candidate was scored" << (d.skipped.empty() ? " (none registered, or --no-candidates)" : "") << ".\n\n";
+  } else {
+    r << "Ranked by held-out error after the fit (best first).\n\n"
+         "| rank | cause | parameters | held-out error before | after | gain | fit error before | after | note |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < d.candidates.size(); ++i) {
+      const auto& c = d.candidates[i];
+      r << "| " << i + 1 << " | " << c.cause << " | " << cell(params(c)) << " | " << num(c.error_before) << " | "
+        << num(c.error_after) << " | " << num(c.gain) << " | " << num(c.fit_error_before) << " | "
+        << num(c.fit_error_after) << " | " << cell(c.note.empty() ? "–" : c.note) << " |\n";
+    }
+    r << "\n";
+  }
+  if (!d.skipped.empty()) {
+    r << "Not scored:\n\n";
+    for (const auto& c : d.skipped) r << "- " << c.cause << ": " << c.note << "\n";
+    r << "\n";
+  }
+
+  r << "## Extended case and gain\n\n- extended case: `" << d.extended_case.string() << "`";
+  if (!d.extended_case_note.empty()) r << " (" << d.extended_case_note << ")";
+  r << "\n- held-out error before " << num(d.gain.before) << ", after " << num(d.gain.after) << ", ratio "
+    << num(d.gain.ratio) << "\n- held-out tests: ";
+  for (std::size_t i = 0; i < d.gain.held_out_tests.size(); ++i) r << (i ? ", " : "") << d.gain.held_out_tests[i];
+  r << "\n";
+
+  if (!d.notes.empty()) {
+    r << "\n## Notes\n\n";
+    for (const auto& n : d.notes) r << "- " << n << "\n";
+  }
+  return r.str();
+}
+
+void write_report(const fs::path& path, const Diagnosis& d) {
+  const std::string text = report_markdown(d);
+  solvers::write_atomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + path.string());
+  });
+}
+
+}  // namespace taxi::validation
