@@ -13,6 +13,6 @@ target_compile_definitions(taxi_solvers PRIVATE ${HDF5_DEFINITIONS})
 # The sweep spec reader uses the case files' TOML reader; the MPI sweep is optional.
 target_link_libraries(taxi_solvers PRIVATE tomlplusplus::tomlplusplus)
 if(TAXI_MPI)
-  target_link_libraries(taxi_solvers PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(taxi_solvers PUBLIC TAXI_HAVE_MPI=1)
+  target_link_libraries(taxi_solvers PUBLIC MPI::MPI_C)
+  target_compile_definitions(taxi_solvers PUBLIC TAXI_HAVE_MPI=1 OMPI_SKIP_MPICXX=1)
 endif()
