@@ -1,0 +1,336 @@
+// The diagnosis candidates (validation/candidate_*.cpp) and their Ceres fit
+// (validation/fit_candidate.cpp): every candidate's edit gives a loadable case whose effect is the
+// one intended (checked against closed forms where there is one), and a fit on noise-free
+// synthetic data recovers a value planted by this test from its own seeded RNG.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <random>
+
+#include "cases/case_document.hpp"
+#include "gear/gear.hpp"
+#include "solvers/aircraft.hpp"
+#include "solvers/frf.hpp"
+#include "solvers/measured_data.hpp"
+#include "solvers/static_equilibrium.hpp"
+#include "validation/candidate_model.hpp"
+#include "validation/diagnose.hpp"
+#include "validation/fit_candidate.hpp"
+
+namespace {
+
+using namespace taxi;
+namespace fs = std::filesystem;
+using cd = std::complex<double>;
+
+std::string case_path(const std::string& name) { return std::string(TAXI_CASES_DIR) + "/" + name + "/case.toml"; }
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("taxi_cand_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The inputs a candidate builder reads, for a case and a measured file.
+struct Inputs {
+  cases::CaseDocument doc;
+  cases::Case base;
+  solvers::StaticState st;
+  solvers::MeasuredFile measured;
+  validation::CandidateInputs in;
+  explicit Inputs(const std::string& name, solvers::MeasuredFile m = {})
+      : doc(cases::CaseDocument::read(case_path(name))), base(doc.load()), measured(std::move(m)) {
+    st = solvers::solve_static_equilibrium(solvers::Aircraft(base));
+    in.doc = &doc;
+    in.base = &base;
+    in.static_state = &st;
+    in.measured = &measured;
+  }
+};
+
+// The applied case, written and loaded back through load_case as every command would.
+cases::Case written(const cases::CaseDocument& doc, const std::string& tag) {
+  const fs::path dir = temp_dir("apply_" + tag);
+  doc.write(dir / "case.toml");
+  cases::Case c = cases::load_case(dir / "case.toml");
+  fs::remove_all(dir);
+  return c;
+}
+
+std::size_t gear_at(const cases::Case& c, const std::string& p) {
+  for (std::size_t i = 0; i < c.gears.size(); ++i)
+    if (c.gears[i].point == p) return i;
+  throw std::runtime_error("no gear " + p);
+}
+
+// Linearization of a gear of a case about the case's own static state.
+gear::LinearGear linear_gear(const cases::Case& c, const std::string& p) {
+  const solvers::Aircraft a(c);
+  const auto st = solvers::solve_static_equilibrium(a);
+  const std::size_t i = gear_at(c, p);
+  return gear::linearize(c.gears[i], st.gears[i].wheel_travel_m, st.gears[i].tyre_deflection_m, st.gears[i].tyre_force_N);
+}
+
+solvers::FrfSettings symmetric_drive(double amplitude_m) {
+  solvers::FrfSettings s;
+  s.driven_gears = {"nose_gear", "left_main", "right_main"};
+  s.phase_deg = {0.0, 0.0, 0.0};
+  s.amplitude_m = amplitude_m;
+  s.freq_hz = solvers::frequency_grid(1.0, 16.0, 0.1);
+  s.channels = {"left_wingtip.acc_z", "right_wingtip.acc_z", "cg.acc_z", "left_main.strut_stroke",
+                "right_main.strut_stroke"};
+  return s;
+}
+
+// ---- apply: each edit is loadable and does what it says ----------------------------------------
+
+TEST(CandidateApply, GearAsymmetryMakesTheWingTipsDiffer) {
+  // Symmetric drive of a (nearly) symmetric aircraft: the wing tips answer alike. A stiffer right
+  // strut couples the antisymmetric modes in: the tips then differ by far more.
+  Inputs x("yf16_linear");
+  const auto m = validation::gear_asymmetry_candidate(x.in);
+  ASSERT_TRUE(m.applicable) << m.note;
+  ASSERT_EQ(m.parameters.size(), 3u);
+  EXPECT_EQ(m.parameters[0].name, "right_main.strut_stiffness_scale");
+  auto tips = [](const cases::Case& c) {
+    auto s = symmetric_drive(0.001);
+    s.method = "direct";
+    s.freq_hz = {3.0, 5.73, 8.21};
+    const auto fr = solvers::compute_frf(solvers::Aircraft(c), s);
+    double diff = 0.0, level = 0.0;
+    for (std::size_t k = 0; k < s.freq_hz.size(); ++k) {
+      diff = std::max(diff, std::abs(fr.response[0][k] - fr.response[1][k]));
+      level = std::max(level, std::abs(fr.response[0][k]));
+    }
+    return diff / level;
+  };
+  const cases::Case same = written(validation::applied(x.doc, m, {1.0, 1.0, 1.0}), "asym1");
+  const cases::Case stiff = written(validation::applied(x.doc, m, {2.0, 1.0, 1.0}), "asym2");
+  // Scale 1 is the case itself (the GVT shapes are not exactly mirrored: the tips differ by
+  // ~7e-4 of their level already); a doubled right strut must differ ten times more.
+  EXPECT_NEAR(tips(same), tips(x.base), 1e-9);
+  EXPECT_GT(tips(stiff), 10.0 * tips(x.base));
+  // The left gear is untouched; the right strut's tangent is doubled about the static stroke.
+  EXPECT_NEAR(linear_gear(stiff, "right_main").strut_axis_stiffness_N_per_m,
+              2.0 * linear_gear(x.base, "right_main").strut_axis_stiffness_N_per_m, 1e-6 * 2e6);
+  EXPECT_NEAR(linear_gear(stiff, "left_main").strut_axis_stiffness_N_per_m,
+              linear_gear(x.base, "left_main").strut_axis_stiffness_N_per_m, 1e-6);
+}
+
+TEST(CandidateApply, OrificeStartsAtTheEquivalentDampingOfTheLinearDamper) {
+  // c₂ = 3π c_lin / (8 V) has the describing-function damping 8 c₂ V/(3π) = c_lin at the
+  // reference stroke-rate amplitude V, which linearize() uses: the strut-axis damping of the
+  // linearized gear is the original one to round-off (1e-9 relative).
+  Inputs x("yf16_linear");
+  const auto m = validation::orifice_damping_candidate(x.in);
+  ASSERT_TRUE(m.applicable) << m.note;
+  const cases::Case c = written(validation::applied(x.doc, m, validation::start_values(m)), "orifice");
+  for (const char* p : {"nose_gear", "left_main", "right_main"}) {
+    const double before = linear_gear(x.base, p).strut_axis_damping_N_s_per_m;
+    EXPECT_NEAR(linear_gear(c, p).strut_axis_damping_N_s_per_m, before, 1e-9 * before) << p;
+  }
+  // Halving the area quadruples c₂ and the equivalent damping.
+  std::vector<double> half = validation::start_values(m);
+  for (double& v : half) v *= 0.5;
+  const cases::Case h = written(validation::applied(x.doc, m, half), "orifice_half");
+  const double before = linear_gear(x.base, "left_main").strut_axis_damping_N_s_per_m;
+  EXPECT_NEAR(linear_gear(h, "left_main").strut_axis_damping_N_s_per_m, 4.0 * before, 1e-9 * 4.0 * before);
+}
+
+TEST(CandidateApply, GasSpringKeepsStaticStrokeAndTangent) {
+  // The gas spring replacing the linear spring has the same force and tangent at the static
+  // stroke (closed form in candidate_gas_spring.cpp): the static state and the linearized strut
+  // stiffness are unchanged (KINSOL converges the stroke far below 1e-7 m; the tangent is
+  // analytic, 1e-6 relative is round-off on p0 (V_s/V0)^n), and the gear is no longer linear.
+  Inputs x("yf16_linear");
+  const auto m = validation::gas_spring_candidate(x.in);
+  ASSERT_TRUE(m.applicable) << m.note;
+  const cases::Case c = written(validation::applied(x.doc, m, validation::start_values(m)), "gas");
+  const auto st = solvers::solve_static_equilibrium(solvers::Aircraft(c));
+  for (const char* p : {"nose_gear", "left_main"}) {
+    const std::size_t i = gear_at(c, p);
+    EXPECT_NEAR(st.gears[i].stroke_m, x.st.gears[i].stroke_m, 1e-7) << p;
+    const double k0 = linear_gear(x.base, p).strut_axis_stiffness_N_per_m;
+    EXPECT_NEAR(linear_gear(c, p).strut_axis_stiffness_N_per_m, k0, 1e-6 * k0) << p;
+    EXPECT_FALSE(c.gears[i].is_linear()) << p;
+  }
+}
+
+TEST(CandidateApply, TyreStiffeningKeepsTheTangentAndAddsCurvature) {
+  // P = c₁ d + q d² with c₁ = T − 2 q d0: P'(d0) = T (the linear tyre's k), P'' = 2q.
+  Inputs x("yf16_linear");
+  const auto m = validation::tyre_stiffening_candidate(x.in);
+  ASSERT_TRUE(m.applicable) << m.note;
+  ASSERT_EQ(m.parameters.size(), 2u);
+  std::vector<double> v = {2e6, 4e6};
+  const cases::Case c = written(validation::applied(x.doc, m, v), "stiff");
+  const std::size_t i = gear_at(c, "left_main");
+  const double d0 = x.st.gears[i].tyre_deflection_m, k = 1079056.214, h = 1e-4;
+  const auto& tyre = c.gears[i].tyre;
+  const double slope = (tyre.elastic_force_N(d0 + h) - tyre.elastic_force_N(d0 - h)) / (2.0 * h);
+  EXPECT_NEAR(slope, k, 1e-6 * k);  // central difference of a quadratic: exact to round-off
+  const double curv = (tyre.elastic_force_N(d0 + h) - 2.0 * tyre.elastic_force_N(d0) + tyre.elastic_force_N(d0 - h)) / (h * h);
+  EXPECT_NEAR(curv, 2.0 * 4e6, 1e-3 * 8e6);
+  // The yf16 polynomial is parsed and its quadratic term refitted the same way.
+  Inputs y("yf16");
+  const auto my = validation::tyre_stiffening_candidate(y.in);
+  EXPECT_NE(my.note.find("refitted"), std::string::npos) << my.note;
+  EXPECT_NEAR(my.parameters[1].start, 4e6, 1e-6);
+}
+
+TEST(CandidateApply, FrictionLiftoffModeAndFootprint) {
+  Inputs x("yf16_linear");
+  // Friction: break-away 1.5 × sliding, on every gear; the gears are no longer linear.
+  const auto f = validation::strut_friction_candidate(x.in);
+  ASSERT_EQ(f.parameters.size(), 2u);
+  const auto fd = validation::applied(x.doc, f, {300.0, 900.0});
+  EXPECT_DOUBLE_EQ(fd.get_number("gear.right_main.strut.friction.breakaway_n"), 1350.0);
+  (void)written(fd, "friction");
+  // Lift-off: no tension left; on the yf16 (one-sided tyres already) not a candidate.
+  const auto l = validation::tyre_liftoff_candidate(x.in);
+  ASSERT_TRUE(l.applicable);
+  const cases::Case lc = written(validation::applied(x.doc, l, {}), "liftoff");
+  for (const auto& g : lc.gears) EXPECT_FALSE(g.tyre.tension()) << g.point;
+  Inputs y("yf16");
+  EXPECT_FALSE(validation::tyre_liftoff_candidate(y.in).applicable);
+  // Missing mode: one more mode, at the frequency given.
+  x.in.residual_peak_hz = 9.5;
+  const auto mm = validation::missing_mode_candidate(x.in);
+  EXPECT_DOUBLE_EQ(mm.parameters[0].start, 9.5);
+  const cases::Case mc = written(validation::applied(x.doc, mm, validation::start_values(mm)), "mode");
+  EXPECT_EQ(mc.modal.num_modes(), x.base.modal.num_modes() + 1);
+  // Footprint: not a candidate without a runway test; with one, the lengths reach the gears.
+  EXPECT_FALSE(validation::tyre_footprint_candidate(x.in).applicable);
+  solvers::MeasuredTest run;
+  run.kind = "time";
+  run.input = "runway";
+  x.measured.tests.push_back(run);
+  const auto fp = validation::tyre_footprint_candidate(x.in);
+  ASSERT_TRUE(fp.applicable);
+  const cases::Case fc = written(validation::applied(x.doc, fp, {0.25, 0.3}), "footprint");
+  EXPECT_DOUBLE_EQ(fc.gears[gear_at(fc, "nose_gear")].footprint_length_m, 0.25);
+  EXPECT_DOUBLE_EQ(fc.gears[gear_at(fc, "right_main")].footprint_length_m, 0.3);
+}
+
+// ---- fits on noise-free synthetic data ---------------------------------------------------------
+
+// A measured file of two FRF tests (amplitudes 1 and 2 mm: the larger is held out) of a truth
+// case, pole-residue (the truth is linear).
+fs::path write_truth(const cases::CaseDocument& truth, const fs::path& dir) {
+  const cases::Case c = written(truth, "truth");
+  const solvers::Aircraft a(c);
+  solvers::MeasuredFile mf;
+  mf.aircraft = "yf16_linear";
+  for (int t = 1; t <= 2; ++t) {
+    auto s = symmetric_drive(0.001 * t);
+    s.method = "pole-residue";
+    mf.tests.push_back(solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "sym" + std::to_string(t), "truth"));
+  }
+  const fs::path p = dir / "measured.h5";
+  solvers::write_measured(p, mf);
+  return p;
+}
+
+validation::DiagnoseOptions only(const std::string& cause) {
+  validation::DiagnoseOptions o;
+  o.candidates.clear();
+  for (auto& c : validation::default_candidates())
+    if (c.cause == cause) o.candidates.push_back(c);
+  return o;
+}
+
+double parameter(const validation::CandidateResult& r, const std::string& name) {
+  for (const auto& [n, v] : r.parameters)
+    if (n == name) return v;
+  throw std::runtime_error("no parameter " + name);
+}
+
+TEST(CandidateFit, RecoversAPlantedRightStrutStiffness) {
+  // Truth: the right main strut's stiffness × s, s drawn here in [0.5, 0.8] (the code under
+  // test sees only the data). The candidate's scale about the static stroke has the same tangent
+  // (the linear FRF sees only the tangent): the fit must find s within 1 % on noise-free data,
+  // and the held-out error must fall to a small fraction of the baseline's.
+  std::mt19937 rng(20261212);
+  const double planted = std::uniform_real_distribution<double>(0.5, 0.8)(rng);
+  const fs::path dir = temp_dir("fit_asym");
+  auto truth = cases::CaseDocument::read(case_path("yf16_linear"));
+  truth.unshare_gear("right_main");
+  truth.set("gear.right_main.strut.linear.stiffness_n_per_m",
+            planted * truth.get_number("gear.right_main.strut.linear.stiffness_n_per_m"));
+  const fs::path m = write_truth(truth, dir);
+  const auto d = validation::diagnose(case_path("yf16_linear"), m, dir / "out", only("gear_asymmetry"));
+  ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
+  const auto& r = d.candidates[0];
+  EXPECT_NEAR(parameter(r, "right_main.strut_stiffness_scale"), planted, 0.01 * planted) << r.note;
+  EXPECT_LT(r.error_after, 0.05 * r.error_before) << r.note;
+  EXPECT_EQ(d.cause, "gear_asymmetry");
+  EXPECT_NO_THROW((void)cases::load_case(d.extended_case));
+  fs::remove_all(dir);
+}
+
+TEST(CandidateFit, RecoversAPlantedMissingModeFrequency) {
+  // Truth: an extra antisymmetric-looking wing mode (tips ±1, generalized mass 150 kg, 2 %
+  // damping) at f drawn here in [6.5, 11] Hz, away from the case's modes' peaks by chance only.
+  // The fitted mode must sit at f within 1 % (a resonance on a 0.1 Hz grid is located to a
+  // fraction of a line by its flanks, 1 % ≈ one line) and the held-out error fall ×5.
+  std::mt19937 rng(77);
+  const double f = std::uniform_real_distribution<double>(6.5, 11.0)(rng);
+  const fs::path dir = temp_dir("fit_mode");
+  auto truth = cases::CaseDocument::read(case_path("yf16_linear"));
+  truth.add_extra_mode({"T1", "planted", "", f, 150.0, 2.0,
+                        {{"left_wingtip", 1.0}, {"right_wingtip", 0.8}, {"left_main", 0.05}, {"right_main", 0.05}}});
+  const fs::path m = write_truth(truth, dir);
+  const auto d = validation::diagnose(case_path("yf16_linear"), m, dir / "out", only("missing_mode"));
+  ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
+  const auto& r = d.candidates[0];
+  EXPECT_NEAR(parameter(r, "X1.freq_hz"), f, 0.01 * f) << r.note;
+  EXPECT_LT(r.error_after, 0.2 * r.error_before) << r.note;
+  EXPECT_EQ(d.cause, "missing_mode");
+  fs::remove_all(dir);
+}
+
+// ---- timing (not a check): TAXI_CANDIDATE_TIMING=yf16_linear|yf16|all -------------------------------------------
+
+TEST(CandidateTiming, YF16SixTests) {
+  if (!std::getenv("TAXI_CANDIDATE_TIMING")) GTEST_SKIP() << "set TAXI_CANDIDATE_TIMING=yf16_linear, yf16 or all to time a YF-16 diagnosis";
+  // Six FRF tests of the nonlinear yf16 (harmonic balance): symmetric drive at 1, 2, 4 mm,
+  // antisymmetric (right main at 180°) at 1, 2, 4 mm; diagnosed with yf16_linear and with yf16.
+  const fs::path dir = temp_dir("timing");
+  const solvers::Aircraft a(cases::load_case(case_path("yf16")));
+  solvers::MeasuredFile mf;
+  mf.aircraft = "yf16";
+  for (int anti = 0; anti < 2; ++anti)
+    for (double amp : {0.001, 0.002, 0.004}) {
+      auto s = symmetric_drive(amp);
+      s.freq_hz = solvers::frequency_grid(1.0, 16.0, 0.25);
+      if (anti) s.phase_deg = {0.0, 0.0, 180.0};
+      mf.tests.push_back(solvers::frf_result_as_measured_test(
+          solvers::compute_frf(a, s), std::string(anti ? "anti" : "sym") + std::to_string(int(amp * 1000)), "yf16"));
+    }
+  solvers::write_measured(dir / "m.h5", mf);
+  const std::string which = std::getenv("TAXI_CANDIDATE_TIMING");
+  for (const char* base : {"yf16_linear", "yf16"}) {
+    if (which != "all" && which != base) continue;
+    validation::DiagnoseOptions o;
+    const auto t0 = std::chrono::steady_clock::now();
+    o.progress = [&](const std::string& s) {
+      std::cerr << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s: " << s << "\n";
+    };
+    const auto d = validation::diagnose(case_path(base), dir / "m.h5", dir / (std::string("out_") + base), o);
+    std::cerr << base << ": cause " << d.cause << ", "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+    for (const auto& c : d.candidates) std::cerr << "  " << c.cause << ": " << c.error_before << " -> " << c.error_after << "; " << c.note << "\n";
+    for (const auto& c : d.skipped) std::cerr << "  skipped " << c.cause << ": " << c.note << "\n";
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,84 @@
+#pragma once
+// The fit of a candidate's parameters (candidate_model.hpp) to measured tests: nonlinear least
+// squares with Ceres (Levenberg-Marquardt with bounds) on the residuals of the diagnosis' own
+// error figure (DiagnosisContext::residuals, Σ r² = E²), so the objective the fit lowers is the
+// figure the candidate is scored with.
+//
+// Parameters are fitted in scaled coordinates, u = ln v for log-scaled ones and
+// u = (v − lower)/(upper − lower) otherwise, so that one finite-difference step and one trust
+// region suit parameters of any unit. The Jacobian is a forward difference per parameter
+// (central where a bound blocks the forward step), its columns computed on `threads` threads:
+// every evaluation is a new case (CaseDocument edit → load → Replayer) and replays of the fit
+// tests, independent of each other. Ceres stays behind this header.
+//
+// Cheap by construction: the fit runs on a thinned copy of the fit parts (thin_parts: every k-th
+// line/sample, the same metric on fewer points), starts at the candidate's starting values, and
+// stops after max_iterations or when the error stalls.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "cases/case_document.hpp"
+#include "validation/candidate_model.hpp"
+#include "validation/diagnose.hpp"
+
+namespace taxi::validation {
+
+struct FitSettings {
+  int max_iterations = 10;
+  // Thinning of the fit parts: at most this many lines per FRF test and samples per time test.
+  std::size_t max_lines_per_test = 24;
+  std::size_t max_samples_per_test = 600;
+  // When the candidate's case is linear (every gear linear: pole-residue FRFs, a replay costs
+  // little beyond building the case), the fit keeps more lines, enough to resolve a lightly
+  // damped peak (2 % damping at 7 Hz: 0.28 Hz half-power band), and may iterate longer.
+  std::size_t max_lines_linear = 400;
+  int max_iterations_linear = 30;
+  double step = 1e-3;  // finite-difference step in the scaled coordinate u
+  int threads = 2;     // for the Jacobian columns
+  // Stop when an iteration lowers the cost (½ E²) by less than this fraction.
+  double function_tolerance = 1e-4;
+};
+
+struct FitOutcome {
+  std::vector<double> values;        // fitted, in the parameters' units
+  double error_start = 0.0;          // E on the thinned fit parts at the starting values
+  double error_end = 0.0;            // ... at the fitted values
+  int iterations = 0;
+  long evaluations = 0;              // cases built and replayed (one per residual evaluation)
+  long simulations = 0;              // test replays (evaluations × fit tests)
+  double seconds = 0.0;
+  std::string termination;           // Ceres' reason, one line
+};
+
+// The replay options for a case: the context's, plus the case's tyre footprints as contact
+// lengths for runway tests when the options give none (the Replayer takes footprints from its
+// options only).
+ReplayOptions replay_options_for(const cases::Case& c, const ReplayOptions& base);
+
+// Every k-th line/sample of each part so that a test keeps at most max_lines (frf) or
+// max_samples (time) of them; parts of one test are thinned together.
+std::vector<TestPart> thin_parts(const solvers::MeasuredFile& file, const std::vector<TestPart>& parts,
+                                 std::size_t max_lines, std::size_t max_samples);
+
+// The residuals of the candidate at values on the parts (a fresh case and Replayer). Throws what
+// the case loader or the replay throws.
+std::vector<double> candidate_residuals(const DiagnosisContext& ctx, const cases::CaseDocument& base,
+                                        const CandidateModel& model, const std::vector<double>& values,
+                                        const std::vector<TestPart>& parts);
+
+// Fits the model's parameters on parts (typically thin_parts(ctx.split().fit)); a model without
+// parameters returns its (empty) values with error_start = error_end. Throws std::runtime_error
+// when even the starting values cannot be simulated.
+FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument& base, const CandidateModel& model,
+                         const std::vector<TestPart>& parts, const FitSettings& settings = {});
+
+}  // namespace taxi::validation
+
+namespace taxi::validation {
+
+// The registered candidates (default_candidates()) with other fit settings, e.g. for a benchmark
+// or a quick test.
+std::vector<Candidate> candidates_with(const FitSettings& settings);
+
+}  // namespace taxi::validation
