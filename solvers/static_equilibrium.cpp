@@ -140,11 +140,30 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     x0[static_cast<size_t>(n + i)] = u;
     target_structure_z(i) = -d - u;
   }
-  // Rigid-body sink: q = N c with Φ_L q ≈ target (min-norm over the heave direction family).
+  // Rigid-body sink and attitude: q = N c with Φ_L q ≈ target in least squares, N the rigid-body
+  // modes (null space of K, M-normalized eigenvectors of K below 1e-6 of its largest
+  // eigenvalue). Heave alone is not enough: when the gears carry unequal shares, a level sink
+  // leaves some tyres unloaded, and a one-sided linear tyre then has no stiffness to pull the
+  // Newton iteration back into contact.
   {
     const Eigen::MatrixXd& phi = aircraft.gear_shapes();
-    const double heave_at_gears = (phi * heave).mean();
-    const Eigen::VectorXd q0 = heave * (target_structure_z.mean() / heave_at_gears);
+    const Eigen::VectorXd mass = aircraft.modal().generalized_mass();
+    const Eigen::VectorXd inv_sqrt_m = mass.cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd k_scaled = inv_sqrt_m.asDiagonal() * aircraft.modal().stiffness() * inv_sqrt_m.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (k_scaled + k_scaled.transpose()));
+    const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+    std::vector<Eigen::Index> rigid;
+    for (Eigen::Index j = 0; j < eig.eigenvalues().size(); ++j)
+      if (std::abs(eig.eigenvalues()(j)) <= 1e-6 * largest) rigid.push_back(j);
+    Eigen::VectorXd q0;
+    if (rigid.empty()) {
+      q0 = heave * (target_structure_z.mean() / (phi * heave).mean());
+    } else {
+      Eigen::MatrixXd basis(n, static_cast<Eigen::Index>(rigid.size()));
+      for (size_t r = 0; r < rigid.size(); ++r)
+        basis.col(static_cast<Eigen::Index>(r)) = inv_sqrt_m.asDiagonal() * eig.eigenvectors().col(rigid[r]);
+      q0 = basis * (phi * basis).completeOrthogonalDecomposition().solve(target_structure_z);
+    }
     for (int j = 0; j < n; ++j) x0[static_cast<size_t>(j)] = q0(j);
   }
 

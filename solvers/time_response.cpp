@@ -185,7 +185,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
                                             sys.tyre_deflection_m(g),
                                             sys.friction_force_N(g),
                                             sys.mode(g) == FrictionMode::stuck ? 1.0 : 0.0,
-                                            sys.tyre_deflection_m(g) > 0.0 ? 1.0 : 0.0};
+                                            sys.tyre_deflection_m(g) > 0.0 || !aircraft.gears()[static_cast<size_t>(g)].tyre.lifts_off() ? 1.0 : 0.0};
       for (size_t k = 0; k < values.size(); ++k)
         res.gear_states[static_cast<size_t>(g) * kStates.size() + k].values.push_back(values[k]);
     }

@@ -9,13 +9,14 @@
 // friction events are located by root finding, and the integrator is re-initialized there and
 // at every breakpoint of the ground input, so no step straddles a discontinuity. Output at a
 // fixed rate (CVODE's dense interpolation).
-// Friction (time_system.hpp has the equations): a sign law (smoothing_velocity 0) with
-// friction = "karnopp" is Karnopp stick-slip as events. Stuck: u̇ = ü = 0, the other rows are
+// Friction (time_system.hpp has the equations): with friction = "karnopp" every friction law is
+// Karnopp stick-slip as events. Stuck: u̇ = ü = 0, the other rows are
 // solved with u as a constraint and the friction is the force that holds it (from the u-row of
 // M_c ẍ = f); it slips when that force reaches ±break-away (root), sliding with the level and
 // the sign fixed for the segment until the stroke rate crosses zero (root), where it sticks if
-// the holding force is within break-away and otherwise slides the other way. Every gear starts
-// stuck at the static state. friction = "smoothed", or a law with a smoothing band: tanh.
+// the holding force is within break-away and otherwise slides the other way (a law with a
+// smoothing band slides with level·tanh(ṡ/v_s), same sign, same events: Daniels' stick window).
+// Every gear starts stuck at the static state. friction = "smoothed": tanh, never sticking.
 // Jacobian: analytic and dense, [[0, I], [M⁻¹∂f/∂x, M⁻¹∂f/∂ẋ]] from the modal matrices and the
 // gear-law tangents (strut, tyre, contact, friction level), M⁻¹ of the current stick mode. The
 // modal system is dense (every mode couples to every gear through Φ_L, and M_c⁻¹ fills it),
@@ -52,8 +53,9 @@ struct TimeSettings {
   std::vector<std::string> channels;  // empty: default_channels()
   // Called now and then with the simulated time (for progress on stderr); may be empty.
   std::function<void(double t_s)> progress;
-  // Friction with a sign law (no smoothing band): "karnopp" resolves stick/slip as events,
-  // "smoothed" uses tanh over the stick velocity. A law with a smoothing band is always smooth.
+  // "karnopp" resolves stick/slip as events for every friction law (sliding with the law's
+  // sign or tanh band); "smoothed" uses tanh over the smoothing band (a sign law: over its
+  // stick velocity) and never sticks.
   std::string friction = "karnopp";
   // Newton-matrix Jacobian: "analytic" (from the system matrices and the gear-law tangents) or
   // "difference_quotient" (CVODE's dense DQ approximation; kept for comparison).

@@ -52,14 +52,15 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
   const auto mg = static_cast<size_t>(m_);
   mode_.assign(mg, FrictionMode::none);
   sign_.assign(mg, 0);
+  band_.assign(mg, 0.0);
   has_stops_.assign(mg, 0);
   stop_max_.assign(mg, 0.0);
   for (size_t g = 0; g < mg; ++g) {
     const auto& gear = aircraft.gears()[g];
     if (unlocked_ && gear.strut.friction()) {
-      const bool sign_law = gear.strut.friction()->parameters().smoothing_velocity_m_per_s == 0.0;
+      band_[g] = gear.strut.friction()->parameters().smoothing_velocity_m_per_s;
       // Start stuck at the static state: its friction force is zero there (equilibrium).
-      mode_[g] = sign_law && karnopp ? FrictionMode::stuck : FrictionMode::smooth;
+      mode_[g] = karnopp ? FrictionMode::stuck : FrictionMode::smooth;
     }
     for (const auto& e : gear.strut.elements())
       if (const auto* stops = dynamic_cast<const gear::StrutStops*>(e.get())) {
@@ -157,7 +158,8 @@ void TimeSystem::evaluate(double t, const double* y) {
         fr = law->sliding_level_N(stroke_(g), tyre_force_(g)) * std::tanh(stroke_rate_(g) / smoothing_band(*law));
         break;
       case FrictionMode::sliding:
-        fr = sign_[gs] * law->sliding_level_N(stroke_(g), tyre_force_(g));
+        fr = law->sliding_level_N(stroke_(g), tyre_force_(g)) *
+             (band_[gs] > 0.0 ? std::tanh(stroke_rate_(g) / band_[gs]) : static_cast<double>(sign_[gs]));
         break;
     }
     friction_(g) = fr;
@@ -234,8 +236,8 @@ void TimeSystem::jacobian(double t, const double* y, double* jac) {
     const auto& law = *gear.strut.friction();
     const Level lv = friction_level(law, stroke_(g), tyre_force_(g));
     double phi = sign_[gs], dphi = 0.0;
-    if (mode == FrictionMode::smooth) {
-      const double band = smoothing_band(law), th = std::tanh(sd / band);
+    if (mode == FrictionMode::smooth || band_[gs] > 0.0) {
+      const double band = mode == FrictionMode::smooth ? smoothing_band(law) : band_[gs], th = std::tanh(sd / band);
       phi = th;
       dphi = (1.0 - th * th) / band;
     }
@@ -266,7 +268,7 @@ void TimeSystem::roots(double t, const double* y, double* out) {
   for (int g = 0; g < m_; ++g) {
     const auto gs = static_cast<size_t>(g);
     double* r = out + kRootsPerGear * g;
-    r[0] = deflection_(g);
+    r[0] = aircraft_->gears()[gs].tyre.lifts_off() ? deflection_(g) : 1.0;  // bilateral: no contact event
     r[1] = has_stops_[gs] ? stroke_(g) : 1.0;
     r[2] = has_stops_[gs] ? stroke_(g) - stop_max_[gs] : 1.0;
     r[3] = r[4] = 1.0;
@@ -301,6 +303,9 @@ void TimeSystem::energy_rates(double t, const double* y, double* rates) {
       const double p = gear.tyre.spring().force_N(d);
       dissipation += (tyre_force_(g) - p) * dd;
       if (!closed_form(gear.tyre.spring().potential_energy_J(0.0))) elastic_quadrature += p * dd;
+    } else if (!gear.tyre.lifts_off()) {
+      // Bilateral tyre below contact: P(0) + P'(0) d, its potential in closed form below.
+      dissipation += (tyre_force_(g) - gear.tyre.elastic_force_N(d)) * dd;
     }
     if (!unlocked_) continue;
     const double s = stroke_(g), sd = stroke_rate_(g);
@@ -332,6 +337,11 @@ double TimeSystem::potential_energy_J(const double* y) const {
     if (d > 0.0) {
       const double vt = gear.tyre.spring().potential_energy_J(d);
       if (closed_form(vt)) v += vt;
+    } else if (!gear.tyre.lifts_off()) {
+      // ∫_0^d (P(0) + P'(0) x) dx = P(0) d + ½ P'(0) d²; the law is linear below contact, so
+      // P'(0) is the force difference over one metre.
+      const double p0 = gear.tyre.elastic_force_N(0.0), k0 = p0 - gear.tyre.elastic_force_N(-1.0);
+      v += p0 * d + 0.5 * k0 * d * d;
     }
     if (!unlocked_) continue;
     v += gear.unsprung_mass_kg * a.gravity_m_per_s2() * y[n_ + g];

@@ -6,8 +6,11 @@
 //             ẍ_F = M_FF⁻¹ f_F, and the friction is the force that keeps the gear stuck, from
 //             its own row:  F_f,wheel = f_u(without friction) − M_uF ẍ_F  (M_c couples q and u
 //             through the unsprung mass, so the airframe accelerations enter);
-//   sliding:  F_f = σ F_slide(s, F_t), the sign σ fixed for the segment;
-//   smooth:   F_f = F_slide tanh(ṡ / v_s)  (a law with a smoothing band, or friction = "smoothed");
+//   sliding:  F_f = σ F_slide(s, F_t), the sign σ fixed for the segment; for a law with a
+//             smoothing band (Daniels' A-6: tanh over 0.008 m/s plus a stick window) the sliding
+//             force is F_slide tanh(ṡ / v_s), which has the segment's sign, so the same events
+//             apply: stick where ṡ crosses zero if the holding force is within break-away;
+//   smooth:   F_f = F_slide tanh(ṡ / v_s), never sticking (friction = "smoothed");
 //   none:     no friction law (or the locked configuration).
 // Internal to the time integrator (time_response.cpp), public for the tests of its Jacobian and
 // energy rates. Everything the evaluations need is allocated at construction or at a mode change,
@@ -25,8 +28,8 @@ enum class FrictionMode { none, smooth, stuck, sliding };
 
 class TimeSystem {
  public:
-  // karnopp: sign-function friction laws get the stuck/sliding modes (all start stuck);
-  // otherwise they are smoothed over their stick velocity.
+  // karnopp: every friction law gets the stuck/sliding modes (all start stuck); otherwise
+  // they are smoothed over their smoothing band (or, for a sign law, their stick velocity).
   TimeSystem(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
              Configuration configuration, bool karnopp);
 
@@ -94,6 +97,7 @@ class TimeSystem {
   Eigen::VectorXd gravity_force_;        // Q_g = −g M a
   std::vector<FrictionMode> mode_;
   std::vector<int> sign_;
+  std::vector<double> band_;  // sliding smoothing band v_s per gear (0: sign law)
   std::vector<char> has_stops_;
   std::vector<double> stop_max_;
   std::vector<double> xi_, xi_dot_;

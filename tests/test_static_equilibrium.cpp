@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "cases/case_document.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "test_support.hpp"
@@ -62,4 +63,21 @@ TEST(StaticEquilibrium, SolvedLoadsBalanceAboutTheStatedCg) {
   }
   EXPECT_NEAR(moment_x / total, 0.0, 1e-3);  // CG at x = 9.0 m to 1 mm
   EXPECT_NEAR(moment_y / total, 0.0, 1e-3);
+}
+
+// The linear-gear baseline with one-sided (no-tension) tyres: the diagnosis candidate
+// tyre_liftoff builds exactly this case. A level start loads the gears unequally and leaves some
+// tyres unloaded, where a one-sided linear tyre has no stiffness; the rigid-body start (sink and
+// attitude) must still converge to the three-point balance.
+TEST(StaticEquilibrium, OneSidedLinearTyresConvergeToTheBalance) {
+  auto doc = cases::CaseDocument::read(std::string(TAXI_CASES_DIR) + "/yf16_linear/case.toml");
+  // right_main is same_as left_main, so two edits make every tyre one-sided (asserted below).
+  for (const char* g : {"nose_gear", "left_main"}) doc.set(std::string("gear.") + g + ".tyre.tension", false);
+  const solvers::Aircraft aircraft(doc.load());
+  for (const auto& g : aircraft.gears()) ASSERT_TRUE(g.tyre.lifts_off());
+  const auto st = solvers::solve_static_equilibrium(aircraft);
+  const auto balance = solvers::rigid_body_gear_loads(aircraft);
+  // Same bounds as the nonlinear YF-16 above (mass properties quoted to 6 digits).
+  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(st.gears[i].tyre_force_N, balance[i], 1e-3 * balance[i]) << i;
+  EXPECT_LT(st.residual_N, 1e-6);
 }
