@@ -160,8 +160,8 @@ TEST(A6SweptSine, HalfInchSweepSticksNear1Hz) {
   // 1.2 Hz: sticking only below ≈ 1.1–1.2 Hz, notes §6.)
   // Criterion over the input cycles with 0.85 ≤ f ≤ 1.15 Hz (4 s of the sweep, 4 cycles): stroke half-range below 0.1 of the
   // shaker amplitude (stuck, only the stick window's creep ≤ 0.0009 m/s · 1 s remains), and the
-  // integrator's stuck flag set for ≥ 90 % of those samples. Needs simulate's Karnopp events
-  // (TimeSettings::friction = "karnopp"): skipped while simulate does not report "<gear>.stuck".
+  // integrator's stuck flag set for ≥ 90 % of those samples (simulate's Karnopp events,
+  // TimeSettings::friction = "karnopp", the default).
   const SweepRun half = a6_sweep(0.5 * kInch);
   double worst_gain = 0, least_stuck = 1;
   int n = 0;
@@ -177,16 +177,9 @@ TEST(A6SweptSine, HalfInchSweepSticksNear1Hz) {
               "%ld stick events; %.1f s\n",
               n, worst_gain, reported ? least_stuck : -1.0, half.stick_events, half.seconds);
   ASSERT_GE(n, 3);
-  if (!reported) GTEST_SKIP() << "simulate does not report main_gear.stuck (Karnopp events not in yet); stroke gain "
-                              << worst_gain;
-  // Daniels' law is tanh sliding over 0.008 m/s PLUS a stick window with break-away; simulate
-  // (time_response.hpp) treats any law with a smoothing band as always sliding, so it cannot
-  // stick yet. Skipped, visibly, until simulate resolves sticking for such laws too.
-  const solvers::Aircraft a6(testing_support::load_shipped("a6"));
-  const auto& fr = a6.gears()[0].strut.friction();
-  if (half.stick_events == 0 && fr && fr->parameters().smoothing_velocity_m_per_s > 0.0)
-    GTEST_SKIP() << "simulate never sticks a friction law with a smoothing band (A-6: 0.008 m/s); stroke gain "
-                 << worst_gain << " at 0.85-1.15 Hz";
+  // Karnopp events (every friction law, the A-6 tanh band included) report "<gear>.stuck".
+  ASSERT_TRUE(reported) << "simulate did not report the strut's stuck state";
+  EXPECT_GT(half.stick_events, 0);
   EXPECT_LT(worst_gain, 0.1);
   EXPECT_GE(least_stuck, 0.9);
 }
