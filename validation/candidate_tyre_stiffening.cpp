@@ -2,9 +2,10 @@
 // tyre P(d) = Σ c_j d^j with a quadratic coefficient q = c₂ fitted per gear group (nose, mains).
 // The tangent at the static deflection d0 is kept,
 //   T = P'(d0) = Σ_j j c_j d0^(j−1)   ⇒   c₁ = T − Σ_{j≥2} j c_j d0^(j−1)   (with c₂ = q),
-// so that a linearized baseline (yf16_linear: k = the tangent of the true tyre at d0) keeps its
-// small-amplitude dynamics and only gains the curvature; for the yf16 tyre 9e5 d + 4e6 d² and its
-// tangent 1.079e6 N/m at d0 = 0.0224 m, q = 4e6 gives back c₁ = 9e5 exactly.
+// so that a linearized baseline (yf16_linear: k = the tangent of the true tyre at its static
+// deflection) keeps its small-amplitude dynamics and only gains the curvature. The d0 used is the
+// case's own static deflection (F/k for a linear tyre, 0.0211 m at the yf16_linear mains, where
+// the true 9e5 d + 4e6 d² tyre sits at 0.0229 m), so q = 4e6 gives back c₁ ≈ 9.1e5 (1 % off).
 // A linear tyre (stiffness_n_per_m) becomes the polynomial; a polynomial has its c₂ refitted.
 // Bounds: 0 ≤ q ≤ 0.45 T/d0 (c₁ ≥ 0.1 T stays positive, as the case format requires), linear
 // scale; start 0.1 T/d0 (yf16 mains: 0.083) or the case's c₂. Segmented and power-law tyres are
