@@ -13,6 +13,7 @@
 #include <iostream>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include "cases/case_document.hpp"
 #include "gear/gear.hpp"
@@ -297,14 +298,63 @@ TEST(CandidateFit, RecoversAPlantedMissingModeFrequency) {
   fs::remove_all(dir);
 }
 
+TEST(CandidateFit, RecoversPlantedOrificeAreas) {
+  // A nonlinear refit: base = yf16_linear with an orifice in place of every strut's viscous
+  // damper (areas A_n, A_m); truth = the same with the areas × r_n, × r_m drawn here in
+  // [0.6, 0.9]. Harmonic balance on both sides (auto: nonlinear gears), the same algorithm, so the
+  // data are reproduced to the HB tolerance; the fit on the 1 mm test (thinned to 24 lines) must
+  // find both areas within 3 % (the nose orifice is seen through the pitch response only).
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> u(0.6, 0.9);
+  const double rn = u(rng), rm = u(rng);
+  const fs::path dir = temp_dir("fit_orifice");
+  const double an = 1.0e-5, am = 2.4e-5;
+  const auto with_orifice = [&](double a_nose, double a_main) {
+    auto d = cases::CaseDocument::read(case_path("yf16_linear"));
+    for (const auto& [p, a, ah] : {std::tuple{"nose_gear", a_nose, 0.002}, std::tuple{"left_main", a_main, 0.005}}) {
+      const std::string k = std::string("gear.") + p + ".strut.";
+      d.set(k + "orifice.oil_density_kg_m3", 870.0, true);
+      d.set(k + "orifice.hydraulic_area_m2", ah, true);
+      d.set(k + "orifice.discharge_coefficient", 0.8, true);
+      d.set(k + "orifice.orifice_area_compression_m2", a, true);
+      d.set(k + "orifice.orifice_area_extension_m2", a, true);
+      d.set(k + "linear.damping_n_s_per_m", 0.0);
+    }
+    return d;
+  };
+  with_orifice(an, am).write(dir / "case.toml");
+  const cases::Case truth = written(with_orifice(rn * an, rm * am), "orifice_truth");
+  const solvers::Aircraft a(truth);
+  solvers::MeasuredFile mf;
+  for (int t = 1; t <= 2; ++t) {
+    auto s = symmetric_drive(0.001 * t);
+    s.freq_hz = solvers::frequency_grid(1.0, 12.0, 0.25);
+    mf.tests.push_back(solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "o" + std::to_string(t), "truth"));
+  }
+  solvers::write_measured(dir / "m.h5", mf);
+  const auto d = validation::diagnose(dir / "case.toml", dir / "m.h5", dir / "out", only("orifice_damping"));
+  ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
+  const auto& r = d.candidates[0];
+  EXPECT_NE(r.note.find("refitted"), std::string::npos) << r.note;
+  EXPECT_NEAR(parameter(r, "nose_gear.orifice_area_compression_m2"), rn * an, 0.03 * rn * an) << r.note;
+  EXPECT_NEAR(parameter(r, "mains.orifice_area_compression_m2"), rm * am, 0.03 * rm * am) << r.note;
+  fs::remove_all(dir);
+}
+
 // ---- timing (not a check): TAXI_CANDIDATE_TIMING=yf16_linear|yf16|all -------------------------------------------
 
 TEST(CandidateTiming, YF16SixTests) {
   if (!std::getenv("TAXI_CANDIDATE_TIMING")) GTEST_SKIP() << "set TAXI_CANDIDATE_TIMING=yf16_linear, yf16 or all to time a YF-16 diagnosis";
-  // Six FRF tests of the nonlinear yf16 (harmonic balance): symmetric drive at 1, 2, 4 mm,
-  // antisymmetric (right main at 180°) at 1, 2, 4 mm; diagnosed with yf16_linear and with yf16.
+  // Six FRF tests of the nonlinear yf16 (harmonic balance) with a right main orifice of 0.6×
+  // the left's areas (the spec's example cause): symmetric drive at 1, 2, 4 mm, antisymmetric
+  // (right main at 180°) at 1, 2, 4 mm; diagnosed with yf16_linear and with yf16.
   const fs::path dir = temp_dir("timing");
-  const solvers::Aircraft a(cases::load_case(case_path("yf16")));
+  auto truth = cases::CaseDocument::read(case_path("yf16"));
+  truth.unshare_gear("right_main");
+  for (const char* k : {"gear.right_main.strut.orifice.orifice_area_compression_m2",
+                        "gear.right_main.strut.orifice.orifice_area_extension_m2"})
+    truth.set(k, 0.6 * truth.get_number(k));
+  const solvers::Aircraft a(written(truth, "timing_truth"));
   solvers::MeasuredFile mf;
   mf.aircraft = "yf16";
   for (int anti = 0; anti < 2; ++anti)

@@ -107,6 +107,15 @@ CandidateResult run_candidate(const DiagnosisContext& ctx, const std::string& ca
     r.applicable = false;
     return r;
   }
+  // The cause rule needs error_before − error_after > floor; with error_before <= floor no fit
+  // can get there (error_after >= 0), so a case that already explains the held-out tests to
+  // within the noise is not fitted at all (the null case costs no fit).
+  if (ctx.held_out_error_before() <= ctx.held_out_noise_floor()) {
+    r.applicable = false;
+    r.note += "; not fitted: the case's held-out error " + fmt(ctx.held_out_error_before()) +
+              " is within the noise floor " + fmt(ctx.held_out_noise_floor()) + ", no extension can beat it";
+    return r;
+  }
   // Linear at the start (and so throughout: the parameters move coefficients, not laws)?
   const cases::Case start_case = applied(doc, model, start_values(model)).load();
   const bool linear = std::all_of(start_case.gears.begin(), start_case.gears.end(),
