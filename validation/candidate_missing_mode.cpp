@@ -6,7 +6,7 @@
 // caller), else the geometric middle of the measured band; ±25 % around it. Damping 2 % of
 // critical (the yf16 modes: 1.4-1.9 %), 0.3-10 %, log-scaled. Shape 0.03 m per unit coordinate at
 // the response points (a 1 kg mode with φ = 0.03 is a 1100 kg mode of unit shape, the order of
-// the yf16 flexible modes) and 0.003 at the gears, bounds ±0.5, linear: a sign change must be
+// the yf16 flexible modes) and 0 at the gears, bounds ±0.5, linear: a sign change must be
 // reachable.
 #include <algorithm>
 #include <cmath>
@@ -48,13 +48,14 @@ CandidateModel missing_mode_candidate(const CandidateInputs& in) {
            " points) started at " + std::to_string(f0) + " Hz, " + where;
   m.parameters.push_back({name + ".freq_hz", f0, 0.75 * f0, 1.25 * f0, false});
   m.parameters.push_back({name + ".damping_pct_crit", 2.0, 0.3, 10.0, true});
-  // At the gears the start is ten times smaller: a 1 kg mode of frequency f is a spring of
-  // (2πf)² N/m per unit coordinate, and the static gear loads (tens of kN) would deflect a large
-  // gear shape off the struts' working range before the fit has started.
+  // At the gears the start is 0: a 1 kg mode of frequency f is a spring of (2πf)² N/m per unit
+  // coordinate, and the static gear loads (tens of kN) on a gear shape would deflect it before
+  // the fit has started (off the struts' working range, or beyond what the static solver of a
+  // nonlinear case converges from). The FRF term φ_resp φ_gear still has a gradient in φ_gear.
   std::set<std::string> gears;
   for (const auto& g : in.base->gears) gears.insert(g.point);
   for (const auto& p : points)
-    m.parameters.push_back({name + ".shape." + p, gears.count(p) ? 0.003 : 0.03, -0.5, 0.5, false});
+    m.parameters.push_back({name + ".shape." + p, gears.count(p) ? 0.0 : 0.03, -0.5, 0.5, false});
   m.apply = [name, points](cases::CaseDocument& doc, const std::vector<double>& v) {
     cases::ExtraMode x;
     x.name = name;
