@@ -218,6 +218,7 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = settings.max_iterations;
+  so.max_solver_time_in_seconds = settings.max_seconds;
   so.function_tolerance = settings.function_tolerance;
   so.parameter_tolerance = 1e-6;
   so.gradient_tolerance = 1e-12;

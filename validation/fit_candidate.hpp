@@ -38,6 +38,10 @@ struct FitSettings {
   int threads = 2;     // for the Jacobian columns
   // Stop when an iteration lowers the cost (½ E²) by less than this fraction.
   double function_tolerance = 1e-4;
+  // Wall-time budget of one fit (checked by Ceres between iterations): a many-parameter
+  // candidate on harmonic-balance replays (missing_mode on the nonlinear yf16: > 6 min
+  // unbounded) stops with what it has reached.
+  double max_seconds = 60.0;
 };
 
 struct FitOutcome {
