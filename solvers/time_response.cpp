@@ -51,8 +51,14 @@ struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
 
+// CVODE's own message of the last error (its error handler stores it here), so that a failure
+// says why, not only its flag.
+thread_local std::string cvode_message;
+
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("time integration: ") + what + " failed (CVODE flag " + std::to_string(flag) + ")");
+  if (flag < 0)
+    throw std::runtime_error(std::string("time integration: ") + what + " failed (CVODE flag " + std::to_string(flag) +
+                             (cvode_message.empty() ? std::string(")") : "): " + cvode_message));
 }
 
 int sign_of(double v) { return v > 0.0 ? 1 : -1; }
@@ -141,7 +147,9 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   check(CVodeQuadInit(mem.get(), quadrature, yq), "CVodeQuadInit");
   check(CVodeQuadSStolerances(mem.get(), s.relative_tolerance, 1e-9), "CVodeQuadSStolerances");
   check(CVodeSetQuadErrCon(mem.get(), SUNTRUE), "CVodeSetQuadErrCon");
-  CVodeSetErrHandlerFn(mem.get(), [](int, const char*, const char*, char*, void*) {}, nullptr);
+  cvode_message.clear();
+  CVodeSetErrHandlerFn(
+      mem.get(), [](int, const char*, const char*, char* msg, void*) { cvode_message = msg ? msg : ""; }, nullptr);
 
   double next_progress = 0.0;
   const auto record = [&](double t) {
@@ -247,6 +255,16 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     if (b > 0.0 && b < s.t_end_s) stops.push_back(b);
   std::sort(stops.begin(), stops.end());
   stops.push_back(s.t_end_s);
+  // Breakpoints closer than round-off (two gears crossing kinks at the same instant, computed
+  // along different paths) are one: CVODE cannot start a segment shorter than a few ulps.
+  const auto same_instant = [](double a, double b) { return std::abs(b - a) <= 1e-12 * std::max(1.0, std::abs(b)); };
+  {
+    std::vector<double> merged;
+    for (double b : stops)
+      if (merged.empty() || !same_instant(merged.back(), b)) merged.push_back(b);
+      else merged.back() = std::max(merged.back(), b);
+    stops.swap(merged);
+  }
   const double dt = 1.0 / s.output_rate_hz;
   const auto n_out = static_cast<long>(std::floor(s.t_end_s * s.output_rate_hz + 1e-9));
   long k = 0;
@@ -258,6 +276,16 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
     while (t < t_stop) {
       const double t_out = k <= n_out ? std::min(static_cast<double>(k) * dt, t_stop) : t_stop;
+      // An event (or a breakpoint) within round-off of the next output time or stop: the state
+      // is already there; CVODE would refuse a step that short ("tout too close to t0").
+      if (same_instant(t, t_out)) {
+        if (k <= n_out && same_instant(t, static_cast<double>(k) * dt)) {
+          record(t);
+          ++k;
+        }
+        if (same_instant(t, t_stop)) break;
+        continue;
+      }
       double t_ret = t;
       const int flag = CVode(mem.get(), t_out, y, &t_ret, CV_NORMAL);
       check(flag, "CVode");

@@ -271,3 +271,27 @@ TEST(TimeEvents, AnalyticJacobianAgreesWithAndSavesOnTheDifferenceQuotient) {
     for (size_t i = 0; i < analytic.t_s.size(); ++i)
       ASSERT_NEAR(analytic.values[c][i], dq.values[c][i], 1e-4) << s.channels[c] << " t " << analytic.t_s[i];
 }
+
+// Two short, steep mats (0.25 m ramps, 50 mm high, 20 m pitch): the nose and main gears cross
+// kinks at instants that coincide to round-off with each other or with an output time. CVODE
+// refuses a segment a few ulps long ("tout too close to t0"); the integrator must treat such
+// instants as one and finish (the sweep benchmark lost 55 of 1,000 cases to this). Every speed
+// of that failing family must run to the end with a finite, bounded response.
+TEST(TimeEvents, CoincidentBreakpointsAndEventsDoNotStopTheIntegration) {
+  const solvers::Aircraft aircraft(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(aircraft);
+  for (double v : {10.0, 40.0, 80.0}) {
+    const solvers::RunwayGround ground(aircraft, runway::repair_mats(2.0, 0.25, 1.2, 0.05, 20.0, 2),
+                                       runway::Motion::constant_speed(0.0, v, 2.0));
+    solvers::TimeSettings ts;
+    ts.t_end_s = 2.0;
+    ts.output_rate_hz = 500.0;
+    ts.relative_tolerance = 1e-6;
+    solvers::TimeResult r;
+    ASSERT_NO_THROW(r = solvers::simulate(aircraft, st, ground, ts)) << "speed " << v;
+    ASSERT_EQ(r.t_s.size(), 1001u);
+    EXPECT_NEAR(r.t_s.back(), 2.0, 1e-12);
+    for (const auto& c : r.values)
+      for (double x : c) ASSERT_TRUE(std::isfinite(x));
+  }
+}
