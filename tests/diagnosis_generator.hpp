@@ -376,7 +376,8 @@ inline solvers::MeasuredTest taxi_test(const solvers::Aircraft& a, const Generat
   std::vector<double> x = {-50.0, x_b}, z = {0.0, 0.0};
   // 25 samples: with 24 the sample spacing (λ/24 = 0.25 m or 0.025 m) divides the 4 m between
   // nose and main gears, the gears cross kinks at the same instant up to round-off, and CVODE
-  // stops with CV_TOO_CLOSE (flag -27) on the two breakpoints 1e-16 s apart.
+  // stopped with CV_TOO_CLOSE (flag -27) on breakpoints 1e-16 s apart (fixed in the integrator
+  // since, 99ce330; 25 keeps the data away from that corner anyway).
   const int n = 25;
   for (int i = 1; i <= n; ++i) {
     const double xi = x_b + bump.wavelength_m * i / n;
