@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 #include "diagnosis_generator.hpp"
 #include "test_support.hpp"
@@ -122,8 +123,11 @@ std::string candidates_text(const DiagnosisOutput& d) {
   return o.str();
 }
 
+// One folder per test and process: two runs of the suite at once (two users, or CTest and a
+// developer) must not clear each other's files.
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("taxi_test_diagnosis_hidden_" + name);
+  const fs::path p =
+      fs::temp_directory_path() / ("taxi_test_diagnosis_hidden_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
