@@ -45,11 +45,11 @@ SweepCoordinator::SweepCoordinator(const SweepSpec& spec, const std::filesystem:
   for (auto i : writer_->done())
     if (i >= 0 && i < n) done[static_cast<std::size_t>(i)] = true;
   for (std::int64_t i = 0; i < n; ++i)
-    if (!done[static_cast<std::size_t>(i)]) todo_.push_back(i);
-  limit_ = todo_.size();
+    if (!done[static_cast<std::size_t>(i)]) pending_.push_back(i);
+  limit_ = pending_.size();
   if (opt.stop_after >= 0) limit_ = std::min(limit_, static_cast<std::size_t>(opt.stop_after));
   summary_.case_count = n;
-  summary_.already_done = n - static_cast<std::int64_t>(todo_.size());
+  summary_.already_done = n - static_cast<std::int64_t>(pending_.size());
   summary_.rows = writer_->rows();
   started_s_ = last_write_s_ = now_s();
   tty_ = isatty(STDERR_FILENO) == 1;
@@ -61,7 +61,7 @@ std::optional<std::int64_t> SweepCoordinator::next_case() {
   if (g_stop.load() || aborted_.load()) return std::nullopt;
   const std::size_t i = next_.fetch_add(1);
   if (i >= limit_) return std::nullopt;
-  return todo_[i];
+  return pending_[i];
 }
 
 void SweepCoordinator::abort() noexcept {

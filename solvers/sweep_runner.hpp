@@ -75,7 +75,7 @@ class SweepCoordinator {
   SweepOptions opt_;
   SweepChannels channels_;
   std::unique_ptr<SweepFileWriter> writer_;
-  std::vector<std::int64_t> todo_;
+  std::vector<std::int64_t> pending_;
   std::atomic<std::size_t> next_{0};
   std::size_t limit_ = 0;
   std::atomic<bool> aborted_{false};
