@@ -4,3 +4,5 @@ foreach(src IN LISTS TAXI_BENCH_SOURCES)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE taxi_solvers taxi_cases benchmark::benchmark taxi_warnings)
 endforeach()
+# bench_diagnosis runs validation::diagnose in process (thread split chosen on its command line).
+target_link_libraries(bench_diagnosis PRIVATE taxi_validation)

@@ -341,6 +341,50 @@ TEST(CandidateFit, RecoversPlantedOrificeAreas) {
   fs::remove_all(dir);
 }
 
+// ---- concurrency: the same results whatever the thread count ---------------------------------
+
+TEST(CandidateConcurrency, ResultsAreBitIdenticalWhateverTheThreadCount) {
+  // diagnose() runs the candidates on a pool of workers and each fit computes its Jacobian
+  // columns on threads; every candidate only reads the context and every column is one
+  // independent evaluation, so one worker with one Jacobian thread and three workers with two
+  // (more threads than the 2 cores: the schedule interleaves) must give the same ranking,
+  // parameters and errors to the last bit. The wall-time budget is lifted: a fit stopped by the
+  // clock depends on the machine's load, not on the code.
+  const fs::path dir = temp_dir("threads");
+  auto truth = cases::CaseDocument::read(case_path("yf16_linear"));
+  truth.unshare_gear("right_main");
+  truth.set("gear.right_main.strut.linear.stiffness_n_per_m",
+            0.7 * truth.get_number("gear.right_main.strut.linear.stiffness_n_per_m"));
+  const fs::path m = write_truth(truth, dir);
+  const auto run = [&](int candidate_threads, int fit_threads) {
+    validation::FitSettings s;
+    s.threads = fit_threads;
+    s.max_seconds = 1e9;
+    validation::DiagnoseOptions o;
+    o.candidate_threads = candidate_threads;
+    o.candidates.clear();
+    for (auto& c : validation::candidates_with(s))
+      if (c.cause != "strut_friction" && c.cause != "tyre_stiffening") o.candidates.push_back(c);
+    return validation::diagnose(case_path("yf16_linear"), m, dir / ("out_" + std::to_string(candidate_threads)), o);
+  };
+  const auto a = run(1, 1), b = run(3, 2);
+  ASSERT_GE(a.candidates.size(), 3u);
+  EXPECT_EQ(a.cause, "gear_asymmetry");
+  EXPECT_EQ(a.cause, b.cause);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+    const auto &x = a.candidates[i], &y = b.candidates[i];
+    EXPECT_EQ(x.cause, y.cause) << i;
+    EXPECT_EQ(x.error_after, y.error_after) << x.cause;
+    EXPECT_EQ(x.fit_error_after, y.fit_error_after) << x.cause;
+    ASSERT_EQ(x.parameters.size(), y.parameters.size()) << x.cause;
+    for (std::size_t k = 0; k < x.parameters.size(); ++k) EXPECT_EQ(x.parameters[k], y.parameters[k]) << x.cause;
+  }
+  ASSERT_EQ(a.skipped.size(), b.skipped.size());
+  for (std::size_t i = 0; i < a.skipped.size(); ++i) EXPECT_EQ(a.skipped[i].cause, b.skipped[i].cause);
+  fs::remove_all(dir);
+}
+
 // ---- timing (not a check): TAXI_CANDIDATE_TIMING=yf16_linear|yf16|all -------------------------------------------
 
 TEST(CandidateTiming, YF16SixTests) {

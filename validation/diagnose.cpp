@@ -1,10 +1,13 @@
 #include "validation/diagnose.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "validation/diagnosis_json.hpp"
 #include "validation/report.hpp"
@@ -141,8 +144,16 @@ fs::path copy_case(const fs::path& case_path, const fs::path& dir) {
 
 Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, const fs::path& out_dir,
                    const DiagnoseOptions& o) {
+  // Candidates report from their worker threads: one line at a time.
+  auto progress_mutex = std::make_shared<std::mutex>();
+  const std::function<void(const std::string&)> locked_progress =
+      o.progress ? std::function<void(const std::string&)>([progress_mutex, f = o.progress](const std::string& m) {
+        const std::lock_guard<std::mutex> lock(*progress_mutex);
+        f(m);
+      })
+                 : std::function<void(const std::string&)>();
   const auto say = [&](const std::string& m) {
-    if (o.progress) o.progress(m);
+    if (locked_progress) locked_progress(m);
   };
   Diagnosis d;
   d.case_path = case_path;
@@ -168,7 +179,7 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
   d.split = split;
   if (split.kind != "tests") d.notes.push_back(split.description);
   const std::string case_name = c.name;
-  DiagnosisContext ctx(case_path, std::move(c), measured_path, mf, out_dir, split, o.replay, o.progress);
+  DiagnosisContext ctx(case_path, std::move(c), measured_path, mf, out_dir, split, o.replay, locked_progress);
 
   // 1. Replay every test as measured.
   for (std::size_t t = 0; t < mf.tests.size(); ++t) {
@@ -205,29 +216,55 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     solvers::write_measured(d.replay_path, sim);
   }
 
-  // 3. Candidates.
+  // 3. Candidates, concurrently: a pool of workers takes the next candidate in evaluation order
+  // until none is left. Each result goes to its candidate's slot, and the slots are read in
+  // registry order afterwards, so neither the thread count nor the finishing order reaches the
+  // output.
   if (o.candidates.empty()) say("no candidate extension registered: cause none");
-  for (const auto& cand : o.candidates) {
-    say("candidate " + cand.cause + ": fitting on " + std::to_string(split.fit.size()) + " part(s)");
-    CandidateResult r;
-    try {
-      r = cand.run(ctx);
-      if (r.cause.empty()) r.cause = cand.cause;
-    } catch (const std::exception& e) {
-      r = CandidateResult{};
-      r.cause = cand.cause;
-      r.applicable = false;
-      r.note = std::string("failed: ") + e.what();
+  const std::size_t n_cand = o.candidates.size();
+  std::vector<CandidateResult> results(n_cand);
+  std::vector<std::size_t> order(n_cand);
+  for (std::size_t i = 0; i < n_cand; ++i) order[i] = i;
+  fs::create_directories(out_dir / "candidates");  // before the workers make their folders in it
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k = next++; k < n_cand; k = next++) {
+      const Candidate& cand = o.candidates[order[k]];
+      ctx.progress("candidate " + cand.cause + ": fitting on " + std::to_string(split.fit.size()) + " part(s)");
+      CandidateResult r;
+      try {
+        r = cand.run(ctx);
+        if (r.cause.empty()) r.cause = cand.cause;
+      } catch (const std::exception& e) {
+        r = CandidateResult{};
+        r.cause = cand.cause;
+        r.applicable = false;
+        r.note = std::string("failed: ") + e.what();
+      } catch (...) {
+        r = CandidateResult{};
+        r.cause = cand.cause;
+        r.applicable = false;
+        r.note = "failed: unknown exception";
+      }
+      if (!r.applicable) {
+        ctx.progress("candidate " + r.cause + ": not scored (" + r.note + ")");
+      } else {
+        ctx.progress("candidate " + r.cause + ": held-out error " + std::to_string(r.error_before) + " -> " +
+                     std::to_string(r.error_after));
+      }
+      results[order[k]] = std::move(r);
     }
-    if (!r.applicable) {
-      say("candidate " + r.cause + ": not scored (" + r.note + ")");
-      d.skipped.push_back(std::move(r));
-    } else {
-      say("candidate " + r.cause + ": held-out error " + std::to_string(r.error_before) + " -> " +
-          std::to_string(r.error_after));
-      d.candidates.push_back(std::move(r));
-    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min<std::size_t>(
+      n_cand, static_cast<std::size_t>(o.candidate_threads > 0 ? static_cast<unsigned>(o.candidate_threads) : hw));
+  {
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
   }
+  for (auto& r : results) (r.applicable ? d.candidates : d.skipped).push_back(std::move(r));
   d.cause = choose_cause(d.candidates, d.held_out_noise_floor);
 
   // 4. Extended case and gain.

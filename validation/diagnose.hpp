@@ -6,7 +6,8 @@
 //
 // Candidates plug in through Candidate / CandidateRunner: diagnose() builds a DiagnosisContext
 // (the case, the measured file, the split, the noise, the baseline replays and errors, scoring
-// helpers) and calls every runner with it. A runner fits its parameters on context.split().fit
+// helpers) and calls every runner with it, on concurrent worker threads
+// (DiagnoseOptions::candidate_threads): runners must only read the context. A runner fits its parameters on context.split().fit
 // (e.g. with Ceres on context.residuals()), writes its extended case under
 // context.candidate_dir(cause), scores it on context.split().held_out and returns the result.
 //
@@ -127,6 +128,12 @@ struct DiagnoseOptions {
   std::vector<Candidate> candidates = default_candidates();
   DiscrepancyOptions discrepancy;
   int split_blocks = 8;  // single-test split (split.hpp)
+  // Candidates run concurrently on this many worker threads (0: std::thread::hardware_concurrency();
+  // 1: one after the other). Each candidate only reads the DiagnosisContext and writes its own
+  // folder, and its fit is deterministic, so the results (and their order) are the same whatever
+  // the count; only the wall time changes. Each fit adds its own Jacobian threads
+  // (FitSettings::threads) inside its worker.
+  int candidate_threads = 0;
   // Plots: the interpreter and tools/taxi_plot_diagnosis.py; empty script = no plots.
   std::string python = "/usr/bin/python3";
   std::filesystem::path plot_script;
