@@ -8,11 +8,14 @@
 //   bench_time_response [Google Benchmark flags]
 //       BM_TimeResponse/<k>: simulate() at rtol = 10^-k, atol = 10^-(k+3); counters: steps,
 //       rhs evaluations, Jacobian evaluations, root events, and "x_real_time" (simulated time
-//       over CPU time). BM_TimeResponseDQ: CVODE's difference-quotient Jacobian instead of the
-//       analytic one; BM_TimeResponseKarnopp: the case's Karnopp stick-slip friction (different
+//       over CPU time); no energy quadratures (the peer computes none). BM_TimeResponseDenseLU:
+//       SUNDIALS' dense LU of the full Newton matrix instead of the Schur complement;
+//       BM_TimeResponseWithEnergy: with the energy quadratures; BM_TimeResponseDQ: CVODE's
+//       difference-quotient Jacobian (dense LU) instead of the analytic one; BM_TimeResponseKarnopp: the case's Karnopp stick-slip friction (different
 //       equations, not compared with the peer). The static equilibrium is solved once, outside
 //       the timed loop.
 //   bench_time_response --dump <file.csv> [--rtol r] [--atol a] [--repeat n] [--friction f] [--jacobian j]
+//                       [--linear-solver schur|dense] [--energy]
 //       one configuration: runs simulate() n times (default 5), prints the best wall time and the
 //       counters as one JSON line on stdout, and writes the channels of the last run to the CSV
 //       (columns t_s then the channels of channels() below, minus static; written atomically).
@@ -66,7 +69,8 @@ struct Scenario {
   solvers::RunwayGround ground{aircraft, runway::repair_mat(kMatStart_m, kRamp_m, kFlat_m, kHeight_m),
                                runway::Motion::constant_speed(0.0, kSpeed_m_per_s, kDuration_s)};
   [[nodiscard]] solvers::TimeSettings settings(double rtol, double atol, const std::string& friction = "smoothed",
-                                              const std::string& jacobian = "analytic") const {
+                                              const std::string& jacobian = "analytic",
+                                              const std::string& linear_solver = "schur", bool energy = false) const {
     solvers::TimeSettings s;
     s.configuration = solvers::Configuration::unlocked;
     s.t_end_s = kDuration_s;
@@ -76,6 +80,9 @@ struct Scenario {
     s.channels = channels();
     s.friction = friction;
     s.jacobian = jacobian;
+    s.linear_solver = linear_solver;
+    // The peer computes the channels only; the energy quadratures are measured separately.
+    s.energy = energy;
     return s;
   }
 };
@@ -85,11 +92,12 @@ Scenario& scenario() {
   return s;
 }
 
-void run_benchmark(benchmark::State& state, const std::string& friction, const std::string& jacobian) {
+void run_benchmark(benchmark::State& state, const std::string& friction, const std::string& jacobian,
+                   const std::string& linear_solver = "schur", bool energy = false) {
   auto& sc = scenario();
   const int k = static_cast<int>(state.range(0));
   const double rtol = std::pow(10.0, -k), atol = std::pow(10.0, -(k + 3));
-  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian);
+  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian, linear_solver, energy);
   solvers::TimeResult last;
   for (auto _ : state) {
     last = solvers::simulate(sc.aircraft, sc.st, sc.ground, settings);
@@ -106,8 +114,13 @@ void run_benchmark(benchmark::State& state, const std::string& friction, const s
       benchmark::Counter(kDuration_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The equations the SciPy peer solves: smoothed friction, analytic Jacobian.
+// The equations the SciPy peer solves: smoothed friction, analytic Jacobian, Newton systems
+// by the Schur complement (solvers/second_order_newton.hpp), no energy quadratures.
 void BM_TimeResponse(benchmark::State& state) { run_benchmark(state, "smoothed", "analytic"); }
+// The same with SUNDIALS' dense LU of the full Newton matrix (the integrator before the Schur solver).
+void BM_TimeResponseDenseLU(benchmark::State& state) { run_benchmark(state, "smoothed", "analytic", "dense"); }
+// The same with the energy quadratures and balance (what `taxi run` computes).
+void BM_TimeResponseWithEnergy(benchmark::State& state) { run_benchmark(state, "smoothed", "analytic", "schur", true); }
 // The same with CVODE's difference-quotient Jacobian (what the analytic one saves).
 void BM_TimeResponseDQ(benchmark::State& state) { run_benchmark(state, "smoothed", "difference_quotient"); }
 // The case's own friction: Karnopp stick-slip events (other equations; not compared with the peer).
@@ -117,7 +130,8 @@ int dump(int argc, char** argv) {
   std::string path;
   double rtol = 1e-8, atol = 1e-11;
   int repeat = 5;
-  std::string friction = "smoothed", jacobian = "analytic";
+  std::string friction = "smoothed", jacobian = "analytic", linear_solver = "schur";
+  bool energy = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -136,16 +150,20 @@ int dump(int argc, char** argv) {
       friction = value();
     } else if (a == "--jacobian") {
       jacobian = value();
+    } else if (a == "--linear-solver") {
+      linear_solver = value();
+    } else if (a == "--energy") {
+      energy = true;
     } else {
       throw std::invalid_argument("unknown option '" + a +
                                   "' (dump mode: --dump FILE [--rtol R] [--atol A] [--repeat N] [--friction smoothed|karnopp] "
-                                  "[--jacobian analytic|difference_quotient])");
+                                  "[--jacobian analytic|difference_quotient] [--linear-solver schur|dense] [--energy])");
     }
   }
   if (!(rtol > 0.0) || !(atol > 0.0) || repeat < 1)
     throw std::invalid_argument("--rtol and --atol must be positive and --repeat at least 1");
   auto& sc = scenario();
-  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian);
+  const solvers::TimeSettings settings = sc.settings(rtol, atol, friction, jacobian, linear_solver, energy);
   solvers::TimeResult res;
   // Best of the repeats, wall clock and process CPU time (the machine is shared: CPU time is
   // the steadier figure when other jobs run).
@@ -189,6 +207,8 @@ int dump(int argc, char** argv) {
 }  // namespace
 
 BENCHMARK(BM_TimeResponse)->Arg(4)->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeResponseDenseLU)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeResponseWithEnergy)->Arg(6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeResponseDQ)->Arg(6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeResponseKarnopp)->Arg(6)->Unit(benchmark::kMillisecond);
 

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "solvers/linear_system.hpp"
+#include "solvers/second_order_newton.hpp"
 #include "solvers/sundials_context.hpp"
 #include "solvers/time_system.hpp"
 
@@ -76,6 +77,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   if (s.jacobian != "analytic" && s.jacobian != "difference_quotient")
     throw std::invalid_argument("time integration: jacobian = \"" + s.jacobian +
                                 "\", expected \"analytic\" or \"difference_quotient\"");
+  if (s.linear_solver != "schur" && s.linear_solver != "dense")
+    throw std::invalid_argument("time integration: linear_solver = \"" + s.linear_solver +
+                                "\", expected \"schur\" or \"dense\"");
+  const bool schur = s.jacobian == "analytic" && s.linear_solver == "schur";
   TimeSystem sys(aircraft, st, ground, s.configuration, s.friction == "karnopp");
   UserData user{&sys};
   const int n = sys.num_modes(), m = sys.num_gears(), dof = sys.dof();
@@ -92,6 +97,23 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     res.units.push_back(q == "acc_z" || q == "axle_acc_z" ? "m/s^2" : (q == "tyre_force" || q == "strut_force" ? "N" : "m"));
   }
   res.values.assign(names.size(), {});
+  // What each channel reads, decided once (record() runs at every output sample).
+  enum class Quantity { acceleration, displacement, tyre_force, strut_stroke, strut_force };
+  struct ChannelRead {
+    Quantity quantity;
+    int gear;
+  };
+  std::vector<ChannelRead> reads;
+  for (const auto& name : map.names) {
+    const std::string q = name.substr(name.find('.') + 1);
+    const int g = aircraft.gear_index(name.substr(0, name.find('.')));
+    const Quantity kind = q == "acc_z" || q == "axle_acc_z" ? Quantity::acceleration
+                          : q == "disp_z"                   ? Quantity::displacement
+                          : q == "tyre_force"               ? Quantity::tyre_force
+                          : q == "strut_stroke"             ? Quantity::strut_stroke
+                                                            : Quantity::strut_force;
+    reads.push_back({kind, g});
+  }
   static const std::array<std::pair<const char*, const char*>, 6> kStates = {{{"stroke", "m"},
                                                                               {"stroke_rate", "m/s"},
                                                                               {"tyre_deflection", "m"},
@@ -100,14 +122,16 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
                                                                               {"in_contact", "1"}}};
   for (const auto& gear : aircraft.gears())
     for (const auto& [q, unit] : kStates) res.gear_states.push_back({gear.point + "." + q, unit, {}});
-  for (const char* e : {"ground_work", "dissipated", "kinetic", "potential"}) res.energy.push_back({e, "J", {}});
+  if (s.energy)
+    for (const char* e : {"ground_work", "dissipated", "kinetic", "potential"}) res.energy.push_back({e, "J", {}});
 
   SundialsContext ctx;
   const auto size = static_cast<sunindextype>(sys.size());
   N_Vector y = N_VNew_Serial(size, ctx);
   N_Vector yq = N_VNew_Serial(TimeSystem::kQuadratures, ctx);
-  SUNMatrix jac = SUNDenseMatrix(size, size, ctx);
-  SUNLinearSolver ls = SUNLinSol_Dense(y, jac, ctx);
+  SUNMatrix jac = schur ? nullptr : SUNDenseMatrix(size, size, ctx);
+  SUNLinearSolver ls = schur ? nullptr : SUNLinSol_Dense(y, jac, ctx);
+  std::unique_ptr<SecondOrderNewton> newton = schur ? std::make_unique<SecondOrderNewton>(sys, ctx) : nullptr;
   std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(CV_BDF, ctx));
   struct Cleanup {
     N_Vector y, q;
@@ -138,15 +162,21 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   check(CVodeInit(mem.get(), rhs, 0.0, y), "CVodeInit");
   check(CVodeSetUserData(mem.get(), &user), "CVodeSetUserData");
   check(CVodeSStolerances(mem.get(), s.relative_tolerance, s.absolute_tolerance), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(mem.get(), ls, jac), "CVodeSetLinearSolver");
-  if (s.jacobian == "analytic") check(CVodeSetJacFn(mem.get(), jacobian), "CVodeSetJacFn");
+  if (schur) {
+    check(newton->attach(mem.get()), "CVodeSetLinearSolver");
+  } else {
+    check(CVodeSetLinearSolver(mem.get(), ls, jac), "CVodeSetLinearSolver");
+    if (s.jacobian == "analytic") check(CVodeSetJacFn(mem.get(), jacobian), "CVodeSetJacFn");
+  }
   check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps");
   check(CVodeRootInit(mem.get(), sys.num_roots(), roots), "CVodeRootInit");
   // Energies are quadratures with error control: their accuracy is what the balance measures.
   // Absolute tolerance in J: far below any energy of interest of an aircraft on its gears.
-  check(CVodeQuadInit(mem.get(), quadrature, yq), "CVodeQuadInit");
-  check(CVodeQuadSStolerances(mem.get(), s.relative_tolerance, 1e-9), "CVodeQuadSStolerances");
-  check(CVodeSetQuadErrCon(mem.get(), SUNTRUE), "CVodeSetQuadErrCon");
+  if (s.energy) {
+    check(CVodeQuadInit(mem.get(), quadrature, yq), "CVodeQuadInit");
+    check(CVodeQuadSStolerances(mem.get(), s.relative_tolerance, 1e-9), "CVodeQuadSStolerances");
+    check(CVodeSetQuadErrCon(mem.get(), SUNTRUE), "CVodeSetQuadErrCon");
+  }
   cvode_message.clear();
   CVodeSetErrHandlerFn(
       mem.get(), [](int, const char*, const char*, char* msg, void*) { cvode_message = msg ? msg : ""; }, nullptr);
@@ -158,15 +188,14 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     Eigen::Map<const Eigen::VectorXd> x(yy, dof);
     res.t_s.push_back(t);
     for (size_t c = 0; c < names.size(); ++c) {
-      const std::string& name = map.names[c];
-      const std::string quantity = name.substr(name.find('.') + 1);
-      const int g = aircraft.gear_index(name.substr(0, name.find('.')));
+      const Quantity quantity = reads[c].quantity;
+      const int g = reads[c].gear;
       double v = 0.0;
-      if (quantity == "acc_z" || quantity == "axle_acc_z") {
+      if (quantity == Quantity::acceleration) {
         v = map.ca.row(static_cast<Eigen::Index>(c)).dot(acc);
-      } else if (quantity == "disp_z") {
+      } else if (quantity == Quantity::displacement) {
         v = map.cx.row(static_cast<Eigen::Index>(c)).head(n).dot(x.head(n) - st.q);
-      } else if (quantity == "tyre_force") {
+      } else if (quantity == Quantity::tyre_force) {
         v = sys.tyre_force_N(g) - st.gears[static_cast<size_t>(g)].tyre_force_N;
       } else {
         const auto& gear = aircraft.gears()[static_cast<size_t>(g)];
@@ -174,14 +203,14 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         if (!unlocked) {
           // Locked strut carries the tyre force less the wheel's inertia (as in the FRF).
           const double z_acc = aircraft.gear_shapes().row(g).dot(acc.head(n));
-          v = quantity == "strut_stroke"
+          v = quantity == Quantity::strut_stroke
                   ? 0.0
                   : gear.geometry.ratio(gs.wheel_travel_m) *
                             (sys.tyre_force_N(g) - gear.unsprung_mass_kg * (z_acc + aircraft.gravity_m_per_s2())) -
                         gs.strut_force_N;
         } else {
           const double u = x(n + g);
-          v = quantity == "strut_stroke" ? sys.stroke_m(g) - gs.stroke_m
+          v = quantity == Quantity::strut_stroke ? sys.stroke_m(g) - gs.stroke_m
                                          : sys.wheel_force_N(g) * gear.geometry.ratio(u) - gs.strut_force_N;
         }
       }
@@ -197,10 +226,12 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       for (size_t k = 0; k < values.size(); ++k)
         res.gear_states[static_cast<size_t>(g) * kStates.size() + k].values.push_back(values[k]);
     }
-    res.energy[0].values.push_back(qq[0]);
-    res.energy[1].values.push_back(qq[1]);
-    res.energy[2].values.push_back(sys.kinetic_energy_J(yy) - kinetic0);
-    res.energy[3].values.push_back(sys.potential_energy_J(yy) + qq[2] - potential0);
+    if (s.energy) {
+      res.energy[0].values.push_back(qq[0]);
+      res.energy[1].values.push_back(qq[1]);
+      res.energy[2].values.push_back(sys.kinetic_energy_J(yy) - kinetic0);
+      res.energy[3].values.push_back(sys.potential_energy_J(yy) + qq[2] - potential0);
+    }
     // At most ten calls per simulated second.
     if (s.progress && t >= next_progress) {
       s.progress(t);
@@ -214,14 +245,16 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     CVodeGetNumSteps(mem.get(), &v);
     res.steps += v;
     v = 0;
-    CVodeGetNumJacEvals(mem.get(), &v);
-    res.jacobian_evaluations += v;
+    if (!schur) {
+      CVodeGetNumJacEvals(mem.get(), &v);
+      res.jacobian_evaluations += v;
+    }
   };
   const auto reinit = [&](double t) {
     ++res.reinitializations;
     collect();
     check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
-    check(CVodeQuadReInit(mem.get(), yq), "CVodeQuadReInit");
+    if (s.energy) check(CVodeQuadReInit(mem.get(), yq), "CVodeQuadReInit");
   };
 
   // Karnopp events at a root: a stuck gear whose sticking force reaches ±break-away slides in
@@ -291,7 +324,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       check(flag, "CVode");
       t = t_ret;
       double t_quad = t;
-      check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
+      if (s.energy) check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
       if (flag == CV_ROOT_RETURN) {
         ++res.root_events;
         // Events piling up at one instant (e.g. break-away equal to the sliding level with the
@@ -316,6 +349,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     if (t_stop < s.t_end_s) reinit(t);
   }
   collect();
+  if (schur) res.jacobian_evaluations = newton->jacobian_evaluations();
   res.rhs_evaluations = user.rhs_calls;
   return res;
 }

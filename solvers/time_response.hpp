@@ -20,7 +20,9 @@
 // Jacobian: analytic and dense, [[0, I], [M⁻¹∂f/∂x, M⁻¹∂f/∂ẋ]] from the modal matrices and the
 // gear-law tangents (strut, tyre, contact, friction level), M⁻¹ of the current stick mode. The
 // modal system is dense (every mode couples to every gear through Φ_L, and M_c⁻¹ fills it),
-// so dense LU is right; a sparse solver (KLU) would only pay for sparse systems.
+// so a sparse solver (KLU) would not pay; the Newton systems are solved through their dof × dof
+// Schur complement (second_order_newton.hpp: an eighth of the LU work of the 2·dof system,
+// refactored at every γ), or by SUNDIALS' dense LU (linear_solver = "dense").
 // Energy (TimeResult::energy): ground work ∫ Σ F_t ξ̇ dt and the dissipation are CVODE
 // quadratures with error control; kinetic ½ẋᵀM_cẋ and the potentials (½qᵀKq, gravity, gas
 // spring, tyre, stops) come from the state in closed form, laws without one (piecewise tyres,
@@ -60,6 +62,13 @@ struct TimeSettings {
   // Newton-matrix Jacobian: "analytic" (from the system matrices and the gear-law tangents) or
   // "difference_quotient" (CVODE's dense DQ approximation; kept for comparison).
   std::string jacobian = "analytic";
+  // Newton linear systems with the analytic Jacobian: "schur" (the dof × dof Schur complement
+  // of second_order_newton.hpp) or "dense" (SUNDIALS' dense LU of the 2·dof system; kept for
+  // comparison). The difference-quotient Jacobian always uses "dense".
+  std::string linear_solver = "schur";
+  // Integrate the energy quadratures (TimeResult::energy). Off: energy is left empty and the
+  // integration does a little less work per step (the benchmark's peer computes no energy).
+  bool energy = true;
 };
 
 // A named series of samples, one per output time.
@@ -80,7 +89,7 @@ struct TimeResult {
   // "dissipated" (modal, tyre, orifice, friction, stop damping), "kinetic", "potential"
   // (strain, gas, tyre, gravity, all relative to t = 0). Balance: ground_work = kinetic +
   // potential + dissipated.
-  std::vector<Series> energy;
+  std::vector<Series> energy;  // empty when TimeSettings::energy is off
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, root_events = 0, reinitializations = 0;
   long stick_events = 0, slip_events = 0;
 };

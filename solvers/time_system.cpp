@@ -76,6 +76,7 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
   ratio_ = Eigen::VectorXd::Ones(m_);
   f_ = acc_ = grad_x_ = grad_v_ = Eigen::VectorXd::Zero(dof_);
   dfdx_ = dfdv_ = Eigen::MatrixXd::Zero(dof_, dof_);
+  memo_y_.assign(static_cast<size_t>(size()), 0.0);
   update_mass_inverse();
 }
 
@@ -100,6 +101,7 @@ void TimeSystem::set_sliding(int g, int sign) {
 
 // M⁻¹ of the mode: rows and columns of stuck wheel travels zero, M_FF⁻¹ in the free block.
 void TimeSystem::update_mass_inverse() {
+  memo_valid_ = false;  // the accelerations of a state depend on the mode
   std::vector<Eigen::Index> free;
   for (int i = 0; i < dof_; ++i)
     if (i < n_ || mode_[static_cast<size_t>(i - n_)] != FrictionMode::stuck) free.push_back(i);
@@ -126,6 +128,8 @@ double TimeSystem::breakaway_N(int g) const {
 // f_q = −K q − D q̇ + Q_g + Φ_Lᵀ F_t,  f_u = F_t − F_s/r − F_f/r − m_u g,  ẍ = M⁻¹ f;
 // stuck: F_f/r = f_u(without friction) − M_u· ẍ.
 void TimeSystem::evaluate(double t, const double* y) {
+  // CVODE asks for the roots and the energy rates at the same accepted (t, y): evaluate once.
+  if (memo_valid_ && t == memo_t_ && std::equal(y, y + size(), memo_y_.begin())) return;
   ++evaluations_;
   const Aircraft& a = *aircraft_;
   ground_->at(t, xi_.data(), xi_dot_.data());
@@ -180,6 +184,9 @@ void TimeSystem::evaluate(double t, const double* y) {
         friction_(g) = fw * ratio_(g);
         wheel_force_(g) += fw;
       }
+  memo_t_ = t;
+  std::copy(y, y + size(), memo_y_.begin());
+  memo_valid_ = true;
 }
 
 void TimeSystem::rhs(double t, const double* y, double* ydot) {
@@ -191,7 +198,8 @@ void TimeSystem::rhs(double t, const double* y, double* ydot) {
       if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) ydot[n_ + g] = 0.0;
 }
 
-void TimeSystem::jacobian(double t, const double* y, double* jac) {
+// ∂f/∂x and ∂f/∂ẋ (dfdx_, dfdv_) from the modal matrices and the gear-law tangents.
+void TimeSystem::force_tangents(double t, const double* y) {
   evaluate(t, y);
   const Aircraft& a = *aircraft_;
   dfdx_.setZero();
@@ -252,6 +260,10 @@ void TimeSystem::jacobian(double t, const double* y, double* jac) {
       dfdv_.row(row) -= via_tyre * grad_v_.transpose();
     }
   }
+}
+
+void TimeSystem::jacobian(double t, const double* y, double* jac) {
+  force_tangents(t, y);
   const auto nn = static_cast<Eigen::Index>(size());
   Eigen::Map<Eigen::MatrixXd> j(jac, nn, nn);
   j.setZero();
@@ -261,6 +273,12 @@ void TimeSystem::jacobian(double t, const double* y, double* jac) {
       if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) j(n_ + g, dof_ + n_ + g) = 0.0;
   j.bottomLeftCorner(dof_, dof_).noalias() = mass_inverse_ * dfdx_;
   j.bottomRightCorner(dof_, dof_).noalias() = mass_inverse_ * dfdv_;
+}
+
+void TimeSystem::acceleration_jacobian(double t, const double* y, double* a_x, double* a_v) {
+  force_tangents(t, y);
+  Eigen::Map<Eigen::MatrixXd>(a_x, dof_, dof_).noalias() = mass_inverse_ * dfdx_;
+  Eigen::Map<Eigen::MatrixXd>(a_v, dof_, dof_).noalias() = mass_inverse_ * dfdv_;
 }
 
 void TimeSystem::roots(double t, const double* y, double* out) {

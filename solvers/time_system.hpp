@@ -55,6 +55,13 @@ class TimeSystem {
   // ∂ẏ/∂y (size × size, column-major, leading dimension size) from the system matrices and the
   // gear-law tangents: [[0, I], [M⁻¹ ∂f/∂x, M⁻¹ ∂f/∂ẋ]] (M⁻¹ of the current mode, stuck rows 0).
   void jacobian(double t, const double* y, double* jac);
+  // The lower blocks of that Jacobian alone, ∂ẍ/∂x = M⁻¹ ∂f/∂x and ∂ẍ/∂ẋ = M⁻¹ ∂f/∂ẋ (dof × dof
+  // each, column-major): what the Newton solver of second_order_newton.hpp needs.
+  void acceleration_jacobian(double t, const double* y, double* a_x, double* a_v);
+  // Whether coordinate i of x moves (ẋ_i is integrated): false for the wheel travel of a stuck gear.
+  [[nodiscard]] bool moves(int i) const {
+    return i < n_ || !unlocked_ || mode_[static_cast<size_t>(i - n_)] != FrictionMode::stuck;
+  }
 
   // Roots, kRootsPerGear per gear: tyre deflection; stroke at the two stops (stops law only);
   // friction: stuck: F_stick ∓ F_breakaway, sliding: stroke rate (the second slot constant).
@@ -85,6 +92,7 @@ class TimeSystem {
 
  private:
   void update_mass_inverse();
+  void force_tangents(double t, const double* y);
   [[nodiscard]] double travel(const double* y, int g) const;
   [[nodiscard]] double travel_rate(const double* y, int g) const;
 
@@ -106,6 +114,10 @@ class TimeSystem {
   Eigen::MatrixXd dfdx_, dfdv_;
   Eigen::VectorXd grad_x_, grad_v_;
   long evaluations_ = 0;
+  // The (t, y) of the last evaluate, whose results the accessors hold.
+  bool memo_valid_ = false;
+  double memo_t_ = 0.0;
+  std::vector<double> memo_y_;
 };
 
 }  // namespace taxi::solvers

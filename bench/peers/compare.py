@@ -30,6 +30,7 @@ SIM_S = 10.0
 
 CPP_RTOLS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
 CPP_DQ_RTOLS = [1e-4, 1e-6, 1e-8]  # CVODE's difference-quotient Jacobian, for what the analytic one saves
+CPP_DENSE_RTOLS = [1e-4, 1e-6, 1e-8]  # analytic Jacobian with SUNDIALS' dense LU, for what the Schur solver saves
 PEER_RUNS = {  # explicit methods are stability-bound (stiff smoothed friction): a few tolerances
     "RK45": [1e-3, 1e-5, 1e-7],
     "DOP853": [1e-3, 1e-5, 1e-7, 1e-9],
@@ -48,17 +49,18 @@ def env1():
     return e
 
 
-def run_cpp(exe, work, rtol, atol, repeat, jacobian="analytic"):
-    out = os.path.join(work, f"cpp_{jacobian}_{rtol:.0e}.csv")
+def run_cpp(exe, work, rtol, atol, repeat, jacobian="analytic", linear_solver="schur"):
+    out = os.path.join(work, f"cpp_{jacobian}_{linear_solver}_{rtol:.0e}.csv")
     p = subprocess.run([exe, "--dump", out, "--rtol", repr(rtol), "--atol", repr(atol), "--repeat", str(repeat),
-                        "--jacobian", jacobian], capture_output=True, text=True, env=env1())
+                        "--jacobian", jacobian, "--linear-solver", linear_solver], capture_output=True, text=True, env=env1())
     if p.returncode != 0:
         raise RuntimeError(f"{exe} failed: {p.stderr}")
     info = json.loads(p.stdout.strip().splitlines()[-1])
     with open(out) as f:
         names = f.readline().strip().split(",")[1:]
     data = np.loadtxt(out, delimiter=",", skiprows=1)
-    label = "C++ CVODE BDF" + ("" if jacobian == "analytic" else " (DQ Jacobian)")
+    label = "C++ CVODE BDF" + (" (DQ Jacobian, dense LU)" if jacobian != "analytic"
+                               else (" (dense LU)" if linear_solver == "dense" else ""))
     info.update(side="C++", label=label, method="CVODE", t=data[:, 0], values=data[:, 1:].T, channels=names)
     return info
 
@@ -143,7 +145,10 @@ def main():
         runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat))
     for rtol in CPP_DQ_RTOLS:
         print(f"C++ DQ Jacobian rtol {rtol:g}", file=sys.stderr)
-        runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat, "difference_quotient"))
+        runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat, "difference_quotient", "dense"))
+    for rtol in CPP_DENSE_RTOLS:
+        print(f"C++ dense LU rtol {rtol:g}", file=sys.stderr)
+        runs.append(run_cpp(a.cpp, a.work, rtol, rtol * 1e-3, a.cpp_repeat, "analytic", "dense"))
     for method, rtols in peer_plan.items():
         for rtol in rtols:
             print(f"SciPy {method} rtol {rtol:g}", file=sys.stderr)
