@@ -182,10 +182,11 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       mem.get(), [](int, const char*, const char*, char* msg, void*) { cvode_message = msg ? msg : ""; }, nullptr);
 
   double next_progress = 0.0;
-  const auto record = [&](double t) {
-    sys.evaluate(t, yy);
+  // One output sample from the state ys and the energy quadratures qs at t.
+  const auto record = [&](double t, const double* ys, const double* qs) {
+    sys.evaluate(t, ys);
     const Eigen::VectorXd& acc = sys.accelerations();
-    Eigen::Map<const Eigen::VectorXd> x(yy, dof);
+    Eigen::Map<const Eigen::VectorXd> x(ys, dof);
     res.t_s.push_back(t);
     for (size_t c = 0; c < names.size(); ++c) {
       const Quantity quantity = reads[c].quantity;
@@ -227,10 +228,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         res.gear_states[static_cast<size_t>(g) * kStates.size() + k].values.push_back(values[k]);
     }
     if (s.energy) {
-      res.energy[0].values.push_back(qq[0]);
-      res.energy[1].values.push_back(qq[1]);
-      res.energy[2].values.push_back(sys.kinetic_energy_J(yy) - kinetic0);
-      res.energy[3].values.push_back(sys.potential_energy_J(yy) + qq[2] - potential0);
+      res.energy[0].values.push_back(qs[0]);
+      res.energy[1].values.push_back(qs[1]);
+      res.energy[2].values.push_back(sys.kinetic_energy_J(ys) - kinetic0);
+      res.energy[3].values.push_back(sys.potential_energy_J(ys) + qs[2] - potential0);
     }
     // At most ten calls per simulated second.
     if (s.progress && t >= next_progress) {
@@ -253,6 +254,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   const auto reinit = [&](double t) {
     ++res.reinitializations;
     collect();
+    if (s.energy) {
+      double t_quad = t;
+      check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
+    }
     check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
     if (s.energy) check(CVodeQuadReInit(mem.get(), yq), "CVodeQuadReInit");
   };
@@ -300,31 +305,44 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   }
   const double dt = 1.0 / s.output_rate_hz;
   const auto n_out = static_cast<long>(std::floor(s.t_end_s * s.output_rate_hz + 1e-9));
+  // Output samples by CVODE's interpolant within each step (CV_ONE_STEP): the integrator steps
+  // as its error control wants, and an output costs one interpolation and one evaluation, not a
+  // return from CVode (with its root check at the output time) per sample.
+  N_Vector y_out = N_VClone(y), q_out = N_VClone(yq);
+  struct OutputCleanup {
+    N_Vector y, q;
+    ~OutputCleanup() {
+      N_VDestroy(q);
+      N_VDestroy(y);
+    }
+  } output_cleanup{y_out, q_out};
+  double* yo = N_VGetArrayPointer(y_out);
+  double* qo = N_VGetArrayPointer(q_out);
   long k = 0;
-  record(0.0);
+  record(0.0, yy, qq);
   ++k;
+  // Every sample up to t (the state of the last step or event): interpolated within the step; a
+  // sample within round-off beyond t is t's.
+  const auto record_up_to = [&](double t) {
+    for (; k <= n_out; ++k) {
+      const double t_k = static_cast<double>(k) * dt;
+      if (t_k > t && !same_instant(t, t_k)) break;
+      const double t_i = std::min(t_k, t);
+      check(CVodeGetDky(mem.get(), t_i, 0, y_out), "CVodeGetDky");
+      if (s.energy) check(CVodeGetQuadDky(mem.get(), t_i, 0, q_out), "CVodeGetQuadDky");
+      record(t_k, yo, qo);
+    }
+  };
   double t = 0.0, last_root_t = -1.0;
   int roots_at_instant = 0;
   for (double t_stop : stops) {
     check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
-    while (t < t_stop) {
-      const double t_out = k <= n_out ? std::min(static_cast<double>(k) * dt, t_stop) : t_stop;
-      // An event (or a breakpoint) within round-off of the next output time or stop: the state
-      // is already there; CVODE would refuse a step that short ("tout too close to t0").
-      if (same_instant(t, t_out)) {
-        if (k <= n_out && same_instant(t, static_cast<double>(k) * dt)) {
-          record(t);
-          ++k;
-        }
-        if (same_instant(t, t_stop)) break;
-        continue;
-      }
+    while (t < t_stop && !same_instant(t, t_stop)) {
       double t_ret = t;
-      const int flag = CVode(mem.get(), t_out, y, &t_ret, CV_NORMAL);
+      const int flag = CVode(mem.get(), t_stop, y, &t_ret, CV_ONE_STEP);
       check(flag, "CVode");
       t = t_ret;
-      double t_quad = t;
-      if (s.energy) check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
+      record_up_to(t);
       if (flag == CV_ROOT_RETURN) {
         ++res.root_events;
         // Events piling up at one instant (e.g. break-away equal to the sliding level with the
@@ -339,11 +357,6 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         friction_events(t);
         reinit(t);
         check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
-        continue;
-      }
-      if (k <= n_out && std::abs(t - static_cast<double>(k) * dt) <= 1e-12 * std::max(1.0, t)) {
-        record(t);
-        ++k;
       }
     }
     if (t_stop < s.t_end_s) reinit(t);
