@@ -318,6 +318,11 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   } output_cleanup{y_out, q_out};
   double* yo = N_VGetArrayPointer(y_out);
   double* qo = N_VGetArrayPointer(q_out);
+  const auto samples = static_cast<size_t>(n_out + 2);  // + a possible sample at t_end
+  res.t_s.reserve(samples);
+  for (auto& v : res.values) v.reserve(samples);
+  for (auto& g : res.gear_states) g.values.reserve(samples);
+  for (auto& e : res.energy) e.values.reserve(samples);
   long k = 0;
   record(0.0, yy, qq);
   ++k;
