@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "gear/gas_spring.hpp"
@@ -145,4 +147,49 @@ TEST(EnergyBalance, ClosedFormPotentialsAreTheIntegralsOfTheElasticForces) {
       const double v = simpson([&](double x) { return t->force_N(x); }, d, {0.05});
       EXPECT_NEAR(t->potential_energy_J(d), v, 1e-7 * std::abs(v)) << t->describe() << " d=" << d;
     }
+}
+
+TEST(EnergyBalance, StrutStopsBoundTheStrokeAndKeepTheBalance) {
+  // The YF-16 at 25 m/s over a 0.3 m (1−cos) bump 3 m long: the nose strut is driven into its
+  // full-stroke stop (stroke_max 0.20 m; a one-sided spring-damper of 1e8 N/m, 1e4 N s/m) and,
+  // flying off the far side, into its full-extension stop. The stops are root events of the
+  // integrator (no step straddles their onset). Checks:
+  //  - at the deepest penetration the stroke rate is zero, so the stop's spring carries the strut
+  //    force less the gas spring (orifice and stop damper are at rest): k δ ≤ F_strut, hence
+  //    δ_max ≤ max F_strut / k (F_strut with friction, from the strut_force channel + static);
+  //  - without the stops (the same case, stop stiffness 1 N/m) the stroke runs past 0.20 m by
+  //    more than 5× the penetration the stop allows (26.8 mm against 2.0 mm when written);
+  //  - the energy balance still closes to 1e-6 of the ground work through the impacts.
+  const auto run = [](const std::vector<std::string>& overrides) {
+    const solvers::Aircraft a(cases::load_case(std::string(TAXI_CASES_DIR) + "/yf16/case.toml", overrides));
+    const auto st = solvers::solve_static_equilibrium(a);
+    const solvers::RunwayGround ground(a, runway::one_minus_cosine(5.0, 3.0, 0.3),
+                                       runway::Motion::constant_speed(0.0, 25.0, 2.0));
+    solvers::TimeSettings s;
+    s.t_end_s = 2.0;
+    s.output_rate_hz = 2000.0;
+    s.channels = {"nose_gear.strut_stroke", "nose_gear.strut_force"};
+    return std::make_pair(solvers::simulate(a, st, ground, s), st.gears[0]);
+  };
+  constexpr double kStrokeMax_m = 0.20, kStop_N_per_m = 1e8;
+  const auto [with, static_nose] = run({});
+  const auto [without, static_nose_soft] = run({"gear[1].strut.stops.stiffness_n_per_m = 1.0"});
+  const auto& stroke = with.values[0];
+  const auto& force = with.values[1];
+  const double s_max = static_nose.stroke_m + *std::max_element(stroke.begin(), stroke.end());
+  const double s_min = static_nose.stroke_m + *std::min_element(stroke.begin(), stroke.end());
+  const double f_max = static_nose.strut_force_N + *std::max_element(force.begin(), force.end());
+  const double bound_m = f_max / kStop_N_per_m;
+  std::printf("nose stroke %.5f .. %.5f m, max strut force %.0f N (bound %.2e m); without stops max %.4f m; balance %.2e\n",
+              s_min, s_max, f_max, bound_m,
+              static_nose_soft.stroke_m + *std::max_element(without.values[0].begin(), without.values[0].end()),
+              balance_error(with));
+  EXPECT_GT(s_max, kStrokeMax_m);                   // it reached the stop...
+  EXPECT_LT(s_max, kStrokeMax_m + bound_m);         // ...which held it
+  EXPECT_LT(s_min, 0.0);                            // and it topped out
+  EXPECT_GT(s_min, -1e-3);                          // (held by the extension stop)
+  const double s_max_soft =
+      static_nose_soft.stroke_m + *std::max_element(without.values[0].begin(), without.values[0].end());
+  EXPECT_GT(s_max_soft - kStrokeMax_m, 5.0 * (s_max - kStrokeMax_m));
+  EXPECT_LT(balance_error(with), 1e-6);
 }
