@@ -108,20 +108,61 @@ struct Outcome {
   SteppedSineFrequency info;
 };
 
-// One frequency: simulate (again, longer, if not steady), then the harmonic of the last
-// average_periods periods.
+// One frequency: one simulation, ended by TimeSettings::stop_when once the averaging window is
+// steady (or at max_periods), then the harmonic of the last average_periods periods.
 Outcome run_frequency(const Job& job, double f) {
   const auto t_start = std::chrono::steady_clock::now();
   const SteppedSineOptions& o = *job.opt;
   const double w = 2.0 * std::numbers::pi * f, period = 1.0 / f, amp = job.settings->amplitude_m;
   const int P = o.samples_per_period, R = o.ramp_periods;
   const size_t nc = job.channels.size();
+  const double dt = 1.0 / (f * P);
+  const size_t first = static_cast<size_t>(R) * static_cast<size_t>(P);
 
   std::vector<ShakerSignal> signals(job.xi.size());
   for (size_t g = 0; g < job.xi.size(); ++g)
     if (std::abs(job.xi[g]) > 0.0)
       signals[g] = ramped_cosine(amp * std::abs(job.xi[g]), w, std::arg(job.xi[g]), R * period);
   const ShakerGround ground(std::move(signals));
+
+  // Y_c^(j), the first harmonic over period j after the ramp, as each period completes, and
+  // change[j], the steady-state measure between periods j−1 and j (header).
+  std::vector<std::vector<cd>> y;
+  std::vector<double> change;
+  int steady_at = -1;
+  const auto period_done = [&](const TimeResult& r) {
+    const size_t j = y.size();
+    const size_t k0 = first + j * static_cast<size_t>(P);
+    y.emplace_back(nc);
+    for (size_t c = 0; c < nc; ++c) y[j][c] = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first;
+    double worst = std::numeric_limits<double>::infinity();
+    if (j >= 1) {
+      const auto& a = y[j];
+      const auto& b = y[j - 1];
+      std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0);
+      for (size_t c = 0; c < nc; ++c)
+        group_peak[static_cast<size_t>(job.unit_group[c])] =
+            std::max(group_peak[static_cast<size_t>(job.unit_group[c])], std::abs(a[c]));
+      worst = 0.0;
+      for (size_t c = 0; c < nc; ++c) {
+        const double scale = std::max({std::abs(a[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
+                                       std::numeric_limits<double>::min()});
+        worst = std::max(worst, std::abs(a[c] - b[c]) / scale);
+      }
+    }
+    change.push_back(worst);
+    if (steady_at < 0 && j >= 2 && change[j] <= o.tolerance && change[j - 1] <= o.tolerance)
+      steady_at = static_cast<int>(j) + 1;
+  };
+  // Done when at least min_periods are simulated and every period of the averaging window is
+  // within the tolerance of the one before it.
+  const auto window_steady = [&] {
+    const size_t p = y.size(), a = static_cast<size_t>(o.average_periods);
+    if (p < static_cast<size_t>(o.min_periods) || p < a + 1) return false;
+    for (size_t i = p - a; i < p; ++i)
+      if (!(change[i] <= o.tolerance)) return false;
+    return true;
+  };
 
   TimeSettings ts;
   ts.configuration = job.settings->configuration;
@@ -130,69 +171,39 @@ Outcome run_frequency(const Job& job, double f) {
   ts.absolute_tolerance = o.absolute_tolerance;
   ts.channels = job.channels;
   ts.friction = o.friction;
+  ts.energy = false;
+  ts.t_end_s = (R + o.max_periods) * period;
+  ts.stop_when = [&](const TimeResult& r) {
+    if (r.t_s.size() < first + (y.size() + 1) * static_cast<size_t>(P)) return false;
+    period_done(r);
+    return window_steady();
+  };
+  const TimeResult r = simulate(*job.aircraft, *job.st, ground, ts);
+  // The last sample (t_end) may complete a period the callback has not seen.
+  while (r.t_s.size() >= first + (y.size() + 1) * static_cast<size_t>(P) && y.size() < static_cast<size_t>(o.max_periods))
+    period_done(r);
+  const int periods = static_cast<int>(y.size());
+  if (periods < o.average_periods + 1)
+    throw std::runtime_error("stepped sine: the integrator returned fewer samples than asked at " + std::to_string(f) + " Hz");
 
   Outcome out;
   out.info.freq_hz = f;
-  int periods = o.min_periods;
-  for (;;) {
-    ts.t_end_s = (R + periods) * period;
-    const TimeResult r = simulate(*job.aircraft, *job.st, ground, ts);
-    ++out.info.attempts;
-    out.info.steps += r.steps;
-    const size_t first = static_cast<size_t>(R) * static_cast<size_t>(P);
-    if (r.t_s.size() < first + static_cast<size_t>(periods) * static_cast<size_t>(P))
-      throw std::runtime_error("stepped sine: the integrator returned fewer samples than asked at " +
-                               std::to_string(f) + " Hz");
-    const double dt = 1.0 / (f * P);
-    // Y_c^(j) for every period j after the ramp.
-    std::vector<std::vector<cd>> y(static_cast<size_t>(periods), std::vector<cd>(nc));
-    for (int j = 0; j < periods; ++j)
-      for (size_t c = 0; c < nc; ++c) {
-        const size_t k0 = first + static_cast<size_t>(j) * static_cast<size_t>(P);
-        y[static_cast<size_t>(j)][c] = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first;
-      }
-    std::vector<double> change(static_cast<size_t>(periods), std::numeric_limits<double>::infinity());
-    for (int j = 1; j < periods; ++j) {
-      const auto& a = y[static_cast<size_t>(j)];
-      const auto& b = y[static_cast<size_t>(j - 1)];
-      std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0);
-      for (size_t c = 0; c < nc; ++c)
-        group_peak[static_cast<size_t>(job.unit_group[c])] =
-            std::max(group_peak[static_cast<size_t>(job.unit_group[c])], std::abs(a[c]));
-      double worst = 0.0;
-      for (size_t c = 0; c < nc; ++c) {
-        const double scale = std::max({std::abs(a[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
-                                       std::numeric_limits<double>::min()});
-        worst = std::max(worst, std::abs(a[c] - b[c]) / scale);
-      }
-      change[static_cast<size_t>(j)] = worst;
-    }
-    int steady_at = -1;
-    for (int j = 2; j < periods; ++j)
-      if (change[static_cast<size_t>(j)] <= o.tolerance && change[static_cast<size_t>(j - 1)] <= o.tolerance) {
-        steady_at = j + 1;
-        break;
-      }
-    const bool done = steady_at > 0 || periods >= o.max_periods;
-    if (done) {
-      out.info.converged = steady_at > 0;
-      out.info.periods_to_steady = steady_at;
-      out.info.periods_simulated = periods;
-      out.info.relative_change = change.back();
-      const size_t k0 = first + static_cast<size_t>(periods - o.average_periods) * static_cast<size_t>(P);
-      const int n = o.average_periods * P;
-      out.response.resize(nc);
-      out.info.distortion.resize(nc);
-      out.info.mean.resize(nc);
-      for (size_t c = 0; c < nc; ++c) {
-        const Harmonic h = first_harmonic(r.values[c].data() + k0, n, r.t_s[k0], dt, w);
-        out.response[c] = h.first / amp;
-        out.info.distortion[c] = h.distortion;
-        out.info.mean[c] = h.mean;
-      }
-      break;
-    }
-    periods = std::min(2 * periods, o.max_periods);
+  out.info.attempts = 1;
+  out.info.steps = r.steps;
+  out.info.converged = window_steady();
+  out.info.periods_to_steady = steady_at;
+  out.info.periods_simulated = periods;
+  out.info.relative_change = change.back();
+  const size_t k0 = first + static_cast<size_t>(periods - o.average_periods) * static_cast<size_t>(P);
+  const int n = o.average_periods * P;
+  out.response.resize(nc);
+  out.info.distortion.resize(nc);
+  out.info.mean.resize(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    const Harmonic h = first_harmonic(r.values[c].data() + k0, n, r.t_s[k0], dt, w);
+    out.response[c] = h.first / amp;
+    out.info.distortion[c] = h.distortion;
+    out.info.mean[c] = h.mean;
   }
   out.info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;

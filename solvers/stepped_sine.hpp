@@ -19,9 +19,10 @@
 // (the floor keeps a channel that hardly responds from never converging on round-off). A
 // transient decaying at rate σ leaves an error ≈ change / (1 − e^{−σT}) in Y, so the tolerance
 // is not the error bound for a lightly damped mode (see the tests).
-// simulate() starts from the static state and has no initial-state option, so there is no warm
-// start: a frequency that is not steady after the simulated periods is simulated again from rest
-// for twice as many (up to max_periods), at most twice the cost of knowing the length up front.
+// Each frequency is one simulation from the static state (no warm start from the previous
+// frequency: frequencies run in parallel), ended (TimeSettings::stop_when) as soon as at least
+// min_periods are simulated and every period of the averaging window (the last
+// average_periods) passes the test against the one before it, or at max_periods (not converged).
 // Frequencies are independent and run on `threads` threads (one integrator each).
 #include <complex>
 #include <string>
@@ -62,8 +63,8 @@ struct SteppedSineFrequency {
   double freq_hz = 0.0;
   bool converged = false;
   int periods_to_steady = -1;   // periods after the ramp until the test first held (−1: never)
-  int periods_simulated = 0;    // after the ramp, last attempt
-  int attempts = 0;             // simulations run (1 unless the first was too short)
+  int periods_simulated = 0;    // after the ramp
+  int attempts = 0;             // simulations run (always 1: one run, stopped once steady)
   double relative_change = 0.0; // the steady-state measure at the last period
   std::vector<double> distortion;  // per channel, over the averaging window
   std::vector<double> mean;        // per channel, mean offset from the static state (channel unit)

@@ -324,8 +324,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   for (auto& g : res.gear_states) g.values.reserve(samples);
   for (auto& e : res.energy) e.values.reserve(samples);
   long k = 0;
+  bool stopped = false;  // by TimeSettings::stop_when
   record(0.0, yy, qq);
   ++k;
+  if (s.stop_when && s.stop_when(res)) stopped = true;
   // Every sample up to t (the state of the last step or event): interpolated within the step; a
   // sample within round-off beyond t is t's.
   const auto record_up_to = [&](double t) {
@@ -336,19 +338,25 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       check(CVodeGetDky(mem.get(), t_i, 0, y_out), "CVodeGetDky");
       if (s.energy) check(CVodeGetQuadDky(mem.get(), t_i, 0, q_out), "CVodeGetQuadDky");
       record(t_k, yo, qo);
+      if (s.stop_when && s.stop_when(res)) {
+        stopped = true;
+        ++k;
+        return;
+      }
     }
   };
   double t = 0.0, last_root_t = -1.0;
   int roots_at_instant = 0;
   for (double t_stop : stops) {
+    if (stopped) break;
     check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
-    while (t < t_stop && !same_instant(t, t_stop)) {
+    while (!stopped && t < t_stop && !same_instant(t, t_stop)) {
       double t_ret = t;
       const int flag = CVode(mem.get(), t_stop, y, &t_ret, CV_ONE_STEP);
       check(flag, "CVode");
       t = t_ret;
       record_up_to(t);
-      if (flag == CV_ROOT_RETURN) {
+      if (!stopped && flag == CV_ROOT_RETURN) {
         ++res.root_events;
         // Events piling up at one instant (e.g. break-away equal to the sliding level with the
         // holding force at that level) would never let time advance: stop with a message.
@@ -364,7 +372,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         check(CVodeSetStopTime(mem.get(), t_stop), "CVodeSetStopTime");
       }
     }
-    if (t_stop < s.t_end_s) reinit(t);
+    if (!stopped && t_stop < s.t_end_s) reinit(t);
   }
   collect();
   if (schur) res.jacobian_evaluations = newton->jacobian_evaluations();

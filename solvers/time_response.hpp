@@ -46,6 +46,8 @@ class GroundInput {
   [[nodiscard]] virtual std::vector<double> breakpoints_s() const { return {}; }
 };
 
+struct TimeResult;
+
 struct TimeSettings {
   Configuration configuration = Configuration::unlocked;
   double t_end_s = 10.0;
@@ -55,6 +57,9 @@ struct TimeSettings {
   std::vector<std::string> channels;  // empty: default_channels()
   // Called now and then with the simulated time (for progress on stderr); may be empty.
   std::function<void(double t_s)> progress;
+  // Called after every output sample with the result so far (t_s and values up to that sample);
+  // returning true ends the simulation there (e.g. once a response is steady). May be empty.
+  std::function<bool(const TimeResult& so_far)> stop_when;
   // "karnopp" resolves stick/slip as events for every friction law (sliding with the law's
   // sign or tanh band); "smoothed" uses tanh over the smoothing band (a sign law: over its
   // stick velocity) and never sticks.

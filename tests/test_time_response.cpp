@@ -203,3 +203,28 @@ TEST(TimeResponse, SteadySineThroughTheIntegratorEqualsTheFrf) {
     EXPECT_NEAR(std::abs(h - expected), 0.0, 1e-3 * std::abs(expected)) << s.channels[c];
   }
 }
+
+TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
+  // TimeSettings::stop_when (what the stepped sine uses to stop once steady): a run told to stop
+  // at its 1,234th sample returns exactly those samples, equal to the first 1,234 of the full
+  // run (the integrator takes the same steps up to there: bit for bit).
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  const Sine ground(1, 1e-3, 3.0);
+  solvers::TimeSettings s;
+  s.t_end_s = 10.0;
+  s.output_rate_hz = 400.0;
+  s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
+  const auto full = solvers::simulate(a, st, ground, s);
+  int calls = 0;
+  s.stop_when = [&](const solvers::TimeResult& so_far) {
+    ++calls;
+    return so_far.t_s.size() >= 1234;
+  };
+  const auto cut = solvers::simulate(a, st, ground, s);
+  ASSERT_EQ(cut.t_s.size(), 1234u);
+  EXPECT_EQ(calls, 1234);
+  for (size_t c = 0; c < s.channels.size(); ++c)
+    for (size_t k = 0; k < cut.t_s.size(); ++k) ASSERT_EQ(cut.values[c][k], full.values[c][k]) << c << " " << k;
+  EXPECT_LT(cut.steps, full.steps);
+}
