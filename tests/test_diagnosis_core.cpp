@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "cases/case_document.hpp"
 #include "runway/profile.hpp"
 #include "runway/shaker_input.hpp"
 #include "solvers/frf.hpp"
@@ -427,6 +428,75 @@ TEST(DiagnosisReplay, NoseGearIsTheRunwayReference) {
   std::string note;
   EXPECT_EQ(validation::lead_gear_start_m(a, 12.5, &note), 12.5);
   EXPECT_TRUE(note.empty()) << note;
+}
+
+TEST(DiagnosisReplay, RunwayReplayUsesTheCaseTyreFootprint) {
+  // The yf16_linear case with 0.4 m tyre footprints ([gear.tyre] footprint_length_m; the right
+  // main copies the left) over a short bump (1 − cos, 0.5 m long, 1 cm): the replay of a runway
+  // test must be the simulation that `taxi run` makes with that case, RunwayGround with
+  // gear_contact_lengths_m (the same inputs and output grid: equal to round-off, 1e-9 of the
+  // dynamic tyre force). The footprint averages the bump over most of its length, so point
+  // contact differs by far more (> 10 % of it): the check cannot pass with the footprint ignored.
+  const fs::path dir = temp_dir("footprint");
+  // Written as the diagnosis writes cases (CaseDocument: CSV paths made absolute).
+  auto doc = cases::CaseDocument::read(case_path("yf16_linear"));
+  doc.set("gear.nose_gear.tyre.footprint_length_m", 0.4, true);
+  doc.set("gear.left_main.tyre.footprint_length_m", 0.4, true);
+  doc.write(dir / "case.toml");
+  const cases::Case c = cases::load_case(dir / "case.toml");
+  for (const auto& g : c.gears) ASSERT_EQ(g.footprint_length_m, 0.4) << g.point;
+  const solvers::Aircraft a(c);
+
+  const runway::Profile bump = runway::one_minus_cosine(3.0, 0.5, 0.01);
+  solvers::MeasuredTest m;
+  m.id = "short_bump";
+  m.kind = "time";
+  m.configuration = "unlocked";
+  m.input = "runway";
+  m.speed_mps = 10.0;
+  m.nose_gear_start_m = 0.0;
+  // Points every 1 cm from −1 m, x = (k − 100)·0.01 so that the start x = 0 is a grid point exactly
+  // (a point a few ulp after it would be a kink, hence a breakpoint, at t ≈ 1e-16 s).
+  for (int k = 0; k <= 2100; ++k) {
+    const double x = (k - 100) * 0.01;
+    m.profile_x_m.push_back(x);
+    m.profile_z_m.push_back(bump.elevation_m(x));
+  }
+  m.channel_names = {"nose_gear.tyre_force", "left_main.tyre_force"};
+  for (int k = 0; k <= 600; ++k) m.t_s.push_back(k * 0.002);
+  m.time_channels.assign(2, std::vector<double>(m.t_s.size(), 0.0));  // not compared here
+
+  // The direct simulation with the case's footprints, at the replay's own output rate.
+  solvers::TimeSettings ts;
+  ts.t_end_s = m.t_s.back();
+  ts.output_rate_hz = 500.0;
+  ts.channels = m.channel_names;
+  const auto st = solvers::solve_static_equilibrium(a);
+  const auto direct = [&](std::vector<double> contact) {
+    const solvers::RunwayGround g(a, runway::measured(m.profile_x_m, m.profile_z_m),
+                                  runway::Motion::constant_speed(0.0, m.speed_mps, ts.t_end_s), std::move(contact));
+    return solvers::simulate(a, st, g, ts).values;
+  };
+  const auto with = direct(solvers::gear_contact_lengths_m(a)), point = direct({});
+  const auto r = validation::Replayer(c).replay(m);
+  // The options still override per gear: 0 m forces point contact.
+  validation::ReplayOptions o;
+  for (const auto& g : c.gears) o.contact_length_m[g.point] = 0.0;
+  const auto rp = validation::Replayer(c, o).replay(m);
+  for (std::size_t ch = 0; ch < 2; ++ch) {
+    ASSERT_EQ(r.time[ch].size(), with[ch].size());
+    double peak = 0.0, diff = 0.0, point_diff = 0.0, forced = 0.0;
+    for (std::size_t k = 0; k < with[ch].size(); ++k) {
+      peak = std::max(peak, std::abs(with[ch][k] - with[ch][0]));
+      diff = std::max(diff, std::abs(r.time[ch][k] - with[ch][k]));
+      point_diff = std::max(point_diff, std::abs(point[ch][k] - with[ch][k]));
+      forced = std::max(forced, std::abs(rp.time[ch][k] - point[ch][k]));
+    }
+    EXPECT_LT(diff, 1e-9 * peak) << m.channel_names[ch];
+    EXPECT_GT(point_diff, 0.1 * peak) << m.channel_names[ch];
+    EXPECT_LT(forced, 1e-9 * peak) << m.channel_names[ch];
+  }
+  fs::remove_all(dir);
 }
 
 TEST(DiagnosisReplay, UnknownDrivenGearIsNamed) {

@@ -134,9 +134,9 @@ CandidateResult run_candidate(const DiagnosisContext& ctx, const std::string& ca
   r.extended_case = ctx.candidate_dir(cause) / ctx.case_path().filename();
   ext.write(r.extended_case);
   const cases::Case c = cases::load_case(r.extended_case);
-  const ReplayOptions options = replay_options_for(c, ctx.replay_options());
-  if (!options.contact_length_m.empty()) r.replay_options = options;
-  const Replayer replayer(c, options);
+  // The Replayer takes the tyre footprints from the case itself (a tyre_footprint candidate's
+  // lengths are in the written case), so the context's options serve every candidate.
+  const Replayer replayer(c, ctx.replay_options());
   r.error_before = ctx.held_out_error_before();
   r.error_after = ctx.error_on(replayer, ctx.split().held_out);
   r.fit_error_before = ctx.fit_error_before();

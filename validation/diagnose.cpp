@@ -278,7 +278,7 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     d.gain.after = chosen->error_after;
     try {
       say("replaying the extended case " + d.extended_case.string());
-      const Replayer ext(cases::load_case(d.extended_case), chosen->replay_options.value_or(o.replay));
+      const Replayer ext(cases::load_case(d.extended_case), o.replay);
       solvers::MeasuredFile sim;
       sim.aircraft = mf.aircraft.empty() ? case_name : mf.aircraft;
       sim.description = "taxi diagnose: replay of " + measured_path.string() + " with the extended case " +

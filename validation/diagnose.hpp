@@ -19,7 +19,6 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,9 +45,6 @@ struct CandidateResult {
   double gain = 0.0;  // error_before / error_after; filled by diagnose() when left 0
   std::string note;   // one line: what was fitted, iterations, anything odd
   std::filesystem::path extended_case;  // the case file with the extension (loadable by load_case)
-  // Optional: the extension's replay options when the case file cannot carry it (e.g. tyre
-  // footprint lengths); used when diagnose() replays the extended case for the plots.
-  std::optional<ReplayOptions> replay_options;
 };
 
 class DiagnosisContext;

@@ -380,12 +380,11 @@ ReplayResult Replayer::replay_time(const MeasuredTest& test, const std::vector<s
     std::string note;
     const double x0 = lead_gear_start_m(*aircraft_, test.nose_gear_start_m, &note);
     if (!note.empty()) r.notes.push_back(note);
-    std::vector<double> contact;
-    if (!options_.contact_length_m.empty()) {
-      contact.assign(static_cast<std::size_t>(aircraft_->num_gears()), 0.0);
-      for (const auto& [point, length] : options_.contact_length_m)
-        contact[static_cast<std::size_t>(aircraft_->gear_index(point))] = length;
-    }
+    // Footprints as `taxi run` uses them: the case's ([gear.tyre] footprint_length_m, 0 = point
+    // contact), each replaced by the options' length where they name the gear.
+    std::vector<double> contact = solvers::gear_contact_lengths_m(*aircraft_);
+    for (const auto& [point, length] : options_.contact_length_m)
+      contact[static_cast<std::size_t>(aircraft_->gear_index(point))] = length;
     const solvers::RunwayGround ground(*aircraft_, runway::measured(test.profile_x_m, test.profile_z_m),
                                        runway::Motion::constant_speed(x0, test.speed_mps, ts.t_end_s), contact);
     res = solvers::simulate(*aircraft_, static_, ground, ts);

@@ -1,7 +1,7 @@
 #pragma once
 // Replay of measured tests: simulate one test of a `taxi-measured` file with a case, exactly as
 // it was measured (configuration, driven gears, shaker phases and amplitude, frequency lines;
-// runway profile, speed and start; shaker histories; the measured channels at the measured
+// runway profile, speed and start, the case's tyre footprints; shaker histories; the measured channels at the measured
 // sample times), and return the simulated channels in the measured layout.
 //
 // Built for repeated calls (a parameter fit replays hundreds of times): a Replayer holds one
@@ -60,8 +60,9 @@ struct ReplayOptions {
   // Output rate for non-uniform sample times: oversampling / (smallest sample interval), then
   // 4-point Lagrange interpolation to the measured times (see replay_time). ≥ 2.
   int oversampling = 8;
-  // Tyre footprint length per gear point for runway tests (absent: point contact). The case
-  // format has no footprint, so a footprint candidate passes it here.
+  // Runway tests: the tyre footprint of each gear is the case's ([gear.tyre]
+  // footprint_length_m, 0 = point contact), as in `taxi run`; a length here replaces the case's
+  // for that gear point (0 forces point contact).
   std::map<std::string, double> contact_length_m;
 };
 
