@@ -105,14 +105,17 @@ std::vector<double> DiagnosisContext::residuals(const Replayer& replayer, const 
   return r;
 }
 
-std::string choose_cause(std::vector<CandidateResult>& c, double floor) {
+std::string choose_cause(std::vector<CandidateResult>& c, double floor, const std::vector<Signature>& signatures) {
   for (auto& x : c)
     if (x.gain == 0.0) x.gain = x.error_after > 0.0 ? x.error_before / x.error_after : std::numeric_limits<double>::infinity();
-  // Best first: lowest held-out error after the fit; a NaN error sorts last.
-  std::stable_sort(c.begin(), c.end(), [](const CandidateResult& a, const CandidateResult& b) {
+  // Best first: lowest held-out error after the fit; a NaN error sorts last; an exact tie goes
+  // to the stronger signature evidence (the held-out error is compared first, so evidence
+  // never lifts a candidate above a lower error).
+  std::stable_sort(c.begin(), c.end(), [&](const CandidateResult& a, const CandidateResult& b) {
     const double ea = std::isnan(a.error_after) ? std::numeric_limits<double>::infinity() : a.error_after;
     const double eb = std::isnan(b.error_after) ? std::numeric_limits<double>::infinity() : b.error_after;
-    return ea < eb;
+    if (ea != eb) return ea < eb;
+    return signature_evidence(signatures, a.cause) > signature_evidence(signatures, b.cause);
   });
   if (c.empty()) return "none";
   const CandidateResult& best = c.front();
@@ -216,6 +219,12 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     solvers::write_measured(d.replay_path, sim);
   }
 
+  // Signature checks on the baseline replays: they order the evaluation below and break exact
+  // ties of the ranking.
+  d.signatures = signature_checks(mf, ctx.noise(), d.replays);
+  for (const auto& s : d.signatures)
+    if (s.fired) say("signature " + s.name + " (score " + std::to_string(s.score) + "): " + s.sentence);
+
   // 3. Candidates, concurrently: a pool of workers takes the next candidate in evaluation order
   // until none is left. Each result goes to its candidate's slot, and the slots are read in
   // registry order afterwards, so neither the thread count nor the finishing order reaches the
@@ -225,6 +234,12 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
   std::vector<CandidateResult> results(n_cand);
   std::vector<std::size_t> order(n_cand);
   for (std::size_t i = 0; i < n_cand; ++i) order[i] = i;
+  // Evaluation order: the causes the signatures point at first (strongest first), then the
+  // registry's order. Only the schedule changes: results go back to their registry slots.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return signature_evidence(d.signatures, o.candidates[a].cause) >
+           signature_evidence(d.signatures, o.candidates[b].cause);
+  });
   fs::create_directories(out_dir / "candidates");  // before the workers make their folders in it
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
@@ -265,7 +280,7 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     for (auto& th : pool) th.join();
   }
   for (auto& r : results) (r.applicable ? d.candidates : d.skipped).push_back(std::move(r));
-  d.cause = choose_cause(d.candidates, d.held_out_noise_floor);
+  d.cause = choose_cause(d.candidates, d.held_out_noise_floor, d.signatures);
 
   // 4. Extended case and gain.
   d.gain.before = held_error_before;

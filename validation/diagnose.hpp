@@ -16,6 +16,11 @@
 // (a fall smaller than the error a perfect model would show in those tests cannot be told from
 // noise); otherwise "none". Gain: before = baseline held-out error, after = the chosen
 // candidate's held-out error (= before for "none"), ratio = before / after.
+//
+// Signature checks (signature.hpp: left/right asymmetry under symmetric excitation, amplitude
+// dependence between levels, clipped tyre force, unexplained resonances) run on the baseline
+// replays before any candidate. They order the candidates' evaluation (the causes they point
+// at first) and break exact ties of the held-out ranking; they never override it.
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -28,6 +33,7 @@
 #include "validation/discrepancy.hpp"
 #include "validation/error_metric.hpp"
 #include "validation/replay.hpp"
+#include "validation/signature.hpp"
 #include "validation/split.hpp"
 
 namespace taxi::validation {
@@ -149,6 +155,7 @@ struct Diagnosis {
   std::vector<ReplayResult> replays;    // every test, all lines/samples, the case as given
   std::vector<TestError> test_errors;   // the same, scored
   std::vector<Discrepancy> discrepancies;
+  std::vector<Signature> signatures;        // signature_checks() on the baseline replays
   std::vector<CandidateResult> candidates;  // applicable ones, best (lowest held-out error) first
   std::vector<CandidateResult> skipped;     // not applicable or failed (note says why)
   std::string cause = "none";
@@ -171,8 +178,11 @@ Diagnosis diagnose(const std::filesystem::path& case_path, const std::filesystem
                    const std::filesystem::path& out_dir, const DiagnoseOptions& options = {});
 
 // The spec's cause rule on a list of results (applicable ones), given the held-out noise floor:
-// sorts them best first and returns the cause ("none" when no fall beats the floor).
-std::string choose_cause(std::vector<CandidateResult>& candidates, double held_out_noise_floor);
+// sorts them best first (lowest held-out error; an exactly equal error ranks the candidate with
+// more signature evidence first, signature_evidence(), then keeps the given order) and returns
+// the cause ("none" when no fall beats the floor).
+std::string choose_cause(std::vector<CandidateResult>& candidates, double held_out_noise_floor,
+                         const std::vector<Signature>& signatures = {});
 
 // Copies a case for editing or as the extended case: the case file and every regular file beside
 // it into dir (created), then loads the copy to check it. Returns the copied case file path;

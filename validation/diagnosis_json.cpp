@@ -93,6 +93,22 @@ std::string diagnosis_json(const Diagnosis& d) {
     j.end_object();
   }
   j.end_array();
+  j.key("signatures").begin_array();
+  for (const auto& s : d.signatures) {
+    j.begin_object();
+    j.field("name", s.name);
+    j.key("causes").begin_array();
+    for (const auto& c : s.causes) j.value(c);
+    j.end_array();
+    j.field("score", s.score);
+    j.field("fired", s.fired);
+    j.field("applicable", s.applicable);
+    j.field("test", s.test);
+    j.field("channel", s.channel);
+    j.field("sentence", s.sentence);
+    j.end_object();
+  }
+  j.end_array();
   j.end_object();
   j.newline();
   return j.str();

@@ -130,6 +130,24 @@ std::string held_list(const Diagnosis& d) {
   return s;
 }
 
+// What the signature checks add to the cause sentence: the fired checks that point at the named
+// cause (they explain the choice), and those that pointed elsewhere (the held-out score decided).
+std::string signature_remark(const Diagnosis& d) {
+  std::string agree, other;
+  for (const auto& s : d.signatures) {
+    if (!s.fired) continue;
+    const bool points = std::find(s.causes.begin(), s.causes.end(), d.cause) != s.causes.end();
+    std::string& list = points ? agree : other;
+    if (!list.empty()) list += "; ";
+    list += s.name + " (score " + num(s.score) + ")";
+  }
+  std::string out;
+  if (!agree.empty()) out += " The data show it directly too: " + agree + ".";
+  if (!other.empty())
+    out += " Signature checks also fired for " + other + ", pointing at other causes; the held-out score decides.";
+  return out;
+}
+
 }  // namespace
 
 std::string cause_sentence(const Diagnosis& d) {
@@ -142,6 +160,7 @@ std::string cause_sentence(const Diagnosis& d) {
     s << " and fitting it lowers the held-out error (" << held_list(d) << ") from " << num(d.gain.before) << " to "
       << num(d.gain.after) << ", a gain of " << num(d.gain.ratio) << ", more than the held-out noise floor "
       << num(d.held_out_noise_floor) << " explains.";
+    s << signature_remark(d);
     return s.str();
   }
   s << "No cause is named (**none**): ";
@@ -164,6 +183,7 @@ std::string cause_sentence(const Diagnosis& d) {
     if (worst->window_s) s << ", " << num(worst->window_s->first) << "-" << num(worst->window_s->second) << " s";
   }
   s << ".";
+  s << signature_remark(d);
   return s.str();
 }
 
@@ -197,6 +217,16 @@ std::string report_markdown(const Diagnosis& d) {
       << " | " << cell(x.note.empty() ? "–" : x.note) << " |\n";
   }
 
+  r << "\n## Signature checks\n\nQuick tests of the data against the case (score = unexplained part / (3 x "
+       "noise); above 1 the check fires). They order the candidates' evaluation and break exact ties; the "
+       "held-out score decides.\n\n| check | score | fires | points at | finding |\n|---|---|---|---|---|\n";
+  for (const auto& s : d.signatures) {
+    std::string causes;
+    for (const auto& c : s.causes) causes += (causes.empty() ? "" : ", ") + c;
+    r << "| " << s.name << " | " << (s.applicable ? num(s.score) : "–") << " | " << (s.fired ? "**yes**" : "no")
+      << " | " << causes << " | " << cell(s.sentence) << " |\n";
+  }
+
   r << "\n## Plots\n\nMeasured against simulated, with the residual (Bode plots for FRF tests, time "
        "histories for time tests).\n\n";
   if (d.plots.empty()) {
@@ -217,7 +247,7 @@ std::string report_markdown(const Diagnosis& d) {
   if (d.candidates.empty()) {
     r << "No candidate was scored" << (d.skipped.empty() ? " (none registered, or --no-candidates)" : "") << ".\n\n";
   } else {
-    r << "Ranked by held-out error after the fit (best first).\n\n"
+    r << "Ranked by held-out error after the fit (best first; an exact tie by signature evidence).\n\n"
          "| rank | cause | parameters | held-out error before | after | gain | fit error before | after | note |\n"
          "|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < d.candidates.size(); ++i) {
