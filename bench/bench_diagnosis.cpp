@@ -62,6 +62,7 @@ fs::path orifice_file(const fs::path& truth_case, const fs::path& dir) {
                         "gear.right_main.strut.orifice.orifice_area_extension_m2"})
     truth.set(k, 0.6 * truth.get_number(k));
   const fs::path tdir = dir / "truth";
+  fs::create_directories(tdir);
   truth.write(tdir / "case.toml");
   const solvers::Aircraft a(cases::load_case(tdir / "case.toml"));
   solvers::MeasuredFile mf;

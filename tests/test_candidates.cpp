@@ -5,12 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <complex>
-#include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <numbers>
 #include <random>
 #include <tuple>
@@ -382,48 +379,6 @@ TEST(CandidateConcurrency, ResultsAreBitIdenticalWhateverTheThreadCount) {
   }
   ASSERT_EQ(a.skipped.size(), b.skipped.size());
   for (std::size_t i = 0; i < a.skipped.size(); ++i) EXPECT_EQ(a.skipped[i].cause, b.skipped[i].cause);
-  fs::remove_all(dir);
-}
-
-// ---- timing (not a check): TAXI_CANDIDATE_TIMING=yf16_linear|yf16|all -------------------------------------------
-
-TEST(CandidateTiming, YF16SixTests) {
-  if (!std::getenv("TAXI_CANDIDATE_TIMING")) GTEST_SKIP() << "set TAXI_CANDIDATE_TIMING=yf16_linear, yf16 or all to time a YF-16 diagnosis";
-  // Six FRF tests of the nonlinear yf16 (harmonic balance) with a right main orifice of 0.6×
-  // the left's areas (the spec's example cause): symmetric drive at 1, 2, 4 mm, antisymmetric
-  // (right main at 180°) at 1, 2, 4 mm; diagnosed with yf16_linear and with yf16.
-  const fs::path dir = temp_dir("timing");
-  auto truth = cases::CaseDocument::read(case_path("yf16"));
-  truth.unshare_gear("right_main");
-  for (const char* k : {"gear.right_main.strut.orifice.orifice_area_compression_m2",
-                        "gear.right_main.strut.orifice.orifice_area_extension_m2"})
-    truth.set(k, 0.6 * truth.get_number(k));
-  const solvers::Aircraft a(written(truth, "timing_truth"));
-  solvers::MeasuredFile mf;
-  mf.aircraft = "yf16";
-  for (int anti = 0; anti < 2; ++anti)
-    for (double amp : {0.001, 0.002, 0.004}) {
-      auto s = symmetric_drive(amp);
-      s.freq_hz = solvers::frequency_grid(1.0, 16.0, 0.25);
-      if (anti) s.phase_deg = {0.0, 0.0, 180.0};
-      mf.tests.push_back(solvers::frf_result_as_measured_test(
-          solvers::compute_frf(a, s), std::string(anti ? "anti" : "sym") + std::to_string(int(amp * 1000)), "yf16"));
-    }
-  solvers::write_measured(dir / "m.h5", mf);
-  const std::string which = std::getenv("TAXI_CANDIDATE_TIMING");
-  for (const char* base : {"yf16_linear", "yf16"}) {
-    if (which != "all" && which != base) continue;
-    validation::DiagnoseOptions o;
-    const auto t0 = std::chrono::steady_clock::now();
-    o.progress = [&](const std::string& s) {
-      std::cerr << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s: " << s << "\n";
-    };
-    const auto d = validation::diagnose(case_path(base), dir / "m.h5", dir / (std::string("out_") + base), o);
-    std::cerr << base << ": cause " << d.cause << ", "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
-    for (const auto& c : d.candidates) std::cerr << "  " << c.cause << ": " << c.error_before << " -> " << c.error_after << "; " << c.note << "\n";
-    for (const auto& c : d.skipped) std::cerr << "  skipped " << c.cause << ": " << c.note << "\n";
-  }
   fs::remove_all(dir);
 }
 
