@@ -251,13 +251,17 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       res.jacobian_evaluations += v;
     }
   };
+  // Whether CVode has stepped since the last (re)initialization: before the first step there is
+  // no history to read the quadratures from (they still hold their values at t).
+  bool stepped = false;
   const auto reinit = [&](double t) {
     ++res.reinitializations;
     collect();
-    if (s.energy) {
+    if (s.energy && stepped) {
       double t_quad = t;
       check(CVodeGetQuad(mem.get(), &t_quad, yq), "CVodeGetQuad");
     }
+    stepped = false;
     check(CVodeReInit(mem.get(), t, y), "CVodeReInit");
     if (s.energy) check(CVodeQuadReInit(mem.get(), yq), "CVodeQuadReInit");
   };
@@ -354,6 +358,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       double t_ret = t;
       const int flag = CVode(mem.get(), t_stop, y, &t_ret, CV_ONE_STEP);
       check(flag, "CVode");
+      stepped = true;
       t = t_ret;
       record_up_to(t);
       if (!stopped && flag == CV_ROOT_RETURN) {

@@ -3,10 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <numbers>
 
+#include "runway/encounter.hpp"
+#include "runway/profile.hpp"
 #include "solvers/aircraft.hpp"
+#include "solvers/ground_input.hpp"
 #include "solvers/frf.hpp"
 #include "solvers/linear_system.hpp"
 #include "solvers/static_equilibrium.hpp"
@@ -227,4 +232,31 @@ TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
   for (size_t c = 0; c < s.channels.size(); ++c)
     for (size_t k = 0; k < cut.t_s.size(); ++k) ASSERT_EQ(cut.values[c][k], full.values[c][k]) << c << " " << k;
   EXPECT_LT(cut.steps, full.steps);
+}
+
+TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
+  // A measured profile sampled every 5 cm from x = −1 by repeated addition has a point a few
+  // ulps past x = 0, i.e. a ground breakpoint at t ≈ 1e-16 s: the integrator treats it as t = 0
+  // and must run (a re-initialization before any step once read the energy quadratures from an
+  // empty history and failed at t = 0).
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  const runway::Profile bump = runway::one_minus_cosine(5.0, 6.0, 0.03);
+  std::vector<double> x, z;
+  for (double xi = -1.0; xi <= 40.0; xi += 0.05) {
+    x.push_back(xi);
+    z.push_back(bump.elevation_m(xi));
+  }
+  const solvers::RunwayGround g(a, runway::measured(x, z), runway::Motion::constant_speed(0.0, 10.0, 2.0));
+  solvers::TimeSettings s;
+  s.t_end_s = 2.0;
+  s.output_rate_hz = 500.0;
+  s.channels = {"wheel.tyre_force"};
+  const auto r = solvers::simulate(a, st, g, s);
+  ASSERT_EQ(r.t_s.size(), 1001u);
+  double peak = 0.0;
+  for (double v : r.values[0]) peak = std::max(peak, std::abs(v));
+  EXPECT_GT(peak, 0.0);
+  ASSERT_EQ(r.energy.size(), 4u);
+  EXPECT_TRUE(std::isfinite(r.energy[0].values.back()));
 }
