@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <system_error>
+
+#include "solvers/time_response.hpp"
 
 namespace taxi::solvers::h5 {
 
@@ -236,22 +240,24 @@ Handle create_group(hid_t loc, const std::string& name, const std::string& conte
                  context, name, "cannot create the group");
 }
 
+namespace {
+// Fails unless the link `name` of loc leads to an object of the wanted kind (`what` names it).
+void require_object(hid_t loc, const std::string& name, ObjectKind wanted, const std::string& what,
+                    const std::string& context) {
+  const ObjectKind kind = object_kind(loc, name);
+  if (kind == ObjectKind::missing) fail(context, name, "missing required " + what);
+  if (kind != wanted) fail(context, name, "is not a " + what);
+}
+}  // namespace
+
 Handle open_group(hid_t loc, const std::string& name, const std::string& context) {
-  switch (object_kind(loc, name)) {
-    case ObjectKind::missing: fail(context, name, "missing required group");
-    case ObjectKind::group: break;
-    default: fail(context, name, "is not a group");
-  }
+  require_object(loc, name, ObjectKind::group, "group", context);
   return checked(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), H5Gclose, context, name,
                  "cannot open the group");
 }
 
 Handle open_dataset(hid_t loc, const std::string& name, const std::string& context) {
-  switch (object_kind(loc, name)) {
-    case ObjectKind::missing: fail(context, name, "missing required dataset");
-    case ObjectKind::dataset: break;
-    default: fail(context, name, "is not a dataset");
-  }
+  require_object(loc, name, ObjectKind::dataset, "dataset", context);
   return checked(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose, context, name,
                  "cannot open the dataset");
 }
@@ -326,24 +332,31 @@ void write_string_attribute(hid_t obj, const std::string& name, const std::strin
   check(H5Awrite(attr.get(), type.get(), &text), context, name, "cannot write the attribute");
 }
 
-void write_int_attribute(hid_t obj, const std::string& name, int value,
-                         const std::string& context) {
+namespace {
+// A scalar attribute of file type ftype from one value of memory type mtype.
+void write_scalar_attribute(hid_t obj, const std::string& name, hid_t ftype, hid_t mtype,
+                            const void* value, const std::string& context) {
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, context, name, "H5Screate failed");
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), H5T_STD_I32LE, space.get(), H5P_DEFAULT,
+  Handle attr = checked(H5Acreate2(obj, name.c_str(), ftype, space.get(), H5P_DEFAULT,
                                    H5P_DEFAULT),
                         H5Aclose, context, name, "cannot create the attribute");
-  check(H5Awrite(attr.get(), H5T_NATIVE_INT, &value), context, name,
-        "cannot write the attribute");
+  check(H5Awrite(attr.get(), mtype, value), context, name, "cannot write the attribute");
+}
+}  // namespace
+
+void write_int_attribute(hid_t obj, const std::string& name, int value,
+                         const std::string& context) {
+  write_scalar_attribute(obj, name, H5T_STD_I32LE, H5T_NATIVE_INT, &value, context);
+}
+
+void write_int64_attribute(hid_t obj, const std::string& name, long long value,
+                           const std::string& context) {
+  write_scalar_attribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value, context);
 }
 
 void write_double_attribute(hid_t obj, const std::string& name, double value,
                             const std::string& context) {
-  Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, context, name, "H5Screate failed");
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                        H5Aclose, context, name, "cannot create the attribute");
-  check(H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value), context, name,
-        "cannot write the attribute");
+  write_scalar_attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, context);
 }
 
 void write_string_dataset(hid_t loc, const std::string& name, const std::string& value,
@@ -385,6 +398,26 @@ Handle write_double_dataset(hid_t loc, const std::string& name, const double* da
           name, "cannot write the dataset");
   }
   return dset;
+}
+
+Handle write_complex_dataset(hid_t loc, const std::string& name,
+                             const std::vector<std::complex<double>>& values,
+                             const std::string& context) {
+  const auto* data = reinterpret_cast<const double*>(values.data());
+  return write_double_dataset(loc, name, data, {values.size(), 2}, true, context);
+}
+
+void write_series(hid_t group, const std::string& name, const std::vector<double>& values,
+                  const std::string& unit, const std::string& context) {
+  Handle dset = write_double_dataset(group, name, values.data(), {values.size()}, true, context);
+  write_string_attribute(dset.get(), "unit", unit, context + name + "/");
+}
+
+void write_series(hid_t group, const std::string& name,
+                  const std::vector<std::complex<double>>& values, const std::string& unit,
+                  const std::string& context) {
+  Handle dset = write_complex_dataset(group, name, values, context);
+  write_string_attribute(dset.get(), "unit", unit, context + name + "/");
 }
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -469,6 +502,216 @@ DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::s
           context, field, "cannot read the dataset");
   }
   return out;
+}
+
+std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& context,
+                                std::optional<std::size_t> n) {
+  DoubleArray a = read_double_dataset(loc, name, context, name);
+  if (n.has_value()) {
+    if (a.dims.size() != 1 || a.dims[0] != *n) {
+      fail(context, name, "shape is not [" + std::to_string(*n) + "]");
+    }
+  } else if (a.dims.size() != 1) {
+    fail(context, name, "rank " + std::to_string(a.dims.size()) + ", expected 1");
+  }
+  return std::move(a.values);
+}
+
+std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name,
+                                                       std::size_t n,
+                                                       const std::string& context) {
+  const DoubleArray a = read_double_dataset(loc, name, context, name);
+  if (a.dims.size() != 2 || a.dims[0] != n || a.dims[1] != 2) {
+    fail(context, name, "shape is not [" + std::to_string(n) + ", 2]");
+  }
+  std::vector<std::complex<double>> out(n);
+  for (std::size_t k = 0; k < n; ++k) out[k] = {a.values[2 * k], a.values[2 * k + 1]};
+  return out;
+}
+
+namespace {
+
+// read(group, name, n, member context) gives one series' values.
+template <class T, class Read>
+SeriesGroup<T> read_series_group(hid_t group, std::size_t n, const std::string& context,
+                                 const std::string& field, Read&& read) {
+  SeriesGroup<T> out;
+  const std::string gctx = context + field + "/";
+  out.names = member_names(group, context, field);
+  for (const std::string& name : out.names) {
+    out.values.push_back(read(group, name, n, gctx));
+    Handle dset = open_dataset(group, name, gctx);
+    out.units.push_back(read_string_attribute(dset.get(), "unit", gctx + name + "/", "unit"));
+  }
+  return out;
+}
+
+}  // namespace
+
+SeriesGroup<double> read_real_series_group(hid_t group, std::size_t n, const std::string& context,
+                                           const std::string& field) {
+  return read_series_group<double>(
+      group, n, context, field,
+      [](hid_t g, const std::string& name, std::size_t count, const std::string& ctx) {
+        return read_vector(g, name, ctx, count);
+      });
+}
+
+SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n,
+                                                            const std::string& context,
+                                                            const std::string& field) {
+  return read_series_group<std::complex<double>>(group, n, context, field, read_complex_dataset);
+}
+
+// ---- taxi-result layout ----------------------------------------------------------------------
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+void write_result_header(hid_t file, const std::string& kind, const std::string& domain,
+                         const std::string& configuration, const RunMetadata& m,
+                         const std::string& context) {
+  {
+    Handle root = open_root(file, context);
+    write_string_attribute(root.get(), "format", kResultFormat, context);
+    write_int_attribute(root.get(), "version", kResultVersion, context);
+    write_string_attribute(root.get(), "kind", kind, context);
+    if (!domain.empty()) write_string_attribute(root.get(), "domain", domain, context);
+    write_string_attribute(root.get(), "taxi_version", m.taxi_version, context);
+    write_string_attribute(root.get(), "command_line", m.command_line, context);
+    write_string_attribute(root.get(), "case_path", m.case_path, context);
+    write_string_attribute(root.get(), "case_name", m.case_name, context);
+    if (!configuration.empty()) {
+      write_string_attribute(root.get(), "configuration", configuration, context);
+    }
+    write_string_attribute(root.get(), "created_utc", utc_now(), context);
+  }
+  Handle case_group = create_group(file, "case", context);
+  write_string_dataset(case_group.get(), "text", m.case_text, context + "case/");
+}
+
+void check_format_version(hid_t root, const std::string& format, long long version,
+                          const std::string& context) {
+  const std::string found = read_string_attribute(root, "format", context, "format");
+  if (found != format) fail(context, "format", "'" + found + "' is not '" + format + "'");
+  const long long v = read_integer_attribute(root, "version", context, "version");
+  if (v != version) {
+    fail(context, "version",
+         "unsupported version " + std::to_string(v) + " (this reader reads version " +
+             std::to_string(version) + ")");
+  }
+}
+
+std::string read_result_kind(hid_t file, const std::string& context) {
+  Handle root = open_root(file, context);
+  check_format_version(root.get(), kResultFormat, kResultVersion, context);
+  return read_string_attribute(root.get(), "kind", context, "kind");
+}
+
+void require_kind(const std::string& kind, const std::string& expected,
+                  const std::string& context) {
+  if (kind != expected) fail(context, "kind", "'" + kind + "' is not '" + expected + "'");
+}
+
+Handle open_result(const std::filesystem::path& path, const std::string& kind,
+                   const std::string& context) {
+  Handle file = open_file_read(path, context);
+  require_kind(read_result_kind(file.get(), context), kind, context);
+  return file;
+}
+
+Configuration read_configuration(hid_t file, const std::string& context) {
+  Handle root = open_root(file, context);
+  const std::string text =
+      read_string_attribute(root.get(), "configuration", context, "configuration");
+  try {
+    return configuration_from_string(text);
+  } catch (const std::invalid_argument& e) {
+    fail(context, "configuration", e.what());
+  }
+}
+
+void read_run_metadata(hid_t file, RunMetadata& m, std::string& created_utc,
+                       const std::string& context) {
+  {
+    Handle root = open_root(file, context);
+    m.taxi_version = read_string_attribute(root.get(), "taxi_version", context, "taxi_version");
+    m.command_line = read_string_attribute(root.get(), "command_line", context, "command_line");
+    m.case_path = read_string_attribute(root.get(), "case_path", context, "case_path");
+    m.case_name = read_string_attribute(root.get(), "case_name", context, "case_name");
+    created_utc = read_string_attribute(root.get(), "created_utc", context, "created_utc");
+  }
+  Handle case_group = open_group(file, "case", context);
+  m.case_text = read_string_dataset(case_group.get(), "text", context + "case/", "text");
+}
+
+void write_shaker_settings(hid_t settings, const FrfSettings& s, const std::string& context) {
+  write_string_attribute(settings, "driven_gears", join_list(s.driven_gears), context);
+  write_string_attribute(settings, "shaker_phase_deg", join_doubles(s.phase_deg), context);
+  write_double_attribute(settings, "shaker_amplitude_m", s.amplitude_m, context);
+}
+
+void read_shaker_settings(hid_t settings, FrfSettings& s, const std::string& context) {
+  s.driven_gears =
+      split_list(read_string_attribute(settings, "driven_gears", context, "driven_gears"));
+  const std::string phases =
+      read_string_attribute(settings, "shaker_phase_deg", context, "shaker_phase_deg");
+  try {
+    s.phase_deg = parse_doubles(phases);
+  } catch (const std::invalid_argument& e) {
+    fail(context, "shaker_phase_deg", e.what());
+  }
+  if (s.phase_deg.size() != s.driven_gears.size()) {
+    fail(context, "shaker_phase_deg",
+         std::to_string(s.phase_deg.size()) + " phases for " +
+             std::to_string(s.driven_gears.size()) + " driven gears");
+  }
+  s.amplitude_m =
+      read_double_attribute(settings, "shaker_amplitude_m", context, "shaker_amplitude_m");
+}
+
+void write_time_settings(hid_t settings, const TimeSettings& s, const std::string& context) {
+  write_double_attribute(settings, "t_end_s", s.t_end_s, context);
+  write_double_attribute(settings, "output_rate_hz", s.output_rate_hz, context);
+  write_double_attribute(settings, "relative_tolerance", s.relative_tolerance, context);
+  write_double_attribute(settings, "absolute_tolerance", s.absolute_tolerance, context);
+  write_string_attribute(settings, "friction", s.friction, context);
+}
+
+void read_time_settings(hid_t settings, TimeSettings& s, const std::string& context) {
+  s.t_end_s = read_double_attribute(settings, "t_end_s", context, "t_end_s");
+  s.output_rate_hz = read_double_attribute(settings, "output_rate_hz", context, "output_rate_hz");
+  s.relative_tolerance =
+      read_double_attribute(settings, "relative_tolerance", context, "relative_tolerance");
+  s.absolute_tolerance =
+      read_double_attribute(settings, "absolute_tolerance", context, "absolute_tolerance");
+  s.friction = read_string_attribute(settings, "friction", context, "friction");
+}
+
+void write_extra_settings(hid_t settings,
+                          const std::vector<std::pair<std::string, std::string>>& pairs,
+                          std::span<const char* const> skipped, const std::string& context) {
+  std::vector<std::string> written;
+  for (const auto& [key, value] : pairs) {
+    if (key.empty()) fail(context, "", "a settings key is empty");
+    if (std::any_of(skipped.begin(), skipped.end(), [&](const char* r) { return key == r; })) {
+      continue;
+    }
+    if (std::find(written.begin(), written.end(), key) != written.end()) {
+      fail(context, key, "settings key given twice");
+    }
+    if (has_attribute(settings, key)) {
+      fail(context, key, "settings key is reserved (the writer fills it)");
+    }
+    write_string_attribute(settings, key, value, context);
+    written.push_back(key);
+  }
 }
 
 // ---- text encodings of list attributes ---------------------------------------------------------

@@ -1,6 +1,8 @@
 #pragma once
 // Internal to taxi_solvers: a thin RAII layer over the HDF5 C API, shared by the result-file and
-// measured-data readers and writers. Include only from solvers/*.cpp (it needs <hdf5.h>).
+// measured-data readers and writers, and the parts of the taxi-result layout that the FRF, time
+// and compare files have in common (root attributes, /case, settings, unit-tagged series), so
+// each is written and read in one place. Include only from solvers/*.cpp (it needs <hdf5.h>).
 //
 // Error reporting: every function throws std::runtime_error "<context><field>: <problem>", where
 // the caller's context names the file (and the test), and field is the HDF5 path of the attribute
@@ -8,11 +10,21 @@
 // message is appended.
 #include <hdf5.h>
 
+#include <complex>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "solvers/frf_result.hpp"
+#include "solvers/run_metadata.hpp"
+
+namespace taxi::solvers {
+struct TimeSettings;  // solvers/time_response.hpp
+}
 
 namespace taxi::solvers::h5 {
 
@@ -91,6 +103,9 @@ void write_string_attribute(hid_t obj, const std::string& name, const std::strin
 // Scalar 32-bit little-endian integer attribute.
 void write_int_attribute(hid_t obj, const std::string& name, int value,
                          const std::string& context);
+// Scalar 64-bit little-endian integer attribute (solver counters can outgrow 32 bits on long runs).
+void write_int64_attribute(hid_t obj, const std::string& name, long long value,
+                           const std::string& context);
 // Scalar IEEE float64 attribute.
 void write_double_attribute(hid_t obj, const std::string& name, double value,
                             const std::string& context);
@@ -102,6 +117,28 @@ void write_string_dataset(hid_t loc, const std::string& name, const std::string&
 Handle write_double_dataset(hid_t loc, const std::string& name, const double* data,
                             const std::vector<hsize_t>& dims, bool compress,
                             const std::string& context);
+
+// [n, 2] float64 dataset of (real, imag) rows, chunked and compressed (std::complex<double> is
+// layout-compatible with double[2]). Returns the open dataset so callers can attach attributes.
+Handle write_complex_dataset(hid_t loc, const std::string& name,
+                             const std::vector<std::complex<double>>& values,
+                             const std::string& context);
+// A series: a chunked, compressed dataset with a string attribute "unit" ([n] for real values,
+// [n, 2] (real, imag) rows for complex ones). context names the group that holds it.
+void write_series(hid_t group, const std::string& name, const std::vector<double>& values,
+                  const std::string& unit, const std::string& context);
+void write_series(hid_t group, const std::string& name,
+                  const std::vector<std::complex<double>>& values, const std::string& unit,
+                  const std::string& context);
+// One series per name, in order (names, units and values of the same length).
+template <class T>
+void write_series_group(hid_t group, const std::vector<std::string>& names,
+                        const std::vector<std::string>& units,
+                        const std::vector<std::vector<T>>& values, const std::string& context) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    write_series(group, names[i], values[i], units[i], context);
+  }
+}
 
 // ---- reading ---------------------------------------------------------------------------------
 // Reads a single string (variable-length or fixed-length, ASCII or UTF-8, scalar or one-element).
@@ -127,6 +164,76 @@ struct DoubleArray {
 // Any integer or float dataset, converted to double.
 DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::string& context,
                                 const std::string& field);
+
+// A rank-1 dataset; with n, fails unless it holds exactly n values.
+std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& context,
+                                std::optional<std::size_t> n = std::nullopt);
+// An [n, 2] (real, imag) dataset as complex values; fails on any other shape.
+std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name,
+                                                       std::size_t n,
+                                                       const std::string& context);
+
+// The series of a group (every dataset, in creation order), each of n values, with its unit.
+// field is the group's path for messages: members are reported as <context><field>/<name>.
+template <class T>
+struct SeriesGroup {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  std::vector<std::vector<T>> values;
+};
+SeriesGroup<double> read_real_series_group(hid_t group, std::size_t n, const std::string& context,
+                                           const std::string& field);
+SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n,
+                                                            const std::string& context,
+                                                            const std::string& field);
+
+// ---- taxi-result layout ----------------------------------------------------------------------
+// What the result files (results_file, time_result_file, compare_file) share: the root
+// attributes and /case, the shaker settings, and the extra RunMetadata settings.
+inline constexpr const char* kResultFormat = "taxi-result";
+inline constexpr int kResultVersion = 1;
+
+// Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (the created_utc attribute).
+std::string utc_now();
+
+// Root attributes format, version, kind, [domain,] taxi_version, command_line, case_path,
+// case_name, [configuration,] created_utc (in this order; an empty domain or configuration is left
+// out), then the case text as the dataset /case/text.
+void write_result_header(hid_t file, const std::string& kind, const std::string& domain,
+                         const std::string& configuration, const RunMetadata& metadata,
+                         const std::string& context);
+// Checks the root attributes format (== `format`) and version (== `version`).
+void check_format_version(hid_t root, const std::string& format, long long version,
+                          const std::string& context);
+// Checks format and version of a taxi-result file and returns its kind.
+std::string read_result_kind(hid_t file, const std::string& context);
+// Fails unless kind == expected.
+void require_kind(const std::string& kind, const std::string& expected, const std::string& context);
+// Opens a taxi-result file for reading and checks format, version and kind.
+Handle open_result(const std::filesystem::path& path, const std::string& kind,
+                   const std::string& context);
+// The root attribute configuration ("locked", "unlocked" or "gvt").
+Configuration read_configuration(hid_t file, const std::string& context);
+// The RunMetadata written by write_result_header (settings excepted) and created_utc.
+void read_run_metadata(hid_t file, RunMetadata& metadata, std::string& created_utc,
+                       const std::string& context);
+
+// Settings attributes driven_gears, shaker_phase_deg, shaker_amplitude_m of a settings group.
+void write_shaker_settings(hid_t settings, const FrfSettings& s, const std::string& context);
+// Reads them into s, checking one phase per driven gear.
+void read_shaker_settings(hid_t settings, FrfSettings& s, const std::string& context);
+
+// Settings attributes t_end_s, output_rate_hz, relative_tolerance, absolute_tolerance, friction
+// of a time run (taxi run, taxi compare --profile), and back.
+void write_time_settings(hid_t settings, const TimeSettings& s, const std::string& context);
+void read_time_settings(hid_t settings, TimeSettings& s, const std::string& context);
+
+// The RunMetadata settings pairs as string attributes of the settings group, written after the
+// writer's own attributes: keys in `skipped` are left out (the writer filled them from its own
+// settings); an empty key, a key given twice or one the writer already wrote fails.
+void write_extra_settings(hid_t settings,
+                          const std::vector<std::pair<std::string, std::string>>& pairs,
+                          std::span<const char* const> skipped, const std::string& context);
 
 // ---- text encodings of list attributes ---------------------------------------------------------
 // "a,b,c" (no spaces added).

@@ -314,10 +314,8 @@ void write_test(hid_t tests, const MeasuredTest& t, const std::string& file_ctx)
                              ctx);
     h5::Handle channels = h5::create_group(g.get(), "channels", ctx);
     for (std::size_t c = 0; c < t.channel_names.size(); ++c) {
-      // std::complex<double> is layout-compatible with double[2]: (real, imag) rows.
-      const auto* data = reinterpret_cast<const double*>(t.frf_channels[c].data());
-      h5::write_double_dataset(channels.get(), t.channel_names[c], data,
-                               {t.frf_channels[c].size(), 2}, true, ctx + "channels/");
+      h5::write_complex_dataset(channels.get(), t.channel_names[c], t.frf_channels[c],
+                                ctx + "channels/");
     }
     return;
   }
@@ -426,16 +424,7 @@ MeasuredFile read_measured(const std::filesystem::path& path,
   h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path, file_ctx);
   h5::Handle root = h5::open_root(f.get(), file_ctx);
-  const std::string format = h5::read_string_attribute(root.get(), "format", file_ctx, "format");
-  if (format != kFormat) {
-    fail(file_ctx, "format", "'" + format + "' is not '" + kFormat + "'");
-  }
-  const long long version =
-      h5::read_integer_attribute(root.get(), "version", file_ctx, "version");
-  if (version != kVersion) {
-    fail(file_ctx, "version",
-         "unsupported version " + std::to_string(version) + " (this reader reads version 1)");
-  }
+  h5::check_format_version(root.get(), kFormat, kVersion, file_ctx);
   MeasuredFile out;
   out.aircraft = h5::read_string_attribute(root.get(), "aircraft", file_ctx, "aircraft");
   out.description =

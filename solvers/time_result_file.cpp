@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <stdexcept>
 
 #include "solvers/atomic_file.hpp"
@@ -14,8 +12,6 @@
 namespace taxi::solvers {
 namespace {
 
-constexpr const char* kFormat = "taxi-result";
-constexpr int kVersion = 1;
 constexpr const char* kKindTime = "time";
 
 // /settings attributes filled from TimeSettings; extra RunMetadata pairs may not reuse them.
@@ -33,15 +29,6 @@ auto stat_field(Result& r, std::size_t i) {
   std::array f = {&r.steps,       &r.rhs_evaluations,   &r.jacobian_evaluations, &r.root_events,
                             &r.reinitializations, &r.stick_events, &r.slip_events};
   return f[i];
-}
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
 }
 
 bool is_reserved(const std::string& key) {
@@ -99,130 +86,66 @@ void check(const TimeResult& r, const TimeInputRecord& in, const std::string& ct
   }
 }
 
-// Scalar 64-bit integer attribute (solver counters can outgrow 32 bits on long runs).
-void write_int64_attribute(hid_t obj, const std::string& name, long long value, const std::string& ctx) {
-  h5::Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  h5::Handle attr(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!space.valid() || !attr.valid()) h5::fail_hdf5(ctx, name, "cannot create the attribute");
-  if (H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value) < 0) h5::fail_hdf5(ctx, name, "cannot write the attribute");
-}
-
 void write_series_group(hid_t loc, const std::string& group, const std::vector<Series>& s, const std::string& ctx) {
   const std::string gctx = ctx + group + "/";
   h5::Handle g = h5::create_group(loc, group, ctx);
-  for (const auto& x : s) {
-    h5::Handle d = h5::write_double_dataset(g.get(), x.name, x.values.data(), {x.values.size()}, true, gctx);
-    h5::write_string_attribute(d.get(), "unit", x.unit, gctx + x.name + "/");
-  }
+  for (const auto& x : s) h5::write_series(g.get(), x.name, x.values, x.unit, gctx);
 }
 
 void write_file(const std::filesystem::path& temp, const TimeResult& r, const TimeSettings& s,
                 const TimeInputRecord& in, const RunMetadata& m, const std::string& ctx) {
   h5::Handle f = h5::create_file(temp, ctx);
+  h5::write_result_header(f.get(), kKindTime, "", to_string(s.configuration), m, ctx);
   {
-    h5::Handle root = h5::open_root(f.get(), ctx);
-    h5::write_string_attribute(root.get(), "format", kFormat, ctx);
-    h5::write_int_attribute(root.get(), "version", kVersion, ctx);
-    h5::write_string_attribute(root.get(), "kind", kKindTime, ctx);
-    h5::write_string_attribute(root.get(), "taxi_version", m.taxi_version, ctx);
-    h5::write_string_attribute(root.get(), "command_line", m.command_line, ctx);
-    h5::write_string_attribute(root.get(), "case_path", m.case_path, ctx);
-    h5::write_string_attribute(root.get(), "case_name", m.case_name, ctx);
-    h5::write_string_attribute(root.get(), "configuration", to_string(s.configuration), ctx);
-    h5::write_string_attribute(root.get(), "created_utc", utc_now(), ctx);
-    {
-      h5::Handle case_group = h5::create_group(f.get(), "case", ctx);
-      h5::write_string_dataset(case_group.get(), "text", m.case_text, ctx + "case/");
-    }
-    {
-      const std::string sctx = ctx + "settings/";
-      h5::Handle g = h5::create_group(f.get(), "settings", ctx);
-      h5::write_double_attribute(g.get(), "t_end_s", s.t_end_s, sctx);
-      h5::write_double_attribute(g.get(), "output_rate_hz", s.output_rate_hz, sctx);
-      h5::write_double_attribute(g.get(), "relative_tolerance", s.relative_tolerance, sctx);
-      h5::write_double_attribute(g.get(), "absolute_tolerance", s.absolute_tolerance, sctx);
-      h5::write_string_attribute(g.get(), "friction", s.friction, sctx);
-      std::vector<std::string> written;
-      for (const auto& [key, value] : m.settings) {
-        if (key.empty()) h5::fail(sctx, "", "a settings key is empty");
-        if (is_reserved(key)) continue;
-        if (std::find(written.begin(), written.end(), key) != written.end()) h5::fail(sctx, key, "settings key given twice");
-        h5::write_string_attribute(g.get(), key, value, sctx);
-        written.push_back(key);
+    const std::string sctx = ctx + "settings/";
+    h5::Handle g = h5::create_group(f.get(), "settings", ctx);
+    h5::write_time_settings(g.get(), s, sctx);
+    h5::write_extra_settings(g.get(), m.settings, kReservedSettings, sctx);
+  }
+  (void)h5::write_double_dataset(f.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, ctx);
+  {
+    h5::Handle g = h5::create_group(f.get(), "channels", ctx);
+    h5::write_series_group(g.get(), r.channels, r.units, r.values, ctx + "channels/");
+  }
+  write_series_group(f.get(), "gear_states", r.gear_states, ctx);
+  write_series_group(f.get(), "energy", r.energy, ctx);
+  {
+    h5::Handle g = h5::create_group(f.get(), "solver", ctx);
+    for (std::size_t i = 0; i < kStats.size(); ++i)
+      h5::write_int64_attribute(g.get(), kStats[i], *stat_field(r, i), ctx + "solver/");
+  }
+  {
+    const std::string ictx = ctx + "input/";
+    h5::Handle g = h5::create_group(f.get(), "input", ctx);
+    h5::write_string_attribute(g.get(), "kind", in.kind, ictx);
+    h5::write_string_attribute(g.get(), "description", in.description, ictx);
+    if (in.kind == "runway") {
+      h5::write_double_attribute(g.get(), "speed_mps", in.speed_mps, ictx);
+      h5::write_double_attribute(g.get(), "acceleration_mps2", in.acceleration_mps2, ictx);
+      h5::write_double_attribute(g.get(), "nose_gear_start_m", in.nose_gear_start_m, ictx);
+      {
+        h5::Handle p = h5::create_group(g.get(), "profile", ictx);
+        (void)h5::write_double_dataset(p.get(), "x_m", in.profile_x_m.data(), {in.profile_x_m.size()}, true,
+                                       ictx + "profile/");
+        (void)h5::write_double_dataset(p.get(), "z_m", in.profile_z_m.data(), {in.profile_z_m.size()}, true,
+                                       ictx + "profile/");
       }
+      (void)h5::write_double_dataset(g.get(), "contact_length_m", in.contact_length_m.data(),
+                                     {in.contact_length_m.size()}, false, ictx);
+      write_series_group(g.get(), "distance", in.distance, ictx);
     }
-    (void)h5::write_double_dataset(f.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, ctx);
-    {
-      const std::string cctx = ctx + "channels/";
-      h5::Handle g = h5::create_group(f.get(), "channels", ctx);
-      for (std::size_t c = 0; c < r.channels.size(); ++c) {
-        h5::Handle d = h5::write_double_dataset(g.get(), r.channels[c], r.values[c].data(), {r.values[c].size()},
-                                                true, cctx);
-        h5::write_string_attribute(d.get(), "unit", r.units[c], cctx + r.channels[c] + "/");
-      }
-    }
-    write_series_group(f.get(), "gear_states", r.gear_states, ctx);
-    write_series_group(f.get(), "energy", r.energy, ctx);
-    {
-      h5::Handle g = h5::create_group(f.get(), "solver", ctx);
-      for (std::size_t i = 0; i < kStats.size(); ++i)
-        write_int64_attribute(g.get(), kStats[i], *stat_field(r, i), ctx + "solver/");
-    }
-    {
-      const std::string ictx = ctx + "input/";
-      h5::Handle g = h5::create_group(f.get(), "input", ctx);
-      h5::write_string_attribute(g.get(), "kind", in.kind, ictx);
-      h5::write_string_attribute(g.get(), "description", in.description, ictx);
-      if (in.kind == "runway") {
-        h5::write_double_attribute(g.get(), "speed_mps", in.speed_mps, ictx);
-        h5::write_double_attribute(g.get(), "acceleration_mps2", in.acceleration_mps2, ictx);
-        h5::write_double_attribute(g.get(), "nose_gear_start_m", in.nose_gear_start_m, ictx);
-        {
-          h5::Handle p = h5::create_group(g.get(), "profile", ictx);
-          (void)h5::write_double_dataset(p.get(), "x_m", in.profile_x_m.data(), {in.profile_x_m.size()}, true,
-                                         ictx + "profile/");
-          (void)h5::write_double_dataset(p.get(), "z_m", in.profile_z_m.data(), {in.profile_z_m.size()}, true,
-                                         ictx + "profile/");
-        }
-        (void)h5::write_double_dataset(g.get(), "contact_length_m", in.contact_length_m.data(),
-                                       {in.contact_length_m.size()}, false, ictx);
-        write_series_group(g.get(), "distance", in.distance, ictx);
-      }
-      write_series_group(g.get(), "ground", in.ground, ictx);
-    }
+    write_series_group(g.get(), "ground", in.ground, ictx);
   }
   h5::close_file(f, ctx);
 }
 
 std::vector<Series> read_series_group(hid_t loc, const std::string& group, std::size_t n, const std::string& ctx) {
-  std::vector<Series> out;
-  const std::string gctx = ctx + group + "/";
   h5::Handle g = h5::open_group(loc, group, ctx);
-  for (const std::string& name : h5::member_names(g.get(), ctx, group)) {
-    h5::DoubleArray a = h5::read_double_dataset(g.get(), name, gctx, name);
-    if (a.dims.size() != 1 || a.dims[0] != n) h5::fail(gctx, name, "shape is not [" + std::to_string(n) + "]");
-    h5::Handle d = h5::open_dataset(g.get(), name, gctx);
-    out.push_back({name, h5::read_string_attribute(d.get(), "unit", gctx + name + "/", "unit"), std::move(a.values)});
-  }
+  h5::SeriesGroup<double> read = h5::read_real_series_group(g.get(), n, ctx, group);
+  std::vector<Series> out;
+  for (std::size_t i = 0; i < read.names.size(); ++i)
+    out.push_back({std::move(read.names[i]), std::move(read.units[i]), std::move(read.values[i])});
   return out;
-}
-
-std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& ctx) {
-  h5::DoubleArray a = h5::read_double_dataset(loc, name, ctx, name);
-  if (a.dims.size() != 1) h5::fail(ctx, name, "rank " + std::to_string(a.dims.size()) + ", expected 1");
-  return std::move(a.values);
-}
-
-h5::Handle open_checked(const std::filesystem::path& path, const std::string& ctx, std::string& kind) {
-  h5::Handle f = h5::open_file_read(path, ctx);
-  h5::Handle root = h5::open_root(f.get(), ctx);
-  const std::string format = h5::read_string_attribute(root.get(), "format", ctx, "format");
-  if (format != kFormat) h5::fail(ctx, "format", "'" + format + "' is not '" + kFormat + "'");
-  const long long version = h5::read_integer_attribute(root.get(), "version", ctx, "version");
-  if (version != kVersion)
-    h5::fail(ctx, "version", "unsupported version " + std::to_string(version) + " (this reader reads version 1)");
-  kind = h5::read_string_attribute(root.get(), "kind", ctx, "kind");
-  return f;
 }
 
 }  // namespace
@@ -238,52 +161,31 @@ void write_time_result(const std::filesystem::path& path, const TimeResult& resu
 std::string result_file_kind(const std::filesystem::path& path) {
   const std::string ctx = path.string() + ": ";
   h5::QuietErrors quiet;
-  std::string kind;
-  (void)open_checked(path, ctx, kind);
-  return kind;
+  h5::Handle f = h5::open_file_read(path, ctx);
+  return h5::read_result_kind(f.get(), ctx);
 }
 
 StoredTimeResult read_time_result(const std::filesystem::path& path) {
   const std::string ctx = path.string() + ": ";
   h5::QuietErrors quiet;
-  std::string kind;
-  h5::Handle f = open_checked(path, ctx, kind);
-  if (kind != kKindTime) h5::fail(ctx, "kind", "'" + kind + "' is not 'time'");
-  h5::Handle root = h5::open_root(f.get(), ctx);
+  h5::Handle f = h5::open_result(path, kKindTime, ctx);
 
   StoredTimeResult out;
   RunMetadata& m = out.metadata;
   TimeSettings& s = out.settings;
   TimeResult& r = out.result;
-  m.taxi_version = h5::read_string_attribute(root.get(), "taxi_version", ctx, "taxi_version");
-  m.command_line = h5::read_string_attribute(root.get(), "command_line", ctx, "command_line");
-  m.case_path = h5::read_string_attribute(root.get(), "case_path", ctx, "case_path");
-  m.case_name = h5::read_string_attribute(root.get(), "case_name", ctx, "case_name");
-  out.created_utc = h5::read_string_attribute(root.get(), "created_utc", ctx, "created_utc");
-  try {
-    s.configuration =
-        configuration_from_string(h5::read_string_attribute(root.get(), "configuration", ctx, "configuration"));
-  } catch (const std::invalid_argument& e) {
-    h5::fail(ctx, "configuration", e.what());
-  }
-  {
-    h5::Handle g = h5::open_group(f.get(), "case", ctx);
-    m.case_text = h5::read_string_dataset(g.get(), "text", ctx + "case/", "text");
-  }
+  h5::read_run_metadata(f.get(), m, out.created_utc, ctx);
+  s.configuration = h5::read_configuration(f.get(), ctx);
   {
     const std::string sctx = ctx + "settings/";
     h5::Handle g = h5::open_group(f.get(), "settings", ctx);
-    s.t_end_s = h5::read_double_attribute(g.get(), "t_end_s", sctx, "t_end_s");
-    s.output_rate_hz = h5::read_double_attribute(g.get(), "output_rate_hz", sctx, "output_rate_hz");
-    s.relative_tolerance = h5::read_double_attribute(g.get(), "relative_tolerance", sctx, "relative_tolerance");
-    s.absolute_tolerance = h5::read_double_attribute(g.get(), "absolute_tolerance", sctx, "absolute_tolerance");
-    s.friction = h5::read_string_attribute(g.get(), "friction", sctx, "friction");
+    h5::read_time_settings(g.get(), s, sctx);
     for (const std::string& key : h5::attribute_names(g.get(), ctx, "settings")) {
       if (is_reserved(key)) continue;
       m.settings.emplace_back(key, h5::read_string_attribute(g.get(), key, sctx, key));
     }
   }
-  r.t_s = read_vector(f.get(), "t_s", ctx);
+  r.t_s = h5::read_vector(f.get(), "t_s", ctx);
   const std::size_t n = r.t_s.size();
   for (auto& c : read_series_group(f.get(), "channels", n, ctx)) {
     r.channels.push_back(c.name);
@@ -310,10 +212,10 @@ StoredTimeResult read_time_result(const std::filesystem::path& path) {
       in.acceleration_mps2 = h5::read_double_attribute(g.get(), "acceleration_mps2", ictx, "acceleration_mps2");
       in.nose_gear_start_m = h5::read_double_attribute(g.get(), "nose_gear_start_m", ictx, "nose_gear_start_m");
       h5::Handle p = h5::open_group(g.get(), "profile", ictx);
-      in.profile_x_m = read_vector(p.get(), "x_m", ictx + "profile/");
-      in.profile_z_m = read_vector(p.get(), "z_m", ictx + "profile/");
+      in.profile_x_m = h5::read_vector(p.get(), "x_m", ictx + "profile/");
+      in.profile_z_m = h5::read_vector(p.get(), "z_m", ictx + "profile/");
       if (in.profile_x_m.size() != in.profile_z_m.size()) h5::fail(ictx, "profile/z_m", "length differs from x_m");
-      in.contact_length_m = read_vector(g.get(), "contact_length_m", ictx);
+      in.contact_length_m = h5::read_vector(g.get(), "contact_length_m", ictx);
       in.distance = read_series_group(g.get(), "distance", n, ictx);
     }
     in.ground = read_series_group(g.get(), "ground", n, ictx);
