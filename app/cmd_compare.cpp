@@ -5,12 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "app/commands.hpp"
+#include "app/frf_options.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/compare.hpp"
@@ -23,22 +22,13 @@ namespace taxi::app {
 namespace {
 
 struct CompareOptions {
-  std::string case_arg, output, method = "auto";
-  std::vector<std::string> drive, channels;
-  std::vector<double> phase;
-  double amplitude_m = 0.01;
-  double fmin = 0.5, fmax = 20.0, df = 0.05, fmax_modes = 0.0;
+  std::string case_arg, output;
+  FrfOptions frf;  // also --channels of the time mode
+  double fmax_modes = 0.0;
   // Time mode (a taxi run over a profile SPEC, as for taxi run).
   std::string profile;
   double speed_mps = 10.0, start_m = 0.0, duration_s = 0.0, rate_hz = 500.0, footprint_m = 0.0;
 };
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void print_peaks(const std::vector<solvers::PeakRow>& peaks, const char* title, const std::string& locked_method,
                  const std::string& unlocked_method) {
@@ -93,7 +83,7 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const std::vector<double> contact(static_cast<size_t>(m), o.footprint_m);
   solvers::TimeSettings s;
   s.output_rate_hz = o.rate_hz;
-  s.channels = o.channels.empty() ? aircraft.source().output_channels : o.channels;
+  s.channels = o.frf.channels.empty() ? aircraft.source().output_channels : o.frf.channels;
   s.t_end_s = o.duration_s;
   if (!(s.t_end_s > 0.0)) {
     if (std::isnan(spec.end_m))
@@ -114,12 +104,7 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::string out = o.output;
   if (out.empty()) out = aircraft.source().name + "_compare_time.h5";
-  solvers::RunMetadata meta;
-  meta.taxi_version = TAXI_VERSION;
-  meta.command_line = command_line;
-  meta.case_path = path;
-  meta.case_name = aircraft.source().name;
-  meta.case_text = read_text(path);
+  solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
   char speed[64];
   std::snprintf(speed, sizeof speed, "%.17g", o.speed_mps);
   meta.settings = {{"speed_mps", speed}, {"profile", spec.text}};
@@ -135,18 +120,8 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   if (!o.profile.empty()) return run_compare_time(o, command_line);
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
-  solvers::FrfSettings s;
-  s.driven_gears = o.drive;
-  if (s.driven_gears.empty())
-    for (const auto& g : aircraft.gears()) s.driven_gears.push_back(g.point);
-  s.phase_deg = o.phase.empty() ? std::vector<double>(s.driven_gears.size(), 0.0) : o.phase;
-  if (!(o.amplitude_m > 0.0)) throw std::invalid_argument("--amplitude must be a positive length in m");
-  s.amplitude_m = o.amplitude_m;
-  s.freq_hz = solvers::frequency_grid(o.fmin, o.fmax, o.df);
-  s.channels = o.channels;
-  if (s.channels.empty()) s.channels = aircraft.source().output_channels;
-  s.method = o.method;
-  (void)solvers::drive_vector(aircraft, s);  // reject bad gears/phases before any work
+  // compare_frf sets the configuration of each run; unlocked is FrfSettings' default.
+  const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::Configuration::unlocked);
 
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::FrfComparison c = solvers::compare_frf(aircraft, s, o.fmax_modes);
@@ -154,14 +129,8 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
 
   std::string out = o.output;
   if (out.empty()) out = aircraft.source().name + "_compare.h5";
-  solvers::RunMetadata meta;
-  meta.taxi_version = TAXI_VERSION;
-  meta.command_line = command_line;
-  meta.case_path = path;
-  meta.case_name = aircraft.source().name;
-  meta.case_text = read_text(path);
-  meta.settings = {{"frequency_grid", std::to_string(o.fmin) + ":" + std::to_string(o.df) + ":" +
-                                          std::to_string(o.fmax) + " Hz"},
+  solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
+  meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
                    {"mode_matching", "MAC of the airframe (GVT modal) part; unlocked modes with more than half "
                                      "their kinetic energy in the unsprung masses are gear modes"}};
   solvers::write_frf_comparison(out, c, meta);
@@ -169,7 +138,7 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
               c.unlocked.settings.method);
   print_modes(c.modes);
   std::fprintf(stderr, "taxi compare: %zu channels x %zu frequencies, locked and unlocked (%.3f s) -> %s\n",
-               s.channels.size(), s.freq_hz.size(), seconds, out.c_str());
+               c.locked.settings.channels.size(), s.freq_hz.size(), seconds, out.c_str());
   return 0;
 }
 
@@ -180,18 +149,8 @@ void add_compare_command(CLI::App& app, Action& action, const std::string& comma
   auto* cmd = app.add_subcommand("compare", "Shaker FRF with the struts locked and unlocked: both, their difference, "
                                             "peaks and modes");
   cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
-  cmd->add_option("--drive", o->drive, "Driven gears, comma-separated (default: every gear)")->delimiter(',');
-  cmd->add_option("--phase", o->phase, "Shaker phases in degrees, one per driven gear (default: 0)")->delimiter(',');
-  cmd->add_option("--amplitude", o->amplitude_m, "Shaker displacement amplitude [m]")->capture_default_str();
-  cmd->add_option("--fmin", o->fmin, "Lowest frequency [Hz]")->capture_default_str();
-  cmd->add_option("--fmax", o->fmax, "Highest frequency [Hz]")->capture_default_str();
-  cmd->add_option("--df", o->df, "Frequency step [Hz]")->capture_default_str();
-  cmd->add_option("--channels", o->channels, "Channels <point>.<quantity>, comma-separated (default: the case's "
-                                             "[outputs])")
-      ->delimiter(',');
-  cmd->add_option("--method", o->method, "FRF method, as for taxi frf")
-      ->check(CLI::IsMember({"auto", "pole-residue", "direct", "harmonic-balance"}))
-      ->capture_default_str();
+  add_frf_options(*cmd, o->frf, {"auto", "pole-residue", "direct", "harmonic-balance"},
+                  "FRF method, as for taxi frf");
   cmd->add_option("--modes-fmax", o->fmax_modes, "Highest mode frequency compared [Hz] (default: 1.25 fmax)");
   cmd->add_option("--profile", o->profile,
                   "Time mode: a taxi run over this runway profile SPEC (as for taxi run) instead of the FRF");

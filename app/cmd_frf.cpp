@@ -1,12 +1,11 @@
 // taxi frf: shaker frequency response (AGILE-like base excitation under the tyres).
 #include <chrono>
-#include <fstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "app/commands.hpp"
+#include "app/frf_options.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
@@ -19,42 +18,19 @@
 namespace taxi::app {
 namespace {
 
-struct FrfOptions {
+struct FrfCommandOptions {
   std::string case_arg;
   std::string config = "unlocked";
-  std::vector<std::string> drive, channels;
-  std::vector<double> phase;
-  double amplitude_m = 0.01;
-  double fmin = 0.5, fmax = 20.0, df = 0.05;
+  FrfOptions frf;
   std::string output;
   bool as_measured = false;
-  std::string method = "auto";
   solvers::SteppedSineOptions stepped;  // --method stepped-sine only
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int run_frf(const FrfOptions& o, const std::string& command_line) {
+int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
-  solvers::FrfSettings s;
-  s.configuration = solvers::configuration_from_string(o.config);
-  s.driven_gears = o.drive;
-  if (s.driven_gears.empty())
-    for (const auto& g : aircraft.gears()) s.driven_gears.push_back(g.point);
-  s.phase_deg = o.phase.empty() ? std::vector<double>(s.driven_gears.size(), 0.0) : o.phase;
-  if (!(o.amplitude_m > 0.0)) throw std::invalid_argument("--amplitude must be a positive length in m");
-  s.amplitude_m = o.amplitude_m;
-  s.freq_hz = solvers::frequency_grid(o.fmin, o.fmax, o.df);
-  s.channels = o.channels;
-  if (s.channels.empty()) s.channels = aircraft.source().output_channels;
-  s.method = o.method;
-  (void)solvers::drive_vector(aircraft, s);  // reject bad gears/phases before any work
+  const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::configuration_from_string(o.config));
 
   const std::string method = solvers::resolve_method(aircraft, s);
   if (method != "harmonic-balance" && method != "stepped-sine" &&
@@ -83,14 +59,8 @@ int run_frf(const FrfOptions& o, const std::string& command_line) {
         r, "sim_" + o.config, "simulated " + o.config + " FRF, " + r.settings.method));
     solvers::write_measured(out, mf);
   } else {
-    solvers::RunMetadata meta;
-    meta.taxi_version = TAXI_VERSION;
-    meta.command_line = command_line;
-    meta.case_path = path;
-    meta.case_name = aircraft.source().name;
-    meta.case_text = read_text(path);
-    meta.settings = {{"frequency_grid", std::to_string(o.fmin) + ":" + std::to_string(o.df) + ":" +
-                                            std::to_string(o.fmax) + " Hz"},
+    solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
+    meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
                      {"gear_model", r.settings.method == "harmonic-balance"
                                         ? "describing functions at the shaker amplitude (first "
                                           "harmonic, mean held at the static state)"
@@ -127,34 +97,17 @@ int run_frf(const FrfOptions& o, const std::string& command_line) {
 }  // namespace
 
 void add_frf_command(CLI::App& app, Action& action, const std::string& command_line) {
-  auto o = std::make_shared<FrfOptions>();
+  auto o = std::make_shared<FrfCommandOptions>();
   auto* cmd = app.add_subcommand("frf", "Frequency response to shakers under the tyres (AGILE-like)");
   cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
   cmd->add_option("--config", o->config, "Gear configuration")
       ->check(CLI::IsMember({"locked", "unlocked", "gvt"}))
       ->capture_default_str();
-  cmd->add_option("--drive", o->drive, "Driven gears, comma-separated (default: every gear)")
-      ->delimiter(',');
-  cmd->add_option("--phase", o->phase, "Shaker phases in degrees, one per driven gear (default: 0)")
-      ->delimiter(',');
-  cmd->add_option("--amplitude", o->amplitude_m,
-                  "Shaker displacement amplitude [m]; nonlinear gears respond differently at each "
-                  "amplitude (harmonic balance)")
-      ->capture_default_str();
-  cmd->add_option("--fmin", o->fmin, "Lowest frequency [Hz]")->capture_default_str();
-  cmd->add_option("--fmax", o->fmax, "Highest frequency [Hz]")->capture_default_str();
-  cmd->add_option("--df", o->df, "Frequency step [Hz]")->capture_default_str();
-  cmd->add_option("--channels", o->channels,
-                  "Channels <point>.<quantity>, comma-separated (default: the case's [outputs], "
-                  "else acc_z at every point and every gear channel)")
-      ->delimiter(',');
-  cmd->add_option("--method", o->method,
+  add_frf_options(*cmd, o->frf, {"auto", "pole-residue", "direct", "harmonic-balance", "stepped-sine"},
                   "auto: harmonic balance for nonlinear gears, else pole-residue; pole-residue or "
                   "direct: gear linearized about the static state; harmonic-balance: describing "
                   "functions at --amplitude; stepped-sine: the nonlinear gears in time at every "
-                  "frequency until steady, first harmonic (slow: seconds per frequency)")
-      ->check(CLI::IsMember({"auto", "pole-residue", "direct", "harmonic-balance", "stepped-sine"}))
-      ->capture_default_str();
+                  "frequency until steady, first harmonic (slow: seconds per frequency)");
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
                   "less than this (relative)")
