@@ -15,11 +15,18 @@ markers. Exit status 2 for a missing file, an unknown format or a bad option.
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
 """
 import argparse
+import functools
 import math
 import os
 import sys
 
+import taxi_plot_common as common
+from taxi_plot_common import as_text, attr_number, attr_text, np, plt, pretty_unit
+from matplotlib.lines import Line2D
+
 PROG = "taxi_plot.py"
+fail = functools.partial(common.fail, prog=PROG)
+h5py = common.import_h5py()
 
 # Unit of each channel quantity of taxi-measured (spec/measured-data.md), as an FRF per metre of
 # shaker displacement.
@@ -33,48 +40,7 @@ QUANTITY_FRF_UNIT = {
 }
 
 
-def fail(message):
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-try:
-    import numpy as np
-    import h5py
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-except ImportError as exc:  # pragma: no cover - depends on the installation
-    fail(f"{exc}; install numpy, h5py and matplotlib (Debian: python3-h5py python3-matplotlib)")
-
-
 # ---- reading ---------------------------------------------------------------------------------
-
-def as_text(value):
-    """An HDF5 string attribute as str (variable-length UTF-8 or fixed-length ASCII)."""
-    if isinstance(value, np.ndarray):
-        if value.size != 1:
-            raise ValueError("expected a single string")
-        value = value.reshape(-1)[0]
-    if isinstance(value, (bytes, np.bytes_)):
-        return bytes(value).decode("utf-8", "replace")
-    return str(value)
-
-
-def attr_text(obj, name, default=None):
-    if name not in obj.attrs:
-        return default
-    return as_text(obj.attrs[name])
-
-
-def attr_number(obj, name, default=None):
-    if name not in obj.attrs:
-        return default
-    value = np.asarray(obj.attrs[name]).reshape(-1)
-    return float(value[0]) if value.size == 1 else default
-
 
 def as_complex(dataset, path, n):
     data = np.asarray(dataset[()], dtype=float)
@@ -172,24 +138,6 @@ def read_measured_tests(h5, path):
 
 # ---- drawing ---------------------------------------------------------------------------------
 
-def pretty_unit(unit):
-    """'m/s^2/m' -> '(m/s²)/m' for axis labels."""
-    if not unit:
-        return ""
-    unit = unit.replace("^2", "²").replace("^-1", "⁻¹")
-    head, sep, tail = unit.rpartition("/")
-    if sep and "/" in head:
-        unit = f"({head})/{tail}"
-    return unit
-
-
-def wrapped_phase_deg(h):
-    """Phase in (-180, 180] with NaN breaks at the wraps, so no vertical lines are drawn."""
-    phase = np.angle(h, deg=True)
-    jumps = np.flatnonzero(np.abs(np.diff(phase)) > 180.0)
-    return np.insert(phase, jumps + 1, np.nan), jumps
-
-
 def draw_channel(ax_mag, ax_phase, name, series_list, colors, logx):
     unit = ""
     n_measured = sum(1 for s in series_list if s.measured)
@@ -200,10 +148,7 @@ def draw_channel(ax_mag, ax_phase, name, series_list, colors, logx):
         h = series.channels[name]
         unit = unit or series.units.get(name, "")
         color = colors[id(series)]
-        mag = np.abs(h)
-        mag = np.where((mag > 0) & np.isfinite(mag), mag, np.nan)
-        phase, jumps = wrapped_phase_deg(h)
-        freq_p = np.insert(series.freq, jumps + 1, np.nan)
+        mag = common.positive_or_nan(np.abs(h))
         if series.measured:
             # About 25 markers per curve, staggered between tests so they do not hide each other.
             i_measured += 1
@@ -213,27 +158,16 @@ def draw_channel(ax_mag, ax_phase, name, series_list, colors, logx):
             ax_mag.plot(series.freq, mag, color=color, linestyle="--", linewidth=1.2,
                         markevery=(first, every), zorder=2, **marks)
             # The phase line has NaN breaks inserted: put its markers on the original samples.
-            ax_phase.plot(freq_p, phase, color=color, linestyle="--", linewidth=1.2, zorder=2)
+            common.plot_phase(ax_phase, series.freq, h, color=color, linestyle="--", linewidth=1.2, zorder=2)
             ax_phase.plot(series.freq[first::every], np.angle(h, deg=True)[first::every],
                           linestyle="none", color=color, zorder=2, **marks)
         else:
             ax_mag.plot(series.freq, mag, color=color, linewidth=1.7, zorder=3)
-            ax_phase.plot(freq_p, phase, color=color, linewidth=1.7, zorder=3)
+            common.plot_phase(ax_phase, series.freq, h, color=color, linewidth=1.7, zorder=3)
 
-    ax_mag.set_yscale("log")
+    common.style_bode(ax_mag, ax_phase, name, unit)
     if logx:
         ax_mag.set_xscale("log")
-    ax_mag.set_title(name, loc="left", fontsize=10, fontweight="bold")
-    ax_mag.set_ylabel(f"|H|  [{pretty_unit(unit)}]" if unit else "|H|", fontsize=9)
-    ax_mag.grid(True, which="major", color="0.82", linewidth=0.7)
-    ax_mag.grid(True, which="minor", color="0.92", linewidth=0.5)
-    ax_mag.tick_params(labelbottom=False, labelsize=8)
-    ax_phase.set_ylim(-195, 195)
-    ax_phase.set_yticks([-180, -90, 0, 90, 180])
-    ax_phase.set_ylabel("phase [°]", fontsize=9)
-    ax_phase.set_xlabel("frequency [Hz]", fontsize=9)
-    ax_phase.grid(True, color="0.85", linewidth=0.7)
-    ax_phase.tick_params(labelsize=8)
 
 
 def grid_shape(n):
@@ -255,10 +189,7 @@ def make_figure(channels, series_list, title, subtitle, logx):
     fmin = min(float(np.nanmin(s.freq)) for s in series_list if s.freq.size)
     fmax = max(float(np.nanmax(s.freq)) for s in series_list if s.freq.size)
     for i, name in enumerate(channels):
-        cell = outer[i // ncols, i % ncols].subgridspec(2, 1, height_ratios=[2.3, 1.0],
-                                                         hspace=0.07)
-        ax_mag = fig.add_subplot(cell[0])
-        ax_phase = fig.add_subplot(cell[1], sharex=ax_mag)
+        ax_mag, ax_phase = common.bode_axes(fig, outer[i // ncols, i % ncols])
         draw_channel(ax_mag, ax_phase, name, series_list, colors, logx)
         if fmax > fmin:
             ax_mag.set_xlim(fmin, fmax)

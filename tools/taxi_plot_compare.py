@@ -11,35 +11,17 @@ for a missing file, another format or kind, or an unknown channel.
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
 """
 import argparse
+import functools
 import math
 import os
 import sys
 
+import taxi_plot_common as common
+from taxi_plot_common import as_text, attr_text, np, plt
+
 PROG = "taxi_plot_compare.py"
-
-
-def fail(message):
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-try:
-    import numpy as np
-    import h5py
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover - depends on the installation
-    fail(f"{exc}; install numpy, h5py and matplotlib (Debian: python3-h5py python3-matplotlib)")
-
-
-def text(value):
-    if isinstance(value, np.ndarray):
-        value = value.reshape(-1)[0]
-    if isinstance(value, (bytes, np.bytes_)):
-        return bytes(value).decode("utf-8", "replace")
-    return str(value)
+fail = functools.partial(common.fail, prog=PROG)
+h5py = common.import_h5py()
 
 
 def read(path):
@@ -50,17 +32,17 @@ def read(path):
     except OSError as exc:
         fail(f"{path}: not an HDF5 file ({exc})")
     with h5:
-        if text(h5.attrs.get("format", "")) != "taxi-result":
+        if attr_text(h5, "format", "") != "taxi-result":
             fail(f"{path}: not a taxi-result file")
-        if text(h5.attrs.get("kind", "")) != "compare":
-            fail(f"{path}: kind '{text(h5.attrs.get('kind', ''))}' is not 'compare'")
-        domain = text(h5.attrs.get("domain", ""))
+        if attr_text(h5, "kind", "") != "compare":
+            fail(f"{path}: kind '{attr_text(h5, 'kind', '')}' is not 'compare'")
+        domain = attr_text(h5, "domain", "")
         if domain not in ("frf", "time"):
             fail(f"{path}: domain '{domain}' is neither 'frf' nor 'time'")
         axis = h5["freq_hz" if domain == "frf" else "t_s"][()]
-        data = {"case": text(h5.attrs.get("case_name", "")), "domain": domain, "freq": axis, "channels": []}
+        data = {"case": attr_text(h5, "case_name", ""), "domain": domain, "freq": axis, "channels": []}
         for name, dset in h5["unlocked/channels"].items():
-            entry = {"name": name, "unit": text(dset.attrs.get("unit", ""))}
+            entry = {"name": name, "unit": attr_text(dset, "unit", "")}
             for group in ("locked", "unlocked", "difference"):
                 raw = np.asarray(h5[f"{group}/channels/{name}"][()], dtype=float)
                 expected = (axis.size, 2) if domain == "frf" else (axis.size,)
@@ -73,7 +55,7 @@ def read(path):
             data["channels"].append(entry)
         data["pairs"] = []
         for _, row in h5["modes/pairs"].items():
-            data["pairs"].append(text(row.attrs["classification"]))
+            data["pairs"].append(as_text(row.attrs["classification"]))
     return data
 
 
@@ -123,28 +105,17 @@ def main(argv):
             if i == 0:
                 ax.legend(fontsize=7, loc="best")
             continue
-        cell = panels[i // cols, i % cols].subgridspec(2, 1, height_ratios=[2, 1], hspace=0.05)
-        ax_m = fig.add_subplot(cell[0])
-        ax_p = fig.add_subplot(cell[1], sharex=ax_m)
+        ax_m, ax_p = common.bode_axes(fig, panels[i // cols, i % cols], height_ratios=(2, 1), hspace=0.05)
         for key, style, label in (("locked", "--", "locked"), ("unlocked", "-", "unlocked"),
                                   ("difference", ":", "unlocked - locked")):
             mag = np.abs(ch[key])
             if np.any(mag > 0):
-                ax_m.semilogy(f, np.where(mag > 0, mag, np.nan), style, lw=1.2, label=label)
+                ax_m.plot(f, common.positive_or_nan(mag), style, lw=1.2, label=label)
             else:
                 ax_m.plot([], [], style, label=f"{label} (zero)")
             if key != "difference":
-                ax_p.plot(f, np.degrees(np.angle(ch[key])), style, lw=1.0)
-        ax_m.set_title(ch["name"], fontsize=10)
-        ax_m.set_ylabel(f"|H| [{ch['unit']}]", fontsize=8)
-        ax_m.grid(True, which="both", alpha=0.3)
-        ax_m.tick_params(labelbottom=False, labelsize=8)
-        ax_p.set_ylabel("phase [deg]", fontsize=8)
-        ax_p.set_ylim(-185, 185)
-        ax_p.set_yticks([-180, -90, 0, 90, 180])
-        ax_p.set_xlabel("frequency [Hz]", fontsize=8)
-        ax_p.grid(True, alpha=0.3)
-        ax_p.tick_params(labelsize=8)
+                common.plot_phase(ax_p, f, ch[key], style, lw=1.0)
+        common.style_bode(ax_m, ax_p, ch["name"], ch["unit"], fontsize=8)
         if i == 0:
             ax_m.legend(fontsize=7, loc="best")
     ax_t = fig.add_subplot(outer[1])

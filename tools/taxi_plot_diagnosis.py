@@ -18,38 +18,18 @@ Prints the path of every PNG written. Exit status 2 for a missing file or a bad 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
 """
 import argparse
+import functools
 import json
 import math
 import os
-import sys
+
+import taxi_plot_common as common
+from taxi_plot_common import as_text, np, plt
 
 PROG = "taxi_plot_diagnosis.py"
 COLS = 4  # channels per row of panels
-
-
-def fail(message):
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-try:
-    import numpy as np
-    import h5py
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover - depends on the installation
-    fail(f"{exc}; install numpy, h5py and matplotlib")
-
-
-def as_text(value):
-    """An HDF5 string attribute as str (variable-length UTF-8 or fixed-length ASCII)."""
-    if isinstance(value, np.ndarray):
-        value = value.reshape(-1)[0]
-    if isinstance(value, (bytes, np.bytes_)):
-        return bytes(value).decode("utf-8", "replace")
-    return str(value)
+fail = functools.partial(common.fail, prog=PROG)
+h5py = common.import_h5py()
 
 
 def read_tests(path):
@@ -101,32 +81,31 @@ def plot_frf(tid, meas, sim, ext, disc, path):
         s = sim["channels"].get(name)
         d = disc.get(name, {})
         mag, ph, res = panel(c, 0), panel(c, 1), panel(c, 2)
-        mag.semilogy(f, np.abs(h), ".", ms=3, color="k", label="measured")
-        ph.plot(f, np.degrees(np.angle(h)), ".", ms=3, color="k")
+        mag.plot(f, common.positive_or_nan(np.abs(h)), ".", ms=3, color="k", label="measured")
+        ph.plot(f, np.angle(h, deg=True), ".", ms=3, color="k")
         if s is not None:
-            mag.semilogy(f, np.abs(s), "-", color="tab:blue", label="simulated")
-            ph.plot(f, np.degrees(np.angle(s)), "-", color="tab:blue")
+            mag.plot(f, common.positive_or_nan(np.abs(s)), "-", color="tab:blue", label="simulated")
+            common.plot_phase(ph, f, s, "-", color="tab:blue")
             with np.errstate(divide="ignore", invalid="ignore"):
                 e = np.abs(np.log(s / h))
             res.semilogy(f, np.where(np.isfinite(e) & (e > 0), e, np.nan), "-", color="tab:red", lw=0.8,
                          label="|ln(sim/meas)|")
         if ext is not None and name in ext["channels"]:
             x = ext["channels"][name]
-            mag.semilogy(f, np.abs(x), "--", color="tab:green", label="extended")
-            ph.plot(f, np.degrees(np.angle(x)), "--", color="tab:green")
+            mag.plot(f, common.positive_or_nan(np.abs(x)), "--", color="tab:green", label="extended")
+            common.plot_phase(ph, f, x, "--", color="tab:green")
             with np.errstate(divide="ignore", invalid="ignore"):
                 e = np.abs(np.log(x / h))
             res.semilogy(f, np.where(np.isfinite(e) & (e > 0), e, np.nan), "--", color="tab:green", lw=0.8)
         floor = d.get("noise_floor")
         if floor:
             res.axhline(floor, ls=":", color="gray", label="noise floor")
+        err = d.get("error")
+        common.style_bode(mag, ph, f"{name}" + (f"  E = {err:.3g}" if err is not None else ""), "",
+                          fontsize=8, phase_xlabel=False)
+        res.grid(True, which="both", alpha=0.3)
         for ax in (mag, ph, res):
             shade(ax, d.get("band_hz"))
-            ax.grid(True, which="both", alpha=0.3)
-        err = d.get("error")
-        mag.set_title(f"{name}" + (f"  E = {err:.3g}" if err is not None else ""), fontsize=8)
-        ph.set_ylim(-185, 185)
-        ph.set_ylabel("phase (deg)", fontsize=7)
         res.set_xlabel("frequency (Hz)", fontsize=7)
         if c == 0:
             mag.legend(fontsize=6)

@@ -13,25 +13,15 @@ missing file, an unknown format or a bad option.
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
 import argparse
+import functools
 import json
 import sys
 
+import taxi_plot_common as common
+from taxi_plot_common import np, plt
+
 PROG = "taxi_plot_modes.py"
-
-
-def fail(message):
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-try:
-    import numpy as np
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover
-    fail(f"{exc}; install numpy and matplotlib (Debian: python3-numpy python3-matplotlib)")
+fail = functools.partial(common.fail, prog=PROG)
 
 MARKERS = {"o": ("o", "#bbbbbb"), "f": ("x", "#6a9fd4"), "d": ("D", "#4caf50"), "v": ("^", "#ff9800"),
            "s": ("s", "#d62728")}
@@ -94,8 +84,8 @@ def main():
         axm.set_title(f"{c['output']} / {c['input']}", fontsize=9)
         axm.legend(fontsize=7, loc="upper right")
         axp = fig.add_subplot(gs[1 + k, 1])
-        axp.plot(f, np.degrees(np.angle(hm)), "--", color="#1f77b4", lw=0.6)
-        axp.plot(f, np.degrees(np.angle(hs)), "-", color="k", lw=0.6)
+        common.plot_phase(axp, f, hm, "--", color="#1f77b4", lw=0.6)
+        common.plot_phase(axp, f, hs, "-", color="k", lw=0.6)
         axp.set_ylim(-180, 180)
         axp.set_ylabel("phase [deg]")
         if k == n - 1:
