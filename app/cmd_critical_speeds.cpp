@@ -9,13 +9,16 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/gvt_json.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/atomic_file.hpp"
 #include "solvers/critical_speeds.hpp"
+#include "solvers/json_writer.hpp"
 
 namespace taxi::app {
+
+using solvers::Json;  // solvers/json_writer.hpp
+
 namespace {
 
 struct CriticalOptions {

@@ -10,15 +10,18 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/gvt_json.hpp"
 #include "modal/gvt_uff.hpp"
 #include "modal/lsfd.hpp"
 #include "modal/mac.hpp"
 #include "modal/polymax.hpp"
 #include "modal/uff.hpp"
+#include "solvers/json_writer.hpp"
 #include "solvers/measured_data.hpp"
 
 namespace taxi::app {
+
+using solvers::Json;  // solvers/json_writer.hpp
+
 namespace {
 
 namespace fs = std::filesystem;

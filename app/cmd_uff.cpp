@@ -4,10 +4,13 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/gvt_json.hpp"
 #include "modal/uff.hpp"
+#include "solvers/json_writer.hpp"
 
 namespace taxi::app {
+
+using solvers::Json;  // solvers/json_writer.hpp
+
 namespace {
 
 namespace uff = modal::uff;

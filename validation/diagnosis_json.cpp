@@ -4,15 +4,15 @@
 #include <limits>
 #include <stdexcept>
 
-// The project's hand JSON writer (header-only; lives with the app commands that first needed it).
-#include "app/gvt_json.hpp"
+// The project's hand JSON writer (header-only, in solvers so that validation includes it from below).
+#include "solvers/json_writer.hpp"
 #include "solvers/atomic_file.hpp"
 
 namespace taxi::validation {
 
 namespace {
 
-void range_or_null(app::Json& j, const std::string& key, const std::optional<std::pair<double, double>>& r) {
+void range_or_null(solvers::Json& j, const std::string& key, const std::optional<std::pair<double, double>>& r) {
   j.key(key);
   if (r) {
     j.numbers({r->first, r->second});
@@ -21,7 +21,7 @@ void range_or_null(app::Json& j, const std::string& key, const std::optional<std
   }
 }
 
-void labels(app::Json& j, const std::string& key, const std::vector<TestPart>& parts) {
+void labels(solvers::Json& j, const std::string& key, const std::vector<TestPart>& parts) {
   j.key(key).begin_array();
   for (const auto& p : parts) j.value(p.label);
   j.end_array();
@@ -30,7 +30,7 @@ void labels(app::Json& j, const std::string& key, const std::vector<TestPart>& p
 }  // namespace
 
 std::string diagnosis_json(const Diagnosis& d) {
-  app::Json j;
+  solvers::Json j;
   j.set_precision(10);
   j.begin_object();
   j.field("format", "taxi-diagnosis");

@@ -1,11 +1,13 @@
 #pragma once
-// A minimal streaming JSON writer for the GVT commands (uff --json, fit-modes' plot file).
+// A minimal streaming JSON writer: diagnosis.json (validation), uff --json, fit-modes' plot file
+// and critical-speeds --json (app). Header-only; in solvers, the lowest layer that uses it, so
+// validation and the app both include it from below.
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-namespace taxi::app {
+namespace taxi::solvers {
 
 class Json {
  public:
@@ -79,4 +81,4 @@ class Json {
   int precision_ = 17;
 };
 
-}  // namespace taxi::app
+}  // namespace taxi::solvers
