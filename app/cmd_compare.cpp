@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "app/frf_options.hpp"
+#include "app/run_metadata.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/compare.hpp"

@@ -5,13 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/run_metadata.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/ground_input.hpp"
@@ -50,13 +49,6 @@ struct RunOptions {
   bool plot = false, quiet = false;
   bool profile_given = false;
 };
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string number(double v) {
   char buf[40];
@@ -217,12 +209,7 @@ int run(const RunOptions& o, const std::string& command_line) {
     }
   }
 
-  solvers::RunMetadata meta;
-  meta.taxi_version = TAXI_VERSION;
-  meta.command_line = command_line;
-  meta.case_path = path;
-  meta.case_name = c.name;
-  meta.case_text = read_text(path);
+  solvers::RunMetadata meta = run_metadata(path, c.name, command_line);
   meta.settings = {{"gear_model", "nonlinear gear laws in time (not linearized), CVODE BDF from the static state"},
                    {"wall_time_s", number(seconds)}};
   solvers::write_time_result(o.output, r, s, input, meta);

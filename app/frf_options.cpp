@@ -1,7 +1,5 @@
 #include "app/frf_options.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "solvers/frf.hpp"
@@ -47,20 +45,6 @@ solvers::FrfSettings frf_settings(const FrfOptions& o, const solvers::Aircraft& 
 
 std::string frequency_grid_setting(const FrfOptions& o) {
   return std::to_string(o.fmin_hz) + ":" + std::to_string(o.df_hz) + ":" + std::to_string(o.fmax_hz) + " Hz";
-}
-
-solvers::RunMetadata run_metadata(const std::string& case_path, const std::string& case_name,
-                                  const std::string& command_line) {
-  solvers::RunMetadata meta;
-  meta.taxi_version = TAXI_VERSION;
-  meta.command_line = command_line;
-  meta.case_path = case_path;
-  meta.case_name = case_name;
-  std::ifstream in(case_path);
-  std::stringstream text;
-  text << in.rdbuf();
-  meta.case_text = text.str();
-  return meta;
 }
 
 }  // namespace taxi::app

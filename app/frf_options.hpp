@@ -37,9 +37,4 @@ solvers::FrfSettings frf_settings(const FrfOptions& o, const solvers::Aircraft& 
 // The frequency_grid setting recorded in the result files: "fmin:df:fmax Hz".
 std::string frequency_grid_setting(const FrfOptions& o);
 
-// What a result file records of its run: taxi version, command line, case path, name and text
-// (settings left empty for the command to fill).
-solvers::RunMetadata run_metadata(const std::string& case_path, const std::string& case_name,
-                                  const std::string& command_line);
-
 }  // namespace taxi::app
