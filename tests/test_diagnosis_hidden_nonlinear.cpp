@@ -1,0 +1,190 @@
+// Tests that hide an effect from `taxi diagnose` on the NONLINEAR baseline (issue 6: "the YF-16
+// with a linear gear, and the YF-16 with the full nonlinear gear"; the linear one is
+// test_diagnosis_hidden.cpp). cases/yf16 already has gas springs, orifices, strut friction, stops
+// and polynomial tyres with lift-off, so the causes planted are the ones it lacks or whose
+// candidate refits what it has (diagnosis_generator_nonlinear.hpp says which and why not the
+// others). The generator (test code) plants the cause drawn by this file's seeded choice, at a
+// drawn magnitude, simulates the file with noise, and only the file and the baseline go to
+// `taxi diagnose`. Same assertions as on the linear baseline: the named cause is the planted one,
+// the held-out gain is at least 3, and the extended case replays every test within 1.5x the
+// true (planted) case's error. Plus the null tests (yf16 + noise: `none`, FRFs and taxi runs).
+// missing_mode is drawn but skipped while solvers/static_equilibrium fails on its planted truth
+// (is_known_static_failure below).
+//
+// Each draw is its own gtest case, so CTest runs them in parallel.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <string>
+
+#include "diagnosis_generator_nonlinear.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace gen = taxi::diagnosis_testing;
+
+fs::path shipped(const std::string& name) { return fs::path(TAXI_CASES_DIR) / name / "case.toml"; }
+fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagnosis_hidden_nonlinear", name); }
+
+const std::string kBaseline = "yf16";
+
+// The bound on the extended case's error per test, as on the linear baseline: 1.5x the error of
+// the TRUE model (the planted case) on the same noisy data, i.e. the noise itself (σ = 2 %); the
+// fitted extension is the true law family with parameters fitted on thinned data, so some excess
+// over the noise is expected and 50 % is allowed.
+constexpr double kWithinNoise = 1.5;
+
+void expect_within_noise(const gen::DiagnosisOutput& d, const gen::Generated& g, const std::string& context) {
+  const auto ext = gen::replay_case(d.extended_case, g.measured);
+  const auto truth = gen::replay_case(g.planted_case, g.measured);
+  ASSERT_EQ(ext.size(), truth.size());
+  for (std::size_t t = 0; t < ext.size(); ++t)
+    EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
+        << "extended case on " << ext[t].test << ": error " << ext[t].error << ", true model " << truth[t].error
+        << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
+}
+
+// Known defect OUTSIDE the code under test (solvers/static_equilibrium.cpp, found by this file's
+// missing_mode draw, 2026-12-12): on cases/yf16 with an [[extra_mode]] whose shape at the gear
+// points is not tiny (0.03 m per unit coordinate at every gear fails, 0.01 converges in 2
+// iterations), the static equilibrium's KINSOL line search stops (flag -5/-8, residual 6-35 kN)
+// or ends outside the gear's range (tyre deflection -37 m), so the planted truth cannot be
+// simulated (`taxi info planted_case.toml` fails the same way). Cause, by elimination on the
+// 0.03 m case: without strut friction or stops it still fails; with the same polynomial tyres made
+// bilateral (tension = true) it converges in 5 iterations to a state with every tyre loaded (d ≈
+// 2 cm): the Newton iterates pass through lift-off of a one-sided tyre, where its tangent is zero,
+// and do not come back (the starting point's comment in static_equilibrium.cpp names this risk).
+// yf16_linear (bilateral tyres) with the same mode solves. The generator plants 0.05-0.2 m at the
+// gears. Until the solver is mended, generate() throwing that error skips the draw, naming it;
+// any other error fails.
+bool is_known_static_failure(const std::string& cause, const std::exception& e) {
+  return cause == "missing_mode" && std::string(e.what()).find("static equilibrium") != std::string::npos;
+}
+const char* kKnownStaticFailure =
+    "solvers/static_equilibrium does not converge on yf16 + an extra mode with gear participation "
+    "(KINSOL line search; see the comment above is_known_static_failure): ";
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---- hidden-effect draws on the nonlinear baseline -------------------------------------------
+// Seed of the series (its own, not the linear one's); draw k plants draw_cause(seed, k) from the
+// nonlinear causes: the shuffle-then-cycle draw covers each of the n causes once per n draws.
+constexpr std::uint64_t kSeed = 20261213;
+constexpr int kDraws = 4;
+
+class HiddenEffectNonlinear : public ::testing::TestWithParam<int> {};
+
+TEST(HiddenEffectNonlinearDraws, EveryNonlinearCauseIsDrawn) {
+  std::map<std::string, int> n;
+  for (int k = 0; k < kDraws; ++k) ++n[gen::draw_cause(kSeed, k, gen::nonlinear_causes())];
+  for (const auto& c : gen::nonlinear_causes()) EXPECT_GE(n[c], 1) << c;
+}
+
+TEST_P(HiddenEffectNonlinear, DiagnosisNamesThePlantedCause) {
+  const int k = GetParam();
+  const std::string cause = gen::draw_cause(kSeed, k, gen::nonlinear_causes());
+  const fs::path dir = scratch(std::to_string(k));
+  const auto t0 = std::chrono::steady_clock::now();
+  gen::Generated g;
+  try {
+    g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, k), dir);
+  } catch (const std::exception& e) {
+    if (!is_known_static_failure(cause, e)) throw;
+    GTEST_SKIP() << kKnownStaticFailure << e.what();
+  }
+  const double t_gen = seconds_since(t0);
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  const double t_diag = seconds_since(t0) - t_gen;
+  const std::string context = g.planted.describe() + "\n" + gen::candidates_text(d);
+  // Wall times always printed (bench/RESULTS.md quotes them); TAXI_TEST_VERBOSE=1 prints what was
+  // planted and found also when the draw passes.
+  std::printf("[ timing ] draw %d %s: generate %.1f s, diagnose %.1f s\n", k, cause.c_str(), t_gen, t_diag);
+  if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", context.c_str());
+  EXPECT_EQ(d.cause, cause) << context;
+  EXPECT_GE(d.ratio, 3.0) << context;
+  if (d.cause == cause) expect_within_noise(d, g, context);
+  if (!HasFailure()) fs::remove_all(dir);  // kept for a look when something failed
+}
+
+INSTANTIATE_TEST_SUITE_P(NonlinearBaseline, HiddenEffectNonlinear, ::testing::Range(0, kDraws),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return "draw" + std::to_string(i.param) + "_" +
+                                  gen::draw_cause(kSeed, i.param, gen::nonlinear_causes());
+                         });
+
+// ---- null tests ------------------------------------------------------------------------------
+// The baseline's own data plus noise. The diagnosis names a cause only when its held-out fall
+// (error before - after) exceeds the held-out noise floor; the fall cannot exceed the error
+// before, so when the baseline's held-out error is already within the floor the diagnosis names
+// `none` without fitting (every candidate "not fitted: within the noise floor"). That is what
+// happens here (2026-12-12: FRFs 0.020 against a floor of 0.108, the second-difference floor
+// reading ~5x the 2 % put in on 40 lines; taxi runs 0.020, also within the floor: no fit ran, 0.7 s
+// in all): these tests check that the
+// replay of the nonlinear case reproduces its own data to within the floor, FRF (harmonic
+// balance) and taxi runs, not the candidates' fits.
+TEST(HiddenEffectNonlinearNull, BaselinePlusNoiseIsNone) {
+  const fs::path dir = scratch("null");
+  const auto t0 = std::chrono::steady_clock::now();
+  const gen::Generated g = gen::generate(shipped(kBaseline), "none", 78, dir, gen::nonlinear_options());
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  std::printf("[ timing ] null (FRF): generate + diagnose %.1f s\n", seconds_since(t0));
+  if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", gen::candidates_text(d).c_str());
+  EXPECT_EQ(d.cause, "none") << gen::candidates_text(d);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// Taxi runs over the short bump (the footprint plan, 3 speeds).
+TEST(HiddenEffectNonlinearNull, BaselinePlusNoiseIsNoneOnTaxiRuns) {
+  const fs::path dir = scratch("null_taxi");
+  const auto t0 = std::chrono::steady_clock::now();
+  gen::GeneratorOptions o = gen::nonlinear_options();
+  o.plan = "short_bump";
+  const gen::Generated g = gen::generate(shipped(kBaseline), "none", 79, dir, o);
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  std::printf("[ timing ] null (taxi runs): generate + diagnose %.1f s\n", seconds_since(t0));
+  if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", gen::candidates_text(d).c_str());
+  EXPECT_EQ(d.cause, "none") << gen::candidates_text(d);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// ---- the generator on the nonlinear baseline ---------------------------------------------------
+// Every planted effect is observable in the smaller file: on the LAST test (the one the split
+// holds out) the baseline misses the data by at least 3x what the true case does, and the true
+// case's error is the noise put in, σ = 2 % within 25 % (relative complex noise of E|ε|² = σ² on
+// 40 lines x 7 channels: the error's own scatter is ~1/sqrt(280) ≈ 6 %, plus the weighting of
+// low-SNR lines; time channels: σ·rms by construction).
+class HiddenEffectNonlinearGenerator : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(HiddenEffectNonlinearGenerator, TheEffectIsObservableAndTheNoiseIsAsPlanted) {
+  const std::string cause = gen::nonlinear_causes().at(GetParam());
+  const fs::path dir = scratch("generator_" + cause);
+  gen::Generated g;
+  try {
+    g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, 100), dir);
+  } catch (const std::exception& e) {
+    if (!is_known_static_failure(cause, e)) throw;
+    GTEST_SKIP() << kKnownStaticFailure << e.what();
+  }
+  const auto base = gen::replay_case(g.baseline, g.measured);
+  const auto truth = gen::replay_case(g.planted_case, g.measured);
+  ASSERT_FALSE(base.empty());
+  for (const auto& t : truth) {
+    EXPECT_GT(t.error, 0.75 * 0.02) << cause << " " << t.test;
+    EXPECT_LT(t.error, 1.25 * 0.02) << cause << " " << t.test;
+  }
+  EXPECT_GE(base.back().error, 3.0 * truth.back().error) << g.planted.describe();
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(NonlinearBaseline, HiddenEffectNonlinearGenerator,
+                         ::testing::Range<std::size_t>(0, gen::nonlinear_causes().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& i) { return gen::nonlinear_causes().at(i.param); });
+
+}  // namespace
