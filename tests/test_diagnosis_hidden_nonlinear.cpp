@@ -97,6 +97,7 @@ TEST_P(HiddenEffectNonlinear, DiagnosisNamesThePlantedCause) {
     g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, k), dir);
   } catch (const std::exception& e) {
     if (!is_known_static_failure(cause, e)) throw;
+    fs::remove_all(dir);
     GTEST_SKIP() << kKnownStaticFailure << e.what();
   }
   const double t_gen = seconds_since(t0);
@@ -170,6 +171,7 @@ TEST_P(HiddenEffectNonlinearGenerator, TheEffectIsObservableAndTheNoiseIsAsPlant
     g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, 100), dir);
   } catch (const std::exception& e) {
     if (!is_known_static_failure(cause, e)) throw;
+    fs::remove_all(dir);
     GTEST_SKIP() << kKnownStaticFailure << e.what();
   }
   const auto base = gen::replay_case(g.baseline, g.measured);
