@@ -8,6 +8,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,7 +22,23 @@ struct Problem {
   const Aircraft* aircraft;
   Eigen::VectorXd gravity_force;  // Q_g = −g M a
   double weight_N;
+  // First stage: one-sided tyres continued below contact by a spring of their stiffness at the
+  // starting deflection (contact_stiffness), so that a Newton step that lifts a wheel off still
+  // feels the ground pull it back (a lifted one-sided tyre has no stiffness, and the iteration
+  // could wander off, e.g. when an elastic mode with a large gear shape joins the model).
+  bool bilateral = false;
+  std::vector<double> contact_stiffness;
 };
+
+// Tyre force and stiffness at deflection d in the current stage.
+std::pair<double, double> iteration_tyre(const Problem& p, int i, double d) {
+  const auto& g = p.aircraft->gears()[static_cast<size_t>(i)];
+  if (p.bilateral && d < 0.0 && g.tyre.lifts_off()) {
+    const double k = p.contact_stiffness[static_cast<size_t>(i)];
+    return {g.tyre.force_N(0.0, 0.0) + k * d, k};
+  }
+  return {g.tyre.force_N(d, 0.0), g.tyre.tangent(d, 0.0).stiffness_N_per_m};
+}
 
 // Residual of the static equations (see header) at x = [q; s].
 void residual(const Problem& p, const double* x, double* f) {
@@ -34,7 +52,7 @@ void residual(const Problem& p, const double* x, double* f) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
     const double u = x[n + i];
     const double d = -structure_z(i) - u;
-    tyre_force(i) = g.tyre.force_N(d, 0.0);
+    tyre_force(i) = iteration_tyre(p, i, d).first;
     f[n + i] = tyre_force(i) - g.wheel_force_N(u, 0.0) - g.unsprung_mass_kg * a.gravity_m_per_s2();
   }
   fq = a.modal().stiffness() * q - a.gear_shapes().transpose() * tyre_force - p.gravity_force;
@@ -51,7 +69,7 @@ void jacobian(const Problem& p, const double* x, Eigen::Ref<Eigen::MatrixXd> jac
   for (int i = 0; i < m; ++i) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
     const double u = x[n + i];
-    const double kt = g.tyre.tangent(-structure_z(i) - u, 0.0).stiffness_N_per_m;
+    const double kt = iteration_tyre(p, i, -structure_z(i) - u).second;
     const double kw = g.wheel_stiffness_N_per_m(u);
     // ∂d/∂q = −Φ_Li, ∂d/∂u = −1
     jac.topLeftCorner(n, n) += kt * phi.row(i).transpose() * phi.row(i);
@@ -113,7 +131,7 @@ std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft) {
 StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   const int n = aircraft.num_modes(), m = aircraft.num_gears();
   if (m == 0) throw std::invalid_argument("static equilibrium: the case has no gear");
-  Problem problem{&aircraft, {}, 0.0};
+  Problem problem{&aircraft, {}, 0.0, false, {}};
   const Eigen::VectorXd& heave = aircraft.unit_heave();
   const double g = aircraft.gravity_m_per_s2();
   problem.gravity_force = -g * (aircraft.modal().generalized_mass().asDiagonal() * heave);
@@ -133,9 +151,16 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   }
   std::vector<double> x0(static_cast<size_t>(n + m), 0.0);
   Eigen::VectorXd target_structure_z(m);
+  problem.contact_stiffness.assign(static_cast<size_t>(m), 0.0);
+  bool one_sided = false;
   for (int i = 0; i < m; ++i) {
     const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
     const double d = gi.tyre.static_deflection_m(start_load(i));
+    // The secant stiffness to the starting load (never zero, unlike the tangent at contact of a
+    // power-law tyre).
+    problem.contact_stiffness[static_cast<size_t>(i)] =
+        d > 0.0 ? (gi.tyre.force_N(d, 0.0) - gi.tyre.force_N(0.0, 0.0)) / d : gi.tyre.tangent(0.0, 0.0).stiffness_N_per_m;
+    one_sided = one_sided || gi.tyre.lifts_off();
     const double u = travel_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
     x0[static_cast<size_t>(n + i)] = u;
     target_structure_z(i) = -d - u;
@@ -199,9 +224,22 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     cleanup();
     throw std::runtime_error("static equilibrium: KINSOL set-up failed");
   }
-  const int status = KINSol(mem.get(), x, KIN_LINESEARCH, scale, fscale);
-  long iterations = 0;
-  KINGetNumNonlinSolvIters(mem.get(), &iterations);
+  // Two stages for one-sided tyres: bilateral (above), then the true laws from there. A static
+  // state has every tyre in contact (checked below), where the two agree, so the second stage
+  // only polishes; if the first fails it starts again from the starting point.
+  long iterations = 0, stage_iterations = 0;
+  int status = 0;
+  if (one_sided) {
+    problem.bilateral = true;
+    status = KINSol(mem.get(), x, KIN_LINESEARCH, scale, fscale);
+    KINGetNumNonlinSolvIters(mem.get(), &stage_iterations);
+    iterations += stage_iterations;
+    if (status < 0) std::copy(x0.begin(), x0.end(), N_VGetArrayPointer(x));
+    problem.bilateral = false;
+  }
+  status = KINSol(mem.get(), x, KIN_LINESEARCH, scale, fscale);
+  KINGetNumNonlinSolvIters(mem.get(), &stage_iterations);
+  iterations += stage_iterations;
 
   StaticState st;
   const double* xs = N_VGetArrayPointer(x);

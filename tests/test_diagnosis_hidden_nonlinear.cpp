@@ -8,8 +8,8 @@
 // `taxi diagnose`. Same assertions as on the linear baseline: the named cause is the planted one,
 // the held-out gain is at least 3, and the extended case replays every test within 1.5x the
 // true (planted) case's error. Plus the null tests (yf16 + noise: `none`, FRFs and taxi runs).
-// missing_mode is drawn but skipped while solvers/static_equilibrium fails on its planted truth
-// (is_known_static_failure below).
+// (missing_mode's planted truth once had no static state: solvers/static_equilibrium now solves
+// with bilateral tyres first; tests/test_static_equilibrium.cpp has the case.)
 //
 // Each draw is its own gtest case, so CTest runs them in parallel.
 #include <gtest/gtest.h>
@@ -49,25 +49,6 @@ void expect_within_noise(const gen::DiagnosisOutput& d, const gen::Generated& g,
         << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
 }
 
-// Known defect OUTSIDE the code under test (solvers/static_equilibrium.cpp, found by this file's
-// missing_mode draw, 2026-12-12): on cases/yf16 with an [[extra_mode]] whose shape at the gear
-// points is not tiny (0.03 m per unit coordinate at every gear fails, 0.01 converges in 2
-// iterations), the static equilibrium's KINSOL line search stops (flag -5/-8, residual 6-35 kN)
-// or ends outside the gear's range (tyre deflection -37 m), so the planted truth cannot be
-// simulated (`taxi info planted_case.toml` fails the same way). Cause, by elimination on the
-// 0.03 m case: without strut friction or stops it still fails; with the same polynomial tyres made
-// bilateral (tension = true) it converges in 5 iterations to a state with every tyre loaded (d ≈
-// 2 cm): the Newton iterates pass through lift-off of a one-sided tyre, where its tangent is zero,
-// and do not come back (the starting point's comment in static_equilibrium.cpp names this risk).
-// yf16_linear (bilateral tyres) with the same mode solves. The generator plants 0.05-0.2 m at the
-// gears. Until the solver is mended, generate() throwing that error skips the draw, naming it;
-// any other error fails.
-bool is_known_static_failure(const std::string& cause, const std::exception& e) {
-  return cause == "missing_mode" && std::string(e.what()).find("static equilibrium") != std::string::npos;
-}
-const char* kKnownStaticFailure =
-    "solvers/static_equilibrium does not converge on yf16 + an extra mode with gear participation "
-    "(KINSOL line search; see the comment above is_known_static_failure): ";
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -92,14 +73,7 @@ TEST_P(HiddenEffectNonlinear, DiagnosisNamesThePlantedCause) {
   const std::string cause = gen::draw_cause(kSeed, k, gen::nonlinear_causes());
   const fs::path dir = scratch(std::to_string(k));
   const auto t0 = std::chrono::steady_clock::now();
-  gen::Generated g;
-  try {
-    g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, k), dir);
-  } catch (const std::exception& e) {
-    if (!is_known_static_failure(cause, e)) throw;
-    fs::remove_all(dir);
-    GTEST_SKIP() << kKnownStaticFailure << e.what();
-  }
+  const gen::Generated g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, k), dir);
   const double t_gen = seconds_since(t0);
   const gen::DiagnosisOutput d = gen::diagnose(g, dir);
   const double t_diag = seconds_since(t0) - t_gen;
@@ -166,14 +140,7 @@ class HiddenEffectNonlinearGenerator : public ::testing::TestWithParam<std::size
 TEST_P(HiddenEffectNonlinearGenerator, TheEffectIsObservableAndTheNoiseIsAsPlanted) {
   const std::string cause = gen::nonlinear_causes().at(GetParam());
   const fs::path dir = scratch("generator_" + cause);
-  gen::Generated g;
-  try {
-    g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, 100), dir);
-  } catch (const std::exception& e) {
-    if (!is_known_static_failure(cause, e)) throw;
-    fs::remove_all(dir);
-    GTEST_SKIP() << kKnownStaticFailure << e.what();
-  }
+  const gen::Generated g = gen::generate_nonlinear(shipped(kBaseline), cause, gen::draw_seed(kSeed, 100), dir);
   const auto base = gen::replay_case(g.baseline, g.measured);
   const auto truth = gen::replay_case(g.planted_case, g.measured);
   ASSERT_FALSE(base.empty());

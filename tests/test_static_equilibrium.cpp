@@ -81,3 +81,29 @@ TEST(StaticEquilibrium, OneSidedLinearTyresConvergeToTheBalance) {
   for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(st.gears[i].tyre_force_N, balance[i], 1e-3 * balance[i]) << i;
   EXPECT_LT(st.residual_N, 1e-6);
 }
+
+TEST(StaticEquilibrium, ExtraModeWithLargeGearShapesConverges) {
+  // The YF-16 (one-sided polynomial tyres) plus an elastic mode that moves the three gear points
+  // by 0.05-0.2 m per unit coordinate (what the diagnosis' missing_mode candidate and its tests
+  // add): the Newton iterates once passed through lift-off of a tyre, where a one-sided tyre
+  // has no stiffness, and never came back. The state must be found, every tyre loaded, and equal
+  // the state of the same case with bilateral tyres (tension = true): with every tyre in contact
+  // the two cases have the same equations, so the same root (to the solver's 1e-13 tolerance
+  // on residuals scaled by the weight, i.e. ~1e-9 m on travels).
+  auto doc = cases::CaseDocument::read(std::string(TAXI_CASES_DIR) + "/yf16/case.toml");
+  // (Aggregate initialization: assigning the one-letter symmetry trips GCC 12's -Wrestrict.)
+  const cases::ExtraMode mode{"X1", "test mode with gear participation", "S", 9.0, 150.0, 2.0,
+                              {{"nose_gear", 0.2}, {"left_main", -0.05}, {"right_main", -0.05}, {"cg", 0.1}}};
+  doc.add_extra_mode(mode);
+  const solvers::Aircraft one_sided(doc.load());
+  const auto st = solvers::solve_static_equilibrium(one_sided);
+  for (const auto& g : st.gears) EXPECT_GT(g.tyre_deflection_m, 0.0);
+  for (const char* key : {"gear.nose_gear.tyre.tension", "gear.left_main.tyre.tension"})  // right_main: same_as left
+    doc.set(key, true, true);
+  const solvers::Aircraft bilateral(doc.load());
+  const auto sb = solvers::solve_static_equilibrium(bilateral);
+  ASSERT_EQ(st.gears.size(), sb.gears.size());
+  for (size_t i = 0; i < st.gears.size(); ++i)
+    EXPECT_NEAR(st.gears[i].wheel_travel_m, sb.gears[i].wheel_travel_m, 1e-9) << i;
+  EXPECT_LT((st.q - sb.q).cwiseAbs().maxCoeff(), 1e-9);
+}
