@@ -193,23 +193,15 @@ TEST(HiddenEffectDraws, EveryCandidateIsDrawnAtLeastTwice) {
   for (const auto& c : gen::vocabulary()) EXPECT_GE(n[c], 2) << c;
 }
 
-// Draws the diagnosis does not pass yet (issue 6 is open; see its closing note): draw 5
-// (missing_mode: the cause is right but the fit ends in a local minimum along the point-shape ×
-// gear-shape scale, gain 1.43 < 3) and draw 7 (strut_friction: cause right, gain 21.9, but the fit
-// on thinned lines stops at its iteration cap and misses the 0.5 and 1.5 mm FRFs). They are
-// reported as skipped, by name, so CI shows them; remove an entry when its fit is fixed.
-constexpr int kOpenDraws[] = {5, 7};
-
 TEST_P(HiddenEffect, DiagnosisNamesThePlantedCause) {
   const int k = GetParam();
-  for (int open : kOpenDraws)
-    if (k == open) GTEST_SKIP() << "issue 6 open: draw " << k << " (" << gen::draw_cause(kSeed, k, gen::vocabulary())
-                                << ") does not pass yet; see the comment above kOpenDraws";
   const std::string cause = gen::draw_cause(kSeed, k, gen::vocabulary());
   const fs::path dir = scratch("linear_" + std::to_string(k));
   const gen::Generated g = gen::generate(shipped("yf16_linear"), cause, gen::draw_seed(kSeed, k), dir);
   const DiagnosisOutput d = diagnose(g, dir);
   const std::string context = g.planted.describe() + "\n" + candidates_text(d);
+  // TAXI_TEST_VERBOSE=1 prints what was planted and found also when the draw passes.
+  if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", context.c_str());
   EXPECT_EQ(d.cause, cause) << context;
   EXPECT_GE(d.ratio, 3.0) << context;
   if (d.cause == cause) expect_within_noise(d, g, context);

@@ -6,6 +6,15 @@
 // Start: the case's sliding force, or 3 % of the group's static strut force (the yf16 estimate
 // is 1000 N on 22 kN per main strut ≈ 4.5 %, 400 N on 11 kN nose ≈ 3.6 %); bounds 0.1 %-30 %
 // of it, log-scaled (a friction level is known to a factor, not to a newton).
+// Refined start (refine_start): the friction level shows as the amplitude dependence between the
+// levels of the fit tests, and a Coulomb force F changes the response of a level X where F is a
+// sizeable part of the strut force there, so the error is flat where F ≪ that force, steep near
+// it, and rough when the struts stick on part of the band: a least-squares fit from a start a
+// factor off wanders (it stopped at its iteration cap). So first a scan of one common factor on
+// every group's force, ×2^(k/2) for k = −8..6 about the start (within the bounds), then, with
+// two or more groups, of each group's own factor ×2^(k/2), k = −4..4, in turn; the best point
+// by the fit's own error starts the least squares. The least squares on thinned lines is then
+// polished by a pattern search on every line of the fit tests (full_resolution_polish).
 #include <algorithm>
 #include <cmath>
 
@@ -48,6 +57,53 @@ CandidateModel strut_friction_candidate(const CandidateInputs& in) {
   }
   m.note = refit ? "the case has strut friction: sliding force refitted per gear group, break-away ratio kept"
                  : "Coulomb strut friction added per gear group (break-away = 1.5 × sliding)";
+  m.refine_start = [](const ResponseProbe& probe, const std::vector<FitParameter>& params) {
+    StartRefinement out;
+    out.parameters = params;
+    std::vector<double> best(params.size());
+    for (std::size_t i = 0; i < params.size(); ++i) best[i] = params[i].start;
+    double best_e = probe.error(best);
+    const double e0 = best_e;
+    const auto clamped = [&](std::vector<double> v) {
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::clamp(v[i], params[i].lower, params[i].upper);
+      return v;
+    };
+    const auto try_point = [&](const std::vector<double>& v) {
+      const double e = probe.error(v);
+      if (e < best_e) {
+        best_e = e;
+        best = v;
+      }
+    };
+    const std::vector<double> start = best;
+    for (int k = -8; k <= 6; ++k) {
+      if (k == 0) continue;
+      std::vector<double> v = start;
+      for (double& x : v) x *= std::pow(2.0, 0.5 * k);
+      try_point(clamped(v));
+    }
+    if (params.size() > 1)
+      for (std::size_t i = 0; i < params.size(); ++i) {
+        const std::vector<double> centre = best;
+        for (int k = -4; k <= 4; ++k) {
+          if (k == 0) continue;
+          std::vector<double> v = centre;
+          v[i] *= std::pow(2.0, 0.5 * k);
+          try_point(clamped(v));
+        }
+      }
+    std::string vals;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      out.parameters[i].start = best[i];
+      vals += (i ? ", " : "") + params[i].name + " " + std::to_string(static_cast<long>(std::lround(best[i]))) + " N";
+    }
+    out.note = "scan of the friction level: " + vals + ", error " + std::to_string(e0) + " -> " + std::to_string(best_e);
+    return out;
+  };
+  // The strut sticks below the break-away force and slides above it: near the frequencies where
+  // it changes over, the stroke jumps by orders of magnitude from one line to the next, so the
+  // least squares on thinned lines is polished on every line (CandidateModel).
+  m.full_resolution_polish = true;
   m.apply = [groups](cases::CaseDocument& doc, const std::vector<double>& v) {
     for (std::size_t i = 0; i < groups.size(); ++i)
       for (const auto& p : groups[i].points) {

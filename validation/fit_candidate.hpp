@@ -12,8 +12,11 @@
 // tests, independent of each other. Ceres stays behind this header.
 //
 // Cheap by construction: the fit runs on a thinned copy of the fit parts (thin_parts: every k-th
-// line/sample, the same metric on fewer points), starts at the candidate's starting values, and
-// stops after max_iterations or when the error stalls.
+// line/sample, the same metric on fewer points), starts at the candidate's starting values (or at
+// its refine_start's, computed from a few probes), and stops at deterministic caps: iterations
+// and residual evaluations (cases built and replayed), so that the result does not depend on the
+// machine's speed or load. A candidate with frf_first_stage fits on the FRF tests of the fit
+// parts first and polishes on all of them.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -38,10 +41,25 @@ struct FitSettings {
   int threads = 2;     // for the Jacobian columns
   // Stop when an iteration lowers the cost (½ E²) by less than this fraction.
   double function_tolerance = 1e-4;
-  // Wall-time budget of one fit (checked by Ceres between iterations): a many-parameter
-  // candidate on harmonic-balance replays (missing_mode on the nonlinear yf16: > 6 min
-  // unbounded) stops with what it has reached.
-  double max_seconds = 60.0;
+  // Residual evaluations (each a case built and the fit tests replayed, Jacobian columns
+  // included) over the whole fit, probes of refine_start included: a many-parameter candidate on
+  // harmonic-balance replays (missing_mode on the nonlinear yf16: > 6 min unbounded) stops with
+  // what it has reached. Checked between iterations: the next iteration (n Jacobian columns and a
+  // trial step) must fit in what is left.
+  long max_evaluations = 150;
+  // When every gear of the candidate case is linear (as above), for stages on FRF tests only
+  // (pole-residue: ~1 ms a replay); a stage that replays time tests keeps max_evaluations.
+  long max_evaluations_linear = 1500;
+  // Least-squares iterations on every fit part after a frf_first_stage fit (CandidateModel).
+  int polish_iterations = 3;
+  // The pattern search of CandidateModel::full_resolution_polish: first step in the scaled
+  // coordinate u (ln v for log-scaled parameters: 2 %), halved down to 1/64 of it, at most this
+  // many evaluations (each replays the fit tests on all their lines/samples).
+  double full_polish_step = 0.02;
+  long full_polish_evaluations = 40;
+  // Optional wall-time safety in seconds (0: none, the default). A fit stopped by the clock
+  // depends on the machine's load; the diagnosis itself never sets it.
+  double max_seconds = 0.0;
 };
 
 struct FitOutcome {
@@ -52,7 +70,9 @@ struct FitOutcome {
   long evaluations = 0;              // cases built and replayed (one per residual evaluation)
   long simulations = 0;              // test replays (evaluations × fit tests)
   double seconds = 0.0;
-  std::string termination;           // Ceres' reason, one line
+  // One line: what stopped the fit, "converged (...)", "iteration cap N", "evaluation cap N"
+  // (or "wall-time safety S s"), per stage, and the start refinement's note when there is one.
+  std::string termination;
 };
 
 // The replay options for a case: the context's, plus the case's tyre footprints as contact
@@ -70,6 +90,12 @@ std::vector<TestPart> thin_parts(const solvers::MeasuredFile& file, const std::v
 std::vector<double> candidate_residuals(const DiagnosisContext& ctx, const cases::CaseDocument& base,
                                         const CandidateModel& model, const std::vector<double>& values,
                                         const std::vector<TestPart>& parts);
+
+// The probe of refine_start (candidate_model.hpp) on parts: measured values and weights of the
+// merged parts, the candidate's simulated channels and error at given values. evaluations counts
+// the probe's calls (shared by copies).
+ResponseProbe make_probe(const DiagnosisContext& ctx, const cases::CaseDocument& base, const CandidateModel& model,
+                         const std::vector<TestPart>& parts);
 
 // Fits the model's parameters on parts (typically thin_parts(ctx.split().fit)); a model without
 // parameters returns its (empty) values with error_start = error_end. Throws std::runtime_error
