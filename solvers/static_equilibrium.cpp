@@ -263,7 +263,10 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   }
   N_VDestroy(fscale);
   cleanup();
-  if (status < 0 || !(max_res <= 1e-6 * problem.weight_N)) {
+  // The residual decides, not KINSOL's flag: started at the root (the second stage from the
+  // first's solution), its line search can fail to improve a residual already at round-off
+  // (flag −5 with 1e-10 N left), which is a solution.
+  if (!(max_res <= 1e-6 * problem.weight_N)) {
     std::ostringstream msg;
     msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual "
         << max_res << " N after " << iterations << " iterations)";
