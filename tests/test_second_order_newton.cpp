@@ -18,19 +18,11 @@
 #include "solvers/time_response.hpp"
 #include "solvers/time_system.hpp"
 #include "test_support.hpp"
+#include "yf16_mat_fixture.hpp"
 
 using namespace taxi;
 
-namespace {
-
-struct Yf16Mat {
-  solvers::Aircraft aircraft{testing_support::load_shipped("yf16")};
-  solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
-  solvers::RunwayGround ground{aircraft, runway::repair_mat(5.0, 1.2192, 21.336, 0.0381),
-                               runway::Motion::constant_speed(0.0, 25.0, 10.0)};
-};
-
-}  // namespace
+using testing_support::Yf16Mat;
 
 TEST(SecondOrderNewton, SchurSolveEqualsTheDenseSolveOfTheFullNewtonSystem) {
   const Yf16Mat y;

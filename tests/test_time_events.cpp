@@ -23,6 +23,7 @@
 #include "solvers/time_system.hpp"
 #include "coulomb_static_state.hpp"
 #include "test_support.hpp"
+#include "yf16_mat_fixture.hpp"
 
 using namespace taxi;
 
@@ -47,14 +48,7 @@ const solvers::Series& find(const std::vector<solvers::Series>& all, const std::
 
 using testing_support::coulomb_static_state;
 
-// The YF-16 over one repair mat (1.2192 m ramps, 21.336 m flat, 0.0381 m high, 5 m ahead of the
-// nose gear) at 25 m/s.
-struct Yf16Mat {
-  solvers::Aircraft aircraft{testing_support::load_shipped("yf16")};
-  solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
-  solvers::RunwayGround ground{aircraft, runway::repair_mat(5.0, 1.2192, 21.336, 0.0381),
-                               runway::Motion::constant_speed(0.0, 25.0, 10.0)};
-};
+using testing_support::Yf16Mat;
 
 }  // namespace
 
