@@ -181,20 +181,8 @@ TEST(TimeEvents, AnalyticJacobianMatchesCentralDifferences) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (const bool karnopp : {true, false}) {
     solvers::TimeSystem sys(y.aircraft, y.st, y.ground, solvers::Configuration::unlocked, karnopp);
-    if (karnopp) {
-      sys.set_sliding(0, 1);
-      sys.set_sliding(1, -1);  // gear 2 stays stuck
-    }
-    const int n = sys.size(), dof = sys.dof(), nm = sys.num_modes();
-    Eigen::VectorXd y0(n);
-    sys.initial_state(y0.data());
-    // A state inside the stroke range with the tyres in contact, moving at ~0.1 m/s, on the
-    // first ramp (t = 0.25 s: the nose gear 1.25 m onto the mat).
-    for (int i = 0; i < dof; ++i) {
-      y0(i) += (i < nm ? 1e-3 : 5e-3) * uni(rng);
-      y0(dof + i) = 0.1 * uni(rng);
-    }
-    if (karnopp) y0(dof + nm + 2) = 0.0;  // the stuck gear does not move
+    const int n = sys.size();
+    const Eigen::VectorXd y0 = testing_support::moving_test_state(sys, karnopp, rng);
     const double t = 0.25;
     Eigen::MatrixXd ja(n, n), jd(n, n);
     sys.jacobian(t, y0.data(), ja.data());
