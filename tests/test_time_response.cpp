@@ -259,4 +259,16 @@ TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
   EXPECT_GT(peak, 0.0);
   ASSERT_EQ(r.energy.size(), 4u);
   EXPECT_TRUE(std::isfinite(r.energy[0].values.back()));
+  // The same bump on the exact grid x_k = −1 + 0.05 k (a point at x = 0 exactly): the profiles
+  // differ by round-off in x, so the responses agree to the integration tolerance (rtol 1e-8:
+  // ~1e-6 of the peak; 1e-4 is far below the 3 cm bump's response and far above round-off).
+  std::vector<double> xe, ze;
+  for (int k = 0; -1.0 + 0.05 * k <= 40.0 + 1e-9; ++k) {
+    xe.push_back(-1.0 + 0.05 * k);
+    ze.push_back(bump.elevation_m(xe.back()));
+  }
+  const solvers::RunwayGround ge(a, runway::measured(xe, ze), runway::Motion::constant_speed(0.0, 10.0, 2.0));
+  const auto re = solvers::simulate(a, st, ge, s);
+  ASSERT_EQ(re.t_s.size(), r.t_s.size());
+  for (size_t k = 0; k < r.t_s.size(); ++k) ASSERT_NEAR(r.values[0][k], re.values[0][k], 1e-4 * peak) << r.t_s[k];
 }
