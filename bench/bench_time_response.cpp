@@ -81,8 +81,10 @@ struct Scenario {
     s.friction = friction;
     s.jacobian = jacobian;
     s.linear_solver = linear_solver;
-    // The peer computes the channels only; the energy quadratures are measured separately.
+    // The peer computes the channels only: no gear states; the energy quadratures are measured
+    // separately (BM_TimeResponseWithEnergy).
     s.energy = energy;
+    s.gear_states = false;
     return s;
   }
 };

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solvers/serial_vector.hpp"
 #include "solvers/sundials_context.hpp"
 
 namespace taxi::solvers {
@@ -194,8 +195,8 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
 
   SundialsContext ctx;
   const auto size = static_cast<sunindextype>(n + m);
-  N_Vector x = N_VNew_Serial(size, ctx);
-  N_Vector scale = N_VNew_Serial(size, ctx);
+  N_Vector x = new_serial_vector(size, ctx);
+  N_Vector scale = new_serial_vector(size, ctx);
   SUNMatrix jac = SUNDenseMatrix(size, size, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(x, jac, ctx);
   std::unique_ptr<void, KinsolDeleter> mem(KINCreate(ctx));

@@ -14,6 +14,7 @@
 
 #include "solvers/linear_system.hpp"
 #include "solvers/second_order_newton.hpp"
+#include "solvers/serial_vector.hpp"
 #include "solvers/sundials_context.hpp"
 #include "solvers/time_system.hpp"
 
@@ -120,15 +121,16 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
                                                                               {"friction_force", "N"},
                                                                               {"stuck", "1"},
                                                                               {"in_contact", "1"}}};
-  for (const auto& gear : aircraft.gears())
-    for (const auto& [q, unit] : kStates) res.gear_states.push_back({gear.point + "." + q, unit, {}});
+  if (s.gear_states)
+    for (const auto& gear : aircraft.gears())
+      for (const auto& [q, unit] : kStates) res.gear_states.push_back({gear.point + "." + q, unit, {}});
   if (s.energy)
     for (const char* e : {"ground_work", "dissipated", "kinetic", "potential"}) res.energy.push_back({e, "J", {}});
 
   SundialsContext ctx;
   const auto size = static_cast<sunindextype>(sys.size());
-  N_Vector y = N_VNew_Serial(size, ctx);
-  N_Vector yq = N_VNew_Serial(TimeSystem::kQuadratures, ctx);
+  N_Vector y = new_serial_vector(size, ctx);
+  N_Vector yq = new_serial_vector(TimeSystem::kQuadratures, ctx);
   SUNMatrix jac = schur ? nullptr : SUNDenseMatrix(size, size, ctx);
   SUNLinearSolver ls = schur ? nullptr : SUNLinSol_Dense(y, jac, ctx);
   std::unique_ptr<SecondOrderNewton> newton = schur ? std::make_unique<SecondOrderNewton>(sys, ctx) : nullptr;
@@ -217,7 +219,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
       }
       res.values[c].push_back(v);
     }
-    for (int g = 0; g < m; ++g) {
+    for (int g = 0; g < m && s.gear_states; ++g) {
       const std::array<double, 6> values = {sys.stroke_m(g),
                                             sys.stroke_rate_m_per_s(g),
                                             sys.tyre_deflection_m(g),

@@ -74,6 +74,10 @@ struct TimeSettings {
   // Integrate the energy quadratures (TimeResult::energy). Off: energy is left empty and the
   // integration does a little less work per step (the benchmark's peer computes no energy).
   bool energy = true;
+  // Record the gear internal states (TimeResult::gear_states). Off: gear_states is left empty
+  // (a caller that reads only channels, like the benchmark's peer comparison, stores 18 fewer
+  // series per sample for the YF-16).
+  bool gear_states = true;
 };
 
 // A named series of samples, one per output time.
@@ -89,7 +93,7 @@ struct TimeResult {
   // Gear internal states, absolute (not minus static): "<gear>.stroke" (m), "<gear>.stroke_rate"
   // (m/s), "<gear>.tyre_deflection" (m), "<gear>.friction_force" (N), "<gear>.stuck" (0/1),
   // "<gear>.in_contact" (0/1), in gear order.
-  std::vector<Series> gear_states;
+  std::vector<Series> gear_states;  // empty when TimeSettings::gear_states is off
   // Energy since t = 0 (J): "ground_work" (done on the tyres by the moving ground),
   // "dissipated" (modal, tyre, orifice, friction, stop damping), "kinetic", "potential"
   // (strain, gas, tyre, gravity, all relative to t = 0). Balance: ground_work = kinetic +

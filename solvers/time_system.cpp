@@ -169,9 +169,9 @@ void TimeSystem::evaluate(double t, const double* y) {
     friction_(g) = fr;
     wheel_force_(g) = (strut_force_(g) + fr) / r;
   }
-  f_.head(n_).noalias() = -(a.modal().stiffness() * q);
-  f_.head(n_) -= a.modal().modal_damping().cwiseProduct(qd);
-  f_.head(n_) += gravity_force_;
+  // (Products accumulated in place: a negated product would be evaluated into a temporary.)
+  f_.head(n_) = gravity_force_ - a.modal().modal_damping().cwiseProduct(qd);
+  f_.head(n_).noalias() -= a.modal().stiffness() * q;
   f_.head(n_).noalias() += a.gear_shapes().transpose() * tyre_force_;
   if (unlocked_)
     for (int g = 0; g < m_; ++g)

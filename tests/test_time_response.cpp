@@ -234,6 +234,26 @@ TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
   EXPECT_LT(cut.steps, full.steps);
 }
 
+TEST(TimeResponse, WithoutGearStatesTheChannelsAreTheSame) {
+  // TimeSettings::gear_states = false (the benchmark's setting) only stops recording: the
+  // integration and the channels are those of the run that records them, bit for bit.
+  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  const Sine ground(1, 1e-3, 3.0);
+  solvers::TimeSettings s;
+  s.t_end_s = 2.0;
+  s.output_rate_hz = 400.0;
+  s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
+  const auto with = solvers::simulate(a, st, ground, s);
+  s.gear_states = false;
+  const auto without = solvers::simulate(a, st, ground, s);
+  ASSERT_FALSE(with.gear_states.empty());
+  EXPECT_TRUE(without.gear_states.empty());
+  EXPECT_EQ(without.steps, with.steps);
+  ASSERT_EQ(without.t_s.size(), with.t_s.size());
+  for (size_t c = 0; c < s.channels.size(); ++c) EXPECT_EQ(without.values[c], with.values[c]) << s.channels[c];
+}
+
 TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
   // A measured profile sampled every 5 cm from x = −1 by repeated addition has a point a few
   // ulps past x = 0, i.e. a ground breakpoint at t ≈ 1e-16 s: the integrator treats it as t = 0
