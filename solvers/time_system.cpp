@@ -125,12 +125,8 @@ double TimeSystem::breakaway_N(int g) const {
   return fr ? fr->breakaway_N(stroke_(g), tyre_force_(g)) : 0.0;
 }
 
-// f_q = −K q − D q̇ + Q_g + Φ_Lᵀ F_t,  f_u = F_t − F_s/r − F_f/r − m_u g,  ẍ = M⁻¹ f;
-// stuck: F_f/r = f_u(without friction) − M_u· ẍ.
-void TimeSystem::evaluate(double t, const double* y) {
-  // CVODE asks for the roots and the energy rates at the same accepted (t, y): evaluate once.
-  if (memo_valid_ && t == memo_t_ && std::equal(y, y + size(), memo_y_.begin())) return;
-  ++evaluations_;
+// d = ξ − Φ_g q − u (tyre deflection) and the strut stroke s(u), ṡ = u̇ / r(u).
+void TimeSystem::kinematics(double t, const double* y) {
   const Aircraft& a = *aircraft_;
   ground_->at(t, xi_.data(), xi_dot_.data());
   Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + dof_, n_);
@@ -142,7 +138,6 @@ void TimeSystem::evaluate(double t, const double* y) {
     const double u = travel(y, g), ud = travel_rate(y, g);
     deflection_(g) = xi_[gs] - z_(g) - u;
     deflection_rate_(g) = xi_dot_[gs] - z_dot_(g) - ud;
-    tyre_force_(g) = gear.tyre.force_N(deflection_(g), deflection_rate_(g));
     if (!unlocked_) {
       stroke_(g) = st_->gears[gs].stroke_m;
       continue;
@@ -151,6 +146,24 @@ void TimeSystem::evaluate(double t, const double* y) {
     ratio_(g) = r;
     stroke_(g) = gear.geometry.stroke_m(u);
     stroke_rate_(g) = ud / r;
+  }
+}
+
+// f_q = −K q − D q̇ + Q_g + Φ_Lᵀ F_t,  f_u = F_t − F_s/r − F_f/r − m_u g,  ẍ = M⁻¹ f;
+// stuck: F_f/r = f_u(without friction) − M_u· ẍ.
+void TimeSystem::evaluate(double t, const double* y) {
+  // CVODE asks for the roots and the energy rates at the same accepted (t, y): evaluate once.
+  if (memo_holds(t, y)) return;
+  ++evaluations_;
+  const Aircraft& a = *aircraft_;
+  kinematics(t, y);
+  Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + dof_, n_);
+  for (int g = 0; g < m_; ++g) {
+    const auto gs = static_cast<size_t>(g);
+    const auto& gear = a.gears()[gs];
+    tyre_force_(g) = gear.tyre.force_N(deflection_(g), deflection_rate_(g));
+    if (!unlocked_) continue;
+    const double r = ratio_(g);
     strut_force_(g) = gear.strut.force_N(stroke_(g), stroke_rate_(g));
     double fr = 0.0;
     const auto& law = gear.strut.friction();
@@ -282,7 +295,17 @@ void TimeSystem::acceleration_jacobian(double t, const double* y, double* a_x, d
 }
 
 void TimeSystem::roots(double t, const double* y, double* out) {
-  evaluate(t, y);
+  // Contact, stops and sliding gears need only the kinematics; a stuck gear's holding force
+  // needs the accelerations. (Called at every accepted step: the full evaluation would cost as
+  // much as a right-hand side.)
+  if (!memo_holds(t, y)) {
+    if (std::find(mode_.begin(), mode_.end(), FrictionMode::stuck) != mode_.end()) {
+      evaluate(t, y);
+    } else {
+      kinematics(t, y);
+      memo_valid_ = false;  // the force accessors no longer hold this state's forces
+    }
+  }
   for (int g = 0; g < m_; ++g) {
     const auto gs = static_cast<size_t>(g);
     double* r = out + kRootsPerGear * g;

@@ -17,6 +17,7 @@
 // never per evaluation.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <vector>
 
 #include "solvers/static_equilibrium.hpp"
@@ -92,6 +93,11 @@ class TimeSystem {
 
  private:
   void update_mass_inverse();
+  // Ground, tyre deflections, strokes and stroke rates of y at t (the first part of evaluate).
+  void kinematics(double t, const double* y);
+  [[nodiscard]] bool memo_holds(double t, const double* y) const {
+    return memo_valid_ && t == memo_t_ && std::equal(y, y + size(), memo_y_.begin());
+  }
   void force_tangents(double t, const double* y);
   [[nodiscard]] double travel(const double* y, int g) const;
   [[nodiscard]] double travel_rate(const double* y, int g) const;
