@@ -74,8 +74,13 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
   z_ = z_dot_ = deflection_ = deflection_rate_ = tyre_force_ = stroke_ = stroke_rate_ = strut_force_ = zm;
   friction_ = wheel_force_ = level_ = zm;
   ratio_ = Eigen::VectorXd::Ones(m_);
-  f_ = acc_ = grad_x_ = grad_v_ = Eigen::VectorXd::Zero(dof_);
-  dfdx_ = dfdv_ = Eigen::MatrixXd::Zero(dof_, dof_);
+  f_ = acc_ = column_ = Eigen::VectorXd::Zero(dof_);
+  jac_x_ = jac_v_ = minv_stiffness_ = minv_damping_ = Eigen::MatrixXd::Zero(dof_, dof_);
+  // w_g = [Φ_gᵀ; e_g]: where gear g's tyre force acts, and what its deflection reads.
+  shape_w_ = Eigen::MatrixXd::Zero(dof_, m_);
+  shape_w_.topRows(n_) = aircraft.gear_shapes().transpose();
+  if (unlocked_) shape_w_.bottomRows(m_).setIdentity();
+  minv_w_ = shape_w_;
   memo_y_.assign(static_cast<size_t>(size()), 0.0);
   update_mass_inverse();
 }
@@ -113,6 +118,13 @@ void TimeSystem::update_mass_inverse() {
   mass_inverse_ = Eigen::MatrixXd::Zero(dof_, dof_);
   for (Eigen::Index i = 0; i < nf; ++i)
     for (Eigen::Index j = 0; j < nf; ++j) mass_inverse_(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = inv(i, j);
+  // The constant parts of the Jacobian in this mode (acceleration_jacobian).
+  const Aircraft& a = *aircraft_;
+  minv_stiffness_.setZero(dof_, dof_);
+  minv_stiffness_.leftCols(n_).noalias() = -(mass_inverse_.leftCols(n_) * a.modal().stiffness());
+  minv_damping_.setZero(dof_, dof_);
+  minv_damping_.leftCols(n_).noalias() = -(mass_inverse_.leftCols(n_) * a.modal().modal_damping().asDiagonal());
+  minv_w_.noalias() = mass_inverse_ * shape_w_;
 }
 
 double TimeSystem::travel(const double* y, int g) const {
@@ -211,72 +223,72 @@ void TimeSystem::rhs(double t, const double* y, double* ydot) {
       if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) ydot[n_ + g] = 0.0;
 }
 
-// ∂f/∂x and ∂f/∂ẋ (dfdx_, dfdv_) from the modal matrices and the gear-law tangents.
-void TimeSystem::force_tangents(double t, const double* y) {
+// ∂ẍ/∂x = M⁻¹ ∂f/∂x and ∂ẍ/∂ẋ = M⁻¹ ∂f/∂ẋ from the modal matrices and the gear-law tangents.
+// Each gear enters f through w_g = [Φ_gᵀ; e_g] (its tyre force acts on the modes and on its
+// wheel, and its deflection is d = ξ − w_gᵀ x) and through its own wheel row e_g (strut and
+// friction), so with K̃, D̃ the modal matrices padded with zero wheel rows:
+//   ∂f/∂x = −K̃ + Σ_g k_t (ν e_g − w_g) w_gᵀ − κ_x e_g e_gᵀ,
+//   ∂f/∂ẋ = −D̃ + Σ_g c_t (ν e_g − w_g) w_gᵀ − κ_v e_g e_gᵀ,
+// (k_t, c_t the tyre tangent, κ the strut-plus-friction tangent at the wheel, ν the friction's
+// dependence on the tyre force), and M⁻¹ of them is M⁻¹(−K̃) (kept per friction mode) plus two
+// rank-one terms per gear in M⁻¹w_g and M⁻¹e_g: no dof³ product per Jacobian.
+void TimeSystem::acceleration_jacobian(double t, const double* y, double* a_x, double* a_v) {
   evaluate(t, y);
   const Aircraft& a = *aircraft_;
-  dfdx_.setZero();
-  dfdv_.setZero();
-  dfdx_.topLeftCorner(n_, n_) = -a.modal().stiffness();
-  dfdv_.topLeftCorner(n_, n_).diagonal() = -a.modal().modal_damping();
+  Eigen::Map<Eigen::MatrixXd> ax(a_x, dof_, dof_), av(a_v, dof_, dof_);
+  ax = minv_stiffness_;
+  av = minv_damping_;
   for (int g = 0; g < m_; ++g) {
     const auto gs = static_cast<size_t>(g);
     const auto& gear = a.gears()[gs];
-    // Tyre: F_t(d, ḋ), d = ξ − Φ_g q − u, so ∂F_t/∂q = −k_t Φ_g, ∂F_t/∂u = −k_t (and c_t for rates).
     const gear::Tangent tt = gear.tyre.tangent(deflection_(g), deflection_rate_(g));
-    grad_x_.setZero();
-    grad_v_.setZero();
-    grad_x_.head(n_) = -tt.stiffness_N_per_m * a.gear_shapes().row(g).transpose();
-    grad_v_.head(n_) = -tt.damping_N_s_per_m * a.gear_shapes().row(g).transpose();
-    if (unlocked_) {
-      grad_x_(n_ + g) = -tt.stiffness_N_per_m;
-      grad_v_(n_ + g) = -tt.damping_N_s_per_m;
+    const auto w = shape_w_.col(g);
+    if (!unlocked_) {
+      column_ = -tt.stiffness_N_per_m * minv_w_.col(g);
+      ax.noalias() += column_ * w.transpose();
+      column_ = -tt.damping_N_s_per_m * minv_w_.col(g);
+      av.noalias() += column_ * w.transpose();
+      continue;
     }
-    // f_q += Φ_gᵀ F_t
-    for (int i = 0; i < n_; ++i) {
-      const double phi = a.gear_shapes()(g, i);
-      if (phi == 0.0) continue;
-      dfdx_.row(i) += phi * grad_x_.transpose();
-      dfdv_.row(i) += phi * grad_v_.transpose();
-    }
-    if (!unlocked_) continue;
-    const int row = n_ + g;
-    dfdx_.row(row) += grad_x_.transpose();
-    dfdv_.row(row) += grad_v_.transpose();
     // Strut at the wheel, F_w = F_s(s(u), u̇/r(u)) / r(u):
     //   ∂F_w/∂u = (k_s − c_s ṡ r') / r² − F_s r' / r²,  ∂F_w/∂u̇ = c_s / r².
     const double u = travel(y, g), r = ratio_(g), rp = gear.geometry.ratio_slope_per_m(u);
     const double sd = stroke_rate_(g);
     const gear::Tangent ts = gear.strut.tangent(stroke_(g), sd);
-    dfdx_(row, row) -= (ts.stiffness_N_per_m - ts.damping_N_s_per_m * sd * rp) / (r * r) - strut_force_(g) * rp / (r * r);
-    dfdv_(row, row) -= ts.damping_N_s_per_m / (r * r);
+    double kappa_x = (ts.stiffness_N_per_m - ts.damping_N_s_per_m * sd * rp) / (r * r) - strut_force_(g) * rp / (r * r);
+    double kappa_v = ts.damping_N_s_per_m / (r * r);
+    double nu = 0.0;
     // Friction at the wheel F_f/r with F_f = L(s, F_t) φ(ṡ), φ = σ or tanh(ṡ/v_s); stuck: its
-    // row is not integrated (ü = 0), so nothing.
+    // row is not integrated (ü = 0, M⁻¹e_g = 0), so nothing.
     const FrictionMode mode = mode_[gs];
-    if (mode != FrictionMode::sliding && mode != FrictionMode::smooth) continue;
-    const auto& law = *gear.strut.friction();
-    const Level lv = friction_level(law, stroke_(g), tyre_force_(g));
-    double phi = sign_[gs], dphi = 0.0;
-    if (mode == FrictionMode::smooth || band_[gs] > 0.0) {
-      const double band = mode == FrictionMode::smooth ? smoothing_band(law) : band_[gs], th = std::tanh(sd / band);
-      phi = th;
-      dphi = (1.0 - th * th) / band;
+    if (mode == FrictionMode::sliding || mode == FrictionMode::smooth) {
+      const auto& law = *gear.strut.friction();
+      const Level lv = friction_level(law, stroke_(g), tyre_force_(g));
+      double phi = sign_[gs], dphi = 0.0;
+      if (mode == FrictionMode::smooth || band_[gs] > 0.0) {
+        const double band = mode == FrictionMode::smooth ? smoothing_band(law) : band_[gs], th = std::tanh(sd / band);
+        phi = th;
+        dphi = (1.0 - th * th) / band;
+      }
+      // ∂F_f/∂u = L_s φ / r − L φ' ṡ r' / r,  ∂F_f/∂u̇ = L φ' / r,  ∂F_f/∂F_t = L_t φ
+      const double dff_du = lv.d_stroke * phi / r - lv.value * dphi * sd * rp / r;
+      kappa_x += dff_du / r - friction_(g) * rp / (r * r);
+      kappa_v += lv.value * dphi / (r * r);
+      nu = lv.d_tyre_force * phi / r;
     }
-    // ∂F_f/∂u = L_s φ / r − L φ' ṡ r' / r,  ∂F_f/∂u̇ = L φ' / r,  ∂F_f/∂F_t = L_t φ
-    const double dff_du = lv.d_stroke * phi / r - lv.value * dphi * sd * rp / r;
-    const double dff_dud = lv.value * dphi / r;
-    dfdx_(row, row) -= dff_du / r - friction_(g) * rp / (r * r);
-    dfdv_(row, row) -= dff_dud / r;
-    const double via_tyre = lv.d_tyre_force * phi / r;
-    if (via_tyre != 0.0) {
-      dfdx_.row(row) -= via_tyre * grad_x_.transpose();
-      dfdv_.row(row) -= via_tyre * grad_v_.transpose();
-    }
+    const auto me = mass_inverse_.col(n_ + g);
+    const auto mw = minv_w_.col(g);
+    column_ = tt.stiffness_N_per_m * (nu * me - mw);
+    ax.noalias() += column_ * w.transpose();
+    column_ = tt.damping_N_s_per_m * (nu * me - mw);
+    av.noalias() += column_ * w.transpose();
+    ax.col(n_ + g) -= kappa_x * me;
+    av.col(n_ + g) -= kappa_v * me;
   }
 }
 
 void TimeSystem::jacobian(double t, const double* y, double* jac) {
-  force_tangents(t, y);
+  acceleration_jacobian(t, y, jac_x_.data(), jac_v_.data());
   const auto nn = static_cast<Eigen::Index>(size());
   Eigen::Map<Eigen::MatrixXd> j(jac, nn, nn);
   j.setZero();
@@ -284,14 +296,8 @@ void TimeSystem::jacobian(double t, const double* y, double* jac) {
   if (unlocked_)
     for (int g = 0; g < m_; ++g)
       if (mode_[static_cast<size_t>(g)] == FrictionMode::stuck) j(n_ + g, dof_ + n_ + g) = 0.0;
-  j.bottomLeftCorner(dof_, dof_).noalias() = mass_inverse_ * dfdx_;
-  j.bottomRightCorner(dof_, dof_).noalias() = mass_inverse_ * dfdv_;
-}
-
-void TimeSystem::acceleration_jacobian(double t, const double* y, double* a_x, double* a_v) {
-  force_tangents(t, y);
-  Eigen::Map<Eigen::MatrixXd>(a_x, dof_, dof_).noalias() = mass_inverse_ * dfdx_;
-  Eigen::Map<Eigen::MatrixXd>(a_v, dof_, dof_).noalias() = mass_inverse_ * dfdv_;
+  j.bottomLeftCorner(dof_, dof_) = jac_x_;
+  j.bottomRightCorner(dof_, dof_) = jac_v_;
 }
 
 void TimeSystem::roots(double t, const double* y, double* out) {

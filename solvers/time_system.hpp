@@ -98,7 +98,6 @@ class TimeSystem {
   [[nodiscard]] bool memo_holds(double t, const double* y) const {
     return memo_valid_ && t == memo_t_ && std::equal(y, y + size(), memo_y_.begin());
   }
-  void force_tangents(double t, const double* y);
   [[nodiscard]] double travel(const double* y, int g) const;
   [[nodiscard]] double travel_rate(const double* y, int g) const;
 
@@ -117,8 +116,9 @@ class TimeSystem {
   std::vector<double> xi_, xi_dot_;
   Eigen::VectorXd z_, z_dot_, f_, acc_, deflection_, deflection_rate_, tyre_force_, stroke_,
       stroke_rate_, strut_force_, friction_, wheel_force_, ratio_, level_;
-  Eigen::MatrixXd dfdx_, dfdv_;
-  Eigen::VectorXd grad_x_, grad_v_;
+  // Jacobian: w_g per column (dof × m); M⁻¹(−K̃), M⁻¹(−D̃), M⁻¹W of the current mode; scratch blocks.
+  Eigen::MatrixXd shape_w_, minv_stiffness_, minv_damping_, minv_w_, jac_x_, jac_v_;
+  Eigen::VectorXd column_;
   long evaluations_ = 0;
   // The (t, y) of the last evaluate, whose results the accessors hold.
   bool memo_valid_ = false;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <utility>
 
 #include "runway/encounter.hpp"
 #include "runway/profile.hpp"
@@ -179,8 +180,12 @@ TEST(TimeEvents, AnalyticJacobianMatchesCentralDifferences) {
   const Yf16Mat y;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  for (const bool karnopp : {true, false}) {
-    solvers::TimeSystem sys(y.aircraft, y.st, y.ground, solvers::Configuration::unlocked, karnopp);
+  // Unlocked with stick/slip modes, unlocked smoothed, and locked (no wheel rows).
+  const std::pair<solvers::Configuration, bool> cases[] = {{solvers::Configuration::unlocked, true},
+                                                           {solvers::Configuration::unlocked, false},
+                                                           {solvers::Configuration::locked, false}};
+  for (const auto& [configuration, karnopp] : cases) {
+    solvers::TimeSystem sys(y.aircraft, y.st, y.ground, configuration, karnopp);
     const int n = sys.size();
     const Eigen::VectorXd y0 = testing_support::moving_test_state(sys, karnopp, rng);
     const double t = 0.25;
@@ -205,7 +210,8 @@ TEST(TimeEvents, AnalyticJacobianMatchesCentralDifferences) {
         EXPECT_EQ(ja.row(i).cwiseAbs().maxCoeff(), 0.0) << "row " << i;
         continue;
       }
-      EXPECT_LT((ja.row(i) - jd.row(i)).cwiseAbs().maxCoeff(), 1e-6 * scale) << "row " << i << " karnopp " << karnopp;
+      EXPECT_LT((ja.row(i) - jd.row(i)).cwiseAbs().maxCoeff(), 1e-6 * scale)
+          << "row " << i << " karnopp " << karnopp << " unlocked " << sys.unlocked();
     }
   }
 }
