@@ -209,24 +209,35 @@ TEST(TimeResponse, SteadySineThroughTheIntegratorEqualsTheFrf) {
   }
 }
 
+// The two-DOF oscillator shaken by a 1 mm, 3 Hz sine, sampled at 400 Hz: runs compared sample
+// by sample under different settings.
+struct ShakenOscillator {
+  solvers::Aircraft a{testing_support::load_shipped("oscillator_2dof")};
+  solvers::StaticState st = solvers::solve_static_equilibrium(a);
+  Sine ground{1, 1e-3, 3.0};
+  [[nodiscard]] static solvers::TimeSettings settings(double t_end_s) {
+    solvers::TimeSettings s;
+    s.t_end_s = t_end_s;
+    s.output_rate_hz = 400.0;
+    s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
+    return s;
+  }
+  [[nodiscard]] solvers::TimeResult run(const solvers::TimeSettings& s) const { return solvers::simulate(a, st, ground, s); }
+};
+
 TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
   // TimeSettings::stop_when (what the stepped sine uses to stop once steady): a run told to stop
   // at its 1,234th sample returns exactly those samples, equal to the first 1,234 of the full
   // run (the integrator takes the same steps up to there: bit for bit).
-  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
-  const auto st = solvers::solve_static_equilibrium(a);
-  const Sine ground(1, 1e-3, 3.0);
-  solvers::TimeSettings s;
-  s.t_end_s = 10.0;
-  s.output_rate_hz = 400.0;
-  s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
-  const auto full = solvers::simulate(a, st, ground, s);
+  const ShakenOscillator o;
+  solvers::TimeSettings s = ShakenOscillator::settings(10.0);
+  const auto full = o.run(s);
   int calls = 0;
   s.stop_when = [&](const solvers::TimeResult& so_far) {
     ++calls;
     return so_far.t_s.size() >= 1234;
   };
-  const auto cut = solvers::simulate(a, st, ground, s);
+  const auto cut = o.run(s);
   ASSERT_EQ(cut.t_s.size(), 1234u);
   EXPECT_EQ(calls, 1234);
   for (size_t c = 0; c < s.channels.size(); ++c)
@@ -237,16 +248,11 @@ TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
 TEST(TimeResponse, WithoutGearStatesTheChannelsAreTheSame) {
   // TimeSettings::gear_states = false (the benchmark's setting) only stops recording: the
   // integration and the channels are those of the run that records them, bit for bit.
-  const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
-  const auto st = solvers::solve_static_equilibrium(a);
-  const Sine ground(1, 1e-3, 3.0);
-  solvers::TimeSettings s;
-  s.t_end_s = 2.0;
-  s.output_rate_hz = 400.0;
-  s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
-  const auto with = solvers::simulate(a, st, ground, s);
+  const ShakenOscillator o;
+  solvers::TimeSettings s = ShakenOscillator::settings(2.0);
+  const auto with = o.run(s);
   s.gear_states = false;
-  const auto without = solvers::simulate(a, st, ground, s);
+  const auto without = o.run(s);
   ASSERT_FALSE(with.gear_states.empty());
   EXPECT_TRUE(without.gear_states.empty());
   EXPECT_EQ(without.steps, with.steps);
