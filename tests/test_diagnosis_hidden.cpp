@@ -12,155 +12,22 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <map>
-#include <sstream>
-#include <unistd.h>
+#include <string>
 
 #include "diagnosis_generator.hpp"
-#include "test_support.hpp"
-#include "validation/error_metric.hpp"
-#include "validation/fit_candidate.hpp"
-#include "validation/replay.hpp"
+#include "diagnosis_output.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace gen = taxi::diagnosis_testing;
-using taxi::testing_support::run_taxi;
 
-// ---- diagnosis.json, flattened by /usr/bin/python3 into tab-separated records ----------------
-struct DiagnosisOutput {
-  std::string cause, extended_case;
-  double before = 0.0, after = 0.0, ratio = 0.0;
-  struct Disc {
-    std::string test, channel;
-    double error = 0.0, floor = 0.0, band_lo = -1.0, band_hi = -1.0;  // band -1: none
-  };
-  std::vector<Disc> discrepancies;
-  struct Cand {
-    std::string cause;
-    double error_before = 0.0, error_after = 0.0, gain = 0.0;
-    std::string note;
-  };
-  std::vector<Cand> candidates;
-  std::string raw;  // the flattened text, for failure messages
-};
-
-const char* kFlatten = R"PY(
-import json, sys
-d = json.load(open(sys.argv[1]))
-def num(x):
-    return 'nan' if x is None else repr(float(x))
-print('cause\t' + d['cause'])
-print('extended\t' + d['extended_case'])
-g = d['gain']
-print('gain\t' + num(g['before']) + '\t' + num(g['after']) + '\t' + num(g['ratio']))
-for x in d['discrepancies']:
-    b = x.get('band_hz') or [-1, -1]
-    print('disc\t%s\t%s\t%s\t%s\t%s\t%s' % (x['test'], x['channel'], num(x['error']), num(x.get('noise_floor')), num(b[0]), num(b[1])))
-for c in d['candidates']:
-    params = ', '.join('%s = %.4g' % (k, v) for k, v in c['parameters'].items())
-    note = (params + '; ' if params else '') + c.get('note', '')
-    print('cand\t%s\t%s\t%s\t%s\t%s' % (c['cause'], num(c['error_before']), num(c['error_after']), num(c['gain']), note.replace('\t', ' ').replace('\n', ' ')))
-)PY";
-
-std::vector<std::string> split_tabs(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char ch : line) {
-    if (ch == '\t') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += ch;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-DiagnosisOutput read_diagnosis(const fs::path& out_dir) {
-  const fs::path script = out_dir / "flatten.py", flat = out_dir / "flat.tsv";
-  {
-    std::ofstream s(script);
-    s << kFlatten;
-  }
-  const std::string cmd = "/usr/bin/python3 " + script.string() + " " + (out_dir / "diagnosis.json").string() + " > " +
-                          flat.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::ifstream in(flat);
-  std::stringstream all;
-  all << in.rdbuf();
-  DiagnosisOutput d;
-  d.raw = all.str();
-  if (rc != 0) throw std::runtime_error("cannot read diagnosis.json: " + d.raw);
-  std::istringstream lines(d.raw);
-  std::string line;
-  while (std::getline(lines, line)) {
-    const auto f = split_tabs(line);
-    if (f[0] == "cause") d.cause = f.at(1);
-    else if (f[0] == "extended") d.extended_case = f.at(1);
-    else if (f[0] == "gain") {
-      d.before = std::stod(f.at(1));
-      d.after = std::stod(f.at(2));
-      d.ratio = std::stod(f.at(3));
-    } else if (f[0] == "disc") {
-      d.discrepancies.push_back({f.at(1), f.at(2), std::stod(f.at(3)), std::stod(f.at(4)), std::stod(f.at(5)), std::stod(f.at(6))});
-    } else if (f[0] == "cand") {
-      d.candidates.push_back({f.at(1), std::stod(f.at(2)), std::stod(f.at(3)), std::stod(f.at(4)), f.size() > 5 ? f[5] : ""});
-    }
-  }
-  return d;
-}
-
-std::string candidates_text(const DiagnosisOutput& d) {
-  std::ostringstream o;
-  o << "diagnosis: cause " << d.cause << ", gain " << d.before << " -> " << d.after << " (x" << d.ratio << ")\n";
-  for (const auto& c : d.candidates)
-    o << "  " << c.cause << ": held-out " << c.error_before << " -> " << c.error_after << " (x" << c.gain << ")  " << c.note
-      << "\n";
-  return o.str();
-}
-
-// One folder per test and process: two runs of the suite at once (two users, or CTest and a
-// developer) must not clear each other's files.
-fs::path scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("taxi_test_diagnosis_hidden_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+// One folder per test and process (diagnosis_output.hpp's scratch, this file's prefix).
+fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagnosis_hidden", name); }
 
 fs::path shipped(const std::string& name) { return fs::path(TAXI_CASES_DIR) / name / "case.toml"; }
-
-// Runs the diagnosis on the file and the baseline only.
-DiagnosisOutput diagnose(const gen::Generated& g, const fs::path& dir) {
-  const fs::path out = dir / "diagnosis";
-  const auto run = run_taxi("diagnose --case " + g.baseline.string() + " --measured " + g.measured.string() + " --out " +
-                            out.string() + " --no-plots");
-  if (run.status != 0) throw std::runtime_error("taxi diagnose failed (" + std::to_string(run.status) + "): " + run.output);
-  return read_diagnosis(out);
-}
-
-// Per test of the file: the extended case's error and the noise floor of the data, from a
-// replay of the extended case FILE (as a user would run it) scored with the diagnosis' metric.
-struct ReplayCheck {
-  std::string test;
-  double error = 0.0, floor = 0.0;
-};
-std::vector<ReplayCheck> replay_extended(const fs::path& extended_case, const fs::path& measured) {
-  const taxi::cases::Case c = taxi::cases::load_case(extended_case);
-  const taxi::validation::Replayer r(c, taxi::validation::replay_options_for(c, {}));
-  const auto file = taxi::solvers::read_measured(measured);
-  std::vector<ReplayCheck> out;
-  for (const auto& t : file.tests) {
-    const auto e = taxi::validation::score(t, taxi::validation::estimate_noise(t), r.replay(t));
-    out.push_back({t.id, e.error, e.noise_floor});
-  }
-  return out;
-}
 
 // The bound on the extended case's error per test: 1.5 × the error of the TRUE model (the planted
 // case, which the test knows) on the same noisy data. The true model's error is the noise itself
@@ -170,9 +37,9 @@ std::vector<ReplayCheck> replay_extended(const fs::path& extended_case, const fs
 // fitted on thinned data, so some excess over the noise is expected; 1.5× allows 50 %.
 constexpr double kWithinNoise = 1.5;
 
-void expect_within_noise(const DiagnosisOutput& d, const gen::Generated& g, const std::string& context) {
-  const auto ext = replay_extended(d.extended_case, g.measured);
-  const auto truth = replay_extended(g.planted_case, g.measured);
+void expect_within_noise(const gen::DiagnosisOutput& d, const gen::Generated& g, const std::string& context) {
+  const auto ext = gen::replay_case(d.extended_case, g.measured);
+  const auto truth = gen::replay_case(g.planted_case, g.measured);
   ASSERT_EQ(ext.size(), truth.size());
   for (std::size_t t = 0; t < ext.size(); ++t)
     EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
@@ -198,8 +65,8 @@ TEST_P(HiddenEffect, DiagnosisNamesThePlantedCause) {
   const std::string cause = gen::draw_cause(kSeed, k, gen::vocabulary());
   const fs::path dir = scratch("linear_" + std::to_string(k));
   const gen::Generated g = gen::generate(shipped("yf16_linear"), cause, gen::draw_seed(kSeed, k), dir);
-  const DiagnosisOutput d = diagnose(g, dir);
-  const std::string context = g.planted.describe() + "\n" + candidates_text(d);
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  const std::string context = g.planted.describe() + "\n" + gen::candidates_text(d);
   // TAXI_TEST_VERBOSE=1 prints what was planted and found also when the draw passes.
   if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", context.c_str());
   EXPECT_EQ(d.cause, cause) << context;
@@ -217,8 +84,8 @@ INSTANTIATE_TEST_SUITE_P(LinearBaseline, HiddenEffect, ::testing::Range(0, kDraw
 TEST(HiddenEffectNull, BaselinePlusNoiseIsNone) {
   const fs::path dir = scratch("null");
   const gen::Generated g = gen::generate(shipped("yf16_linear"), "none", 77, dir);
-  const DiagnosisOutput d = diagnose(g, dir);
-  EXPECT_EQ(d.cause, "none") << candidates_text(d);
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  EXPECT_EQ(d.cause, "none") << gen::candidates_text(d);
   if (!HasFailure()) fs::remove_all(dir);
 }
 
@@ -232,8 +99,8 @@ TEST(HiddenEffectFreymann, GearAsymmetryOnTheWingTips) {
   gen::GeneratorOptions o;
   o.channels = {"cockpit.acc_z", "cg.acc_z", "tail.acc_z", "left_wingtip.acc_z", "right_wingtip.acc_z"};
   const gen::Generated g = gen::generate(shipped("yf16_symmetric"), "gear_asymmetry", 1990, dir, o);
-  const DiagnosisOutput d = diagnose(g, dir);
-  const std::string context = g.planted.describe() + "\n" + candidates_text(d);
+  const gen::DiagnosisOutput d = gen::diagnose(g, dir);
+  const std::string context = g.planted.describe() + "\n" + gen::candidates_text(d);
   EXPECT_EQ(d.cause, "gear_asymmetry") << context;
   EXPECT_GE(d.ratio, 3.0) << context;
   // The discrepancies with the largest errors: wing-tip channels, their band covering A1 (5.73)
@@ -261,8 +128,8 @@ TEST(HiddenEffectGenerator, EveryEffectIsObservableAndTheNoiseIsAsPlanted) {
   for (const auto& cause : gen::vocabulary()) {
     const fs::path dir = scratch("generator_" + cause);
     const gen::Generated g = gen::generate(shipped("yf16_linear"), cause, gen::draw_seed(kSeed, 100), dir);
-    const auto base = replay_extended(g.baseline, g.measured);
-    const auto truth = replay_extended(g.planted_case, g.measured);
+    const auto base = gen::replay_case(g.baseline, g.measured);
+    const auto truth = gen::replay_case(g.planted_case, g.measured);
     ASSERT_FALSE(base.empty());
     for (const auto& t : truth) {
       EXPECT_GT(t.error, 0.8 * 0.02) << cause << " " << t.test;

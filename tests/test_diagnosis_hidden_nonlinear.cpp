@@ -22,6 +22,7 @@
 #include <string>
 
 #include "diagnosis_generator_nonlinear.hpp"
+#include "diagnosis_output.hpp"
 
 namespace {
 
