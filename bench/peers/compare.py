@@ -28,14 +28,17 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PEER = os.path.join(HERE, "yf16_taxi_scipy.py")
 SIM_S = 10.0
 
-CPP_RTOLS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+# 1-2-5 steps down to 1e-7 for the C++ and the two fastest SciPy methods (LSODA, BDF): the error
+# at the 1 % level is set by one or two samples at a strut-velocity reversal and moves by tens of
+# per cent with the tolerance, so a decade grid would decide the fastest run by chance.
+CPP_RTOLS = [1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 1e-8, 1e-9, 1e-10]
 CPP_DQ_RTOLS = [1e-4, 1e-6, 1e-8]  # CVODE's difference-quotient Jacobian, for what the analytic one saves
 CPP_DENSE_RTOLS = [1e-4, 1e-6, 1e-8]  # analytic Jacobian with SUNDIALS' dense LU, for what the Schur solver saves
 PEER_RUNS = {  # explicit methods are stability-bound (stiff smoothed friction): a few tolerances
     "RK45": [1e-3, 1e-5, 1e-7],
     "DOP853": [1e-3, 1e-5, 1e-7, 1e-9],
-    "LSODA": [1e-3, 1e-4, 1e-5, 1e-6, 1e-8],
-    "BDF": [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8],
+    "LSODA": [2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 1e-8],
+    "BDF": [2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 1e-7, 1e-8],
     "Radau": [1e-3, 1e-4, 1e-5, 1e-6, 1e-8],
 }
 QUICK_PEER_RUNS = {"RK45": [1e-5], "DOP853": [1e-5], "LSODA": [1e-5], "BDF": [1e-5], "Radau": [1e-5]}
