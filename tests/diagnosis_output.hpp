@@ -5,6 +5,8 @@
 // (TAXI_BINARY) gets the measured file and the baseline only; diagnosis.json is flattened by
 // /usr/bin/python3 into tab-separated records (cause, gain, discrepancies, candidates), and a
 // case FILE is replayed as a user would run it and scored with the diagnosis' metric.
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +156,25 @@ inline std::vector<ReplayCheck> replay_case(const fs::path& case_file, const fs:
     out.push_back({t.id, e.error, e.noise_floor});
   }
   return out;
+}
+
+// The bound on the extended case's error per test: 1.5 × the error of the TRUE model (the planted
+// case, which the test knows) on the same noisy data. The true model's error is the noise itself
+// (≈ σ = 2 %); the diagnosis' own noise floor (second differences) is not used as the yardstick
+// because on 80 log-spaced lines it overestimates σ 2-7× (resonance curvature between lines), which
+// would make the check nearly void. The fitted extension is the true law family with parameters
+// fitted on thinned data, so some excess over the noise is expected; 1.5× allows 50 %.
+constexpr double kWithinNoise = 1.5;
+
+// Every test of the measured file: the extended case's error within kWithinNoise × the true case's.
+inline void expect_within_noise(const DiagnosisOutput& d, const Generated& g, const std::string& context) {
+  const auto ext = replay_case(d.extended_case, g.measured);
+  const auto truth = replay_case(g.planted_case, g.measured);
+  ASSERT_EQ(ext.size(), truth.size());
+  for (std::size_t t = 0; t < ext.size(); ++t)
+    EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
+        << "extended case on " << ext[t].test << ": error " << ext[t].error << ", true model " << truth[t].error
+        << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
 }
 
 }  // namespace taxi::diagnosis_testing

@@ -27,25 +27,8 @@ namespace gen = taxi::diagnosis_testing;
 // One folder per test and process (diagnosis_output.hpp's scratch, this file's prefix).
 fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagnosis_hidden", name); }
 
-fs::path shipped(const std::string& name) { return fs::path(TAXI_CASES_DIR) / name / "case.toml"; }
+fs::path shipped(const std::string& name) { return taxi::testing_support::shipped_case_path(name); }
 
-// The bound on the extended case's error per test: 1.5 × the error of the TRUE model (the planted
-// case, which the test knows) on the same noisy data. The true model's error is the noise itself
-// (≈ σ = 2 %); the diagnosis' own noise floor (second differences) is not used as the yardstick
-// because on 80 log-spaced lines it overestimates σ 2-7× (resonance curvature between lines), which
-// would make the check nearly void. The fitted extension is the true law family with parameters
-// fitted on thinned data, so some excess over the noise is expected; 1.5× allows 50 %.
-constexpr double kWithinNoise = 1.5;
-
-void expect_within_noise(const gen::DiagnosisOutput& d, const gen::Generated& g, const std::string& context) {
-  const auto ext = gen::replay_case(d.extended_case, g.measured);
-  const auto truth = gen::replay_case(g.planted_case, g.measured);
-  ASSERT_EQ(ext.size(), truth.size());
-  for (std::size_t t = 0; t < ext.size(); ++t)
-    EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
-        << "extended case on " << ext[t].test << ": error " << ext[t].error << ", true model " << truth[t].error
-        << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
-}
 
 // ---- hidden-effect draws on the linear baseline ---------------------------------------------
 // Seed of the series; draw k plants draw_cause(seed, k): 16 draws cover the 8 causes twice each.
@@ -71,7 +54,7 @@ TEST_P(HiddenEffect, DiagnosisNamesThePlantedCause) {
   if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", context.c_str());
   EXPECT_EQ(d.cause, cause) << context;
   EXPECT_GE(d.ratio, 3.0) << context;
-  if (d.cause == cause) expect_within_noise(d, g, context);
+  if (d.cause == cause) gen::expect_within_noise(d, g, context);
   if (!HasFailure()) fs::remove_all(dir);  // kept for a look when something failed
 }
 
@@ -114,7 +97,7 @@ TEST(HiddenEffectFreymann, GearAsymmetryOnTheWingTips) {
     const bool a2 = disc[i].band_lo <= 8.2 && 8.2 <= disc[i].band_hi;
     EXPECT_TRUE(a1 || a2) << disc[i].channel << " band " << disc[i].band_lo << "-" << disc[i].band_hi << " Hz";
   }
-  if (d.cause == "gear_asymmetry") expect_within_noise(d, g, context);
+  if (d.cause == "gear_asymmetry") gen::expect_within_noise(d, g, context);
   if (!HasFailure()) fs::remove_all(dir);
 }
 

@@ -29,26 +29,11 @@ namespace {
 namespace fs = std::filesystem;
 namespace gen = taxi::diagnosis_testing;
 
-fs::path shipped(const std::string& name) { return fs::path(TAXI_CASES_DIR) / name / "case.toml"; }
+fs::path shipped(const std::string& name) { return taxi::testing_support::shipped_case_path(name); }
 fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagnosis_hidden_nonlinear", name); }
 
 const std::string kBaseline = "yf16";
 
-// The bound on the extended case's error per test, as on the linear baseline: 1.5x the error of
-// the TRUE model (the planted case) on the same noisy data, i.e. the noise itself (σ = 2 %); the
-// fitted extension is the true law family with parameters fitted on thinned data, so some excess
-// over the noise is expected and 50 % is allowed.
-constexpr double kWithinNoise = 1.5;
-
-void expect_within_noise(const gen::DiagnosisOutput& d, const gen::Generated& g, const std::string& context) {
-  const auto ext = gen::replay_case(d.extended_case, g.measured);
-  const auto truth = gen::replay_case(g.planted_case, g.measured);
-  ASSERT_EQ(ext.size(), truth.size());
-  for (std::size_t t = 0; t < ext.size(); ++t)
-    EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
-        << "extended case on " << ext[t].test << ": error " << ext[t].error << ", true model " << truth[t].error
-        << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
-}
 
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -85,7 +70,7 @@ TEST_P(HiddenEffectNonlinear, DiagnosisNamesThePlantedCause) {
   if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", context.c_str());
   EXPECT_EQ(d.cause, cause) << context;
   EXPECT_GE(d.ratio, 3.0) << context;
-  if (d.cause == cause) expect_within_noise(d, g, context);
+  if (d.cause == cause) gen::expect_within_noise(d, g, context);
   if (!HasFailure()) fs::remove_all(dir);  // kept for a look when something failed
 }
 

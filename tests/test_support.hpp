@@ -13,9 +13,12 @@
 
 namespace taxi::testing_support {
 
-inline cases::Case load_shipped(const std::string& name) {
-  return cases::load_case(std::string(TAXI_CASES_DIR) + "/" + name + "/case.toml");
+// The case file of a shipped case, cases/<name>/case.toml.
+inline std::string shipped_case_path(const std::string& name) {
+  return std::string(TAXI_CASES_DIR) + "/" + name + "/case.toml";
 }
+
+inline cases::Case load_shipped(const std::string& name) { return cases::load_case(shipped_case_path(name)); }
 
 struct CommandRun {
   int status;
