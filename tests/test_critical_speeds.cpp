@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <unistd.h>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <numbers>
 
+#include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/critical_speeds.hpp"
 #include "test_support.hpp"
@@ -159,6 +162,100 @@ TEST(CriticalSpeeds, YF16ListsExcitedModesAndTheWheelbase) {
     EXPECT_GE(row.speed_exact_m_per_s, s.vmin_m_per_s);
     EXPECT_LE(row.speed_exact_m_per_s, s.vmax_m_per_s);
   }
+}
+
+// A half car symmetric about its CG: rigid heave and pitch, a gear 1.5 m ahead of the CG and one
+// 1.5 m behind, equal struts, unsprung masses and tyres. By symmetry every mode is either
+// symmetric (both gears move alike: aft/lead participation r = +1 exactly) or antisymmetric
+// (r = −1), so the wheelbase table — one feature met by the front gear, then by the rear gear
+// L = 3 m later — must be, mode by mode, the two-disturbance table of L = 3 m with the second
+// disturbance r times the first: for r = −1 Olsen's equal and opposite ramps, for r = +1 two
+// equal ramps (maxima and minima swapped).
+TEST(CriticalSpeeds, WheelbaseTableOfASymmetricHalfCarIsTheSpacingTableWithRatioPlusOrMinusOne) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("taxi_test_half_car_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "case.toml";
+  {
+    std::ofstream f(file);
+    f << R"TOML([case]
+name = "half_car"
+description = "rigid bar 1000 kg, 1000 kg m^2 on two equal gears 1.5 m either side of the CG"
+[modes]
+table = [
+  { name = "heave", symmetry = "S", freq_hz = 0.0, gen_mass_kg = 1000.0, damping_pct_crit = 0.0 },
+  { name = "pitch", symmetry = "S", freq_hz = 0.0, gen_mass_kg = 1000.0, damping_pct_crit = 0.0 },
+]
+[points]
+table = [
+  { name = "front", x_m = -1.5, y_m = 0.0, z_m = 0.0, role = "gear" },
+  { name = "rear", x_m = 1.5, y_m = 0.0, z_m = 0.0, role = "gear" },
+]
+[mode_shapes]
+rows = { front = [1.0, 1.5], rear = [1.0, -1.5] }
+[mass]
+mass_kg = 1000.0
+x_cg_m = 0.0
+y_cg_m = 0.0
+g_m_per_s2 = 9.81
+[[gear]]
+point = "front"
+unsprung_mass_kg = 40.0
+strut_to_wheel_ratio = 1.0
+  [gear.strut]
+  stroke_max_m = 0.5
+    [gear.strut.linear]
+    preload_n = 0.0
+    stiffness_n_per_m = 2.0e4
+    damping_n_s_per_m = 1.5e3
+  [gear.tyre]
+  stiffness_n_per_m = 2.0e5
+  damping_n_s_per_m = 100.0
+[[gear]]
+point = "rear"
+same_as = "front"
+)TOML";
+  }
+  const solvers::Aircraft a(cases::load_case(file.string()));
+  solvers::CriticalSpeedSettings s;
+  s.vmin_m_per_s = 1.0;
+  s.vmax_m_per_s = 100.0;
+  s.fmax_hz = 50.0;
+  s.spacing_m = 3.0;
+  s.ratio = -1.0;
+  const auto r = solvers::critical_speeds(a, s);
+  EXPECT_NEAR(r.wheelbase_m, 3.0, 1e-12);
+  s.ratio = 1.0;
+  const auto same_sign = solvers::critical_speeds(a, s);
+  ASSERT_EQ(r.modes.size(), 4u);  // body heave, body pitch, wheel hop in phase and out of phase
+  int symmetric = 0, antisymmetric = 0;
+  for (size_t k = 0; k < r.modes.size(); ++k) {
+    const auto& m = r.modes[k];
+    ASSERT_TRUE(m.wheelbase_ratio.has_value()) << "mode " << k;
+    // ±1 to round-off of the eigenvectors (1e-9 is far below any asymmetry a wrong gear
+    // assignment or a sign error would show, which is O(1)).
+    const double re = m.wheelbase_ratio->real();
+    EXPECT_NEAR(std::abs(re), 1.0, 1e-9) << "mode " << k;
+    EXPECT_NEAR(m.wheelbase_ratio->imag(), 0.0, 1e-9) << "mode " << k;
+    (re > 0 ? symmetric : antisymmetric)++;
+    // Rows of this mode: wheelbase table against the spacing table of the same sign.
+    const auto& table = re > 0 ? same_sign.spacing : r.spacing;
+    std::vector<const solvers::CriticalSpeed*> expected, got;
+    for (const auto& c : table)
+      if (c.mode == static_cast<int>(k)) expected.push_back(&c);
+    for (const auto& c : r.wheelbase)
+      if (c.mode == static_cast<int>(k)) got.push_back(&c);
+    ASSERT_EQ(got.size(), expected.size()) << "mode " << k;
+    ASSERT_FALSE(got.empty()) << "mode " << k << " has no speed in 1-100 m/s";
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i]->extremum.maximum, expected[i]->extremum.maximum) << "mode " << k << " row " << i;
+      // The ratios differ from ±1 by round-off only: speeds agree to far below 1e-6 relative.
+      EXPECT_NEAR(got[i]->speed_exact_m_per_s, expected[i]->speed_exact_m_per_s, 1e-6 * expected[i]->speed_exact_m_per_s)
+          << "mode " << k << " row " << i;
+    }
+  }
+  EXPECT_EQ(symmetric, 2);
+  EXPECT_EQ(antisymmetric, 2);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CriticalSpeeds, BadSettingsAreRejectedByName) {
