@@ -371,13 +371,13 @@ void TimeSystem::energy_rates(double t, const double* y, double* rates) {
 
 double TimeSystem::kinetic_energy_J(const double* y) const {
   Eigen::Map<const Eigen::VectorXd> xd(y + dof_, dof_);
-  return 0.5 * xd.dot(mass_ * xd);
+  return 0.5 * xd.dot(mass_.lazyProduct(xd));  // (lazy: no temporary per output sample)
 }
 
 double TimeSystem::potential_energy_J(const double* y) const {
   const Aircraft& a = *aircraft_;
   Eigen::Map<const Eigen::VectorXd> q(y, n_);
-  double v = 0.5 * q.dot(a.modal().stiffness() * q) - gravity_force_.dot(q);
+  double v = 0.5 * q.dot(a.modal().stiffness().lazyProduct(q)) - gravity_force_.dot(q);
   for (int g = 0; g < m_; ++g) {
     const auto& gear = a.gears()[static_cast<size_t>(g)];
     const double d = deflection_(g);
