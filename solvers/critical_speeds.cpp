@@ -374,17 +374,22 @@ void confirm_critical_speeds(const Aircraft& aircraft, CriticalSpeedResult& resu
   const LinearSystem sys = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
   (void)build_output_map(aircraft, sys, {c.channel});  // rejects an unknown channel before any run
   const FirstOrderModes f = first_order_modes(sys);
-  // Fit basis: every pole up to twice fmax (faster ones have decayed within a few samples).
+  // Fit basis: every pole of the linear system, whatever --fmax lists. A lightly damped mode
+  // above fmax rings through the whole window, and left out of the basis it biases the target's
+  // amplitude (the YF-16's 1.34 Hz mode, locked, linear limit: its simulated optima 3 % off the
+  // listed speeds with the basis cut at 2·fmax, 0.00 % with every pole). Left out: the free rigid
+  // modes (the c₀ + c₁τ terms) and poles that decay within a few output samples (nothing to fit).
   double fastest_hz = 0.0;
+  for (Eigen::Index k = 0; k < f.poles.size(); ++k)
+    if (f.poles(k).imag() > 0.0) fastest_hz = std::max(fastest_hz, std::abs(f.poles(k)) / (2 * kPi));
+  // 40 samples per period of the fastest oscillatory pole resolve it well beyond the fit's needs.
+  c.output_rate_hz = std::max(200.0, 40.0 * fastest_hz);
   for (Eigen::Index k = 0; k < f.poles.size(); ++k) {
     const auto p = f.poles(k);
-    if (p.imag() < 0.0 || std::abs(p) / (2 * kPi) > 2.0 * s.fmax_hz) continue;
-    if (p.imag() == 0.0 && p.real() == 0.0) continue;  // a free rigid mode is the c₀ + c₁τ terms
+    if (p.imag() < 0.0 || (p.imag() == 0.0 && p.real() == 0.0)) continue;
+    if (-p.real() > 2.0 * c.output_rate_hz) continue;  // e^{στ} < e⁻⁸ four samples in: gone
     c.fit_poles.push_back(p);
-    fastest_hz = std::max(fastest_hz, std::abs(p) / (2 * kPi));
   }
-  // 40 samples per period of the fastest fitted pole resolve it well beyond the fit's needs.
-  c.output_rate_hz = std::max(200.0, 40.0 * fastest_hz);
 
   // The pole of each row's mode, matched by frequency and damping.
   auto pole_of = [&](const ModeAtGears& mode) {

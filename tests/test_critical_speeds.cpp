@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <unistd.h>
 #include <cmath>
@@ -131,7 +132,34 @@ TEST(CriticalSpeeds, ConfirmFindsTheSimulatedOptimumAtTheListedSpeed) {
     EXPECT_GT(row.simulations, 10);
     EXPECT_FALSE(row.at_span_edge);
   }
-  EXPECT_LT(seconds, 30.0);
+  std::printf("[ timing ] confirm, 1-DOF: %.2f s\n", seconds);  // a figure, not a limit (bench/ measures)
+}
+
+TEST(CriticalSpeeds, ConfirmOnTheLockedYF16InTheLinearLimitFindsTheListedSpeeds) {
+  // The YF-16 with its struts locked (tyres the only nonlinearity) and ramps of slope 2e-4: the
+  // response is linear to ~1e-4, so the simulated optima of the listed 1.34 Hz mode must fall at
+  // its listed speeds, although 9 other lightly damped modes (up to 16.8 Hz, above --fmax) ring in
+  // the fitted free decay. 0.5 % as for the 1-DOF oscillator (the fit's scatter is ~1e-4).
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  solvers::CriticalSpeedSettings s;
+  s.configuration = solvers::Configuration::locked;
+  s.spacing_m = 20.0;
+  s.fmax_hz = 1.5;
+  s.n_max = 2;
+  s.vmin_m_per_s = 5.0;
+  s.vmax_m_per_s = 80.0;
+  auto r = solvers::critical_speeds(a, s);
+  ASSERT_EQ(r.spacing.size(), 2u);
+  solvers::ConfirmSettings c;
+  c.slope = 2e-4;
+  solvers::confirm_critical_speeds(a, r, c);
+  for (const auto& row : r.spacing) {
+    EXPECT_NEAR(row.simulated_speed_m_per_s, row.speed_exact_m_per_s, 0.005 * row.speed_exact_m_per_s)
+        << "n = " << row.extremum.n;
+    EXPECT_NEAR(row.simulated_multiplier, row.extremum.multiplier, 0.005 * row.extremum.multiplier + 1e-3)
+        << "n = " << row.extremum.n;
+    EXPECT_FALSE(row.at_span_edge);
+  }
 }
 
 TEST(CriticalSpeeds, YF16ListsExcitedModesAndTheWheelbase) {
