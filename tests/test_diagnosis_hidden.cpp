@@ -29,7 +29,6 @@ fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagn
 
 fs::path shipped(const std::string& name) { return taxi::testing_support::shipped_case_path(name); }
 
-
 // ---- hidden-effect draws on the linear baseline ---------------------------------------------
 // Seed of the series; draw k plants draw_cause(seed, k): 16 draws cover the 8 causes twice each.
 constexpr std::uint64_t kSeed = 20261212;

@@ -34,8 +34,6 @@ fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagn
 
 const std::string kBaseline = "yf16";
 
-
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
