@@ -67,7 +67,7 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
   if (rank != 0) return 0;
   std::cerr << "sweep: " << s.case_count << " cases";
   if (size > 1) std::cerr << " over " << size << " ranks";
-  std::cerr << ": " << s.already_done << " already in the file, " << s.run_now << " run now (" << s.failed_now
+  std::cerr << ": " << s.already_done << " done before, " << s.run_now << " run now (" << s.failed_now
             << " failed) in " << s.wall_s << " s; " << s.rows << " rows in " << o.output << "\n";
   if (!s.complete) {
     std::cerr << "sweep: incomplete (" << (s.case_count - s.rows)
@@ -88,11 +88,11 @@ void add_sweep_command(CLI::App& app, Action& action, const std::string& command
   auto o = std::make_shared<SweepCliOptions>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run a Cartesian product of taxi runs (docs/sweep.md)");
   cmd->add_option("spec", o->spec, "Sweep spec (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->output, "taxi-sweep HDF5 file (resumed when it holds part of this sweep)")
+  cmd->add_option("-o,--output", o->output, "taxi-sweep HDF5 file, written at the end; while running, the cases go to OUTPUT.journal (a rerun resumes from it)")
       ->required();
   cmd->add_option("--threads", o->threads, "Worker threads (per MPI rank), default 1");
   cmd->add_option("--csv", o->csv, "Also export the per-case table as CSV (when complete)");
-  cmd->add_flag("--overwrite", o->overwrite, "Start again even if the output holds a sweep");
+  cmd->add_flag("--overwrite", o->overwrite, "Start again even if a journal or the output holds part of this sweep");
   cmd->add_option("--stop-after", o->stop_after, "Stop after this many new cases (as if interrupted)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress bar");
   cmd->footer("Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"

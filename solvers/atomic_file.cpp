@@ -37,6 +37,12 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   temp_ += ".tmp-" + std::to_string(::getpid()) + "-" + random_suffix();
 }
 
+AtomicFile::AtomicFile(std::filesystem::path target, std::filesystem::path temp)
+    : target_(std::move(target)), temp_(std::move(temp)) {
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);
+}
+
 AtomicFile::~AtomicFile() {
   if (!committed_) {
     std::error_code ec;

@@ -12,6 +12,9 @@ class AtomicFile {
  public:
   // Chooses the temporary `target + ".tmp-<pid>-<random>"`; nothing is created yet.
   explicit AtomicFile(std::filesystem::path target);
+  // With a temporary of a fixed name (replaced when it exists): for a writer that may be killed
+  // and rerun, so that its abandoned temporaries do not pile up.
+  AtomicFile(std::filesystem::path target, std::filesystem::path temp);
   // Removes the temporary unless commit() succeeded.
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;

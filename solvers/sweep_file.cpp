@@ -10,6 +10,7 @@
 
 #include "solvers/atomic_file.hpp"
 #include "solvers/hdf5_util.hpp"
+#include "solvers/sweep_journal.hpp"
 
 namespace taxi::solvers {
 namespace {
@@ -108,12 +109,6 @@ void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hs
           "cannot write the rows");
 }
 
-void truncate_column(hid_t group, const char* name, hsize_t cols, hsize_t rows, const std::string& ctx) {
-  Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
-  const hsize_t size[2] = {rows, cols};
-  check(H5Dset_extent(ds.get(), size), ctx, name, "cannot truncate the dataset");
-}
-
 // Reads rows [0, rows) of a column into `out` (resized).
 template <class T>
 void read_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t rows, std::vector<T>& out,
@@ -162,78 +157,55 @@ struct Layout {
 }  // namespace
 
 struct SweepFileWriter::Impl {
+  fs::path path, journal_path;
   std::string ctx;
-  Handle file, cases, histories;
   Layout layout;
-  std::int64_t rows = 0, case_count = 0;
-  std::vector<std::int64_t> done;
+  std::int64_t case_count = 0;
+  std::vector<std::int64_t> done;  // journaled cases, in journal order
+  std::uint64_t journal_bytes = 0;
   bool resumed = false;
+  std::unique_ptr<SweepJournalWriter> journal;
+  SweepFileInfo info;
+  const SweepSpec* spec = nullptr;
+  // The HDF5 file being written at finish.
+  Handle file, cases, histories;
+  std::int64_t rows = 0;
+
+  void create(const fs::path& at);
+  void write_rows(const std::vector<SweepRecord>& batch);
+  void seed_journal_from_file();
 };
 
-SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, const SweepFileInfo& info,
-                                 bool overwrite)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  m.ctx = path.string() + ": ";
-  m.layout.params = spec.axes.size();
-  m.layout.channels = info.channels.size();
-  m.case_count = spec.case_count();
-  const h5::QuietErrors quiet;
-  std::error_code ec;
-  if (overwrite) fs::remove(path, ec);
-  if (fs::exists(path, ec)) {
-    if (H5Fis_hdf5(path.c_str()) <= 0)
-      h5::fail(m.ctx, "", "exists and is not a sweep file (HDF5); remove it or pass --overwrite");
-    m.file = check(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, m.ctx, "",
-                   "cannot open the sweep file to resume it");
-    const auto format = h5::read_optional_string_attribute(m.file.get(), "format", m.ctx, "format");
-    if (format.value_or("") != kFormat)
-      h5::fail(m.ctx, "format", "exists and is not a taxi-sweep file; remove it or pass --overwrite");
-    const std::string hash = h5::read_string_attribute(m.file.get(), "spec_hash", m.ctx, "spec_hash");
-    if (hash != spec.hash)
-      h5::fail(m.ctx, "spec_hash",
-               "was written for another spec (hash " + hash + ", this spec " + spec.hash +
-                   "); refusing to resume. Remove it or pass --overwrite to start again");
-    m.cases = check(H5Gopen2(m.file.get(), "cases", H5P_DEFAULT), H5Gclose, m.ctx, "cases", "cannot open");
-    const auto channels = h5::split_list(h5::read_string_attribute(m.cases.get(), "channels", m.ctx, "cases/channels"));
-    if (channels != info.channels)
-      h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
-    m.rows = h5::read_integer_attribute(m.cases.get(), "rows", m.ctx, "cases/rows");
-    // Rows after the last commit (an interrupted batch) are dropped and their cases rerun.
-    for (const auto& c : m.layout.columns())
-      truncate_column(m.cases.get(), c.name, c.cols, static_cast<hsize_t>(m.rows), m.ctx + "cases/");
-    read_rows(m.cases.get(), "index", H5T_NATIVE_INT64, 0, static_cast<hsize_t>(m.rows), m.done, m.ctx + "cases/");
-    m.histories = check(H5Gopen2(m.file.get(), "histories", H5P_DEFAULT), H5Gclose, m.ctx, "histories", "cannot open");
-    set_int64_attribute(m.file.get(), "complete", 0, m.ctx);
-    m.resumed = true;
-    return;
-  }
-  m.file = h5::create_file(path, m.ctx);
+// The file's structure, no rows yet.
+void SweepFileWriter::Impl::create(const fs::path& at) {
+  Impl& m = *this;
+  const SweepSpec& sp = *m.spec;
+  m.file = h5::create_file(at, m.ctx);
   const hid_t f = m.file.get();
   h5::write_string_attribute(f, "format", kFormat, m.ctx);
   h5::write_int_attribute(f, "version", kVersion, m.ctx);
-  h5::write_string_attribute(f, "spec_hash", spec.hash, m.ctx);
+  h5::write_string_attribute(f, "spec_hash", sp.hash, m.ctx);
   set_int64_attribute(f, "case_count", m.case_count, m.ctx);
   set_int64_attribute(f, "complete", 0, m.ctx);
   h5::write_string_attribute(f, "taxi_version", info.taxi_version, m.ctx);
   h5::write_string_attribute(f, "command_line", info.command_line, m.ctx);
-  h5::write_string_attribute(f, "spec_path", spec.source.string(), m.ctx);
-  h5::write_string_attribute(f, "case_path", spec.case_path.string(), m.ctx);
-  h5::write_string_dataset(f, "spec", spec.text, m.ctx);
+  h5::write_string_attribute(f, "spec_path", sp.source.string(), m.ctx);
+  h5::write_string_attribute(f, "case_path", sp.case_path.string(), m.ctx);
+  h5::write_string_dataset(f, "spec", sp.text, m.ctx);
   {
     Handle axes = h5::create_group(f, "axes", m.ctx);
-    const auto names = spec.parameter_names();
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const auto names = sp.parameter_names();
+    for (std::size_t a = 0; a < sp.axes.size(); ++a) {
       char nm[32];
       std::snprintf(nm, sizeof nm, "axis_%02zu", a);
-      const auto& ax = spec.axes[a];
+      const auto& ax = sp.axes[a];
       Handle ds = h5::write_double_dataset(axes.get(), nm, ax.values.data(), {ax.values.size()}, false, m.ctx);
       h5::write_string_attribute(ds.get(), "name", names[a], m.ctx);
       h5::write_string_attribute(ds.get(), "labels", join_lines(ax.labels), m.ctx);
     }
   }
   m.cases = h5::create_group(f, "cases", m.ctx);
-  h5::write_string_attribute(m.cases.get(), "parameters", join_lines(spec.parameter_names()), m.ctx);
+  h5::write_string_attribute(m.cases.get(), "parameters", join_lines(sp.parameter_names()), m.ctx);
   h5::write_string_attribute(m.cases.get(), "channels", h5::join_list(info.channels), m.ctx);
   h5::write_string_attribute(m.cases.get(), "units", h5::join_list(info.units), m.ctx);
   std::vector<std::string> stat_names(kSweepStatNames.begin(), kSweepStatNames.end());
@@ -241,20 +213,14 @@ SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, co
   for (const auto& c : m.layout.columns()) create_column(m.cases.get(), c, m.ctx + "cases/");
   set_int64_attribute(m.cases.get(), "rows", 0, m.ctx);
   m.histories = h5::create_group(f, "histories", m.ctx);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), m.ctx, "", "cannot flush");
+  m.rows = 0;
 }
 
-SweepFileWriter::~SweepFileWriter() = default;
-
-const std::vector<std::int64_t>& SweepFileWriter::done() const { return impl_->done; }
-bool SweepFileWriter::resumed() const { return impl_->resumed; }
-std::int64_t SweepFileWriter::rows() const { return impl_->rows; }
-
-void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
+// Appends rows (and their histories) to the file being written.
+void SweepFileWriter::Impl::write_rows(const std::vector<SweepRecord>& batch) {
   if (batch.empty()) return;
-  Impl& m = *impl_;
-  const h5::QuietErrors quiet;
-  const std::string ctx = m.ctx + "cases/";
+  Impl& m = *this;
+  const std::string cctx = m.ctx + "cases/";
   const auto n = static_cast<hsize_t>(batch.size());
   const auto at = static_cast<hsize_t>(m.rows);
   const std::size_t np = m.layout.params, nc = m.layout.channels;
@@ -282,21 +248,21 @@ void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
     wall.push_back(r.wall_time_s);
   }
   const hid_t g = m.cases.get();
-  append_rows(g, "index", H5T_NATIVE_INT64, 0, at, n, index.data(), ctx);
-  append_rows(g, "parameters", H5T_NATIVE_DOUBLE, np, at, n, params.data(), ctx);
-  append_rows(g, "status", H5T_NATIVE_INT8, 0, at, n, status.data(), ctx);
+  append_rows(g, "index", H5T_NATIVE_INT64, 0, at, n, index.data(), cctx);
+  append_rows(g, "parameters", H5T_NATIVE_DOUBLE, np, at, n, params.data(), cctx);
+  append_rows(g, "status", H5T_NATIVE_INT8, 0, at, n, status.data(), cctx);
   {
     Handle t(vlen_string_type(), H5Tclose);
-    append_rows(g, "error", t.get(), 0, at, n, errors.data(), ctx);
+    append_rows(g, "error", t.get(), 0, at, n, errors.data(), cctx);
   }
-  append_rows(g, "peak", H5T_NATIVE_DOUBLE, nc, at, n, peak.data(), ctx);
-  append_rows(g, "peak_time_s", H5T_NATIVE_DOUBLE, nc, at, n, peak_t.data(), ctx);
-  append_rows(g, "peak_position_m", H5T_NATIVE_DOUBLE, nc, at, n, peak_x.data(), ctx);
-  append_rows(g, "rms", H5T_NATIVE_DOUBLE, nc, at, n, rms.data(), ctx);
-  append_rows(g, "tyre_left_ground", H5T_NATIVE_INT8, 0, at, n, lifted.data(), ctx);
-  append_rows(g, "duration_s", H5T_NATIVE_DOUBLE, 0, at, n, duration.data(), ctx);
-  append_rows(g, "solver_stats", H5T_NATIVE_INT64, kSweepStats, at, n, stats.data(), ctx);
-  append_rows(g, "wall_time_s", H5T_NATIVE_DOUBLE, 0, at, n, wall.data(), ctx);
+  append_rows(g, "peak", H5T_NATIVE_DOUBLE, nc, at, n, peak.data(), cctx);
+  append_rows(g, "peak_time_s", H5T_NATIVE_DOUBLE, nc, at, n, peak_t.data(), cctx);
+  append_rows(g, "peak_position_m", H5T_NATIVE_DOUBLE, nc, at, n, peak_x.data(), cctx);
+  append_rows(g, "rms", H5T_NATIVE_DOUBLE, nc, at, n, rms.data(), cctx);
+  append_rows(g, "tyre_left_ground", H5T_NATIVE_INT8, 0, at, n, lifted.data(), cctx);
+  append_rows(g, "duration_s", H5T_NATIVE_DOUBLE, 0, at, n, duration.data(), cctx);
+  append_rows(g, "solver_stats", H5T_NATIVE_INT64, kSweepStats, at, n, stats.data(), cctx);
+  append_rows(g, "wall_time_s", H5T_NATIVE_DOUBLE, 0, at, n, wall.data(), cctx);
   for (const auto& r : batch) {
     if (r.t_s.empty()) continue;
     const std::string name = history_name(r.index);
@@ -307,19 +273,132 @@ void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
     h5::write_double_dataset(hg.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, m.ctx);
     h5::write_double_dataset(hg.get(), "values", r.history.data(), {nc, r.t_s.size()}, true, m.ctx);
   }
-  // Commit: the row count moves only once every column holds the batch, then flush to disk.
   m.rows += static_cast<std::int64_t>(n);
   set_int64_attribute(g, "rows", m.rows, m.ctx);
-  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.ctx, "", "cannot flush the sweep file");
 }
 
+// A sweep file written before journals existed (or whose journal was deleted): its committed
+// cases, histories included, become the journal, which from then on holds the sweep.
+void SweepFileWriter::Impl::seed_journal_from_file() {
+  Impl& m = *this;
+  const SweepTable table = read_sweep_file(m.path);
+  if (table.spec_hash != m.spec->hash)
+    h5::fail(m.ctx, "spec_hash",
+             "was written for another spec (hash " + table.spec_hash + ", this spec " + m.spec->hash +
+                 "); refusing to resume. Remove it or pass --overwrite to start again");
+  if (table.channels != m.info.channels)
+    h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
+  m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, SweepJournalHeader{m.spec->hash});
+  std::vector<SweepRecord> batch;
+  for (const auto& r : table.records) {
+    batch.push_back(r);
+    read_sweep_history(m.path, r.index, batch.back().t_s, batch.back().history);
+    m.done.push_back(r.index);
+    if (batch.size() >= kChunkRows) {
+      m.journal->append(batch);
+      batch.clear();
+    }
+  }
+  m.journal->append(batch);
+}
+
+SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, const SweepFileInfo& info,
+                                 bool overwrite)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  m.journal_path = sweep_journal_path(path);
+  m.ctx = path.string() + ": ";
+  m.layout.params = spec.axes.size();
+  m.layout.channels = info.channels.size();
+  m.case_count = spec.case_count();
+  m.info = info;
+  m.spec = &spec;
+  const h5::QuietErrors quiet;
+  std::error_code ec;
+  // (--overwrite drops the journal only: an existing file is replaced when the new one is written.)
+  if (overwrite) fs::remove(m.journal_path, ec);
+  std::int64_t journaled = 0;
+  std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
+  const auto journal = read_sweep_journal(
+      m.journal_path,
+      [&](SweepRecord&& r) {
+        if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
+        have[static_cast<std::size_t>(r.index)] = true;
+        m.done.push_back(r.index);
+      },
+      m.journal_bytes, journaled);
+  if (journal) {
+    if (journal->spec_hash != spec.hash)
+      h5::fail(m.journal_path.string() + ": ", "",
+               "is the journal of another spec (hash " + journal->spec_hash + ", this spec " + spec.hash +
+                   "); refusing to resume. Remove it or pass --overwrite to start again");
+    m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, m.journal_bytes);
+    m.resumed = true;
+    return;
+  }
+  if (!overwrite && fs::exists(path, ec)) {
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      h5::fail(m.ctx, "", "exists and is not a sweep file (HDF5); remove it or pass --overwrite");
+    {
+      Handle f = h5::open_file_read(path, m.ctx);
+      const auto format = h5::read_optional_string_attribute(f.get(), "format", m.ctx, "format");
+      if (format.value_or("") != kFormat)
+        h5::fail(m.ctx, "format", "exists and is not a taxi-sweep file; remove it or pass --overwrite");
+    }
+    m.seed_journal_from_file();
+    m.resumed = true;
+    return;
+  }
+  m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, SweepJournalHeader{spec.hash});
+}
+
+SweepFileWriter::~SweepFileWriter() = default;
+
+const std::vector<std::int64_t>& SweepFileWriter::done() const { return impl_->done; }
+bool SweepFileWriter::resumed() const { return impl_->resumed; }
+std::int64_t SweepFileWriter::rows() const { return static_cast<std::int64_t>(impl_->done.size()); }
+
+void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
+  if (batch.empty()) return;
+  impl_->journal->append(batch);
+  for (const auto& r : batch) impl_->done.push_back(r.index);
+}
+
+// The file from the journal, in journal (completion) order, through a temporary renamed over the
+// old file; then, when complete, the journal goes.
 void SweepFileWriter::finish(bool complete) {
   Impl& m = *impl_;
   const h5::QuietErrors quiet;
-  set_int64_attribute(m.file.get(), "complete", complete ? 1 : 0, m.ctx);
-  m.histories.close();
-  m.cases.close();
-  h5::close_file(m.file, m.ctx);
+  // (A temporary of a fixed name: one left by a kill in the middle of this is replaced next time.)
+  AtomicFile out(m.path, fs::path(m.path.string() + ".tmp"));
+  {
+    const fs::path& tmp = out.temp_path();
+    m.create(tmp);
+    std::vector<SweepRecord> batch;
+    std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
+    std::uint64_t bytes = 0;
+    std::int64_t records = 0;
+    read_sweep_journal(
+        m.journal_path,
+        [&](SweepRecord&& r) {
+          if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
+          have[static_cast<std::size_t>(r.index)] = true;
+          batch.push_back(std::move(r));
+          if (batch.size() >= kChunkRows) {
+            m.write_rows(batch);
+            batch.clear();
+          }
+        },
+        bytes, records);
+    m.write_rows(batch);
+    set_int64_attribute(m.file.get(), "complete", complete ? 1 : 0, m.ctx);
+    m.histories.close();
+    m.cases.close();
+    h5::close_file(m.file, m.ctx);
+  }
+  out.commit();
+  if (complete) m.journal->remove();
 }
 
 SweepTable read_sweep_file(const fs::path& path) {

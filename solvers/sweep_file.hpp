@@ -1,12 +1,13 @@
 #pragma once
 // The sweep results file (`taxi-sweep` v1, HDF5; layout in docs/sweep.md) and its CSV export.
 //
-// Unlike the other result files this one is NOT written through a temporary and a rename: a
-// sweep must survive an interruption with its completed cases, and a rerun resumes from the
-// partial file. So the file is written in place, rows are appended in batches, the count of
-// committed rows (/cases attribute "rows") is updated after each batch's data and the file is
-// flushed (H5Fflush); a reader trusts only the first `rows` rows. The root attribute
-// "complete" = 1 is set once every case of the product has a row.
+// While a sweep runs, its cases go to its journal (`<file>.journal`, sweep_journal.hpp): an
+// append-only file of checksummed records, each batch synced to disk, which no interruption can
+// leave unreadable (a record cut short ends it). The HDF5 file is written from the journal when
+// the sweep ends or is interrupted (SIGINT/SIGTERM, --stop-after: "complete" = 0), like every
+// other result file through a temporary renamed over the old one; a rerun of the same command
+// resumes from the journal, which is deleted once the file of the complete sweep is written. A
+// kill (SIGKILL, power loss) loses no journaled case and leaves the old file untouched.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -25,23 +26,26 @@ struct SweepFileInfo {
 
 class SweepFileWriter {
  public:
-  // Creates `path`, or opens it to resume when it is a sweep file of the same spec hash (its
-  // uncommitted rows are dropped). Throws std::runtime_error naming the file when it exists but
-  // is not a sweep file, is of another spec (different hash) or other channels; overwrite = true
-  // removes it first instead.
+  // Resumes from the journal of `path` when there is one (of the same spec hash; a torn tail is
+  // cut off), else from `path` when it is a sweep file of the same spec hash and channels (its
+  // cases become the journal), else starts a sweep. Throws std::runtime_error naming the file
+  // when the file or the journal is not a sweep's, or is of another spec or other channels;
+  // overwrite = true starts again instead (the journal is dropped, the file replaced at finish).
   SweepFileWriter(const std::filesystem::path& path, const SweepSpec& spec, const SweepFileInfo& info,
                   bool overwrite);
   ~SweepFileWriter();
   SweepFileWriter(const SweepFileWriter&) = delete;
   SweepFileWriter& operator=(const SweepFileWriter&) = delete;
 
-  // Case indices already in the file (from an earlier, interrupted run), in row order.
+  // Case indices already done (from an earlier, interrupted run), in completion order.
   [[nodiscard]] const std::vector<std::int64_t>& done() const;
   [[nodiscard]] bool resumed() const;
-  // Appends the records as rows (and their histories), commits and flushes.
+  // Appends the records to the journal, synced to disk before returning.
   void append(const std::vector<SweepRecord>& batch);
+  // Cases journaled so far (the rows the file will have).
   [[nodiscard]] std::int64_t rows() const;
-  // Sets the "complete" attribute (call when every case has a row), then closes.
+  // Writes the file from the journal with "complete" set as given (call with true when every
+  // case has a row: the journal is then deleted).
   void finish(bool complete);
 
  private:

@@ -1,9 +1,9 @@
 #pragma once
 // Running a sweep: worker threads (one SweepWorker workspace each) take case indices from a
-// shared counter over the cases the file does not yet hold, and hand finished records to the
-// one thread that owns the HDF5 file (HDF5 here is not thread-safe). Records are written in
-// batches and the file is flushed after each (see sweep_file.hpp), so an interruption keeps
-// every case written so far and a rerun of the same command resumes. The queue between the
+// shared counter over the cases not yet done, and hand finished records to the one thread that
+// owns the output (HDF5 here is not thread-safe). Records are journaled in batches, each synced
+// to disk (see sweep_file.hpp), so an interruption keeps every case written so far and a rerun
+// of the same command resumes. The queue between the
 // workers and the writer is bounded, so memory does not grow with the number of cases.
 #include <atomic>
 #include <condition_variable>
@@ -34,7 +34,7 @@ struct SweepOptions {
 
 struct SweepSummary {
   std::int64_t case_count = 0;     // cases in the product
-  std::int64_t already_done = 0;   // found in the file (resumed)
+  std::int64_t already_done = 0;   // found in the journal or the file (resumed)
   std::int64_t run_now = 0;        // run by this invocation
   std::int64_t failed_now = 0;     // of which failed
   std::int64_t rows = 0;           // rows in the file at the end

@@ -14,6 +14,7 @@
 
 #include "cases/case.hpp"
 #include "cases/toml_reader.hpp"
+#include "solvers/fnv1a.hpp"
 
 namespace taxi::solvers {
 namespace {
@@ -65,13 +66,9 @@ std::string read_text(const fs::path& p, const std::string& what) {
   return os.str();
 }
 
-// 64-bit FNV-1a: a fingerprint of the inputs (not a cryptographic hash).
+// The spec's fingerprint as 16 hex digits.
 std::string fnv1a_hex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
+  std::uint64_t h = fnv1a64(s.data(), s.size());
   static const char* digits = "0123456789abcdef";
   std::string out(16, '0');
   for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<size_t>(i)] = digits[h & 0xF];

@@ -1,10 +1,13 @@
 // Sweeps (docs/sweep.md): spec and product order, case overrides, the per-case reduction against
 // the closed-form step response of Olsen's 1-DOF oscillator, threads 1 vs 2 bit-identical,
-// resume after an interruption, failed cases, CSV = HDF5, bounded memory.
+// resume after an interruption, recovery from the journal after a kill, failed cases, CSV = HDF5,
+// bounded memory.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <sstream>
 
 #include "cases/case.hpp"
+#include "solvers/sweep_journal.hpp"
 #include "solvers/sweep_runner.hpp"
 #include "test_support.hpp"
 
@@ -246,6 +250,165 @@ TEST(SweepRun, ResumeAfterInterruptionEqualsCleanRunAndRefusesOtherSpec) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("refusing to resume"), std::string::npos) << e.what();
   }
+}
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// A sweep killed (SIGKILL, in a child process) after two journaled batches: the old file at the
+// output is untouched, and the rerun takes the five journaled cases and runs the other seven.
+TEST(SweepJournal, AKilledSweepLosesNoJournaledCaseAndLeavesTheOldFileUntouched) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal1.toml", small_spec()));
+  std::string other = small_spec();
+  other.replace(other.find("count = 3"), 9, "count = 2");
+  const SweepSpec old_spec = load_sweep_spec(write_spec("journal1_old.toml", other));
+  const fs::path clean = temp_dir() / "journal1_clean.h5", part = temp_dir() / "journal1_part.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  EXPECT_FALSE(fs::exists(sweep_journal_path(clean))) << "a complete sweep keeps no journal";
+  (void)run_sweep(old_spec, part, quiet(1));  // an older result at the output
+  const std::string old_bytes = file_bytes(part);
+  const SweepTable table = read_sweep_file(clean);
+  const SweepChannels channels = sweep_channels(spec);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    SweepFileWriter w(part, spec, SweepFileInfo{"test", "test", channels.names, channels.units}, true);
+    w.append({table.records[0], table.records[1], table.records[2]});
+    w.append({table.records[7], table.records[4]});
+    std::raise(SIGKILL);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_EQ(file_bytes(part), old_bytes) << "the old file was touched";
+  ASSERT_TRUE(fs::exists(sweep_journal_path(part)));
+  SweepOptions again = quiet(2);
+  again.overwrite = false;
+  const SweepSummary s = run_sweep(spec, part, again);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.already_done, 5);
+  EXPECT_EQ(s.run_now, 7);
+  EXPECT_FALSE(fs::exists(sweep_journal_path(part))) << "removed once complete";
+  const SweepTable b = read_sweep_file(part);
+  ASSERT_EQ(b.records.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) expect_same(table.records[i], b.records[i]);
+}
+
+// The last journal record damaged in its payload (a double's bits: only the checksum can tell)
+// and a record cut short after it (a kill in the middle of its write): both are dropped, and
+// the damaged record's case is rerun, not taken.
+TEST(SweepJournal, ADamagedOrTornRecordEndsTheJournalAndItsCaseIsRerun) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal2.toml", small_spec()));
+  const fs::path clean = temp_dir() / "journal2_clean.h5", part = temp_dir() / "journal2_part.h5";
+  const fs::path journal = sweep_journal_path(part);
+  (void)run_sweep(spec, clean, quiet(1));
+  SweepOptions first = quiet(1);
+  first.stop_after = 5;
+  (void)run_sweep(spec, part, first);
+  ASSERT_EQ(read_sweep_file(part).records.size(), 5u) << "an interrupted sweep writes its cases so far";
+  {
+    std::fstream f(journal, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(-20, std::ios::end);
+    char c = 0;
+    f.read(&c, 1);
+    f.seekp(-20, std::ios::end);
+    c = static_cast<char>(c ^ 0x10);
+    f.write(&c, 1);
+  }
+  {
+    std::ofstream f(journal, std::ios::app | std::ios::binary);
+    const std::uint64_t size = 1000;
+    f.write(reinterpret_cast<const char*>(&size), sizeof size);
+    f << "torn";
+  }
+  SweepOptions again = quiet(2);
+  again.overwrite = false;
+  const SweepSummary s = run_sweep(spec, part, again);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.already_done, 4);
+  EXPECT_EQ(s.run_now, 8);
+  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
+  ASSERT_EQ(b.records.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) expect_same(a.records[i], b.records[i]);
+}
+
+// A partial sweep file without its journal (written by an earlier version, or the journal
+// deleted): its cases, histories included, are taken from the file.
+TEST(SweepJournal, AFileWithoutJournalIsResumedFromItsRows) {
+  const std::string text = small_spec() + "histories = true\n";
+  const SweepSpec spec = load_sweep_spec(write_spec("journal3.toml", text));
+  const fs::path clean = temp_dir() / "journal3_clean.h5", part = temp_dir() / "journal3_part.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  SweepOptions first = quiet(1);
+  first.stop_after = 5;
+  (void)run_sweep(spec, part, first);
+  fs::remove(sweep_journal_path(part));
+  SweepOptions again = quiet(2);
+  again.overwrite = false;
+  const SweepSummary s = run_sweep(spec, part, again);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.already_done, 5);
+  EXPECT_EQ(s.run_now, 7);
+  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
+  ASSERT_EQ(b.records.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) {
+    expect_same(a.records[i], b.records[i]);
+    std::vector<double> ta, ha, tb, hb;
+    read_sweep_history(clean, static_cast<std::int64_t>(i), ta, ha);
+    read_sweep_history(part, static_cast<std::int64_t>(i), tb, hb);
+    ASSERT_FALSE(ta.empty());
+    EXPECT_EQ(ta, tb) << "case " << i;
+    EXPECT_EQ(ha, hb) << "case " << i;
+  }
+}
+
+TEST(SweepJournal, AJournalOfAnotherSpecOrInUseOrNotAJournalIsRefused) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal3.toml", small_spec()));
+  const fs::path part = temp_dir() / "journal3_part.h5", journal = sweep_journal_path(part);
+  SweepOptions first = quiet(1);
+  first.stop_after = 2;
+  (void)run_sweep(spec, part, first);
+  // Another spec's journal beside a fresh output: refused, and named.
+  std::string other = small_spec();
+  other.replace(other.find("count = 3"), 9, "count = 4");
+  const SweepSpec spec2 = load_sweep_spec(write_spec("journal3b.toml", other));
+  fs::remove(part);
+  SweepOptions again = quiet(1);
+  again.overwrite = false;
+  try {
+    (void)run_sweep(spec2, part, again);
+    ADD_FAILURE() << "took the journal of another spec";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(journal.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another spec"), std::string::npos) << e.what();
+  }
+  // Not a journal at all.
+  std::ofstream(journal) << "hello\n";
+  try {
+    (void)run_sweep(spec, part, again);
+    ADD_FAILURE() << "took a file that is not a journal";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a taxi sweep journal"), std::string::npos) << e.what();
+  }
+  // A journal another sweep is appending to (it holds the lock) is refused.
+  {
+    fs::remove(journal);
+    const SweepJournalWriter running(journal, SweepJournalHeader{spec.hash});
+    try {
+      (void)run_sweep(spec, part, again);
+      ADD_FAILURE() << "ran beside another sweep on the same output";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("another taxi sweep is running"), std::string::npos) << e.what();
+    }
+  }
+  // --overwrite starts again whatever lies there.
+  const SweepSummary s = run_sweep(spec, part, quiet(1));
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.run_now, 12);
 }
 
 TEST(SweepRun, FailingCaseIsRecordedAndTheSweepGoesOn) {
