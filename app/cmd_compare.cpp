@@ -33,21 +33,26 @@ struct CompareOptions {
 
 void print_peaks(const std::vector<solvers::PeakRow>& peaks, const char* title, const std::string& locked_method,
                  const std::string& unlocked_method) {
-  if (locked_method.empty()) std::printf("%s\n", title);
-  else std::printf("%s: locked %s, unlocked %s\n", title, locked_method.c_str(), unlocked_method.c_str());
+  if (locked_method.empty())
+    std::printf("%s\n", title);
+  else
+    std::printf("%s: locked %s, unlocked %s\n", title, locked_method.c_str(), unlocked_method.c_str());
   std::printf("  %-28s %-10s %12s %8s %12s %8s %8s\n", "channel", "unit", "locked", "at", "unlocked", "at", "ratio");
   for (const auto& p : peaks) {
     char ratio[32];
-    if (std::isfinite(p.ratio)) std::snprintf(ratio, sizeof ratio, "%8.3f", p.ratio);
-    else std::snprintf(ratio, sizeof ratio, "%8s", "-");
+    if (std::isfinite(p.ratio))
+      std::snprintf(ratio, sizeof ratio, "%8.3f", p.ratio);
+    else
+      std::snprintf(ratio, sizeof ratio, "%8s", "-");
     std::printf("  %-28s %-10s %12.4g %8.3f %12.4g %8.3f %s\n", p.channel.c_str(), p.unit.c_str(), p.locked_peak,
                 p.locked_at, p.unlocked_peak, p.unlocked_at, ratio);
   }
 }
 
 void print_modes(const solvers::ModalComparison& modes) {
-  std::printf("\nCoupled modes, locked against unlocked (matched by MAC of the airframe part; gear modes: "
-              "unsprung kinetic energy > 50 %%)\n");
+  std::printf(
+      "\nCoupled modes, locked against unlocked (matched by MAC of the airframe part; gear modes: "
+      "unsprung kinetic energy > 50 %%)\n");
   std::printf("  %-7s %9s %7s   %-7s %9s %7s %8s  %5s   %s\n", "locked", "f [Hz]", "zeta", "unlock.", "f [Hz]", "zeta",
               "unsprung", "MAC", "");
   for (const auto& p : modes.pairs) {
@@ -64,22 +69,27 @@ void print_modes(const solvers::ModalComparison& modes) {
     } else {
       std::printf("   %-7s %9s %7s %8s", "-", "", "", "");
     }
-    if (std::isfinite(p.mac)) std::printf("  %5.3f", p.mac);
-    else std::printf("  %5s", "-");
+    if (std::isfinite(p.mac))
+      std::printf("  %5.3f", p.mac);
+    else
+      std::printf("  %5s", "-");
     std::printf("   %s\n", p.classification.c_str());
   }
 }
-
 
 // Time mode: one run per configuration over the profile at constant speed.
 int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
   const solvers::ProfileSpec spec = solvers::parse_profile_spec(o.profile);
-  if (!(o.speed_mps > 0.0 && std::isfinite(o.speed_mps))) throw std::invalid_argument("--speed must be a positive speed in m/s");
-  if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz))) throw std::invalid_argument("--rate must be a positive number of Hz");
-  if (!(o.footprint_m >= 0.0 && std::isfinite(o.footprint_m))) throw std::invalid_argument("--footprint must be a length >= 0 in m");
-  if (!(o.duration_s >= 0.0 && std::isfinite(o.duration_s))) throw std::invalid_argument("--duration must be a time >= 0 in s");
+  if (!(o.speed_mps > 0.0 && std::isfinite(o.speed_mps)))
+    throw std::invalid_argument("--speed must be a positive speed in m/s");
+  if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz)))
+    throw std::invalid_argument("--rate must be a positive number of Hz");
+  if (!(o.footprint_m >= 0.0 && std::isfinite(o.footprint_m)))
+    throw std::invalid_argument("--footprint must be a length >= 0 in m");
+  if (!(o.duration_s >= 0.0 && std::isfinite(o.duration_s)))
+    throw std::invalid_argument("--duration must be a time >= 0 in s");
   const int m = aircraft.num_gears();
   const std::vector<double> contact(static_cast<size_t>(m), o.footprint_m);
   solvers::TimeSettings s;
@@ -90,15 +100,15 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
     if (std::isnan(spec.end_m))
       throw std::invalid_argument("--profile '" + spec.text + "' goes on for ever: give --duration");
     // Until the last gear is past the profile's last feature, plus 3 s of decay.
-    const solvers::RunwayGround probe(aircraft, spec.profile, runway::Motion::constant_speed(o.start_m, o.speed_mps, 1e6),
-                                      contact);
+    const solvers::RunwayGround probe(aircraft, spec.profile,
+                                      runway::Motion::constant_speed(o.start_m, o.speed_mps, 1e6), contact);
     double last = 0.0;
     for (int i = 0; i < m; ++i)
       last = std::max(last, probe.encounter().time_at_m(static_cast<size_t>(i), spec.end_m + 0.5 * o.footprint_m));
     s.t_end_s = std::max(last, 0.0) + 3.0;
   }
-  const solvers::RunwayGround ground(aircraft, spec.profile, runway::Motion::constant_speed(o.start_m, o.speed_mps, s.t_end_s),
-                                     contact);
+  const solvers::RunwayGround ground(aircraft, spec.profile,
+                                     runway::Motion::constant_speed(o.start_m, o.speed_mps, s.t_end_s), contact);
   const double fmax_modes = o.fmax_modes > 0.0 ? o.fmax_modes : 0.25 * o.rate_hz;
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::TimeComparison c = solvers::compare_time(aircraft, ground, s, fmax_modes);
@@ -132,8 +142,9 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   if (out.empty()) out = aircraft.source().name + "_compare.h5";
   solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
   meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
-                   {"mode_matching", "MAC of the airframe (GVT modal) part; unlocked modes with more than half "
-                                     "their kinetic energy in the unsprung masses are gear modes"}};
+                   {"mode_matching",
+                    "MAC of the airframe (GVT modal) part; unlocked modes with more than half "
+                    "their kinetic energy in the unsprung masses are gear modes"}};
   solvers::write_frf_comparison(out, c, meta);
   print_peaks(c.peaks, "Peaks (|FRF| per metre of shaker amplitude, at frequency [Hz])", c.locked.settings.method,
               c.unlocked.settings.method);
@@ -147,11 +158,11 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
 
 void add_compare_command(CLI::App& app, Action& action, const std::string& command_line) {
   auto o = std::make_shared<CompareOptions>();
-  auto* cmd = app.add_subcommand("compare", "Shaker FRF with the struts locked and unlocked: both, their difference, "
-                                            "peaks and modes");
+  auto* cmd = app.add_subcommand("compare",
+                                 "Shaker FRF with the struts locked and unlocked: both, their difference, "
+                                 "peaks and modes");
   cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
-  add_frf_options(*cmd, o->frf, {"auto", "pole-residue", "direct", "harmonic-balance"},
-                  "FRF method, as for taxi frf");
+  add_frf_options(*cmd, o->frf, {"auto", "pole-residue", "direct", "harmonic-balance"}, "FRF method, as for taxi frf");
   cmd->add_option("--modes-fmax", o->fmax_modes, "Highest mode frequency compared [Hz] (default: 1.25 fmax)");
   cmd->add_option("--profile", o->profile,
                   "Time mode: a taxi run over this runway profile SPEC (as for taxi run) instead of the FRF");
@@ -163,11 +174,12 @@ void add_compare_command(CLI::App& app, Action& action, const std::string& comma
   cmd->add_option("--footprint", o->footprint_m, "Time mode: tyre footprint length [m] (0: point contact)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Result file (default: <case>_compare.h5, <case>_compare_time.h5)");
-  cmd->footer("Examples:\n"
-              "  taxi compare -o yf16_compare.h5 && taxi plot yf16_compare.h5 -o yf16_compare.png\n"
-              "  taxi compare cases/oscillator_2dof --fmin 0.2 --fmax 20 --df 0.02 -o quarter_car.h5\n"
-              "  taxi compare --method pole-residue --drive left_main,right_main --phase 0,180\n"
-              "  taxi compare --profile repair-mat:height=0.0381,ramp=1.2192,flat=21.336,start=5 --speed 20");
+  cmd->footer(
+      "Examples:\n"
+      "  taxi compare -o yf16_compare.h5 && taxi plot yf16_compare.h5 -o yf16_compare.png\n"
+      "  taxi compare cases/oscillator_2dof --fmin 0.2 --fmax 20 --df 0.02 -o quarter_car.h5\n"
+      "  taxi compare --method pole-residue --drive left_main,right_main --phase 0,180\n"
+      "  taxi compare --profile repair-mat:height=0.0381,ramp=1.2192,flat=21.336,start=5 --speed 20");
   cmd->callback([&action, o, command_line] { action = [o, command_line] { return run_compare(*o, command_line); }; });
 }
 

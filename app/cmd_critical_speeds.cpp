@@ -84,7 +84,11 @@ std::string to_json(const solvers::CriticalSpeedResult& r, const std::string& ca
     j.field("damping_ratio", m.damping_ratio).field("alpha", m.alpha).field("kind", m.kind).field("excited", m.excited);
     j.key("participation").numbers(m.participation);
     if (m.wheelbase_ratio) {
-      j.key("wheelbase_ratio").begin_array().value(m.wheelbase_ratio->real()).value(m.wheelbase_ratio->imag()).end_array();
+      j.key("wheelbase_ratio")
+          .begin_array()
+          .value(m.wheelbase_ratio->real())
+          .value(m.wheelbase_ratio->imag())
+          .end_array();
     }
     j.end_object();
   }
@@ -123,8 +127,8 @@ int run_critical(const CriticalOptions& o) {
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
 
-  std::printf("%s, %s gear: modes of the linearized aircraft about the static state\n",
-              aircraft.source().name.c_str(), o.config.c_str());
+  std::printf("%s, %s gear: modes of the linearized aircraft about the static state\n", aircraft.source().name.c_str(),
+              o.config.c_str());
   std::printf("  mode  f [Hz]   f_d [Hz]  zeta    alpha   kind      excited  participation (");
   for (size_t g = 0; g < r.gear_names.size(); ++g) std::printf("%s%s", g ? ", " : "", r.gear_names[g].c_str());
   std::printf(")\n");
@@ -164,8 +168,8 @@ int run_critical(const CriticalOptions& o) {
 
 void add_critical_speeds_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<CriticalOptions>();
-  auto* cmd = app.add_subcommand("critical-speeds",
-                                 "Olsen's critical speeds per mode for two disturbances --spacing apart");
+  auto* cmd =
+      app.add_subcommand("critical-speeds", "Olsen's critical speeds per mode for two disturbances --spacing apart");
   cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
   cmd->add_option("--spacing", o->spacing, "Distance L between the two disturbances [m]")->required();
   cmd->add_option("--ratio", o->ratio,

@@ -47,12 +47,12 @@ int run_diagnose(const DiagnoseCliOptions& o) {
 void add_diagnose_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<DiagnoseCliOptions>();
   auto* cmd = app.add_subcommand(
-      "diagnose",
-      "Compare a case with measured data: replay every test, show the discrepancies, name the cause");
+      "diagnose", "Compare a case with measured data: replay every test, show the discrepancies, name the cause");
   cmd->add_option("--case", o->case_arg, "case file (default: the built-in YF-16)");
   cmd->add_option("--measured", o->measured, "taxi-measured HDF5 file (../shared/spec/measured-data.md)")->required();
   cmd->add_option("--out", o->out, "output folder: diagnosis.json, report.md, plots/, extended_case/")->required();
-  cmd->add_option("--method", o->method, "FRF replay method: auto, direct, pole-residue, harmonic-balance, stepped-sine")
+  cmd->add_option("--method", o->method,
+                  "FRF replay method: auto, direct, pole-residue, harmonic-balance, stepped-sine")
       ->check(CLI::IsMember({"auto", "direct", "pole-residue", "harmonic-balance", "stepped-sine"}));
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG plots (the report says so)");
   cmd->add_flag("--no-candidates", o->no_candidates,

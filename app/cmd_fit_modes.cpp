@@ -116,15 +116,21 @@ int run_fit(const FitOptions& o) {
   // Dataset 55 per mode, shapes per node.
   uff::File out;
   uff::Header151 h;
-  h.records = {fs::path(o.input).filename().string(), "modes fitted by taxi fit-modes (pLSCF + LSFD)", "taxi",
-               "NONE", "NONE", "taxi", "NONE"};
+  h.records = {fs::path(o.input).filename().string(),
+               "modes fitted by taxi fit-modes (pLSCF + LSFD)",
+               "taxi",
+               "NONE",
+               "NONE",
+               "taxi",
+               "NONE"};
   out.datasets.push_back({151, 0, h});
   out.datasets.push_back({164, 0, uff::Units164{}});
   for (const auto& d : input_uff.datasets)
     if (std::holds_alternative<uff::Nodes>(d.content)) {
       // Nodes in SI: the fit's file is SI throughout.
       uff::Nodes n = std::get<uff::Nodes>(d.content);
-      const double f = uff::si_factor(input_uff.units_for(static_cast<size_t>(&d - input_uff.datasets.data())), 1, 0, 0);
+      const double f =
+          uff::si_factor(input_uff.units_for(static_cast<size_t>(&d - input_uff.datasets.data())), 1, 0, 0);
       for (auto& x : n.nodes) x.x *= f, x.y *= f, x.z *= f;
       out.datasets.push_back({d.type, 0, n});
     }
@@ -138,8 +144,8 @@ int run_fit(const FitOptions& o) {
   for (size_t r = 0; r < est.size(); ++r) {
     const auto& e = est[r];
     uff::NodalData55 d;
-    d.id = {"mode " + std::to_string(r + 1), "fitted from " + fs::path(o.input).filename().string(), "NONE",
-            "NONE", "NONE"};
+    d.id = {"mode " + std::to_string(r + 1), "fitted from " + fs::path(o.input).filename().string(), "NONE", "NONE",
+            "NONE"};
     d.data_characteristic = rotations ? 3 : 2;
     d.values_per_node = ndv;
     d.int_params = {1, static_cast<int>(r + 1)};
@@ -180,7 +186,10 @@ int run_fit(const FitOptions& o) {
   // Plot data: diagram, selection, summed and selected FRFs (measured and synthesized).
   Json j;
   j.set_precision(7);
-  j.begin_object().field("format", "taxi-modal-fit").field("version", 1).field("input", o.input)
+  j.begin_object()
+      .field("format", "taxi-modal-fit")
+      .field("version", 1)
+      .field("input", o.input)
       .field("units", frfs.units);
   j.key("band_hz").numbers({pm.diagram.f_min_hz, pm.diagram.f_max_hz});
   j.key("diagram").begin_array();
@@ -199,9 +208,14 @@ int run_fit(const FitOptions& o) {
   j.end_array();
   j.key("modes").begin_array();
   for (size_t r = 0; r < est.size(); ++r)
-    j.begin_object().field("freq_hz", est[r].freq_hz).field("damping", est[r].damping)
-        .field("modal_mass", est[r].modal_mass).field("mpc", est[r].mpc).field("order", pm.selected[r].order)
-        .field("stable_orders", pm.cluster_sizes[r]).end_object();
+    j.begin_object()
+        .field("freq_hz", est[r].freq_hz)
+        .field("damping", est[r].damping)
+        .field("modal_mass", est[r].modal_mass)
+        .field("mpc", est[r].mpc)
+        .field("order", pm.selected[r].order)
+        .field("stable_orders", pm.cluster_sizes[r])
+        .end_object();
   j.end_array();
   const Eigen::MatrixXcd syn = modal::synthesize(fit, frfs.freq_hz);
   j.newline();
@@ -218,11 +232,13 @@ int run_fit(const FitOptions& o) {
   std::vector<std::pair<int, int>> curves;
   for (int oi = 0; oi < frfs.num_outputs(); ++oi)
     for (int ii = 0; ii < frfs.num_inputs(); ++ii)
-      if (frfs.outputs[static_cast<size_t>(oi)].name == frfs.inputs[static_cast<size_t>(ii)].name) curves.emplace_back(oi, ii);
+      if (frfs.outputs[static_cast<size_t>(oi)].name == frfs.inputs[static_cast<size_t>(ii)].name)
+        curves.emplace_back(oi, ii);
   for (int oi = 0; oi < frfs.num_outputs(); ++oi)
     for (int ii = 0; ii < frfs.num_inputs(); ++ii)
       if (std::find(curves.begin(), curves.end(), std::make_pair(oi, ii)) == curves.end()) curves.emplace_back(oi, ii);
-  if (curves.size() > static_cast<size_t>(std::max(0, o.plot_frfs))) curves.resize(static_cast<size_t>(std::max(0, o.plot_frfs)));
+  if (curves.size() > static_cast<size_t>(std::max(0, o.plot_frfs)))
+    curves.resize(static_cast<size_t>(std::max(0, o.plot_frfs)));
   j.key("frfs").begin_array();
   for (const auto& [oi, ii] : curves) {
     const auto col = frfs.column(oi, ii);
@@ -234,10 +250,18 @@ int run_fit(const FitOptions& o) {
       si.push_back(syn(k, col).imag());
     }
     j.newline();
-    j.begin_object().field("output", frfs.outputs[static_cast<size_t>(oi)].name)
+    j.begin_object()
+        .field("output", frfs.outputs[static_cast<size_t>(oi)].name)
         .field("input", frfs.inputs[static_cast<size_t>(ii)].name);
-    j.key("measured_re").numbers(mr).key("measured_im").numbers(mi).key("synthesized_re").numbers(sr)
-        .key("synthesized_im").numbers(si).end_object();
+    j.key("measured_re")
+        .numbers(mr)
+        .key("measured_im")
+        .numbers(mi)
+        .key("synthesized_re")
+        .numbers(sr)
+        .key("synthesized_im")
+        .numbers(si)
+        .end_object();
   }
   j.end_array().end_object();
   j.newline();
@@ -291,7 +315,8 @@ int run_mac(const MacOptions& o) {
   for (const auto& d : da)
     if (std::find(db.begin(), db.end(), d) != db.end()) common.push_back(d);
   if (common.empty()) throw std::runtime_error("MAC: the two files share no node and direction");
-  auto matrix = [&](const std::vector<std::pair<int, int>>& dofs, const std::vector<std::vector<std::complex<double>>>& m) {
+  auto matrix = [&](const std::vector<std::pair<int, int>>& dofs,
+                    const std::vector<std::vector<std::complex<double>>>& m) {
     Eigen::MatrixXcd x(static_cast<Eigen::Index>(common.size()), static_cast<Eigen::Index>(m.size()));
     for (size_t r = 0; r < m.size(); ++r)
       for (size_t c = 0; c < common.size(); ++c) {
@@ -318,8 +343,9 @@ void add_fit_modes_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<FitOptions>();
   auto* cmd = app.add_subcommand("fit-modes", "Modal parameters from measured FRFs (pLSCF/PolyMAX + LSFD)");
   cmd->add_option("frf_file", o->input, "UFF file with FRFs (dataset 58) or a taxi-measured HDF5 file")->required();
-  cmd->add_option("-o,--output", o->output, "UFF file of the modes (dataset 55); tables <stem>_modes.csv, "
-                                            "<stem>_shapes.csv and <stem>.fit.json for taxi plot next to it")
+  cmd->add_option("-o,--output", o->output,
+                  "UFF file of the modes (dataset 55); tables <stem>_modes.csv, "
+                  "<stem>_shapes.csv and <stem>.fit.json for taxi plot next to it")
       ->required();
   cmd->add_option("--test", o->test, "taxi-measured input: the FRF test to fit (default: the first)");
   cmd->add_option("--fmin", o->fmin, "Lowest frequency of the band [Hz] (default: the data's)");
@@ -327,9 +353,10 @@ void add_fit_modes_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-order", o->max_order, "Highest pLSCF model order (default: 96 / references, 8-64)");
   cmd->add_option("--plot-frfs", o->plot_frfs, "FRFs kept in the plot file (driving points first)")
       ->capture_default_str();
-  cmd->footer("Examples:\n  taxi fit-modes gvt_frfs.uff -o gvt_modes.uff\n"
-              "  taxi fit-modes gvt_frfs.uff --fmin 2 --fmax 40 -o modes.uff && taxi plot modes.fit.json -o stab.png\n"
-              "  taxi fit-modes agile.h5 --test run3 -o agile_modes.uff");
+  cmd->footer(
+      "Examples:\n  taxi fit-modes gvt_frfs.uff -o gvt_modes.uff\n"
+      "  taxi fit-modes gvt_frfs.uff --fmin 2 --fmax 40 -o modes.uff && taxi plot modes.fit.json -o stab.png\n"
+      "  taxi fit-modes agile.h5 --test run3 -o agile_modes.uff");
   cmd->callback([&action, o] { action = [o] { return run_fit(*o); }; });
 
   auto m = std::make_shared<MacOptions>();

@@ -56,8 +56,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     solvers::MeasuredFile mf;
     mf.aircraft = aircraft.source().name;
     mf.description = "simulated by taxi " + std::string(TAXI_VERSION) + ": " + command_line;
-    mf.tests.push_back(solvers::frf_result_as_measured_test(
-        r, "sim_" + o.config, "simulated " + o.config + " FRF, " + r.settings.method));
+    mf.tests.push_back(solvers::frf_result_as_measured_test(r, "sim_" + o.config,
+                                                            "simulated " + o.config + " FRF, " + r.settings.method));
     solvers::write_measured(out, mf);
   } else {
     solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
@@ -73,7 +73,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
       // Per-frequency convergence: the result layout holds only H, so the periods go here.
       std::string periods;
       for (const auto& fq : stepped.frequencies)
-        periods += (periods.empty() ? "" : " ") + std::to_string(fq.converged ? fq.periods_to_steady : -fq.periods_simulated);
+        periods +=
+            (periods.empty() ? "" : " ") + std::to_string(fq.converged ? fq.periods_to_steady : -fq.periods_simulated);
       meta.settings.emplace_back("stepped_sine_periods_to_steady",
                                  periods + " (per frequency, after a " + std::to_string(o.stepped.ramp_periods) +
                                      "-period ramp; negative: not steady after that many)");
@@ -90,8 +91,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                  stepped.max_periods_used, stepped.worst_distortion);
   }
   std::fprintf(stderr, "taxi frf: %s configuration, %zu channels x %zu frequencies (%s, %.3f s) -> %s\n",
-               o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), r.settings.method.c_str(),
-               seconds, out.c_str());
+               o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), r.settings.method.c_str(), seconds,
+               out.c_str());
   return 0;
 }
 

@@ -27,11 +27,17 @@ struct ImportFrfOptions {
 // -1 for a force, -2 unknown/general.
 int order_of(int type) {
   switch (type) {
-    case 8: return 0;
-    case 11: return 1;
-    case 12: return 2;
-    case 9: case 13: return -1;
-    default: return -2;
+    case 8:
+      return 0;
+    case 11:
+      return 1;
+    case 12:
+      return 2;
+    case 9:
+    case 13:
+      return -1;
+    default:
+      return -2;
   }
 }
 
@@ -61,7 +67,8 @@ int run_import_frf(const ImportFrfOptions& o) {
       if (tm.load_case != 0 && f->load_case != tm.load_case) continue;
       double ref_sign = 1.0;
       if (tm.has_reference) {
-        if (f->reference_node != tm.reference_node || std::abs(f->reference_direction) != std::abs(tm.reference_direction))
+        if (f->reference_node != tm.reference_node ||
+            std::abs(f->reference_direction) != std::abs(tm.reference_direction))
           continue;
         ref_sign = (f->reference_direction < 0) == (tm.reference_direction < 0) ? 1.0 : -1.0;
       }
@@ -76,8 +83,9 @@ int run_import_frf(const ImportFrfOptions& o) {
       }
       const double sign = ref_sign * ((ch->direction < 0) == (f->response_direction < 0) ? 1.0 : -1.0);
       const auto [point, quantity] = solvers::split_channel_name(ch->channel);
-      const int want = (quantity == "acc_z" || quantity == "axle_acc_z") ? 2
-                       : (quantity == "disp_z" || quantity == "strut_stroke") ? 0 : -1;
+      const int want = (quantity == "acc_z" || quantity == "axle_acc_z")      ? 2
+                       : (quantity == "disp_z" || quantity == "strut_stroke") ? 0
+                                                                              : -1;
       int num = order_of(f->ordinate.specific_data_type);
       if (num == -2) {
         num = want;
@@ -89,7 +97,8 @@ int run_import_frf(const ImportFrfOptions& o) {
                                  (want < 0 ? "a force" : "a motion"));
       int den = order_of(f->denominator.specific_data_type);
       if (den == -1)
-        throw std::runtime_error(at + "the FRF is per unit force; taxi-measured FRFs are per metre of shaker "
+        throw std::runtime_error(at +
+                                 "the FRF is per unit force; taxi-measured FRFs are per metre of shaker "
                                  "displacement (spec/measured-data.md)");
       if (den == -2) {
         den = 0;
@@ -139,8 +148,9 @@ void add_import_frf_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<ImportFrfOptions>();
   auto* cmd = app.add_subcommand("import-frf", "Convert shaker-test FRFs of UFF dataset 58 to a taxi-measured file");
   cmd->add_option("--uff", o->uff, "UFF file with datasets 58 (FRFs per shaker displacement)")->required();
-  cmd->add_option("--map", o->map, "Map (TOML): [[channel]] node/direction -> channel, [[test]] "
-                                   "(docs/gvt-import.md)")
+  cmd->add_option("--map", o->map,
+                  "Map (TOML): [[channel]] node/direction -> channel, [[test]] "
+                  "(docs/gvt-import.md)")
       ->required();
   cmd->add_option("-o,--output", o->output, "taxi-measured HDF5 file to write")->required();
   cmd->footer("Example:\n  taxi import-frf --uff agile_run3.uff --map agile_map.toml -o agile_run3.h5");

@@ -62,14 +62,17 @@ void add_import_gvt_command(CLI::App& app, Action& action) {
       "import-gvt", "Build the modal part of a case (modes, points, shapes, suspension) from GVT UFF files");
   cmd->add_option("--uff", o->uff, "UFF file(s) with datasets 55 (modes) and 15/2411 (nodes); repeat for several")
       ->required();
-  cmd->add_option("--map", o->map, "Map (TOML): [[point]] node/direction -> point name, [[mode]] names, "
-                                   "[suspension] (docs/gvt-import.md)")
+  cmd->add_option("--map", o->map,
+                  "Map (TOML): [[point]] node/direction -> point name, [[mode]] names, "
+                  "[suspension] (docs/gvt-import.md)")
       ->required();
-  cmd->add_option("-o,--output", o->output, "Case folder to write modes.csv, points.csv, mode_shapes.csv, "
-                                            "suspension.csv into (created if needed)")
+  cmd->add_option("-o,--output", o->output,
+                  "Case folder to write modes.csv, points.csv, mode_shapes.csv, "
+                  "suspension.csv into (created if needed)")
       ->required();
-  cmd->footer("Examples:\n  taxi import-gvt --uff gvt_modes.uff --map gvt_map.toml -o cases/my_aircraft\n"
-              "  taxi import-gvt --uff nodes.uff --uff modes.uff --map gvt_map.toml -o my_case");
+  cmd->footer(
+      "Examples:\n  taxi import-gvt --uff gvt_modes.uff --map gvt_map.toml -o cases/my_aircraft\n"
+      "  taxi import-gvt --uff nodes.uff --uff modes.uff --map gvt_map.toml -o my_case");
   cmd->callback([&action, o] { action = [o] { return run_import_gvt(*o); }; });
 }
 

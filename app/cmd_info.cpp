@@ -19,35 +19,35 @@ int run_info(const std::string& case_arg) {
   const auto& modal = aircraft.modal();
   std::printf("case %s (%s)\n  %s\n\n", c.name.c_str(), path.c_str(), c.description.c_str());
 
-  std::printf("GVT modes (%d):\n  %-6s %-30s %4s %9s %10s %8s\n", modal.num_modes(), "mode",
-              "description", "sym", "f [Hz]", "M [kg]", "zeta [%]");
+  std::printf("GVT modes (%d):\n  %-6s %-30s %4s %9s %10s %8s\n", modal.num_modes(), "mode", "description", "sym",
+              "f [Hz]", "M [kg]", "zeta [%]");
   for (const auto& m : modal.modes())
-    std::printf("  %-6s %-30s %4s %9.3f %10.1f %8.2f\n", m.name.c_str(), m.description.c_str(),
-                m.symmetry.c_str(), m.freq_hz, m.gen_mass_kg, 100.0 * m.damping_ratio);
-  std::printf("  rigid-body modes in K: %d; mass implied by the modal model %.1f kg (case states "
-              "%.1f kg)\n\n",
-              aircraft.num_rigid_body_modes(), aircraft.modal_mass_kg(), c.mass.mass_kg);
+    std::printf("  %-6s %-30s %4s %9.3f %10.1f %8.2f\n", m.name.c_str(), m.description.c_str(), m.symmetry.c_str(),
+                m.freq_hz, m.gen_mass_kg, 100.0 * m.damping_ratio);
+  std::printf(
+      "  rigid-body modes in K: %d; mass implied by the modal model %.1f kg (case states "
+      "%.1f kg)\n\n",
+      aircraft.num_rigid_body_modes(), aircraft.modal_mass_kg(), c.mass.mass_kg);
 
   const auto st = solvers::solve_static_equilibrium(aircraft);
   const auto balance = solvers::rigid_body_gear_loads(aircraft);
   const auto lin = solvers::linearize_gears(aircraft, st);
   std::printf("Gears and static state (flat runway, g = %.3f m/s^2, %d Newton iterations):\n",
               aircraft.gravity_m_per_s2(), st.newton_iterations);
-  std::printf("  %-12s %8s %11s %11s %9s %9s %11s %11s %11s\n", "gear", "m_u[kg]", "load[N]",
-              "3-pt[N]", "s[m]", "d[m]", "k_s,w[N/m]", "c_s,w[Ns/m]", "k_t[N/m]");
+  std::printf("  %-12s %8s %11s %11s %9s %9s %11s %11s %11s\n", "gear", "m_u[kg]", "load[N]", "3-pt[N]", "s[m]", "d[m]",
+              "k_s,w[N/m]", "c_s,w[Ns/m]", "k_t[N/m]");
   for (size_t i = 0; i < st.gears.size(); ++i) {
     const auto& g = aircraft.gears()[i];
     const auto& gs = st.gears[i];
-    std::printf("  %-12s %8.1f %11.1f %11.1f %9.4f %9.4f %11.4g %11.4g %11.4g\n", g.point.c_str(),
-                g.unsprung_mass_kg, gs.tyre_force_N, balance[i], gs.stroke_m,
-                gs.tyre_deflection_m, lin[i].strut_stiffness_N_per_m,
+    std::printf("  %-12s %8.1f %11.1f %11.1f %9.4f %9.4f %11.4g %11.4g %11.4g\n", g.point.c_str(), g.unsprung_mass_kg,
+                gs.tyre_force_N, balance[i], gs.stroke_m, gs.tyre_deflection_m, lin[i].strut_stiffness_N_per_m,
                 lin[i].strut_damping_N_s_per_m, lin[i].tyre_stiffness_N_per_m);
   }
-  std::printf("  (k_s,w, c_s,w: strut referred to the wheel, linearized about the static stroke;\n"
-              "   orifice as its equivalent damper at the gear's reference stroke rate)\n\n");
+  std::printf(
+      "  (k_s,w, c_s,w: strut referred to the wheel, linearized about the static stroke;\n"
+      "   orifice as its equivalent damper at the gear's reference stroke rate)\n\n");
 
-  for (auto config : {solvers::Configuration::gvt, solvers::Configuration::locked,
-                      solvers::Configuration::unlocked}) {
+  for (auto config : {solvers::Configuration::gvt, solvers::Configuration::locked, solvers::Configuration::unlocked}) {
     const auto modes = solvers::system_modes(solvers::assemble_linear_system(aircraft, lin, config));
     std::printf("%s configuration: %zu oscillatory modes (overdamped and rigid roots not listed)\n  f [Hz]  ",
                 solvers::to_string(config), modes.size());
@@ -63,8 +63,9 @@ int run_info(const std::string& case_arg) {
 }  // namespace
 
 void add_info_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("info", "Modes, gears, static loads and the frequencies and damping "
-                                         "of the GVT, locked and unlocked configurations");
+  auto* cmd = app.add_subcommand("info",
+                                 "Modes, gears, static loads and the frequencies and damping "
+                                 "of the GVT, locked and unlocked configurations");
   auto case_arg = std::make_shared<std::string>();
   cmd->add_option("case", *case_arg, "Case file or directory (default: the built-in YF-16)");
   cmd->footer("Examples:\n  taxi info\n  taxi info cases/oscillator_2dof");

@@ -2,11 +2,11 @@
 // Python (matplotlib, h5py).
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "app/commands.hpp"
 #include "solvers/compare_file.hpp"
@@ -26,8 +26,10 @@ int run_plot(const PlotOptions& o) {
   const bool modal_fit = o.input.size() > 9 && o.input.compare(o.input.size() - 9, 9, ".fit.json") == 0;
   // A locked/unlocked comparison (taxi compare) also has its own script.
   const bool comparison = !modal_fit && solvers::is_comparison_file(o.input);
-  const std::filesystem::path script = std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) /
-                                       (modal_fit ? "taxi_plot_modes.py" : comparison ? "taxi_plot_compare.py" : "taxi_plot.py");
+  const std::filesystem::path script =
+      std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / (modal_fit    ? "taxi_plot_modes.py"
+                                                                       : comparison ? "taxi_plot_compare.py"
+                                                                                    : "taxi_plot.py");
   if (!std::filesystem::exists(script))
     throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
   if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
@@ -52,7 +54,8 @@ int run_plot(const PlotOptions& o) {
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status)) throw std::runtime_error("plot script was killed");
   if (WEXITSTATUS(status) == 127)
-    throw std::runtime_error(python + " could not be run (install python3-matplotlib python3-h5py, "
+    throw std::runtime_error(python +
+                             " could not be run (install python3-matplotlib python3-h5py, "
                              "or set TAXI_PYTHON)");
   return WEXITSTATUS(status);
 }
@@ -74,12 +77,14 @@ void add_plot_command(CLI::App& app, Action& action) {
                   "(stabilization diagram and measured against synthesized FRFs)")
       ->required();
   cmd->add_option("--measured", o->measured, "Measured file to overlay (taxi-measured)");
-  cmd->add_option("--test", o->test, "Test id in the measured file (default: every FRF test of the same configuration)");
+  cmd->add_option("--test", o->test,
+                  "Test id in the measured file (default: every FRF test of the same configuration)");
   cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
-  cmd->footer("Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
-              "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png\n"
-              "  taxi plot modes.fit.json -o stabilization.png");
+  cmd->footer(
+      "Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
+      "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png\n"
+      "  taxi plot modes.fit.json -o stabilization.png");
   cmd->callback([&action, o] { action = [o] { return run_plot(*o); }; });
 }
 

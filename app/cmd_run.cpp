@@ -64,7 +64,8 @@ void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m
   const auto n = static_cast<std::size_t>(std::ceil((to_m - from_m) / dx));
   std::vector<double> xs;
   xs.reserve(n + 1);
-  for (std::size_t k = 0; k <= n; ++k) xs.push_back(from_m + (to_m - from_m) * static_cast<double>(k) / static_cast<double>(n));
+  for (std::size_t k = 0; k <= n; ++k)
+    xs.push_back(from_m + (to_m - from_m) * static_cast<double>(k) / static_cast<double>(n));
   // 1 µm before a kink: a step then rises over 1 µm, far below any tyre footprint or output step.
   constexpr double kLeft_m = 1e-6;
   for (double k : spec.profile.kinks_m())
@@ -84,7 +85,8 @@ int run(const RunOptions& o, const std::string& command_line) {
   const solvers::Aircraft aircraft(cases::load_case(path));
   const cases::Case& c = aircraft.source();
   if (o.output.empty()) throw std::invalid_argument("-o/--output: give the result file (e.g. -o run.h5)");
-  if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz))) throw std::invalid_argument("--rate must be a positive number of Hz");
+  if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz)))
+    throw std::invalid_argument("--rate must be a positive number of Hz");
   if (!(o.rtol > 0.0) || !(o.atol > 0.0)) throw std::invalid_argument("--rtol and --atol must be positive");
   if (!std::isnan(o.duration_s) && !(o.duration_s > 0.0 && std::isfinite(o.duration_s)))
     throw std::invalid_argument("--duration must be a positive time in s");
@@ -115,8 +117,8 @@ int run(const RunOptions& o, const std::string& command_line) {
     if (sh.kind == "swept_sine") {
       signal = solvers::ShakerSignal::swept_sine(sh.sweep);
       signal_end_s = sh.sweep.duration_s;
-      input.description = "swept sine " + number(sh.sweep.amplitude_m) + " m, " + number(sh.sweep.f_start_hz) +
-                          " -> " + number(sh.sweep.f_end_hz) + " Hz in " + number(sh.sweep.duration_s) + " s";
+      input.description = "swept sine " + number(sh.sweep.amplitude_m) + " m, " + number(sh.sweep.f_start_hz) + " -> " +
+                          number(sh.sweep.f_end_hz) + " Hz in " + number(sh.sweep.duration_s) + " s";
     } else {
       signal = solvers::ShakerSignal::history(*sh.history);
       signal_end_s = sh.history->end_s();
@@ -126,7 +128,8 @@ int run(const RunOptions& o, const std::string& command_line) {
     for (const auto& g : sh.driven_gears) driven += (driven.empty() ? "" : ",") + g;
     input.description += ", driven: " + (driven.empty() ? std::string("every gear") : driven);
     s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + kShakerTail_s : o.duration_s;
-    ground = std::make_unique<solvers::ShakerGround>(solvers::ShakerGround::same_signal(aircraft, sh.driven_gears, signal));
+    ground =
+        std::make_unique<solvers::ShakerGround>(solvers::ShakerGround::same_signal(aircraft, sh.driven_gears, signal));
     input.kind = "shaker";
   } else {
     spec = solvers::parse_profile_spec(o.profile);
@@ -235,7 +238,8 @@ int run(const RunOptions& o, const std::string& command_line) {
     const auto [lo, hi] = std::minmax_element(r.values[k].begin(), r.values[k].end());
     std::fprintf(stderr, "  %-28s min %10.4g  max %10.4g %s\n", name.c_str(), *lo, *hi, r.units[k].c_str());
   }
-  if (!o.as_measured.empty()) std::fprintf(stderr, "  as measured (test sim_%s) -> %s\n", input.kind.c_str(), o.as_measured.c_str());
+  if (!o.as_measured.empty())
+    std::fprintf(stderr, "  as measured (test sim_%s) -> %s\n", input.kind.c_str(), o.as_measured.c_str());
   if (o.plot) {
     std::filesystem::path png(o.output);
     png.replace_extension(".png");
@@ -252,7 +256,8 @@ void add_run_command(CLI::App& app, Action& action, const std::string& command_l
   auto o = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Time response: taxi over a runway profile, or the case's shaker input");
   cmd->add_option("case", o->case_arg, "Case file or directory (default: the built-in YF-16)");
-  CLI::Option* profile = cmd->add_option("--profile", o->profile, "Runway profile SPEC (see below)")->capture_default_str();
+  CLI::Option* profile =
+      cmd->add_option("--profile", o->profile, "Runway profile SPEC (see below)")->capture_default_str();
   cmd->add_option("--speed", o->speed_mps, "Taxi speed at t = 0 [m/s]")->capture_default_str();
   cmd->add_option("--accel", o->accel_mps2, "Constant acceleration [m/s^2] (negative: braking)")->capture_default_str();
   cmd->add_option("--start", o->start_m, "Runway distance of the nose (lead) gear at t = 0 [m]")->capture_default_str();

@@ -59,19 +59,20 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
   install_stop_handlers();
   solvers::SweepSummary s;
 #ifdef TAXI_HAVE_MPI
-  if (size > 1) s = solvers::run_sweep_mpi(spec, o.output, opt);
-  else s = solvers::run_sweep(spec, o.output, opt);
+  if (size > 1)
+    s = solvers::run_sweep_mpi(spec, o.output, opt);
+  else
+    s = solvers::run_sweep(spec, o.output, opt);
 #else
   s = solvers::run_sweep(spec, o.output, opt);
 #endif
   if (rank != 0) return 0;
   std::cerr << "sweep: " << s.case_count << " cases";
   if (size > 1) std::cerr << " over " << size << " ranks";
-  std::cerr << ": " << s.already_done << " done before, " << s.run_now << " run now (" << s.failed_now
-            << " failed) in " << s.wall_s << " s; " << s.rows << " rows in " << o.output << "\n";
+  std::cerr << ": " << s.already_done << " done before, " << s.run_now << " run now (" << s.failed_now << " failed) in "
+            << s.wall_s << " s; " << s.rows << " rows in " << o.output << "\n";
   if (!s.complete) {
-    std::cerr << "sweep: incomplete (" << (s.case_count - s.rows)
-              << " cases left); rerun the same command to resume\n";
+    std::cerr << "sweep: incomplete (" << (s.case_count - s.rows) << " cases left); rerun the same command to resume\n";
     if (!o.csv.empty()) std::cerr << "sweep: CSV not written (the sweep is incomplete)\n";
     return solvers::sweep_stop_requested() ? 130 : 0;
   }
@@ -88,17 +89,21 @@ void add_sweep_command(CLI::App& app, Action& action, const std::string& command
   auto o = std::make_shared<SweepCliOptions>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run a Cartesian product of taxi runs (docs/sweep.md)");
   cmd->add_option("spec", o->spec, "Sweep spec (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->output, "taxi-sweep HDF5 file, written at the end; while running, the cases go to OUTPUT.journal (a rerun resumes from it)")
+  cmd->add_option("-o,--output", o->output,
+                  "taxi-sweep HDF5 file, written at the end; while running, the cases go to OUTPUT.journal (a rerun "
+                  "resumes from it)")
       ->required();
   cmd->add_option("--threads", o->threads, "Worker threads (per MPI rank), default 1");
   cmd->add_option("--csv", o->csv, "Also export the per-case table as CSV (when complete)");
   cmd->add_flag("--overwrite", o->overwrite, "Start again even if a journal or the output holds part of this sweep");
   cmd->add_option("--stop-after", o->stop_after, "Stop after this many new cases (as if interrupted)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress bar");
-  cmd->footer("Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"
-              "  mpirun -n 4 taxi sweep mats.toml -o mats.h5     (build with -DTAXI_MPI=ON)\n"
-              "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force");
-  cmd->callback([&action, o, command_line] { action = [o, command_line] { return run_sweep_command(*o, command_line); }; });
+  cmd->footer(
+      "Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"
+      "  mpirun -n 4 taxi sweep mats.toml -o mats.h5     (build with -DTAXI_MPI=ON)\n"
+      "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force");
+  cmd->callback(
+      [&action, o, command_line] { action = [o, command_line] { return run_sweep_command(*o, command_line); }; });
 }
 
 }  // namespace taxi::app

@@ -43,9 +43,9 @@ std::string describe(const uff::Dataset& d, const uff::File& f, size_t index) {
           if (s.back() == ';') s.pop_back();
           return s;
         } else if constexpr (std::is_same_v<T, uff::Units164>) {
-          return "units: code " + std::to_string(c.code) + " " + q(c.description) + ", file units per SI unit: length " +
-                 g(c.length) + ", force " + g(c.force) + ", temperature " + g(c.temperature) +
-                 " (SI = file value / factor)";
+          return "units: code " + std::to_string(c.code) + " " + q(c.description) +
+                 ", file units per SI unit: length " + g(c.length) + ", force " + g(c.force) + ", temperature " +
+                 g(c.temperature) + " (SI = file value / factor)";
         } else if constexpr (std::is_same_v<T, uff::Nodes>) {
           std::string s = "nodes: " + std::to_string(c.nodes.size());
           if (!c.nodes.empty()) {
@@ -69,7 +69,8 @@ std::string describe(const uff::Dataset& d, const uff::File& f, size_t index) {
           else
             s = "nodal data, analysis type " + std::to_string(c.analysis_type);
           s += ", " + std::string(c.is_complex() ? "complex" : "real") + ", " + std::to_string(c.nodes.size()) +
-               " nodes x " + std::to_string(c.values_per_node) + " values, " + uff::data_type_name(c.specific_data_type);
+               " nodes x " + std::to_string(c.values_per_node) + " values, " +
+               uff::data_type_name(c.specific_data_type);
           if (c.id[0] != "NONE") s += ", " + q(c.id[0]);
           return s;
         } else if constexpr (std::is_same_v<T, uff::Function58>) {
@@ -108,26 +109,39 @@ void json_dataset(Json& j, const uff::Dataset& d, const uff::File& f, size_t ind
         } else if constexpr (std::is_same_v<T, uff::Units164>) {
           j.field("code", c.code).field("description", uff::to_utf8(c.description));
           j.field("temperature_mode", c.temperature_mode);
-          j.key("factors").begin_object().field("length", c.length).field("force", c.force)
-              .field("temperature", c.temperature).end_object();
+          j.key("factors")
+              .begin_object()
+              .field("length", c.length)
+              .field("force", c.force)
+              .field("temperature", c.temperature)
+              .end_object();
           j.field("temperature_offset", c.temperature_offset);
         } else if constexpr (std::is_same_v<T, uff::Nodes>) {
           j.field("length_si_factor", uff::si_factor(f.units_for(index), 1, 0, 0));
           j.key("nodes").begin_array();
           for (const auto& n : c.nodes)
-            j.begin_object().field("label", n.label).field("definition_cs", n.definition_cs)
-                .field("displacement_cs", n.displacement_cs).field("color", n.color)
-                .key("xyz").numbers({n.x, n.y, n.z}).end_object();
+            j.begin_object()
+                .field("label", n.label)
+                .field("definition_cs", n.definition_cs)
+                .field("displacement_cs", n.displacement_cs)
+                .field("color", n.color)
+                .key("xyz")
+                .numbers({n.x, n.y, n.z})
+                .end_object();
           j.end_array();
         } else if constexpr (std::is_same_v<T, uff::NodalData55>) {
           j.key("id").begin_array();
           for (const auto& s : c.id) j.value(uff::to_utf8(s));
           j.end_array();
-          j.field("model_type", c.model_type).field("analysis_type", c.analysis_type)
-              .field("data_characteristic", c.data_characteristic).field("specific_data_type", c.specific_data_type)
-              .field("complex", c.is_complex()).field("values_per_node", c.values_per_node);
+          j.field("model_type", c.model_type)
+              .field("analysis_type", c.analysis_type)
+              .field("data_characteristic", c.data_characteristic)
+              .field("specific_data_type", c.specific_data_type)
+              .field("complex", c.is_complex())
+              .field("values_per_node", c.values_per_node);
           j.field("load_case", c.load_case()).field("mode", c.mode_number());
-          j.field("frequency_hz", c.frequency_hz()).field("modal_mass", c.modal_mass())
+          j.field("frequency_hz", c.frequency_hz())
+              .field("modal_mass", c.modal_mass())
               .field("damping_ratio", c.viscous_damping_ratio())
               .field("hysteretic_damping_ratio", c.hysteretic_damping_ratio());
           j.field("mass_si_factor", uff::si_factor(f.units_for(index), -1, 1, 0));
@@ -146,27 +160,45 @@ void json_dataset(Json& j, const uff::Dataset& d, const uff::File& f, size_t ind
               re.push_back(c.values[i * ndv + k].real());
               im.push_back(c.values[i * ndv + k].imag());
             }
-            if (c.is_complex()) j.begin_object().key("re").numbers(re).key("im").numbers(im).end_object();
-            else j.numbers(re);
+            if (c.is_complex())
+              j.begin_object().key("re").numbers(re).key("im").numbers(im).end_object();
+            else
+              j.numbers(re);
           }
           j.end_array();
         } else if constexpr (std::is_same_v<T, uff::Function58>) {
           j.key("id").begin_array();
           for (const auto& s : c.id) j.value(uff::to_utf8(s));
           j.end_array();
-          j.field("function_type", c.function_type).field("function_type_name", uff::function_type_name(c.function_type));
+          j.field("function_type", c.function_type)
+              .field("function_type_name", uff::function_type_name(c.function_type));
           j.field("load_case", c.load_case);
-          j.key("response").begin_object().field("entity", uff::to_utf8(c.response_entity))
-              .field("node", c.response_node).field("direction", c.response_direction).end_object();
-          j.key("reference").begin_object().field("entity", uff::to_utf8(c.reference_entity))
-              .field("node", c.reference_node).field("direction", c.reference_direction).end_object();
-          j.field("ordinate_data_type", c.ordinate_data_type).field("complex", c.is_complex())
-              .field("double", c.is_double()).field("even", c.even);
+          j.key("response")
+              .begin_object()
+              .field("entity", uff::to_utf8(c.response_entity))
+              .field("node", c.response_node)
+              .field("direction", c.response_direction)
+              .end_object();
+          j.key("reference")
+              .begin_object()
+              .field("entity", uff::to_utf8(c.reference_entity))
+              .field("node", c.reference_node)
+              .field("direction", c.reference_direction)
+              .end_object();
+          j.field("ordinate_data_type", c.ordinate_data_type)
+              .field("complex", c.is_complex())
+              .field("double", c.is_double())
+              .field("even", c.even);
           auto axis = [&](const char* name, const uff::AxisUnits& a) {
-            j.key(name).begin_object().field("specific_data_type", a.specific_data_type)
-                .field("length_exp", a.length_exp).field("force_exp", a.force_exp)
-                .field("temperature_exp", a.temperature_exp).field("label", uff::to_utf8(a.label))
-                .field("units", uff::to_utf8(a.units_label)).end_object();
+            j.key(name)
+                .begin_object()
+                .field("specific_data_type", a.specific_data_type)
+                .field("length_exp", a.length_exp)
+                .field("force_exp", a.force_exp)
+                .field("temperature_exp", a.temperature_exp)
+                .field("label", uff::to_utf8(a.label))
+                .field("units", uff::to_utf8(a.units_label))
+                .end_object();
           };
           axis("abscissa", c.abscissa);
           axis("ordinate", c.ordinate);
@@ -180,8 +212,10 @@ void json_dataset(Json& j, const uff::Dataset& d, const uff::File& f, size_t ind
             re.push_back(v.real());
             im.push_back(v.imag());
           }
-          if (c.is_complex()) j.key("y").begin_object().key("re").numbers(re).key("im").numbers(im).end_object();
-          else j.key("y").numbers(re);
+          if (c.is_complex())
+            j.key("y").begin_object().key("re").numbers(re).key("im").numbers(im).end_object();
+          else
+            j.key("y").numbers(re);
         } else {
           j.field("supported", false).field("lines", c.lines.size());
         }

@@ -21,8 +21,8 @@ int plot_result_file(const std::string& input, const std::string& output);
 void add_uff_command(CLI::App& app, Action& action);
 void add_import_gvt_command(CLI::App& app, Action& action);
 void add_import_frf_command(CLI::App& app, Action& action);
-void add_fit_modes_command(CLI::App& app, Action& action);  // also registers `mac`
-void add_diagnose_command(CLI::App& app, Action& action);  // docs/diagnosis.md
+void add_fit_modes_command(CLI::App& app, Action& action);                               // also registers `mac`
+void add_diagnose_command(CLI::App& app, Action& action);                                // docs/diagnosis.md
 void add_sweep_command(CLI::App& app, Action& action, const std::string& command_line);  // docs/sweep.md
 void add_critical_speeds_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action, const std::string& command_line);

@@ -9,8 +9,7 @@ namespace taxi::app {
 void add_frf_options(CLI::App& cmd, FrfOptions& o, const std::vector<std::string>& methods,
                      const std::string& method_help) {
   cmd.add_option("--drive", o.drive, "Driven gears, comma-separated (default: every gear)")->delimiter(',');
-  cmd.add_option("--phase", o.phase_deg, "Shaker phases in degrees, one per driven gear (default: 0)")
-      ->delimiter(',');
+  cmd.add_option("--phase", o.phase_deg, "Shaker phases in degrees, one per driven gear (default: 0)")->delimiter(',');
   cmd.add_option("--amplitude", o.amplitude_m,
                  "Shaker displacement amplitude [m]; nonlinear gears respond differently at each "
                  "amplitude (harmonic balance)")

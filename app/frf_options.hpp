@@ -14,9 +14,9 @@
 namespace taxi::app {
 
 struct FrfOptions {
-  std::vector<std::string> drive;     // driven gear points (empty: every gear)
-  std::vector<double> phase_deg;      // one per driven gear (empty: all 0)
-  double amplitude_m = 0.01;          // shaker displacement amplitude
+  std::vector<std::string> drive;  // driven gear points (empty: every gear)
+  std::vector<double> phase_deg;   // one per driven gear (empty: all 0)
+  double amplitude_m = 0.01;       // shaker displacement amplitude
   double fmin_hz = 0.5, fmax_hz = 20.0, df_hz = 0.05;
   std::vector<std::string> channels;  // empty: the case's output channels
   std::string method = "auto";

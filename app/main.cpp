@@ -11,8 +11,9 @@ int main(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
 
-  CLI::App app{"taxi: dynamic response of a flexible aircraft on its landing gear\n"
-               "(GVT modal model + separate gear degrees of freedom, Freymann's formulation)"};
+  CLI::App app{
+      "taxi: dynamic response of a flexible aircraft on its landing gear\n"
+      "(GVT modal model + separate gear degrees of freedom, Freymann's formulation)"};
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"

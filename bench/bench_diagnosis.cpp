@@ -117,9 +117,10 @@ long simulations_in(const std::string& text) {
 int main(int argc, char** argv) {
   const std::string case_path = arg(argc, argv, "--case", "");
   if (case_path.empty()) {
-    std::cerr << "usage: bench_diagnosis --case CASE.toml [--file generated|orifice] [--cause C] [--seed N] [--out DIR]\n"
-                 "                       [--repeat N] [--candidate-threads N] [--fit-threads M] [--max-seconds S]\n"
-                 "                       [--truth CASE.toml] [--taxi TAXI_BINARY] [--verbose 1]\n";
+    std::cerr
+        << "usage: bench_diagnosis --case CASE.toml [--file generated|orifice] [--cause C] [--seed N] [--out DIR]\n"
+           "                       [--repeat N] [--candidate-threads N] [--fit-threads M] [--max-seconds S]\n"
+           "                       [--truth CASE.toml] [--taxi TAXI_BINARY] [--verbose 1]\n";
     return 2;
   }
   try {
@@ -163,8 +164,8 @@ int main(int argc, char** argv) {
       std::string cause = "?", print = "-";
       long sims = 0;
       if (!taxi.empty()) {
-        const std::string cmd = taxi + " diagnose --case " + case_path + " --measured " + measured.string() + " --out " +
-                                dir.string() + " --no-plots > " + (out / "diagnose.log").string() + " 2>&1";
+        const std::string cmd = taxi + " diagnose --case " + case_path + " --measured " + measured.string() +
+                                " --out " + dir.string() + " --no-plots > " + (out / "diagnose.log").string() + " 2>&1";
         if (std::system(cmd.c_str()) != 0) {
           std::cerr << "taxi diagnose failed, see " << (out / "diagnose.log") << "\n";
           return 1;
@@ -197,9 +198,10 @@ int main(int argc, char** argv) {
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       sims += 2 * static_cast<long>(n_tests);  // baseline replay and extended-case replay of every test
-      std::printf("run %d: wall %.1f s, cause %s, %ld simulations, candidate threads %d, fit threads %d, "
-                  "fingerprint %s\n",
-                  r, s, cause.c_str(), sims, candidate_threads, fs_settings.threads, print.c_str());
+      std::printf(
+          "run %d: wall %.1f s, cause %s, %ld simulations, candidate threads %d, fit threads %d, "
+          "fingerprint %s\n",
+          r, s, cause.c_str(), sims, candidate_threads, fs_settings.threads, print.c_str());
     }
   } catch (const std::exception& e) {
     std::cerr << "bench_diagnosis: " << e.what() << "\n";

@@ -24,10 +24,9 @@ struct Fixture {
     settings.configuration = solvers::Configuration::unlocked;
     for (const auto& p : aircraft.modal().points()) settings.channels.push_back(p.name + ".acc_z");
     for (const auto& g : aircraft.gears())
-      for (const char* q : {"axle_acc_z", "strut_stroke", "tyre_force"})
-        settings.channels.push_back(g.point + "." + q);
+      for (const char* q : {"axle_acc_z", "strut_stroke", "tyre_force"}) settings.channels.push_back(g.point + "." + q);
     settings.channels.push_back("left_main.strut_force");
-    settings.channels.push_back("right_main.strut_force");  // 20 channels
+    settings.channels.push_back("right_main.strut_force");                 // 20 channels
     settings.freq_hz = solvers::frequency_grid(0.5, 20.0, 19.5 / 9999.0);  // 10,000 points
   }
 };
@@ -40,19 +39,18 @@ Fixture& fixture() {
 void BM_FrfDirect(benchmark::State& state) {
   auto& f = fixture();
   for (auto _ : state) benchmark::DoNotOptimize(solvers::frf_direct(f.aircraft, f.sys, f.settings));
-  state.counters["per_frequency"] = benchmark::Counter(
-      static_cast<double>(f.settings.freq_hz.size()),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_frequency"] =
+      benchmark::Counter(static_cast<double>(f.settings.freq_hz.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["channels"] = static_cast<double>(f.settings.channels.size());
 }
 
 void BM_FrfPoleResidue(benchmark::State& state) {
   auto& f = fixture();
-  for (auto _ : state)
-    benchmark::DoNotOptimize(solvers::frf_pole_residue(f.aircraft, f.sys, f.settings));
-  state.counters["per_frequency"] = benchmark::Counter(
-      static_cast<double>(f.settings.freq_hz.size()),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  for (auto _ : state) benchmark::DoNotOptimize(solvers::frf_pole_residue(f.aircraft, f.sys, f.settings));
+  state.counters["per_frequency"] =
+      benchmark::Counter(static_cast<double>(f.settings.freq_hz.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["channels"] = static_cast<double>(f.settings.channels.size());
 }
 

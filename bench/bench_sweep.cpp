@@ -34,12 +34,13 @@ int axis_values() {
 fs::path yf16_spec() {
   const int n = axis_values();
   const fs::path p = bench_dir() / "yf16_mats.toml";
-  std::ofstream(p) << "[case]\nbuiltin = \"yf16\"\n"
-                   << "[profile]\nkind = \"repair_mats\"\nstart_m = 2.0\nflat_length_m = 1.2\nspacing_m = 20.0\ncount = 2\n"
-                   << "height_m = { from = 0.005, to = 0.05, count = " << n << " }\n"
-                   << "ramp_length_m = { from = 0.25, to = 2.5, count = " << n << " }\n"
-                   << "[run]\nspeed_m_per_s = { from = 10.0, to = 80.0, count = " << n << " }\n"
-                   << "configuration = \"unlocked\"\nsettle_s = 0.5\noutput_rate_hz = 500.0\n";
+  std::ofstream(p)
+      << "[case]\nbuiltin = \"yf16\"\n"
+      << "[profile]\nkind = \"repair_mats\"\nstart_m = 2.0\nflat_length_m = 1.2\nspacing_m = 20.0\ncount = 2\n"
+      << "height_m = { from = 0.005, to = 0.05, count = " << n << " }\n"
+      << "ramp_length_m = { from = 0.25, to = 2.5, count = " << n << " }\n"
+      << "[run]\nspeed_m_per_s = { from = 10.0, to = 80.0, count = " << n << " }\n"
+      << "configuration = \"unlocked\"\nsettle_s = 0.5\noutput_rate_hz = 500.0\n";
   return p;
 }
 

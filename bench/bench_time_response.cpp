@@ -11,9 +11,9 @@
 //       over CPU time); no energy quadratures (the peer computes none). BM_TimeResponseDenseLU:
 //       SUNDIALS' dense LU of the full Newton matrix instead of the Schur complement;
 //       BM_TimeResponseWithEnergy: with the energy quadratures; BM_TimeResponseDQ: CVODE's
-//       difference-quotient Jacobian (dense LU) instead of the analytic one; BM_TimeResponseKarnopp: the case's Karnopp stick-slip friction (different
-//       equations, not compared with the peer). The static equilibrium is solved once, outside
-//       the timed loop.
+//       difference-quotient Jacobian (dense LU) instead of the analytic one; BM_TimeResponseKarnopp: the case's Karnopp
+//       stick-slip friction (different equations, not compared with the peer). The static equilibrium is solved once,
+//       outside the timed loop.
 //   bench_time_response --dump <file.csv> [--rtol r] [--atol a] [--repeat n] [--friction f] [--jacobian j]
 //                       [--linear-solver schur|dense] [--energy]
 //       one configuration: runs simulate() n times (default 5), prints the best wall time and the
@@ -24,8 +24,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -49,18 +49,17 @@ using namespace taxi;
 
 // The scenario; the peer reads the same numbers from its own constants (kept in step by hand:
 // compare.py checks the two outputs agree, which they cannot if these differ).
-constexpr double kMatStart_m = 5.01;     // ahead of the nose gear at t = 0; no ramp corner on the 1 ms grid
-constexpr double kRamp_m = 1.2192;       // 4 ft
-constexpr double kFlat_m = 21.336;       // 70 ft
-constexpr double kHeight_m = 0.0381;     // 1.5 in
+constexpr double kMatStart_m = 5.01;  // ahead of the nose gear at t = 0; no ramp corner on the 1 ms grid
+constexpr double kRamp_m = 1.2192;    // 4 ft
+constexpr double kFlat_m = 21.336;    // 70 ft
+constexpr double kHeight_m = 0.0381;  // 1.5 in
 constexpr double kSpeed_m_per_s = 25.0;
 constexpr double kDuration_s = 10.0;
 constexpr double kOutputRate_hz = 1000.0;
 
 std::vector<std::string> channels() {
-  return {"nose_gear.strut_stroke", "left_main.strut_stroke", "right_main.strut_stroke",
-          "nose_gear.tyre_force",   "left_main.tyre_force",   "right_main.tyre_force",
-          "left_wingtip.acc_z",     "cg.acc_z"};
+  return {"nose_gear.strut_stroke", "left_main.strut_stroke", "right_main.strut_stroke", "nose_gear.tyre_force",
+          "left_main.tyre_force",   "right_main.tyre_force",  "left_wingtip.acc_z",      "cg.acc_z"};
 }
 
 struct Scenario {
@@ -69,8 +68,8 @@ struct Scenario {
   solvers::RunwayGround ground{aircraft, runway::repair_mat(kMatStart_m, kRamp_m, kFlat_m, kHeight_m),
                                runway::Motion::constant_speed(0.0, kSpeed_m_per_s, kDuration_s)};
   [[nodiscard]] solvers::TimeSettings settings(double rtol, double atol, const std::string& friction = "smoothed",
-                                              const std::string& jacobian = "analytic",
-                                              const std::string& linear_solver = "schur", bool energy = false) const {
+                                               const std::string& jacobian = "analytic",
+                                               const std::string& linear_solver = "schur", bool energy = false) const {
     solvers::TimeSettings s;
     s.configuration = solvers::Configuration::unlocked;
     s.t_end_s = kDuration_s;
@@ -112,8 +111,7 @@ void run_benchmark(benchmark::State& state, const std::string& friction, const s
   state.counters["samples"] = static_cast<double>(last.t_s.size());
   state.counters["stick_slip_events"] = static_cast<double>(last.stick_events + last.slip_events);
   // Simulated seconds per second of CPU time (Google Benchmark's rates use CPU time).
-  state.counters["x_real_time"] =
-      benchmark::Counter(kDuration_s, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["x_real_time"] = benchmark::Counter(kDuration_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // The equations the SciPy peer solves: smoothed friction, analytic Jacobian, Newton systems
@@ -157,9 +155,10 @@ int dump(int argc, char** argv) {
     } else if (a == "--energy") {
       energy = true;
     } else {
-      throw std::invalid_argument("unknown option '" + a +
-                                  "' (dump mode: --dump FILE [--rtol R] [--atol A] [--repeat N] [--friction smoothed|karnopp] "
-                                  "[--jacobian analytic|difference_quotient] [--linear-solver schur|dense] [--energy])");
+      throw std::invalid_argument(
+          "unknown option '" + a +
+          "' (dump mode: --dump FILE [--rtol R] [--atol A] [--repeat N] [--friction smoothed|karnopp] "
+          "[--jacobian analytic|difference_quotient] [--linear-solver schur|dense] [--energy])");
     }
   }
   if (!(rtol > 0.0) || !(atol > 0.0) || repeat < 1)
@@ -193,10 +192,11 @@ int dump(int argc, char** argv) {
     out.close();
     if (!out) throw std::runtime_error("writing " + tmp.string() + " failed");
   });
-  std::cout << std::setprecision(9) << "{\"rtol\": " << rtol << ", \"atol\": " << atol << ", \"wall_s\": " << best_s << ", \"cpu_s\": " << best_cpu_s
-            << ", \"repeat\": " << repeat << ", \"steps\": " << res.steps << ", \"rhs_evals\": " << res.rhs_evaluations
-            << ", \"jac_evals\": " << res.jacobian_evaluations << ", \"roots\": " << res.root_events
-            << ", \"reinits\": " << res.reinitializations << ", \"stick_slip_events\": " << res.stick_events + res.slip_events << ", \"samples\": " << res.t_s.size()
+  std::cout << std::setprecision(9) << "{\"rtol\": " << rtol << ", \"atol\": " << atol << ", \"wall_s\": " << best_s
+            << ", \"cpu_s\": " << best_cpu_s << ", \"repeat\": " << repeat << ", \"steps\": " << res.steps
+            << ", \"rhs_evals\": " << res.rhs_evaluations << ", \"jac_evals\": " << res.jacobian_evaluations
+            << ", \"roots\": " << res.root_events << ", \"reinits\": " << res.reinitializations
+            << ", \"stick_slip_events\": " << res.stick_events + res.slip_events << ", \"samples\": " << res.t_s.size()
             << ", \"static_q\": [";
   for (Eigen::Index i = 0; i < sc.st.q.size(); ++i) std::cout << (i ? ", " : "") << std::setprecision(17) << sc.st.q(i);
   std::cout << "], \"static_u\": [";

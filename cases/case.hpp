@@ -36,11 +36,11 @@ struct Case {
   std::filesystem::path source;  // the case file it was read from
   std::string name;              // [case] name
   std::string description;
-  modal::ModalModel modal;       // already reduced to the selected mode subset
+  modal::ModalModel modal;        // already reduced to the selected mode subset
   std::vector<gear::Gear> gears;  // one per gear point, in the order of the case file
   MassProperties mass;
   std::vector<std::string> output_channels;  // default channel list ("point.quantity"); may be empty
-  std::optional<ShakerSpec> shaker;           // [shaker], optional
+  std::optional<ShakerSpec> shaker;          // [shaker], optional
 };
 
 // Reads and validates a case file. Throws CaseError with file, key and (where known) line.

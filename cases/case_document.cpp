@@ -95,8 +95,7 @@ class KeyPath {
       const bool top = t == &root;
       if (top && !s.index && (s.name == "gear" || s.name == "extra_mode")) {
         const bool gear = s.name == "gear";
-        if (i + 2 >= segments_.size())
-          fail("expected " + s.name + (gear ? ".<point>" : ".<name>") + ".<key>");
+        if (i + 2 >= segments_.size()) fail("expected " + s.name + (gear ? ".<point>" : ".<name>") + ".<key>");
         const Segment& sel = segments_[i + 1];
         if (sel.index) fail("'" + sel.name + "[...]': select the " + s.name + " by name only");
         toml::table* e = element(root, s.name, gear ? "point" : "name", sel.name);
@@ -202,8 +201,8 @@ class KeyPath {
         const std::string inner = seg.substr(br + 1, seg.size() > br + 2 ? seg.size() - br - 2 : 0);
         size_t i = 0;
         const auto res = std::from_chars(inner.data(), inner.data() + inner.size(), i);
-        if (seg.back() != ']' || inner.empty() || res.ec != std::errc() ||
-            res.ptr != inner.data() + inner.size() || i == 0)
+        if (seg.back() != ']' || inner.empty() || res.ec != std::errc() || res.ptr != inner.data() + inner.size() ||
+            i == 0)
           fail("bad element '" + seg + "'; expected name[i] with a 1-based index i");
         s.index = i;
         seg = seg.substr(0, br);
@@ -251,17 +250,16 @@ class KeyPath {
 
   // A gear table to read or change through: a same_as gear reads the gear it copies and refuses
   // changes (except to its own point and same_as keys).
-  toml::table* gear_table(toml::table& root, toml::table* g, const std::string& where, size_t next,
-                          bool write) const {
+  toml::table* gear_table(toml::table& root, toml::table* g, const std::string& where, size_t next, bool write) const {
     const toml::node* same = g->get("same_as");
     if (!same) return g;
-    const bool own_key = next + 1 == segments_.size() &&
-                         (segments_[next].name == "same_as" || segments_[next].name == "point");
+    const bool own_key =
+        next + 1 == segments_.size() && (segments_[next].name == "same_as" || segments_[next].name == "point");
     if (own_key) return g;
     const std::string other = same->is_string() ? same->as_string()->get() : std::string("?");
     if (write)
-      fail_same_as(where + " is a copy of the gear at '" + other + "' (same_as); call unshare_gear(\"" +
-           point_of(*g) + "\") first so that it can differ, or change gear." + other);
+      fail_same_as(where + " is a copy of the gear at '" + other + "' (same_as); call unshare_gear(\"" + point_of(*g) +
+                   "\") first so that it can differ, or change gear." + other);
     // Follow the chain (at most one step per gear, so a cycle cannot loop).
     toml::table* t = g;
     const toml::array* gears = root.get("gear")->as_array();
@@ -339,9 +337,9 @@ std::string shortest_floats(const std::string& text) {
       i = j;
       continue;
     }
-    if (boundary_before(i) && (std::isdigit(static_cast<unsigned char>(c)) ||
-                               ((c == '-' || c == '+') && i + 1 < text.size() &&
-                                std::isdigit(static_cast<unsigned char>(text[i + 1]))))) {
+    if (boundary_before(i) &&
+        (std::isdigit(static_cast<unsigned char>(c)) ||
+         ((c == '-' || c == '+') && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))))) {
       size_t j = i;
       while (j < text.size() && is_num(text[j])) ++j;
       const std::string token = text.substr(i, j - i);
@@ -420,13 +418,10 @@ const std::filesystem::path& CaseDocument::source() const { return impl_->source
 namespace {
 template <class V>
 Edit set_edit(const std::string& file, const std::string& key, V value, bool create) {
-  return [file, key, value, create](toml::table& root) {
-    KeyPath(file, "set", key).set(root, value, create);
-  };
+  return [file, key, value, create](toml::table& root) { KeyPath(file, "set", key).set(root, value, create); };
 }
 void check_finite(const std::string& file, const std::string& key, double v) {
-  if (!std::isfinite(v))
-    throw CaseError(file + ": set '" + key + "': expected a finite number, got " + detail::fmt(v));
+  if (!std::isfinite(v)) throw CaseError(file + ": set '" + key + "': expected a finite number, got " + detail::fmt(v));
 }
 }  // namespace
 
@@ -443,9 +438,7 @@ void CaseDocument::set(const std::string& key, bool value, bool create) {
 void CaseDocument::set(const std::string& key, const std::string& value, bool create) {
   impl_->apply(set_edit(impl_->file(), key, value, create));
 }
-void CaseDocument::set(const std::string& key, const char* value, bool create) {
-  set(key, std::string(value), create);
-}
+void CaseDocument::set(const std::string& key, const char* value, bool create) { set(key, std::string(value), create); }
 void CaseDocument::set(const std::string& key, const std::vector<double>& values, bool create) {
   toml::array a;
   for (double v : values) {

@@ -27,10 +27,10 @@ namespace taxi::cases {
 struct ExtraMode {
   std::string name;
   std::string description;
-  std::string symmetry;          // "S", "A" or ""
-  double freq_hz = 0.0;          // suspended (GVT) frequency, as in the mode table
-  double gen_mass_kg = 0.0;      // generalized mass for the shape as given
-  double damping_pct_crit = 0.0; // % of critical
+  std::string symmetry;           // "S", "A" or ""
+  double freq_hz = 0.0;           // suspended (GVT) frequency, as in the mode table
+  double gen_mass_kg = 0.0;       // generalized mass for the shape as given
+  double damping_pct_crit = 0.0;  // % of critical
   // Vertical displacement per unit modal coordinate at the named points; points not listed: 0.
   std::vector<std::pair<std::string, double>> shape;
 };
@@ -84,8 +84,7 @@ class CaseDocument {
   void add_extra_mode(const ExtraMode& mode);
 
   // The document as TOML text for a file at `target` (CSV paths rewritten as `paths` says).
-  [[nodiscard]] std::string text(const std::filesystem::path& target,
-                                 CsvPaths paths = CsvPaths::absolute) const;
+  [[nodiscard]] std::string text(const std::filesystem::path& target, CsvPaths paths = CsvPaths::absolute) const;
   // Writes text(path, paths) to `path` (a temporary next to it, renamed when complete).
   void write(const std::filesystem::path& path, CsvPaths paths = CsvPaths::absolute) const;
 

@@ -2,8 +2,8 @@
 // CaseError "<file>:<line>: <key path>: <what was expected, what was found>".
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -20,8 +20,8 @@
 #include "cases/case.hpp"
 #include "cases/case_document_internal.hpp"
 #include "cases/csv_table.hpp"
-#include "cases/shaker_history_csv.hpp"
 #include "cases/gear_section.hpp"
+#include "cases/shaker_history_csv.hpp"
 #include "cases/toml_reader.hpp"
 
 namespace taxi::cases {
@@ -45,8 +45,7 @@ void require_columns(const CsvTable& csv, const std::vector<std::string>& requir
     }
   for (const auto& r : required)
     if (csv.column(r) < 0)
-      csv_fail(csv, header_row, -1,
-               "missing column '" + r + "'; expected the columns " + join(required));
+      csv_fail(csv, header_row, -1, "missing column '" + r + "'; expected the columns " + join(required));
 }
 
 Where csv_where(const CsvTable& csv, const CsvRow& row, const std::string& column) {
@@ -77,9 +76,9 @@ class CaseLoader {
   Case load() {
     toml::table root = parse();
     for (const auto& o : overrides_) apply_override(root, o);
-    r_.allow_keys(root, "",
-                  {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear",
-                   "outputs", "shaker", "extra_mode"});
+    r_.allow_keys(
+        root, "",
+        {"case", "modes", "points", "mode_shapes", "suspension", "mass", "gear", "outputs", "shaker", "extra_mode"});
 
     const toml::table& case_tbl = r_.table(root, "", "case");
     r_.allow_keys(case_tbl, "case", {"name", "description"});
@@ -100,8 +99,8 @@ class CaseLoader {
     if (const toml::table* sh = r_.opt_table(root, "", "shaker")) shaker = read_shaker(*sh, gears);
 
     modal::ModalModel model = build_model();
-    return Case{path_,        std::move(name), std::move(description), std::move(model),
-                std::move(gears), mass,        std::move(channels),    std::move(shaker)};
+    return Case{path_, std::move(name),     std::move(description), std::move(model), std::move(gears),
+                mass,  std::move(channels), std::move(shaker)};
   }
 
  private:
@@ -111,8 +110,7 @@ class CaseLoader {
     const std::string file = path_.string();
     std::error_code ec;
     if (!fs::exists(path_, ec)) throw CaseError(file + ": case file not found");
-    if (fs::is_directory(path_, ec))
-      throw CaseError(file + ": is a directory, expected a TOML case file");
+    if (fs::is_directory(path_, ec)) throw CaseError(file + ": is a directory, expected a TOML case file");
     std::ifstream in(path_, std::ios::binary);
     if (!in) throw CaseError(file + ": cannot open case file for reading: " + std::strerror(errno));
     std::ostringstream content;
@@ -173,8 +171,8 @@ class CaseLoader {
         const std::string inner = seg.substr(br + 1, seg.size() - br - 2);
         size_t i = 0;
         const auto res = std::from_chars(inner.data(), inner.data() + inner.size(), i);
-        if (seg.back() != ']' || inner.empty() || res.ec != std::errc() ||
-            res.ptr != inner.data() + inner.size() || i == 0)
+        if (seg.back() != ']' || inner.empty() || res.ec != std::errc() || res.ptr != inner.data() + inner.size() ||
+            i == 0)
           override_fail(text, "bad element '" + seg + "'; expected name[i] with a 1-based index i");
         index = i;
         seg = seg.substr(0, br);
@@ -188,8 +186,7 @@ class CaseLoader {
       if (!next) {
         std::vector<std::string> keys;
         for (auto&& [k, v] : *t) keys.emplace_back(k.str());
-        std::string what = "no key '" + seg + "' in " +
-                           (where.empty() ? std::string("the top level") : where);
+        std::string what = "no key '" + seg + "' in " + (where.empty() ? std::string("the top level") : where);
         if (auto s = suggestion(seg, keys)) what += " (did you mean '" + *s + "'?)";
         override_fail(text, what + "; keys there: " + (keys.empty() ? "(none)" : join(keys)) +
                                 ". An override can only change a key the case file has");
@@ -201,11 +198,10 @@ class CaseLoader {
       node = next;
       if (index) {
         toml::array* a = next->as_array();
-        if (!a) override_fail(text, where + " is not an array, so it has no element [" +
-                                        std::to_string(*index) + "]");
+        if (!a) override_fail(text, where + " is not an array, so it has no element [" + std::to_string(*index) + "]");
         if (*index > a->size())
-          override_fail(text, where + " has " + std::to_string(a->size()) +
-                                  " element(s), got [" + std::to_string(*index) + "]");
+          override_fail(
+              text, where + " has " + std::to_string(a->size()) + " element(s), got [" + std::to_string(*index) + "]");
         parent_array = a;
         parent_index = *index - 1;
         node = a->get(parent_index);
@@ -233,11 +229,10 @@ class CaseLoader {
     const std::string key = child(section, "file");
     const std::string rel = r_.string(t, section, "file");
     const Where w = r_.at(t.get("file"), key);
-    CsvTable csv = read_csv(resolve(rel), "given by " + key + " at " + w.file +
-                                              (w.line > 0 ? ":" + std::to_string(w.line) : ""));
+    CsvTable csv =
+        read_csv(resolve(rel), "given by " + key + " at " + w.file + (w.line > 0 ? ":" + std::to_string(w.line) : ""));
     if (csv.rows.empty())
-      fail(Where{csv.file, static_cast<std::uint32_t>(csv.header_line), ""},
-           "no data rows after the header");
+      fail(Where{csv.file, static_cast<std::uint32_t>(csv.header_line), ""}, "no data rows after the header");
     return csv;
   }
 
@@ -257,8 +252,7 @@ class CaseLoader {
     r_.allow_keys(t, "modes", {"file", "table", "use", "symmetry"});
     if (r_.file_or_inline(t, "modes", "table")) {
       const CsvTable csv = read_section_csv(t, "modes");
-      require_columns(csv, {"mode", "description", "symmetry", "freq_hz", "gen_mass_kg",
-                            "damping_pct_crit"});
+      require_columns(csv, {"mode", "description", "symmetry", "freq_hz", "gen_mass_kg", "damping_pct_crit"});
       for (const auto& row : csv.rows) {
         modal::Mode m;
         m.name = row.cells[static_cast<size_t>(csv.column("mode"))];
@@ -275,8 +269,7 @@ class CaseLoader {
       for (size_t i = 0; i < a.size(); ++i) {
         const toml::table& e = *a.get(i)->as_table();
         const std::string p = indexed("modes.table", i);
-        r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg",
-                             "damping_pct_crit"});
+        r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg", "damping_pct_crit"});
         modal::Mode m;
         m.name = r_.string(e, p, "name");
         m.description = r_.opt_string(e, p, "description").value_or("");
@@ -286,8 +279,7 @@ class CaseLoader {
         m.damping_ratio = percent(r_.number(e, p, "damping_pct_crit", Sign::non_negative),
                                   r_.at(e.get("damping_pct_crit"), child(p, "damping_pct_crit")));
         const toml::node* sym = e.get("symmetry");
-        add_mode(std::move(m), r_.at(e.get("name"), child(p, "name")),
-                 r_.at(sym ? sym : &e, child(p, "symmetry")));
+        add_mode(std::move(m), r_.at(e.get("name"), child(p, "name")), r_.at(sym ? sym : &e, child(p, "symmetry")));
       }
     }
     read_mode_selection(t);
@@ -295,8 +287,7 @@ class CaseLoader {
 
   // Percent of critical damping as a fraction; 100 % or more is not a modal damping.
   static double percent(double pct, const Where& where) {
-    if (!(pct < 100.0))
-      fail(where, "expected a damping in percent of critical, 0 <= value < 100, got " + fmt(pct));
+    if (!(pct < 100.0)) fail(where, "expected a damping in percent of critical, 0 <= value < 100, got " + fmt(pct));
     return pct / 100.0;
   }
 
@@ -306,8 +297,7 @@ class CaseLoader {
       fail(sym_where, "expected \"S\", \"A\" or empty, got \"" + m.symmetry + "\"");
     for (const auto& prev : modes_)
       if (prev.value.name == m.name)
-        fail(where, "duplicate mode name '" + m.name + "' (first at " + short_where(prev.where) +
-                        ")");
+        fail(where, "duplicate mode name '" + m.name + "' (first at " + short_where(prev.where) + ")");
     modes_.push_back({std::move(m), where});
   }
 
@@ -325,17 +315,14 @@ class CaseLoader {
   void read_mode_selection(const toml::table& t) {
     const toml::node* use = t.get("use");
     const toml::node* sym = t.get("symmetry");
-    if (use && sym)
-      r_.fail_at(sym, "modes.symmetry", "give either modes.use or modes.symmetry, not both");
+    if (use && sym) r_.fail_at(sym, "modes.symmetry", "give either modes.use or modes.symmetry, not both");
     if (use) {
       std::vector<bool> keep(modes_.size(), false);
       for (const auto& [nm, node] : r_.string_list(*use, "modes.use")) {
         const int i = mode_index(nm);
         if (i < 0)
-          r_.fail_at(node, "modes.use",
-                     "unknown mode '" + nm + "'; modes of the mode table: " + join(mode_names()));
-        if (keep[static_cast<size_t>(i)])
-          r_.fail_at(node, "modes.use", "mode '" + nm + "' listed twice");
+          r_.fail_at(node, "modes.use", "unknown mode '" + nm + "'; modes of the mode table: " + join(mode_names()));
+        if (keep[static_cast<size_t>(i)]) r_.fail_at(node, "modes.use", "mode '" + nm + "' listed twice");
         keep[static_cast<size_t>(i)] = true;
       }
       selection_.emplace();
@@ -344,8 +331,7 @@ class CaseLoader {
       selection_where_ = r_.at(use, "modes.use");
     } else if (sym) {
       const std::string s = r_.as_string(*sym, "modes.symmetry");
-      if (s != "S" && s != "A")
-        r_.fail_at(sym, "modes.symmetry", "expected \"S\" or \"A\", got \"" + s + "\"");
+      if (s != "S" && s != "A") r_.fail_at(sym, "modes.symmetry", "expected \"S\" or \"A\", got \"" + s + "\"");
       selection_.emplace();
       for (const auto& m : modes_)
         if (m.value.symmetry == s) selection_->push_back(m.value.name);
@@ -367,8 +353,8 @@ class CaseLoader {
         p.x_m = csv_checked(csv, row, "x_m", Sign::any);
         p.y_m = csv_checked(csv, row, "y_m", Sign::any);
         p.z_m = csv_checked(csv, row, "z_m", Sign::any);
-        add_point(std::move(p), row.cells[static_cast<size_t>(csv.column("role"))],
-                  csv_where(csv, row, "point"), csv_where(csv, row, "role"));
+        add_point(std::move(p), row.cells[static_cast<size_t>(csv.column("role"))], csv_where(csv, row, "point"),
+                  csv_where(csv, row, "role"));
       }
     } else {
       const toml::array& a = inline_rows(t, "points");
@@ -382,14 +368,12 @@ class CaseLoader {
         pt.y_m = r_.number(e, p, "y_m", Sign::any);
         pt.z_m = r_.number(e, p, "z_m", Sign::any);
         const std::string role = r_.string(e, p, "role");
-        add_point(std::move(pt), role, r_.at(e.get("name"), child(p, "name")),
-                  r_.at(e.get("role"), child(p, "role")));
+        add_point(std::move(pt), role, r_.at(e.get("name"), child(p, "name")), r_.at(e.get("role"), child(p, "role")));
       }
     }
   }
 
-  void add_point(modal::Point p, const std::string& role, const Where& where,
-                 const Where& role_where) {
+  void add_point(modal::Point p, const std::string& role, const Where& where, const Where& role_where) {
     if (p.name.empty()) fail(where, "expected a point name, got an empty one");
     if (role == "gear") {
       p.role = modal::PointRole::gear;
@@ -404,9 +388,7 @@ class CaseLoader {
     points_.push_back({std::move(p), where});
   }
 
-  static std::string short_where(const Where& w) {
-    return w.file + (w.line > 0 ? ":" + std::to_string(w.line) : "");
-  }
+  static std::string short_where(const Where& w) { return w.file + (w.line > 0 ? ":" + std::to_string(w.line) : ""); }
 
   [[nodiscard]] int point_index(const std::string& name) const {
     for (size_t i = 0; i < points_.size(); ++i)
@@ -432,20 +414,17 @@ class CaseLoader {
       table_where = Where{csv.file, 0, ""};
       const CsvRow header_row{csv.header_line, {}};
       if (csv.header.front() != "point")
-        csv_fail(csv, header_row, -1,
-                 "the first column must be 'point', got '" + csv.header.front() + "'");
+        csv_fail(csv, header_row, -1, "the first column must be 'point', got '" + csv.header.front() + "'");
       std::vector<int> mode_of_column(csv.header.size(), -1);
       for (size_t c = 1; c < csv.header.size(); ++c) {
         const int m = mode_index(csv.header[c]);
         if (m < 0)
           csv_fail(csv, header_row, -1,
-                   "column '" + csv.header[c] + "' is not a mode of the mode table (" +
-                       join(mode_names()) + ")");
+                   "column '" + csv.header[c] + "' is not a mode of the mode table (" + join(mode_names()) + ")");
         mode_of_column[c] = m;
       }
       for (const auto& m : modes_)
-        if (csv.column(m.value.name) < 0)
-          csv_fail(csv, header_row, -1, "no column for mode '" + m.value.name + "'");
+        if (csv.column(m.value.name) < 0) csv_fail(csv, header_row, -1, "no column for mode '" + m.value.name + "'");
       for (const auto& row : csv.rows) {
         const int p = shape_point(row.cells.front(), csv_where(csv, row, "point"), seen);
         for (size_t c = 1; c < csv.header.size(); ++c)
@@ -456,35 +435,32 @@ class CaseLoader {
       const toml::table* rows = rows_node->as_table();
       if (!rows)
         r_.fail_at(rows_node, "mode_shapes.rows",
-                   "expected a table { point = [values], ... }, got " +
-                       TomlReader::describe(*rows_node));
+                   "expected a table { point = [values], ... }, got " + TomlReader::describe(*rows_node));
       table_where = r_.at(rows_node, "mode_shapes.rows");
       for (auto&& [k, v] : *rows) {
         const std::string key = child("mode_shapes.rows", k.str());
         const int p = shape_point(std::string(k.str()), r_.at(&v, key), seen);
         const toml::array* a = v.as_array();
         if (!a)
-          r_.fail_at(&v, key, "expected an array of " + std::to_string(nm) +
-                                  " numbers (one per mode: " + join(mode_names()) + "), got " +
-                                  TomlReader::describe(v));
+          r_.fail_at(&v, key,
+                     "expected an array of " + std::to_string(nm) + " numbers (one per mode: " + join(mode_names()) +
+                         "), got " + TomlReader::describe(v));
         if (static_cast<Eigen::Index>(a->size()) != nm)
-          r_.fail_at(&v, key, "expected " + std::to_string(nm) + " values (one per mode: " +
-                                  join(mode_names()) + "), got " + std::to_string(a->size()));
+          r_.fail_at(&v, key,
+                     "expected " + std::to_string(nm) + " values (one per mode: " + join(mode_names()) + "), got " +
+                         std::to_string(a->size()));
         for (size_t m = 0; m < a->size(); ++m)
-          shapes_(p, static_cast<Eigen::Index>(m)) = r_.as_number(
-              *a->get(m), indexed(key, m) + " (mode " + modes_[m].value.name + ")", Sign::any);
+          shapes_(p, static_cast<Eigen::Index>(m)) =
+              r_.as_number(*a->get(m), indexed(key, m) + " (mode " + modes_[m].value.name + ")", Sign::any);
       }
     }
     for (size_t i = 0; i < points_.size(); ++i)
-      if (!seen[i])
-        fail(table_where, "mode-shape table has no row for point '" + points_[i].value.name + "'");
+      if (!seen[i]) fail(table_where, "mode-shape table has no row for point '" + points_[i].value.name + "'");
   }
 
   int shape_point(const std::string& name, const Where& where, std::vector<bool>& seen) const {
     const int p = point_index(name);
-    if (p < 0)
-      fail(where, "unknown point '" + name + "'; points of the point table: " +
-                      join(point_names()));
+    if (p < 0) fail(where, "unknown point '" + name + "'; points of the point table: " + join(point_names()));
     if (seen[static_cast<size_t>(p)]) fail(where, "second row for point '" + name + "'");
     seen[static_cast<size_t>(p)] = true;
     return p;
@@ -513,8 +489,7 @@ class CaseLoader {
                    "expected at least one point (omit [suspension] for a free-free GVT)");
       for (auto&& [key, v] : *tbl) {
         const std::string path = child("suspension.stiffness_n_per_m", key.str());
-        set_suspension(k, std::string(key.str()), r_.at(&v, path),
-                       r_.as_number(v, path, Sign::positive));
+        set_suspension(k, std::string(key.str()), r_.at(&v, path), r_.as_number(v, path, Sign::positive));
       }
     }
     // In point-table order, whichever way it was given.
@@ -522,12 +497,10 @@ class CaseLoader {
       if (k[i]) suspension_.emplace_back(points_[i].value.name, *k[i]);
   }
 
-  void set_suspension(std::vector<std::optional<double>>& k, const std::string& name,
-                      const Where& where, double value) const {
+  void set_suspension(std::vector<std::optional<double>>& k, const std::string& name, const Where& where,
+                      double value) const {
     const int p = point_index(name);
-    if (p < 0)
-      fail(where, "unknown point '" + name + "'; points of the point table: " +
-                      join(point_names()));
+    if (p < 0) fail(where, "unknown point '" + name + "'; points of the point table: " + join(point_names()));
     if (k[static_cast<size_t>(p)]) fail(where, "point '" + name + "' given twice");
     k[static_cast<size_t>(p)] = value;
   }
@@ -550,8 +523,7 @@ class CaseLoader {
     const toml::array* a = n->as_array();
     if (a && a->empty()) r_.fail_at(n, "gear", "expected at least one [[gear]] table");
     if (!a || !a->is_array_of_tables())
-      r_.fail_at(n, "gear", "expected an array of tables [[gear]], got " +
-                                TomlReader::describe(*n));
+      r_.fail_at(n, "gear", "expected an array of tables [[gear]], got " + TomlReader::describe(*n));
 
     std::vector<gear::Gear> gears;
     std::vector<std::uint32_t> lines;
@@ -572,21 +544,19 @@ class CaseLoader {
       const int p = point_index(point);
       if (p < 0)
         r_.fail_at(g.get("point"), child(path, "point"),
-                   "unknown point '" + point + "'; points of the point table: " +
-                       join(point_names()));
+                   "unknown point '" + point + "'; points of the point table: " + join(point_names()));
       if (points_[static_cast<size_t>(p)].value.role != modal::PointRole::gear)
         r_.fail_at(g.get("point"), child(path, "point"),
                    "point '" + point + "' has role response, expected a point of role gear");
       for (size_t j = 0; j < gears.size(); ++j)
         if (gears[j].point == point)
           r_.fail_at(g.get("point"), child(path, "point"),
-                     "a second gear at point '" + point + "' (the first is " +
-                         indexed("gear", j) + " at line " + std::to_string(lines[j]) + ")");
+                     "a second gear at point '" + point + "' (the first is " + indexed("gear", j) + " at line " +
+                         std::to_string(lines[j]) + ")");
 
       if (same) {
         const std::string other = r_.as_string(*same, child(path, "same_as"));
-        auto it = std::find_if(gears.begin(), gears.end(),
-                               [&](const gear::Gear& x) { return x.point == other; });
+        auto it = std::find_if(gears.begin(), gears.end(), [&](const gear::Gear& x) { return x.point == other; });
         if (it == gears.end()) {
           std::string what = "same_as '" + other + "' names no earlier gear";
           for (size_t j = i + 1; j < a->size(); ++j) {
@@ -596,8 +566,7 @@ class CaseLoader {
                      "); it must name a gear defined above";
           }
           if (point == other) what = "same_as names the gear itself";
-          r_.fail_at(same, child(path, "same_as"),
-                     what + "; earlier gears: " + join(earlier_points(gears)));
+          r_.fail_at(same, child(path, "same_as"), what + "; earlier gears: " + join(earlier_points(gears)));
         }
         gear::Gear copy = *it;
         copy.point = point;
@@ -609,10 +578,8 @@ class CaseLoader {
     }
     for (const auto& pt : points_)
       if (pt.value.role == modal::PointRole::gear &&
-          std::none_of(gears.begin(), gears.end(),
-                       [&](const gear::Gear& x) { return x.point == pt.value.name; }))
-        fail(pt.where, "point '" + pt.value.name +
-                           "' has role gear but no [[gear]] entry in " + r_.file());
+          std::none_of(gears.begin(), gears.end(), [&](const gear::Gear& x) { return x.point == pt.value.name; }))
+        fail(pt.where, "point '" + pt.value.name + "' has role gear but no [[gear]] entry in " + r_.file());
     return gears;
   }
 
@@ -661,22 +628,20 @@ class CaseLoader {
     const toml::node* n = t.get("channels");
     if (!n) return out;
     static const std::vector<std::string> any_point = {"acc_z", "disp_z"};
-    static const std::vector<std::string> gear_only = {"axle_acc_z", "strut_stroke",
-                                                       "tyre_force", "strut_force"};
+    static const std::vector<std::string> gear_only = {"axle_acc_z", "strut_stroke", "tyre_force", "strut_force"};
     std::vector<std::string> all = any_point;
     all.insert(all.end(), gear_only.begin(), gear_only.end());
     for (const auto& [ch, node] : r_.string_list(*n, "outputs.channels")) {
       const auto dot = ch.rfind('.');
       if (dot == std::string::npos || dot == 0 || dot + 1 == ch.size())
-        r_.fail_at(node, "outputs.channels",
-                   "expected \"point.quantity\", got \"" + ch + "\"");
+        r_.fail_at(node, "outputs.channels", "expected \"point.quantity\", got \"" + ch + "\"");
       const std::string point = ch.substr(0, dot);
       const std::string quantity = ch.substr(dot + 1);
       const int p = point_index(point);
       if (p < 0)
-        r_.fail_at(node, "outputs.channels",
-                   "channel \"" + ch + "\": unknown point '" + point +
-                       "'; points of the point table: " + join(point_names()));
+        r_.fail_at(
+            node, "outputs.channels",
+            "channel \"" + ch + "\": unknown point '" + point + "'; points of the point table: " + join(point_names()));
       if (std::find(all.begin(), all.end(), quantity) == all.end()) {
         std::string what = "channel \"" + ch + "\": unknown quantity '" + quantity + "'";
         if (auto s = suggestion(quantity, all)) what += " (did you mean '" + *s + "'?)";
@@ -685,8 +650,8 @@ class CaseLoader {
       if (std::find(gear_only.begin(), gear_only.end(), quantity) != gear_only.end() &&
           points_[static_cast<size_t>(p)].value.role != modal::PointRole::gear)
         r_.fail_at(node, "outputs.channels",
-                   "channel \"" + ch + "\": quantity '" + quantity +
-                       "' exists at gear points only, and '" + point + "' has role response");
+                   "channel \"" + ch + "\": quantity '" + quantity + "' exists at gear points only, and '" + point +
+                       "' has role response");
       if (std::find(out.begin(), out.end(), ch) != out.end())
         r_.fail_at(node, "outputs.channels", "channel \"" + ch + "\" listed twice");
       out.push_back(ch);
@@ -729,22 +694,18 @@ class CaseLoader {
 
  public:
   // A document parsed (and possibly edited) elsewhere, reported as the file at `path`.
-  CaseLoader(const fs::path& path, toml::table root) : CaseLoader(path) {
-    given_root_.emplace(std::move(root));
-  }
+  CaseLoader(const fs::path& path, toml::table root) : CaseLoader(path) { given_root_.emplace(std::move(root)); }
 
  private:
   // --- [[extra_mode]] (a mode the GVT table lacks, appended after the [modes] subset) -----------
   void read_extra_modes(const toml::node& n) {
     const toml::array* a = n.as_array();
     if (!a || a->empty() || !a->is_array_of_tables())
-      r_.fail_at(&n, "extra_mode",
-                 "expected one or more [[extra_mode]] tables, got " + TomlReader::describe(n));
+      r_.fail_at(&n, "extra_mode", "expected one or more [[extra_mode]] tables, got " + TomlReader::describe(n));
     for (size_t i = 0; i < a->size(); ++i) {
       const toml::table& e = *a->get(i)->as_table();
       const std::string p = indexed("extra_mode", i);
-      r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg",
-                           "damping_pct_crit", "shape"});
+      r_.allow_keys(e, p, {"name", "description", "symmetry", "freq_hz", "gen_mass_kg", "damping_pct_crit", "shape"});
       modal::Mode m;
       m.name = r_.string(e, p, "name");
       m.description = r_.opt_string(e, p, "description").value_or("");
@@ -760,23 +721,23 @@ class CaseLoader {
       for (const auto* list : {&modes_, &extra_modes_})
         for (const auto& prev : *list)
           if (prev.value.name == m.name)
-            fail(where, "mode name '" + m.name + "' is already used (at " +
-                            short_where(prev.where) + "); an extra mode needs a new name");
+            fail(where, "mode name '" + m.name + "' is already used (at " + short_where(prev.where) +
+                            "); an extra mode needs a new name");
       // Shape: { point = value, ... }; points not listed do not move in this mode.
       const std::string sp = child(p, "shape");
       const toml::node* sn = e.get("shape");
       if (!sn) r_.missing(e, p, "shape", "a table { point = displacement, ... } (points not listed: 0)");
       const toml::table* st = sn->as_table();
       if (!st || st->empty())
-        r_.fail_at(sn, sp, "expected a non-empty table { point = displacement, ... }, got " +
-                               TomlReader::describe(*sn));
+        r_.fail_at(sn, sp,
+                   "expected a non-empty table { point = displacement, ... }, got " + TomlReader::describe(*sn));
       Eigen::VectorXd shape = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(points_.size()));
       for (auto&& [k, v] : *st) {
         const std::string key = child(sp, k.str());
         const int pt = point_index(std::string(k.str()));
         if (pt < 0)
-          r_.fail_at(&v, key, "unknown point '" + std::string(k.str()) +
-                                  "'; points of the point table: " + join(point_names()));
+          r_.fail_at(&v, key,
+                     "unknown point '" + std::string(k.str()) + "'; points of the point table: " + join(point_names()));
         shape(pt) = r_.as_number(v, key, Sign::any);
       }
       extra_modes_.push_back({std::move(m), where});
@@ -825,11 +786,10 @@ std::filesystem::path builtin_case_path(const std::string& name) {
   if (name.empty() || name.find('/') != std::string::npos || !fs::is_regular_file(p, ec)) {
     std::vector<std::string> available;
     for (fs::directory_iterator it(TAXI_CASES_DIR, ec), end; !ec && it != end; it.increment(ec))
-      if (fs::is_regular_file(it->path() / "case.toml", ec))
-        available.push_back(it->path().filename().string());
+      if (fs::is_regular_file(it->path() / "case.toml", ec)) available.push_back(it->path().filename().string());
     std::sort(available.begin(), available.end());
-    throw CaseError(p.string() + ": no built-in case '" + name + "'; built-in cases: " +
-                    (available.empty() ? std::string("(none)") : join(available)));
+    throw CaseError(p.string() + ": no built-in case '" + name +
+                    "'; built-in cases: " + (available.empty() ? std::string("(none)") : join(available)));
   }
   return p;
 }

@@ -26,8 +26,7 @@ std::vector<std::string> split(const std::string& line) {
   std::string::size_type start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                        : comma - start)));
+    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -62,8 +61,7 @@ double csv_number(const CsvTable& table, const CsvRow& row, int column) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || ec != std::errc{} || end != text.data() + text.size())
     csv_fail(table, row, column, "expected a number, got '" + cell + "'");
-  if (!std::isfinite(value))
-    csv_fail(table, row, column, "expected a finite number, got '" + cell + "'");
+  if (!std::isfinite(value)) csv_fail(table, row, column, "expected a finite number, got '" + cell + "'");
   return value;
 }
 
@@ -71,14 +69,12 @@ CsvTable read_csv(const std::filesystem::path& path, const std::string& context)
   CsvTable table;
   table.file = path.string();
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw CaseError(with_context(table.file + ": file not found", context));
+  if (!std::filesystem::exists(path, ec)) throw CaseError(with_context(table.file + ": file not found", context));
   if (std::filesystem::is_directory(path, ec))
     throw CaseError(with_context(table.file + ": is a directory, expected a CSV file", context));
   std::ifstream in(path);
   if (!in) {
-    throw CaseError(with_context(
-        table.file + ": cannot open for reading: " + std::strerror(errno), context));
+    throw CaseError(with_context(table.file + ": cannot open for reading: " + std::strerror(errno), context));
   }
   std::string line;
   int line_no = 0;
@@ -91,12 +87,9 @@ CsvTable read_csv(const std::filesystem::path& path, const std::string& context)
       table.header_line = line_no;
       for (size_t i = 0; i < cells.size(); ++i) {
         CsvRow hdr{line_no, {}};
-        if (cells[i].empty())
-          csv_fail(table, hdr, -1,
-                   "header column " + std::to_string(i + 1) + " has an empty name");
+        if (cells[i].empty()) csv_fail(table, hdr, -1, "header column " + std::to_string(i + 1) + " has an empty name");
         for (size_t j = 0; j < i; ++j)
-          if (cells[j] == cells[i])
-            csv_fail(table, hdr, -1, "header names column '" + cells[i] + "' twice");
+          if (cells[j] == cells[i]) csv_fail(table, hdr, -1, "header names column '" + cells[i] + "' twice");
       }
       table.header = std::move(cells);
       continue;
@@ -109,10 +102,8 @@ CsvTable read_csv(const std::filesystem::path& path, const std::string& context)
     }
     table.rows.push_back(CsvRow{line_no, std::move(cells)});
   }
-  if (in.bad())
-    throw CaseError(with_context(table.file + ": read error: " + std::strerror(errno), context));
-  if (table.header.empty())
-    throw CaseError(with_context(table.file + ": empty file, expected a header row", context));
+  if (in.bad()) throw CaseError(with_context(table.file + ": read error: " + std::strerror(errno), context));
+  if (table.header.empty()) throw CaseError(with_context(table.file + ": empty file, expected a header row", context));
   return table;
 }
 

@@ -10,12 +10,12 @@
 namespace taxi::cases {
 
 struct CsvRow {
-  int line = 0;                     // line number in the file
-  std::vector<std::string> cells;   // trimmed, one per header column
+  int line = 0;                    // line number in the file
+  std::vector<std::string> cells;  // trimmed, one per header column
 };
 
 struct CsvTable {
-  std::string file;                 // the path as shown in messages
+  std::string file;  // the path as shown in messages
   int header_line = 0;
   std::vector<std::string> header;  // trimmed column names, unique and non-empty
   std::vector<CsvRow> rows;
@@ -34,7 +34,6 @@ CsvTable read_csv(const std::filesystem::path& path, const std::string& context 
 double csv_number(const CsvTable& table, const CsvRow& row, int column);
 
 // "<file>:<line>: column <name>: <what>" as a CaseError.
-[[noreturn]] void csv_fail(const CsvTable& table, const CsvRow& row, int column,
-                           const std::string& what);
+[[noreturn]] void csv_fail(const CsvTable& table, const CsvRow& row, int column, const std::string& what);
 
 }  // namespace taxi::cases

@@ -34,8 +34,8 @@ const std::vector<std::string>& gear_keys() {
   // strut_to_wheel_ratio_table last: the list is printed in "allowed keys" messages, whose
   // older part stays as it was.
   static const std::vector<std::string> keys = {
-      "point", "same_as", "unsprung_mass_kg", "strut_to_wheel_ratio",
-      "reference_stroke_rate_m_per_s", "strut", "tyre", "strut_to_wheel_ratio_table"};
+      "point", "same_as", "unsprung_mass_kg",          "strut_to_wheel_ratio", "reference_stroke_rate_m_per_s",
+      "strut", "tyre",    "strut_to_wheel_ratio_table"};
   return keys;
 }
 
@@ -66,8 +66,7 @@ const toml::node* locate(const toml::node* n, const std::string& rest) {
   while (n && pos < rest.size()) {
     if (rest[pos] == '.') {
       const size_t end = rest.find_first_of(".[", pos + 1);
-      const std::string key =
-          rest.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
+      const std::string key = rest.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
       const toml::table* t = n->as_table();
       const toml::node* c = t ? t->get(key) : nullptr;
       if (!c) return n;
@@ -95,8 +94,7 @@ const toml::node* later(const toml::node* a, const toml::node* b) {
 
 class GearReader {
  public:
-  GearReader(const TomlReader& r, const toml::table& g, const std::string& path,
-             const std::string& point)
+  GearReader(const TomlReader& r, const toml::table& g, const std::string& path, const std::string& point)
       : r_(r), g_(g), path_(path), named_(path + " (" + point + ")") {}
 
   gear::Gear read(const std::string& point) {
@@ -104,21 +102,18 @@ class GearReader {
     out.point = point;
     out.unsprung_mass_kg = r_.number(g_, path_, "unsprung_mass_kg", Sign::positive);
     out.geometry = read_geometry();
-    out.reference_stroke_rate_m_per_s =
-        r_.number_or(g_, path_, "reference_stroke_rate_m_per_s", Sign::positive, 0.05);
+    out.reference_stroke_rate_m_per_s = r_.number_or(g_, path_, "reference_stroke_rate_m_per_s", Sign::positive, 0.05);
     out.strut = read_strut();
     out.tyre = read_tyre();
     // Footprint length: a property of the contact patch, used by runway inputs only.
-    out.footprint_length_m = r_.number_or(r_.table(g_, path_, "tyre"), child(path_, "tyre"),
-                                          "footprint_length_m", Sign::non_negative, 0.0);
+    out.footprint_length_m =
+        r_.number_or(r_.table(g_, path_, "tyre"), child(path_, "tyre"), "footprint_length_m", Sign::non_negative, 0.0);
     return out;
   }
 
  private:
   // "gear[1].strut.gas" -> "gear[1] (left).strut.gas"
-  [[nodiscard]] std::string named(const std::string& p) const {
-    return named_ + p.substr(path_.size());
-  }
+  [[nodiscard]] std::string named(const std::string& p) const { return named_ + p.substr(path_.size()); }
 
   // Runs a gear-library constructor, turning its std::invalid_argument into a CaseError.
   template <class F>
@@ -159,14 +154,12 @@ class GearReader {
   }
 
   // At most one of two alternative keys.
-  void exclusive(const toml::table& t, const std::string& p, const std::string& a,
-                 const std::string& b) const {
+  void exclusive(const toml::table& t, const std::string& p, const std::string& a, const std::string& b) const {
     const toml::node* na = t.get(a);
     const toml::node* nb = t.get(b);
     if (!na || !nb) return;
     const toml::node* at = later(na, nb);
-    r_.fail_at(at, child(p, at == na ? a : b),
-               "give either " + child(p, a) + " or " + child(p, b) + ", not both");
+    r_.fail_at(at, child(p, at == na ? a : b), "give either " + child(p, a) + " or " + child(p, b) + ", not both");
   }
 
   // Two lists of the same length.
@@ -174,8 +167,7 @@ class GearReader {
                    const std::string& other, size_t m) const {
     if (n != m)
       r_.fail_at(t.get(key), child(p, key),
-                 "expected as many values as " + other + " (" + std::to_string(m) + "), got " +
-                     std::to_string(n));
+                 "expected as many values as " + other + " (" + std::to_string(m) + "), got " + std::to_string(n));
   }
 
   // --- geometry ------------------------------------------------------------------------------
@@ -189,12 +181,10 @@ class GearReader {
       const std::vector<double> u = r_.number_list(*table, p, "wheel_travel_m", Sign::non_negative);
       const std::vector<double> r = r_.number_list(*table, p, "ratio", Sign::positive);
       same_length(*table, p, "ratio", r.size(), "wheel_travel_m", u.size());
-      return build({{"strut_to_wheel_ratio_table", table, named(p)}},
-                   [&] { return gear::GearGeometry(u, r); });
+      return build({{"strut_to_wheel_ratio_table", table, named(p)}}, [&] { return gear::GearGeometry(u, r); });
     }
     const double r = r_.number_or(g_, path_, "strut_to_wheel_ratio", Sign::positive, 1.0);
-    return build({{"strut_to_wheel_ratio", constant ? constant : &g_,
-                   named(child(path_, "strut_to_wheel_ratio"))}},
+    return build({{"strut_to_wheel_ratio", constant ? constant : &g_, named(child(path_, "strut_to_wheel_ratio"))}},
                  [&] { return gear::GearGeometry(r); });
   }
 
@@ -202,9 +192,9 @@ class GearReader {
   gear::StrutLaw read_strut() const {
     const std::string sp = child(path_, "strut");
     const toml::table& s = r_.table(g_, path_, "strut");
-    r_.allow_keys(s, sp,
-                  {"stroke_max_m", "gas", "orifice", "linear", "gas_daniels", "orifice_daniels",
-                   "table", "friction", "stops"});
+    r_.allow_keys(
+        s, sp,
+        {"stroke_max_m", "gas", "orifice", "linear", "gas_daniels", "orifice_daniels", "table", "friction", "stops"});
     const double stroke_max = r_.number(s, sp, "stroke_max_m", Sign::positive);
     exclusive(s, sp, "gas", "gas_daniels");
     exclusive(s, sp, "orifice", "orifice_daniels");
@@ -220,34 +210,24 @@ class GearReader {
       elements.push_back(read_orifice(*t, child(sp, "orifice")));
     if (const toml::table* t = r_.opt_table(s, sp, "orifice_daniels"))
       elements.push_back(read_orifice_daniels(*t, child(sp, "orifice_daniels")));
-    if (const toml::table* t = r_.opt_table(s, sp, "linear"))
-      elements.push_back(read_linear(*t, child(sp, "linear")));
-    if (const toml::table* t = r_.opt_table(s, sp, "table"))
-      elements.push_back(read_table(*t, child(sp, "table")));
+    if (const toml::table* t = r_.opt_table(s, sp, "linear")) elements.push_back(read_linear(*t, child(sp, "linear")));
+    if (const toml::table* t = r_.opt_table(s, sp, "table")) elements.push_back(read_table(*t, child(sp, "table")));
     if (elements.empty())
       r_.fail_at(&s, sp,
-                 "expected at least one strut element: " + child(sp, "gas") + ", " +
-                     child(sp, "gas_daniels") + ", " + child(sp, "orifice") + ", " +
-                     child(sp, "orifice_daniels") + ", " + child(sp, "linear") + " or " +
+                 "expected at least one strut element: " + child(sp, "gas") + ", " + child(sp, "gas_daniels") + ", " +
+                     child(sp, "orifice") + ", " + child(sp, "orifice_daniels") + ", " + child(sp, "linear") + " or " +
                      child(sp, "table") + " (friction and stops come in addition to them)");
     if (const toml::table* t = r_.opt_table(s, sp, "stops"))
       elements.push_back(read_stops(*t, child(sp, "stops"), strut_key, stroke_max));
     std::optional<gear::StrutFriction> friction;
-    if (const toml::table* t = r_.opt_table(s, sp, "friction"))
-      friction = read_friction(*t, child(sp, "friction"));
-    return build({strut_key}, [&] {
-      return gear::StrutLaw(std::move(elements), stroke_max, std::move(friction));
-    });
+    if (const toml::table* t = r_.opt_table(s, sp, "friction")) friction = read_friction(*t, child(sp, "friction"));
+    return build({strut_key}, [&] { return gear::StrutLaw(std::move(elements), stroke_max, std::move(friction)); });
   }
 
-  Element read_gas(const toml::table& t, const std::string& p, const LibKey& strut_key,
-                   double stroke_max) const {
-    r_.allow_keys(t, p,
-                  {"piston_area_m2", "p0_pa", "v0_m3", "polytropic_n", "polytropic_n_extension",
-                   "stage2"});
+  Element read_gas(const toml::table& t, const std::string& p, const LibKey& strut_key, double stroke_max) const {
+    r_.allow_keys(t, p, {"piston_area_m2", "p0_pa", "v0_m3", "polytropic_n", "polytropic_n_extension", "stage2"});
     const double area = r_.number(t, p, "piston_area_m2", Sign::positive);
-    const gear::GasChamber stage1{r_.number(t, p, "p0_pa", Sign::positive),
-                                  r_.number(t, p, "v0_m3", Sign::positive)};
+    const gear::GasChamber stage1{r_.number(t, p, "p0_pa", Sign::positive), r_.number(t, p, "v0_m3", Sign::positive)};
     const double n = r_.number(t, p, "polytropic_n", Sign::positive);
     const double n_ext = r_.number_or(t, p, "polytropic_n_extension", Sign::positive, n);
     gear::GasChamber stage2{};
@@ -260,25 +240,21 @@ class GearReader {
       if (!(stage2.p0_Pa > stage1.p0_Pa))
         r_.fail_at(st2->get("p0_pa"), child(p2, "p0_pa"),
                    "expected more than " + child(p, "p0_pa") + " = " + fmt(stage1.p0_Pa) +
-                       " Pa (the second chamber joins when the first reaches its preload), got " +
-                       fmt(stage2.p0_Pa));
+                       " Pa (the second chamber joins when the first reaches its preload), got " + fmt(stage2.p0_Pa));
     }
     const double swept = area * stroke_max;
     if (!st2 && !(stage1.v0_m3 > swept))
       r_.fail_at(t.get("v0_m3"), child(p, "v0_m3"),
-                 "expected more than piston_area_m2 * stroke_max_m = " + fmt(area) + " * " +
-                     fmt(stroke_max) + " = " + fmt(swept) +
-                     " m^3 (the gas volume at full stroke must stay positive), got " +
-                     fmt(stage1.v0_m3));
+                 "expected more than piston_area_m2 * stroke_max_m = " + fmt(area) + " * " + fmt(stroke_max) + " = " +
+                     fmt(swept) + " m^3 (the gas volume at full stroke must stay positive), got " + fmt(stage1.v0_m3));
     if (st2 && !(stage1.v0_m3 + stage2.v0_m3 > swept))
       r_.fail_at(st2->get("v0_m3"), child(p2, "v0_m3"),
-                 "expected v0_m3 of both stages, " + fmt(stage1.v0_m3) + " + " +
-                     fmt(stage2.v0_m3) + " m^3, to exceed piston_area_m2 * stroke_max_m = " +
-                     fmt(area) + " * " + fmt(stroke_max) + " = " + fmt(swept) +
-                     " m^3 (the gas volume at full stroke must stay positive)");
+                 "expected v0_m3 of both stages, " + fmt(stage1.v0_m3) + " + " + fmt(stage2.v0_m3) +
+                     " m^3, to exceed piston_area_m2 * stroke_max_m = " + fmt(area) + " * " + fmt(stroke_max) + " = " +
+                     fmt(swept) + " m^3 (the gas volume at full stroke must stay positive)");
     return build({{"gas", &t, named(p)}, strut_key}, [&]() -> Element {
-      return std::make_shared<const gear::PolytropicGasSpring>(area, stage1, n, n_ext, stroke_max,
-                                                               st2 != nullptr, stage2);
+      return std::make_shared<const gear::PolytropicGasSpring>(area, stage1, n, n_ext, stroke_max, st2 != nullptr,
+                                                               stage2);
     });
   }
 
@@ -293,10 +269,11 @@ class GearReader {
     if (!(x_max > stroke_max))
       r_.fail_at(t.get("x_max_m"), child(p, "x_max_m"),
                  "expected more than stroke_max_m = " + fmt(stroke_max) +
-                     " m (the gas column x_max_m - s must stay positive up to full stroke), got " +
-                     fmt(x_max));
+                     " m (the gas column x_max_m - s must stay positive up to full stroke), got " + fmt(x_max));
     // The library builds it as a polytropic spring with V0 = A x_max, p0 = P_si (X_si/X_max)^γ.
-    const LibKey own{"gas", &t, named(p),
+    const LibKey own{"gas",
+                     &t,
+                     named(p),
                      {{".v0_m3", ".x_max_m"},
                       {".p0_pa", ".p_si_pa"},
                       {".polytropic_n_extension", ".gamma"},
@@ -316,37 +293,34 @@ class GearReader {
   }
 
   Element read_orifice(const toml::table& t, const std::string& p) const {
-    r_.allow_keys(t, p, {"oil_density_kg_m3", "hydraulic_area_m2", "discharge_coefficient",
-                         "orifice_area_compression_m2", "orifice_area_extension_m2"});
+    r_.allow_keys(t, p,
+                  {"oil_density_kg_m3", "hydraulic_area_m2", "discharge_coefficient", "orifice_area_compression_m2",
+                   "orifice_area_extension_m2"});
     const double rho = r_.number(t, p, "oil_density_kg_m3", Sign::positive);
     const double ah = r_.number(t, p, "hydraulic_area_m2", Sign::positive);
     const double cd = discharge_coefficient(t, p);
     const double ac = r_.number(t, p, "orifice_area_compression_m2", Sign::positive);
     const double ae = r_.number(t, p, "orifice_area_extension_m2", Sign::positive);
-    return build({{"orifice", &t, named(p)}}, [&]() -> Element {
-      return std::make_shared<const gear::OrificeDamper>(rho, ah, cd, ac, ae);
-    });
+    return build({{"orifice", &t, named(p)}},
+                 [&]() -> Element { return std::make_shared<const gear::OrificeDamper>(rho, ah, cd, ac, ae); });
   }
 
   Element read_orifice_daniels(const toml::table& t, const std::string& p) const {
-    r_.allow_keys(t, p,
-                  {"oil_density_kg_m3", "lower_chamber_diameter_m", "piston_shaft_diameter_m",
-                   "orifice_plate_diameter_m", "pin_diameter_m", "pin_stroke_m",
-                   "pin_remaining_stroke_m", "full_stroke_m", "snubber_holes",
-                   "snubber_diameter_compression_m", "snubber_diameter_extension_m",
-                   "annulus_diameter_factor", "discharge_coefficient", "main_beta2_coefficient",
-                   "cd_multiplier_main_compression", "cd_multiplier_main_extension",
-                   "cd_multiplier_snubber_compression", "cd_multiplier_snubber_extension"});
+    r_.allow_keys(
+        t, p,
+        {"oil_density_kg_m3", "lower_chamber_diameter_m", "piston_shaft_diameter_m", "orifice_plate_diameter_m",
+         "pin_diameter_m", "pin_stroke_m", "pin_remaining_stroke_m", "full_stroke_m", "snubber_holes",
+         "snubber_diameter_compression_m", "snubber_diameter_extension_m", "annulus_diameter_factor",
+         "discharge_coefficient", "main_beta2_coefficient", "cd_multiplier_main_compression",
+         "cd_multiplier_main_extension", "cd_multiplier_snubber_compression", "cd_multiplier_snubber_extension"});
     gear::DanielsOrificeGeometry geo;
     geo.oil_density_kg_m3 = r_.number(t, p, "oil_density_kg_m3", Sign::positive);
     geo.lower_chamber_diameter_m = r_.number(t, p, "lower_chamber_diameter_m", Sign::positive);
     geo.piston_shaft_diameter_m = r_.number(t, p, "piston_shaft_diameter_m", Sign::positive);
     if (!(geo.piston_shaft_diameter_m < geo.lower_chamber_diameter_m))
       r_.fail_at(t.get("piston_shaft_diameter_m"), child(p, "piston_shaft_diameter_m"),
-                 "expected less than lower_chamber_diameter_m = " +
-                     fmt(geo.lower_chamber_diameter_m) +
-                     " m (the rebound annulus between them must be open), got " +
-                     fmt(geo.piston_shaft_diameter_m));
+                 "expected less than lower_chamber_diameter_m = " + fmt(geo.lower_chamber_diameter_m) +
+                     " m (the rebound annulus between them must be open), got " + fmt(geo.piston_shaft_diameter_m));
     geo.orifice_plate_diameter_m = r_.number(t, p, "orifice_plate_diameter_m", Sign::positive);
 
     // Metering pin: diameters at strokes from full extension, or at Daniels' remaining strokes.
@@ -356,15 +330,13 @@ class GearReader {
     for (size_t i = 0; i < diameter.size(); ++i)
       if (!(diameter[i] < geo.orifice_plate_diameter_m))
         r_.fail_at(darr.get(i), indexed(dkey, i),
-                   "expected less than orifice_plate_diameter_m = " +
-                       fmt(geo.orifice_plate_diameter_m) +
+                   "expected less than orifice_plate_diameter_m = " + fmt(geo.orifice_plate_diameter_m) +
                        " m (the pin would close the main orifice), got " + fmt(diameter[i]));
     exclusive(t, p, "pin_stroke_m", "pin_remaining_stroke_m");
     std::string stroke_key = ".pin_stroke_m";
     if (t.contains("pin_stroke_m")) {
       geo.pin_stroke_m = r_.number_list(t, p, "pin_stroke_m", Sign::any);
-      same_length(t, p, "pin_stroke_m", geo.pin_stroke_m.size(), "pin_diameter_m",
-                  diameter.size());
+      same_length(t, p, "pin_stroke_m", geo.pin_stroke_m.size(), "pin_diameter_m", diameter.size());
       if (const toml::node* f = t.get("full_stroke_m"))
         r_.fail_at(f, child(p, "full_stroke_m"),
                    "full_stroke_m goes with pin_remaining_stroke_m only (pin_stroke_m is already "
@@ -373,10 +345,8 @@ class GearReader {
     } else if (t.contains("pin_remaining_stroke_m")) {
       stroke_key = ".pin_remaining_stroke_m";
       const std::string rkey = child(p, "pin_remaining_stroke_m");
-      const std::vector<double> remaining =
-          r_.number_list(t, p, "pin_remaining_stroke_m", Sign::any);
-      same_length(t, p, "pin_remaining_stroke_m", remaining.size(), "pin_diameter_m",
-                  diameter.size());
+      const std::vector<double> remaining = r_.number_list(t, p, "pin_remaining_stroke_m", Sign::any);
+      same_length(t, p, "pin_remaining_stroke_m", remaining.size(), "pin_diameter_m", diameter.size());
       if (!t.contains("full_stroke_m"))
         r_.missing(t, p, "full_stroke_m",
                    "a positive number (the remaining stroke at full extension, which "
@@ -387,8 +357,8 @@ class GearReader {
         if (!(remaining[i] < remaining[i - 1]))
           r_.fail_at(rarr.get(i), indexed(rkey, i),
                      "expected strictly decreasing remaining strokes (the list is not monotonic "
-                     "at entry " + std::to_string(i + 1) + ": " + fmt(remaining[i]) + " after " +
-                         fmt(remaining[i - 1]) + ")");
+                     "at entry " +
+                         std::to_string(i + 1) + ": " + fmt(remaining[i]) + " after " + fmt(remaining[i - 1]) + ")");
       // s = full_stroke_m − LNG: decreasing remaining strokes are increasing strokes, in the
       // same order.
       for (double lng : remaining) geo.pin_stroke_m.push_back(full - lng);
@@ -404,15 +374,11 @@ class GearReader {
     const auto* count = holes->as_integer();
     if (!count || count->get() <= 0 || count->get() > 100000)
       r_.fail_at(holes, child(p, "snubber_holes"),
-                 "expected a positive integer (the number of snubber holes), got " +
-                     TomlReader::describe(*holes));
+                 "expected a positive integer (the number of snubber holes), got " + TomlReader::describe(*holes));
     geo.snubber_holes = static_cast<int>(count->get());
-    geo.snubber_diameter_compression_m =
-        r_.number(t, p, "snubber_diameter_compression_m", Sign::positive);
-    geo.snubber_diameter_extension_m =
-        r_.number(t, p, "snubber_diameter_extension_m", Sign::positive);
-    geo.annulus_diameter_factor =
-        r_.number_or(t, p, "annulus_diameter_factor", Sign::positive, 1.0);
+    geo.snubber_diameter_compression_m = r_.number(t, p, "snubber_diameter_compression_m", Sign::positive);
+    geo.snubber_diameter_extension_m = r_.number(t, p, "snubber_diameter_extension_m", Sign::positive);
+    geo.annulus_diameter_factor = r_.number_or(t, p, "annulus_diameter_factor", Sign::positive, 1.0);
 
     gear::DischargeModel dm;
     if (t.contains("discharge_coefficient")) {
@@ -425,23 +391,19 @@ class GearReader {
     } else {
       dm.main_beta2_coefficient = r_.number_or(t, p, "main_beta2_coefficient", Sign::positive, 0.8);
     }
-    dm.multiplier_main_compression =
-        r_.number_or(t, p, "cd_multiplier_main_compression", Sign::positive, 1.0);
-    dm.multiplier_main_extension =
-        r_.number_or(t, p, "cd_multiplier_main_extension", Sign::positive, 1.0);
-    dm.multiplier_snubber_compression =
-        r_.number_or(t, p, "cd_multiplier_snubber_compression", Sign::positive, 1.0);
-    dm.multiplier_snubber_extension =
-        r_.number_or(t, p, "cd_multiplier_snubber_extension", Sign::positive, 1.0);
+    dm.multiplier_main_compression = r_.number_or(t, p, "cd_multiplier_main_compression", Sign::positive, 1.0);
+    dm.multiplier_main_extension = r_.number_or(t, p, "cd_multiplier_main_extension", Sign::positive, 1.0);
+    dm.multiplier_snubber_compression = r_.number_or(t, p, "cd_multiplier_snubber_compression", Sign::positive, 1.0);
+    dm.multiplier_snubber_extension = r_.number_or(t, p, "cd_multiplier_snubber_extension", Sign::positive, 1.0);
 
-    const LibKey own{"orifice", &t, named(p),
+    const LibKey own{"orifice",
+                     &t,
+                     named(p),
                      {{".pin.stroke_m", stroke_key},
                       {".pin.diameter_m", ".pin_diameter_m"},
                       {".pin", ".pin_diameter_m"},
                       {".discharge.multiplier", ""}}};
-    return build({own}, [&]() -> Element {
-      return std::make_shared<const gear::DanielsOrifice>(std::move(geo), dm);
-    });
+    return build({own}, [&]() -> Element { return std::make_shared<const gear::DanielsOrifice>(std::move(geo), dm); });
   }
 
   Element read_linear(const toml::table& t, const std::string& p) const {
@@ -451,32 +413,28 @@ class GearReader {
     const double f0 = r_.number_or(t, p, "preload_n", Sign::any, 0.0);
     const double k = r_.number_or(t, p, "stiffness_n_per_m", Sign::non_negative, 0.0);
     const double c = r_.number_or(t, p, "damping_n_s_per_m", Sign::non_negative, 0.0);
-    if (k == 0.0 && c == 0.0)
-      r_.fail_at(&t, p, "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0");
-    return build({{"linear", &t, named(p)}}, [&]() -> Element {
-      return std::make_shared<const gear::LinearSpringDamper>(f0, k, c);
-    });
+    if (k == 0.0 && c == 0.0) r_.fail_at(&t, p, "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0");
+    return build({{"linear", &t, named(p)}},
+                 [&]() -> Element { return std::make_shared<const gear::LinearSpringDamper>(f0, k, c); });
   }
 
   // stiffness/damping of the cycling table: nested [preload][frequency][amplitude] or flat with
   // amplitude fastest.
-  std::vector<double> read_grid(const toml::table& t, const std::string& p, const std::string& key,
-                                size_t np, size_t nf, size_t na) const {
+  std::vector<double> read_grid(const toml::table& t, const std::string& p, const std::string& key, size_t np,
+                                size_t nf, size_t na) const {
     const toml::node* n = t.get(key);
-    if (!n)
-      r_.missing(t, p, key,
-                 "nested arrays [preload_n][frequency_hz][amplitude_m] of non-negative numbers");
+    if (!n) r_.missing(t, p, key, "nested arrays [preload_n][frequency_hz][amplitude_m] of non-negative numbers");
     const std::string path = child(p, key);
     const toml::array* a = n->as_array();
     if (!a || a->empty() || !a->get(0)->is_array()) {
       std::vector<double> flat = r_.as_number_list(*n, path, Sign::non_negative);
       if (flat.size() != np * nf * na)
         r_.fail_at(n, path,
-                   "expected preload_n x frequency_hz x amplitude_m = " + std::to_string(np) +
-                       " x " + std::to_string(nf) + " x " + std::to_string(na) + " = " +
-                       std::to_string(np * nf * na) +
+                   "expected preload_n x frequency_hz x amplitude_m = " + std::to_string(np) + " x " +
+                       std::to_string(nf) + " x " + std::to_string(na) + " = " + std::to_string(np * nf * na) +
                        " values (nested [preload][frequency][amplitude], or flat with amplitude "
-                       "fastest), got " + std::to_string(flat.size()));
+                       "fastest), got " +
+                       std::to_string(flat.size()));
       return flat;
     }
     std::vector<double> out;
@@ -485,12 +443,12 @@ class GearReader {
                            const std::string& axis) -> const toml::array& {
       const toml::array* arr = node.as_array();
       if (!arr)
-        r_.fail_at(&node, at, "expected an array (one entry per " + axis + " value), got " +
-                                  TomlReader::describe(node));
+        r_.fail_at(&node, at,
+                   "expected an array (one entry per " + axis + " value), got " + TomlReader::describe(node));
       if (arr->size() != size)
         r_.fail_at(&node, at,
-                   "expected " + std::to_string(size) + " entries (one per " + axis +
-                       " value), got " + std::to_string(arr->size()));
+                   "expected " + std::to_string(size) + " entries (one per " + axis + " value), got " +
+                       std::to_string(arr->size()));
       return *arr;
     };
     const toml::array& outer = level(*n, path, np, "preload_n");
@@ -500,8 +458,7 @@ class GearReader {
       for (size_t j = 0; j < nf; ++j) {
         const std::string pj = indexed(pi, j);
         const toml::array& inner = level(*mid.get(j), pj, na, "amplitude_m");
-        for (size_t k = 0; k < na; ++k)
-          out.push_back(r_.as_number(*inner.get(k), indexed(pj, k), Sign::non_negative));
+        for (size_t k = 0; k < na; ++k) out.push_back(r_.as_number(*inner.get(k), indexed(pj, k), Sign::non_negative));
       }
     }
     return out;
@@ -509,56 +466,47 @@ class GearReader {
 
   Element read_table(const toml::table& t, const std::string& p) const {
     r_.allow_keys(t, p,
-                  {"static_stroke_m", "static_force_n", "preload_n", "frequency_hz", "amplitude_m",
-                   "stiffness_n_per_m", "damping_n_s_per_m"});
+                  {"static_stroke_m", "static_force_n", "preload_n", "frequency_hz", "amplitude_m", "stiffness_n_per_m",
+                   "damping_n_s_per_m"});
     gear::StrutCyclingTable tab;
     tab.static_stroke_m = r_.number_list(t, p, "static_stroke_m", Sign::any);
     tab.static_force_N = r_.number_list(t, p, "static_force_n", Sign::any);
-    same_length(t, p, "static_force_n", tab.static_force_N.size(), "static_stroke_m",
-                tab.static_stroke_m.size());
+    same_length(t, p, "static_force_n", tab.static_force_N.size(), "static_stroke_m", tab.static_stroke_m.size());
     tab.preload_N = r_.number_list(t, p, "preload_n", Sign::any);
     tab.frequency_hz = r_.number_list(t, p, "frequency_hz", Sign::non_negative);
     tab.amplitude_m = r_.number_list(t, p, "amplitude_m", Sign::positive);
-    const size_t np = tab.preload_N.size(), nf = tab.frequency_hz.size(),
-                 na = tab.amplitude_m.size();
+    const size_t np = tab.preload_N.size(), nf = tab.frequency_hz.size(), na = tab.amplitude_m.size();
     tab.stiffness_N_per_m = read_grid(t, p, "stiffness_n_per_m", np, nf, na);
     tab.damping_N_s_per_m = read_grid(t, p, "damping_n_s_per_m", np, nf, na);
-    return build({{"table", &t, named(p)}}, [&]() -> Element {
-      return std::make_shared<const gear::TabulatedStrut>(std::move(tab));
-    });
+    return build({{"table", &t, named(p)}},
+                 [&]() -> Element { return std::make_shared<const gear::TabulatedStrut>(std::move(tab)); });
   }
 
-  Element read_stops(const toml::table& t, const std::string& p, const LibKey& strut_key,
-                     double stroke_max) const {
+  Element read_stops(const toml::table& t, const std::string& p, const LibKey& strut_key, double stroke_max) const {
     r_.allow_keys(t, p, {"stiffness_n_per_m", "damping_n_s_per_m"});
     const double k = r_.number(t, p, "stiffness_n_per_m", Sign::positive);
     const double c = r_.number_or(t, p, "damping_n_s_per_m", Sign::non_negative, 0.0);
-    return build({{"stops", &t, named(p)}, strut_key}, [&]() -> Element {
-      return std::make_shared<const gear::StrutStops>(stroke_max, k, c);
-    });
+    return build({{"stops", &t, named(p)}, strut_key},
+                 [&]() -> Element { return std::make_shared<const gear::StrutStops>(stroke_max, k, c); });
   }
 
   gear::StrutFriction read_friction(const toml::table& t, const std::string& p) const {
     r_.allow_keys(t, p,
-                  {"breakaway_n", "sliding_n", "smoothing_velocity_m_per_s",
-                   "stick_velocity_m_per_s", "bearing_mu", "moment_arm_m",
-                   "bearing_separation_m"});
+                  {"breakaway_n", "sliding_n", "smoothing_velocity_m_per_s", "stick_velocity_m_per_s", "bearing_mu",
+                   "moment_arm_m", "bearing_separation_m"});
     gear::FrictionParameters fp;
     fp.breakaway_N = r_.number(t, p, "breakaway_n", Sign::non_negative);
     fp.sliding_N = r_.number(t, p, "sliding_n", Sign::non_negative);
-    fp.smoothing_velocity_m_per_s =
-        r_.number_or(t, p, "smoothing_velocity_m_per_s", Sign::non_negative, 0.0);
-    fp.stick_velocity_m_per_s =
-        r_.number_or(t, p, "stick_velocity_m_per_s", Sign::positive, 1.0e-3);
+    fp.smoothing_velocity_m_per_s = r_.number_or(t, p, "smoothing_velocity_m_per_s", Sign::non_negative, 0.0);
+    fp.stick_velocity_m_per_s = r_.number_or(t, p, "stick_velocity_m_per_s", Sign::positive, 1.0e-3);
     if (const toml::node* mu = t.get("bearing_mu")) {
       fp.bearing_mu = r_.as_number(*mu, child(p, "bearing_mu"), Sign::non_negative);
       for (const char* key : {"moment_arm_m", "bearing_separation_m"})
         if (fp.bearing_mu > 0.0 && !t.contains(key))
           r_.missing(t, p, key,
                      std::string("a positive number (") +
-                         (std::string_view(key) == "moment_arm_m"
-                              ? "the offset-wheel moment arm"
-                              : "the bearing separation at full extension") +
+                         (std::string_view(key) == "moment_arm_m" ? "the offset-wheel moment arm"
+                                                                  : "the bearing separation at full extension") +
                          ", which bearing_mu > 0 needs)");
       fp.moment_arm_m = r_.number_or(t, p, "moment_arm_m", Sign::positive, 0.0);
       fp.bearing_separation_m = r_.number_or(t, p, "bearing_separation_m", Sign::positive, 0.0);
@@ -578,10 +526,10 @@ class GearReader {
     const std::string tp = child(path_, "tyre");
     const toml::table& t = r_.table(g_, path_, "tyre");
     r_.allow_keys(t, tp,
-                  {"force_n_of_deflection_m", "stiffness_n_per_m", "segments", "power_law",
-                   "max_fit_deflection_m", "damping_n_s_per_m", "tension", "footprint_length_m"});
-    static const std::vector<std::string> laws = {"force_n_of_deflection_m", "stiffness_n_per_m",
-                                                  "segments", "power_law"};
+                  {"force_n_of_deflection_m", "stiffness_n_per_m", "segments", "power_law", "max_fit_deflection_m",
+                   "damping_n_s_per_m", "tension", "footprint_length_m"});
+    static const std::vector<std::string> laws = {"force_n_of_deflection_m", "stiffness_n_per_m", "segments",
+                                                  "power_law"};
     std::vector<std::string> given;
     const toml::node* last = nullptr;
     for (const auto& law : laws)
@@ -616,9 +564,8 @@ class GearReader {
       const std::string text = r_.as_string(*poly, key);
       const std::vector<double> coefficients =
           build({{"", poly, named(key)}}, [&] { return gear::parse_tyre_polynomial(text); });
-      const double d_max =
-          dmax ? r_.as_number(*dmax, child(tp, "max_fit_deflection_m"), Sign::positive)
-               : std::numeric_limits<double>::infinity();
+      const double d_max = dmax ? r_.as_number(*dmax, child(tp, "max_fit_deflection_m"), Sign::positive)
+                                : std::numeric_limits<double>::infinity();
       spring = build(keys, [&]() -> std::shared_ptr<const gear::TyreSpring> {
         return std::make_shared<const gear::PolynomialTyreSpring>(coefficients, d_max);
       });
@@ -645,8 +592,7 @@ class GearReader {
       const auto* b = n->as_boolean();
       if (!b)
         r_.fail_at(n, child(tp, "tension"),
-                   "expected true (a bilateral tyre, no lift-off) or false, got " +
-                       TomlReader::describe(*n));
+                   "expected true (a bilateral tyre, no lift-off) or false, got " + TomlReader::describe(*n));
       tension = b->get();
     }
     return build(keys, [&] { return gear::TyreLaw(spring, damping, tension); });
@@ -660,7 +606,8 @@ class GearReader {
     if (!a || a->empty() || !a->is_array_of_tables())
       r_.fail_at(n, sp,
                  "expected a non-empty array of inline tables { from_m, slope_n_per_m, "
-                 "intercept_n }, got " + TomlReader::describe(*n));
+                 "intercept_n }, got " +
+                     TomlReader::describe(*n));
     std::vector<gear::TyreSegment> segments;
     for (size_t i = 0; i < a->size(); ++i) {
       const toml::table& e = *a->get(i)->as_table();

@@ -15,7 +15,6 @@ const std::vector<std::string>& gear_keys();
 // Reads the [[gear]] table `g` (key path `path`, e.g. "gear[2]") of the gear at `point`.
 // Errors of the loader's own checks name `path`; errors raised by the gear library's
 // constructors are rethrown naming "gear[i] (<point>)" and the full key of the case file.
-gear::Gear read_gear(const TomlReader& reader, const toml::table& g, const std::string& path,
-                     const std::string& point);
+gear::Gear read_gear(const TomlReader& reader, const toml::table& g, const std::string& path, const std::string& point);
 
 }  // namespace taxi::cases::detail

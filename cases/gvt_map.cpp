@@ -55,7 +55,8 @@ class MapReader {
       std::string list;
       for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
       fail(&v, path.empty() ? key : path + "." + key,
-           "unknown key; allowed keys" + (path.empty() ? std::string(" at the top level") : " in " + path) + ": " + list);
+           "unknown key; allowed keys" + (path.empty() ? std::string(" at the top level") : " in " + path) + ": " +
+               list);
     }
   }
 
@@ -70,13 +71,17 @@ class MapReader {
   }
   double number(const toml::node& n, const std::string& key) const {
     double v = 0.0;
-    if (const auto* i = n.as_integer()) v = static_cast<double>(i->get());
-    else if (const auto* f = n.as_floating_point()) v = f->get();
-    else fail(&n, key, "expected a number, got " + describe(n));
+    if (const auto* i = n.as_integer())
+      v = static_cast<double>(i->get());
+    else if (const auto* f = n.as_floating_point())
+      v = f->get();
+    else
+      fail(&n, key, "expected a number, got " + describe(n));
     if (!std::isfinite(v)) fail(&n, key, "expected a finite number, got " + describe(n));
     return v;
   }
-  int integer(const toml::table& t, const std::string& path, const std::string& key, bool required, int fallback) const {
+  int integer(const toml::table& t, const std::string& path, const std::string& key, bool required,
+              int fallback) const {
     const toml::node* n = t.get(key);
     if (!n) {
       if (required) fail(&t, path + "." + key, "missing required key, expected an integer");
@@ -133,8 +138,8 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
     root = toml::parse(text.str(), m.file);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw CaseError(m.file + (b.line > 0 ? ":" + std::to_string(b.line) : "") + ": TOML syntax error: " +
-                    std::string(e.description()));
+    throw CaseError(m.file + (b.line > 0 ? ":" + std::to_string(b.line) : "") +
+                    ": TOML syntax error: " + std::string(e.description()));
   }
   const MapReader r(m.file);
   r.allow(root, "", {"point", "mode", "suspension", "options", "channel", "test", "measured"});
@@ -151,9 +156,12 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
       pm.node = r.integer(t, p, "node", true, 0);
       pm.direction = r.direction(t, p, "direction");
       const std::string role = r.string(t, p, "role", false);
-      if (role == "gear") pm.role = modal::PointRole::gear;
-      else if (role.empty() || role == "response") pm.role = modal::PointRole::response;
-      else r.fail(t.get("role"), p + ".role", "expected \"gear\" or \"response\", got \"" + role + "\"");
+      if (role == "gear")
+        pm.role = modal::PointRole::gear;
+      else if (role.empty() || role == "response")
+        pm.role = modal::PointRole::response;
+      else
+        r.fail(t.get("role"), p + ".role", "expected \"gear\" or \"response\", got \"" + role + "\"");
       const int nxyz = (t.contains("x_m") ? 1 : 0) + (t.contains("y_m") ? 1 : 0) + (t.contains("z_m") ? 1 : 0);
       if (nxyz != 0 && nxyz != 3) r.fail(&t, p, "give all of x_m, y_m, z_m or none");
       if (nxyz == 3) {
@@ -166,8 +174,9 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
       for (const auto& q : m.modal.points) {
         if (q.point == pm.point) r.fail(t.get("name"), p + ".name", "point \"" + pm.point + "\" listed twice");
         if (q.node == pm.node && q.direction == pm.direction)
-          r.fail(t.get("node"), p + ".node", "node " + std::to_string(pm.node) + " " +
-                                                 modal::uff::direction_name(pm.direction) + " is already point \"" + q.point + "\"");
+          r.fail(t.get("node"), p + ".node",
+                 "node " + std::to_string(pm.node) + " " + modal::uff::direction_name(pm.direction) +
+                     " is already point \"" + q.point + "\"");
       }
       m.modal.points.push_back(std::move(pm));
     }
@@ -198,7 +207,8 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
     if (!t) r.fail(n, "suspension", "expected a table");
     r.allow(*t, "suspension", {"stiffness_n_per_m"});
     const toml::node* k = t->get("stiffness_n_per_m");
-    if (!k || !k->is_table()) r.fail(k ? k : n, "suspension.stiffness_n_per_m", "expected an inline table { point = N/m, ... }");
+    if (!k || !k->is_table())
+      r.fail(k ? k : n, "suspension.stiffness_n_per_m", "expected an inline table { point = N/m, ... }");
     for (auto&& [key, v] : *k->as_table()) {
       const std::string name(key.str());
       const double s = r.number(v, "suspension.stiffness_n_per_m." + name);
@@ -247,8 +257,9 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
       c.where = r.where(&t, p);
       for (const auto& q : m.channels)
         if ((q.node == c.node && q.direction == c.direction) || q.channel == c.channel)
-          r.fail(&t, p, "node " + std::to_string(c.node) + " " + modal::uff::direction_name(c.direction) +
-                            " or channel \"" + c.channel + "\" mapped twice");
+          r.fail(&t, p,
+                 "node " + std::to_string(c.node) + " " + modal::uff::direction_name(c.direction) + " or channel \"" +
+                     c.channel + "\" mapped twice");
       m.channels.push_back(std::move(c));
     }
 
@@ -256,13 +267,15 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
     for (size_t i = 0; i < a->size(); ++i) {
       const toml::table& t = *a->get(i)->as_table();
       const std::string p = indexed("test", i);
-      r.allow(t, p, {"id", "configuration", "description", "driven_gears", "shaker_phase_deg",
-                     "shaker_amplitude_m", "reference", "load_case"});
+      r.allow(t, p,
+              {"id", "configuration", "description", "driven_gears", "shaker_phase_deg", "shaker_amplitude_m",
+               "reference", "load_case"});
       GvtTestMap tm;
       tm.id = r.string(t, p, "id", true);
       tm.configuration = t.contains("configuration") ? r.string(t, p, "configuration", true) : "unlocked";
       if (tm.configuration != "locked" && tm.configuration != "unlocked")
-        r.fail(t.get("configuration"), p + ".configuration", "expected \"locked\" or \"unlocked\", got \"" + tm.configuration + "\"");
+        r.fail(t.get("configuration"), p + ".configuration",
+               "expected \"locked\" or \"unlocked\", got \"" + tm.configuration + "\"");
       tm.description = r.string(t, p, "description", false);
       const toml::node* g = t.get("driven_gears");
       if (!g || !g->is_array() || g->as_array()->empty())
@@ -275,8 +288,8 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
         if (!ph->is_array()) r.fail(ph, p + ".shaker_phase_deg", "expected an array of numbers");
         for (const auto& e : *ph->as_array()) tm.shaker_phase_deg.push_back(r.number(e, p + ".shaker_phase_deg"));
         if (tm.shaker_phase_deg.size() != tm.driven_gears.size())
-          r.fail(ph, p + ".shaker_phase_deg", "expected one phase per driven gear (" +
-                                                  std::to_string(tm.driven_gears.size()) + ")");
+          r.fail(ph, p + ".shaker_phase_deg",
+                 "expected one phase per driven gear (" + std::to_string(tm.driven_gears.size()) + ")");
       } else {
         tm.shaker_phase_deg.assign(tm.driven_gears.size(), 0.0);
       }

@@ -25,7 +25,7 @@ struct GvtTestMap {
   double shaker_amplitude_m = 0.0;
   bool has_reference = false;  // FRFs of this reference DOF only (else: every FRF)
   int reference_node = 0, reference_direction = 3;
-  int load_case = 0;           // FRFs of this load case only (0: any)
+  int load_case = 0;  // FRFs of this load case only (0: any)
   std::string where;
 };
 

@@ -34,14 +34,11 @@ struct Where {
   }
 };
 
-[[noreturn]] inline void fail(const Where& w, const std::string& what) {
-  throw CaseError(w.prefix() + what);
-}
+[[noreturn]] inline void fail(const Where& w, const std::string& what) { throw CaseError(w.prefix() + what); }
 
 inline std::string fmt(double v) {
   std::array<char, 64> buf{};
-  const auto res =
-      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general);
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general);
   return std::string(buf.data(), res.ptr);
 }
 
@@ -74,8 +71,7 @@ inline size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 // The closest allowed name, if it is close enough to be a plausible typo.
-inline std::optional<std::string> suggestion(std::string_view given,
-                                      const std::vector<std::string>& allowed) {
+inline std::optional<std::string> suggestion(std::string_view given, const std::vector<std::string>& allowed) {
   std::optional<std::string> best;
   size_t best_d = 0;
   for (const auto& a : allowed) {
@@ -94,9 +90,12 @@ enum class Sign { any, non_negative, positive };
 
 inline std::string expected(Sign sign) {
   switch (sign) {
-    case Sign::any: return "a finite number";
-    case Sign::non_negative: return "a non-negative number";
-    case Sign::positive: return "a positive number";
+    case Sign::any:
+      return "a finite number";
+    case Sign::non_negative:
+      return "a non-negative number";
+    case Sign::positive:
+      return "a positive number";
   }
   return "a number";
 }
@@ -111,15 +110,13 @@ class TomlReader {
   [[nodiscard]] Where at(const toml::node* n, const std::string& key) const {
     return Where{file_, n ? n->source().begin.line : 0u, key};
   }
-  [[noreturn]] void fail_at(const toml::node* n, const std::string& key,
-                            const std::string& what) const {
+  [[noreturn]] void fail_at(const toml::node* n, const std::string& key, const std::string& what) const {
     fail(at(n, key), what);
   }
 
   static std::string describe(const toml::node& n) {
     if (const auto* s = n.as_string()) return "the string \"" + s->get() + "\"";
-    if (const auto* b = n.as_boolean())
-      return std::string("the boolean ") + (b->get() ? "true" : "false");
+    if (const auto* b = n.as_boolean()) return std::string("the boolean ") + (b->get() ? "true" : "false");
     if (n.is_table()) return "a table";
     if (n.is_array()) return "an array";
     if (const auto* i = n.as_integer()) return std::to_string(i->get());
@@ -130,17 +127,15 @@ class TomlReader {
   }
 
   // Rejects every key of `t` not in `allowed`, listing the allowed ones.
-  void allow_keys(const toml::table& t, const std::string& path,
-                  const std::vector<std::string>& allowed) const {
+  void allow_keys(const toml::table& t, const std::string& path, const std::vector<std::string>& allowed) const {
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string what = "unknown key '" + key + "'";
       if (auto s = suggestion(key, allowed)) what += " (did you mean '" + *s + "'?)";
-      what += "; allowed keys " + (path.empty() ? std::string("at the top level") : "in " + path) +
-              ": " + join(allowed);
-      const std::uint32_t line = k.source().begin.line > 0 ? k.source().begin.line
-                                                           : v.source().begin.line;
+      what +=
+          "; allowed keys " + (path.empty() ? std::string("at the top level") : "in " + path) + ": " + join(allowed);
+      const std::uint32_t line = k.source().begin.line > 0 ? k.source().begin.line : v.source().begin.line;
       fail(Where{file_, line, child(path, key)}, what);
     }
   }
@@ -154,12 +149,10 @@ class TomlReader {
                                              std::string_view key) const {
     const toml::node* n = t.get(key);
     if (!n) return nullptr;
-    if (!n->is_table())
-      fail_at(n, child(path, key), "expected a table, got " + describe(*n));
+    if (!n->is_table()) fail_at(n, child(path, key), "expected a table, got " + describe(*n));
     return n->as_table();
   }
-  [[nodiscard]] const toml::table& table(const toml::table& t, const std::string& path,
-                                         std::string_view key) const {
+  [[nodiscard]] const toml::table& table(const toml::table& t, const std::string& path, std::string_view key) const {
     const toml::table* r = opt_table(t, path, key);
     if (!r) missing(t, path, key, "a table [" + child(path, key) + "]");
     return *r;
@@ -169,19 +162,17 @@ class TomlReader {
     if (!n.is_string()) fail_at(&n, path, "expected a string, got " + describe(n));
     return n.as_string()->get();
   }
-  [[nodiscard]] std::optional<std::string> opt_string(const toml::table& t,
-                                                      const std::string& path,
+  [[nodiscard]] std::optional<std::string> opt_string(const toml::table& t, const std::string& path,
                                                       std::string_view key) const {
     const toml::node* n = t.get(key);
     if (!n) return std::nullopt;
     return as_string(*n, child(path, key));
   }
-  [[nodiscard]] std::string string(const toml::table& t, const std::string& path,
-                                   std::string_view key, bool non_empty = true) const {
+  [[nodiscard]] std::string string(const toml::table& t, const std::string& path, std::string_view key,
+                                   bool non_empty = true) const {
     auto s = opt_string(t, path, key);
     if (!s) missing(t, path, key, "a string");
-    if (non_empty && s->empty())
-      fail_at(t.get(key), child(path, key), "expected a non-empty string");
+    if (non_empty && s->empty()) fail_at(t.get(key), child(path, key), "expected a non-empty string");
     return *s;
   }
 
@@ -202,21 +193,20 @@ class TomlReader {
     if ((sign == Sign::positive && !(v > 0.0)) || (sign == Sign::non_negative && v < 0.0))
       fail(w, "expected " + expected(sign) + ", got " + fmt(v));
   }
-  [[nodiscard]] double number(const toml::table& t, const std::string& path, std::string_view key,
-                              Sign sign) const {
+  [[nodiscard]] double number(const toml::table& t, const std::string& path, std::string_view key, Sign sign) const {
     const toml::node* n = t.get(key);
     if (!n) missing(t, path, key, expected(sign));
     return as_number(*n, child(path, key), sign);
   }
-  [[nodiscard]] double number_or(const toml::table& t, const std::string& path,
-                                 std::string_view key, Sign sign, double fallback) const {
+  [[nodiscard]] double number_or(const toml::table& t, const std::string& path, std::string_view key, Sign sign,
+                                 double fallback) const {
     const toml::node* n = t.get(key);
     return n ? as_number(*n, child(path, key), sign) : fallback;
   }
 
   // A non-empty array of strings.
-  [[nodiscard]] std::vector<std::pair<std::string, const toml::node*>> string_list(
-      const toml::node& n, const std::string& path) const {
+  [[nodiscard]] std::vector<std::pair<std::string, const toml::node*>> string_list(const toml::node& n,
+                                                                                   const std::string& path) const {
     const toml::array* a = n.as_array();
     if (!a) fail_at(&n, path, "expected an array of strings, got " + describe(n));
     if (a->empty()) fail_at(&n, path, "expected a non-empty array of strings");
@@ -229,8 +219,7 @@ class TomlReader {
   }
 
   // A non-empty array of numbers, each checked against `sign` (errors name "path[i]").
-  [[nodiscard]] std::vector<double> as_number_list(const toml::node& n, const std::string& path,
-                                                   Sign sign) const {
+  [[nodiscard]] std::vector<double> as_number_list(const toml::node& n, const std::string& path, Sign sign) const {
     const toml::array* a = n.as_array();
     if (!a) fail_at(&n, path, "expected an array of numbers, got " + describe(n));
     if (a->empty()) fail_at(&n, path, "expected a non-empty array of numbers");
@@ -239,24 +228,22 @@ class TomlReader {
     for (size_t i = 0; i < a->size(); ++i) out.push_back(as_number(*a->get(i), indexed(path, i), sign));
     return out;
   }
-  [[nodiscard]] std::vector<double> number_list(const toml::table& t, const std::string& path,
-                                                std::string_view key, Sign sign) const {
+  [[nodiscard]] std::vector<double> number_list(const toml::table& t, const std::string& path, std::string_view key,
+                                                Sign sign) const {
     const toml::node* n = t.get(key);
     if (!n) missing(t, path, key, "an array of numbers");
     return as_number_list(*n, child(path, key), sign);
   }
 
   // "either file or <inline> (not both, not neither)"; returns true when `file` is given.
-  bool file_or_inline(const toml::table& t, const std::string& path,
-                      std::string_view inline_key) const {
+  bool file_or_inline(const toml::table& t, const std::string& path, std::string_view inline_key) const {
     const bool has_file = t.contains("file");
     const bool has_inline = t.contains(inline_key);
     if (has_file && has_inline)
-      fail_at(&t, path, "give either " + child(path, "file") + " or " + child(path, inline_key) +
-                            ", not both");
+      fail_at(&t, path, "give either " + child(path, "file") + " or " + child(path, inline_key) + ", not both");
     if (!has_file && !has_inline)
-      fail_at(&t, path, "expected " + child(path, "file") + " (a CSV file) or " +
-                            child(path, inline_key) + " (inline)");
+      fail_at(&t, path,
+              "expected " + child(path, "file") + " (a CSV file) or " + child(path, inline_key) + " (inline)");
     return has_file;
   }
 

@@ -22,8 +22,8 @@ DanielsOrifice::DanielsOrifice(DanielsOrificeGeometry g, DischargeModel d) : g_(
   require(g_.piston_shaft_diameter_m < g_.lower_chamber_diameter_m, "orifice.piston_shaft_diameter_m",
           "must be smaller than lower_chamber_diameter_m");
   require_positive(g_.orifice_plate_diameter_m, "orifice.orifice_plate_diameter_m");
-  require(g_.pin_stroke_m.size() == g_.pin_diameter_m.size() && !g_.pin_stroke_m.empty(),
-          "orifice.pin", "needs as many diameters as strokes, at least one");
+  require(g_.pin_stroke_m.size() == g_.pin_diameter_m.size() && !g_.pin_stroke_m.empty(), "orifice.pin",
+          "needs as many diameters as strokes, at least one");
   for (size_t i = 0; i < g_.pin_stroke_m.size(); ++i) {
     require(std::isfinite(g_.pin_stroke_m[i]), "orifice.pin.stroke_m", "must be finite");
     if (i > 0)
@@ -37,12 +37,11 @@ DanielsOrifice::DanielsOrifice(DanielsOrificeGeometry g, DischargeModel d) : g_(
   require_positive(g_.snubber_diameter_compression_m, "orifice.snubber_diameter_compression_m");
   require_positive(g_.snubber_diameter_extension_m, "orifice.snubber_diameter_extension_m");
   require_positive(g_.annulus_diameter_factor, "orifice.annulus_diameter_factor");
-  for (double m : {d_.multiplier_main_compression, d_.multiplier_main_extension,
-                   d_.multiplier_snubber_compression, d_.multiplier_snubber_extension})
+  for (double m : {d_.multiplier_main_compression, d_.multiplier_main_extension, d_.multiplier_snubber_compression,
+                   d_.multiplier_snubber_extension})
     require_positive(m, "orifice.discharge.multiplier");
   if (d_.constant)
-    require(d_.constant_value > 0.0 && d_.constant_value <= 1.0, "orifice.discharge_coefficient",
-            "must be in (0, 1]");
+    require(d_.constant_value > 0.0 && d_.constant_value <= 1.0, "orifice.discharge_coefficient", "must be in (0, 1]");
 }
 
 double DanielsOrifice::pin_diameter_m(double s) const {
@@ -63,9 +62,9 @@ double DanielsOrifice::main_orifice_area_m2(double s) const {
 DanielsOrifice::Coefficients DanielsOrifice::coefficients(double s) const {
   const double rho = g_.oil_density_kg_m3;
   const double d_l = g_.lower_chamber_diameter_m;
-  const double a_l = kQuarterPi * d_l * d_l;                                     // AL
+  const double a_l = kQuarterPi * d_l * d_l;                                                        // AL
   const double a_ann = a_l - kQuarterPi * g_.piston_shaft_diameter_m * g_.piston_shaft_diameter_m;  // annulus A_R
-  const double a_pis = a_l - a_ann;                                              // shaft area
+  const double a_pis = a_l - a_ann;                                                                 // shaft area
   const double a_o = main_orifice_area_m2(s);
   const double n = g_.snubber_holes;
   // Flow constant E = A C_d sqrt(2 / (ρ (1 − β⁴))) (eq. 2.9 lumped, p. 18).
@@ -116,8 +115,8 @@ Tangent DanielsOrifice::tangent(double s, double v) const {
 
 std::string DanielsOrifice::describe() const {
   std::ostringstream o;
-  o << "Daniels orifice: plate " << g_.orifice_plate_diameter_m << " m, pin table of "
-    << g_.pin_stroke_m.size() << " points, " << g_.snubber_holes << " snubber holes";
+  o << "Daniels orifice: plate " << g_.orifice_plate_diameter_m << " m, pin table of " << g_.pin_stroke_m.size()
+    << " points, " << g_.snubber_holes << " snubber holes";
   return o.str();
 }
 

@@ -17,9 +17,9 @@ namespace taxi::gear {
 
 struct DanielsOrificeGeometry {
   double oil_density_kg_m3 = 0.0;
-  double lower_chamber_diameter_m = 0.0;   // D_L
-  double piston_shaft_diameter_m = 0.0;    // D_pis (gas-spring area π/4 D_pis²)
-  double orifice_plate_diameter_m = 0.0;   // D_op
+  double lower_chamber_diameter_m = 0.0;  // D_L
+  double piston_shaft_diameter_m = 0.0;   // D_pis (gas-spring area π/4 D_pis²)
+  double orifice_plate_diameter_m = 0.0;  // D_op
   // Metering pin: diameter at strokes (m from full extension), increasing strokes; linear in
   // between, held at the end values outside (Daniels' code fell to the last diameter exactly at a
   // breakpoint, a one-point spike this port does not copy).
@@ -27,11 +27,11 @@ struct DanielsOrificeGeometry {
   int snubber_holes = 0;
   double snubber_diameter_compression_m = 0.0;  // d_sC
   double snubber_diameter_extension_m = 0.0;    // d_sE
-  double annulus_diameter_factor = 1.0;          // Daniels' C1 on the main-orifice diameter
+  double annulus_diameter_factor = 1.0;         // Daniels' C1 on the main-orifice diameter
 };
 
 struct DischargeModel {
-  bool constant = false;        // true: C_d = constant_value; false: the β correlation
+  bool constant = false;  // true: C_d = constant_value; false: the β correlation
   double constant_value = 0.8;
   double main_beta2_coefficient = 0.8;  // a of the correlation for the main orifice
   double multiplier_main_compression = 1.0, multiplier_main_extension = 1.0;

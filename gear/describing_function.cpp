@@ -6,8 +6,8 @@
 
 namespace taxi::gear {
 
-Tangent first_harmonic(const std::function<double(double, double)>& force, double x0,
-                       double amplitude, double omega, int points) {
+Tangent first_harmonic(const std::function<double(double, double)>& force, double x0, double amplitude, double omega,
+                       int points) {
   if (!(amplitude > 0.0)) throw std::invalid_argument("describing function: amplitude must be > 0");
   if (!(omega >= 0.0)) throw std::invalid_argument("describing function: frequency must be >= 0");
   double s_sum = 0.0, c_sum = 0.0;
@@ -26,10 +26,9 @@ Tangent first_harmonic(const std::function<double(double, double)>& force, doubl
   return t;
 }
 
-double first_harmonic_damping(const std::function<double(double, double)>& force, double x0,
-                              double rate_amplitude, int points) {
-  if (!(rate_amplitude > 0.0))
-    throw std::invalid_argument("equivalent damping: rate amplitude must be > 0");
+double first_harmonic_damping(const std::function<double(double, double)>& force, double x0, double rate_amplitude,
+                              int points) {
+  if (!(rate_amplitude > 0.0)) throw std::invalid_argument("equivalent damping: rate amplitude must be > 0");
   double c_sum = 0.0;
   for (int j = 0; j < points; ++j) {
     const double theta = (j + 0.5) * 2.0 * std::numbers::pi / points;
@@ -43,8 +42,7 @@ Tangent StrutElement::describing_function(double s0, double amplitude, double om
 }
 
 double StrutElement::equivalent_damping_N_s_per_m(double s0, double rate_amplitude) const {
-  return first_harmonic_damping([this](double s, double v) { return force_N(s, v); }, s0,
-                                rate_amplitude);
+  return first_harmonic_damping([this](double s, double v) { return force_N(s, v); }, s0, rate_amplitude);
 }
 
 }  // namespace taxi::gear

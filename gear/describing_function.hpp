@@ -11,11 +11,11 @@ namespace taxi::gear {
 // For x = x0 + X sin θ, ẋ = ωX cos θ:
 //   k_eq = (1/πX) ∫₀^{2π} F sin θ dθ,   c_eq = (1/πωX) ∫₀^{2π} F cos θ dθ.
 // X must be > 0 and ω > 0 (c_eq is 0 when ω = 0).
-Tangent first_harmonic(const std::function<double(double x, double v)>& force, double x0,
-                       double amplitude, double omega, int points = 512);
+Tangent first_harmonic(const std::function<double(double x, double v)>& force, double x0, double amplitude,
+                       double omega, int points = 512);
 
 // Equivalent damping of a rate law at fixed position: c = (1/πV) ∫ F(x0, V cos θ) cos θ dθ.
-double first_harmonic_damping(const std::function<double(double x, double v)>& force, double x0,
-                              double rate_amplitude, int points = 512);
+double first_harmonic_damping(const std::function<double(double x, double v)>& force, double x0, double rate_amplitude,
+                              int points = 512);
 
 }  // namespace taxi::gear

@@ -53,8 +53,7 @@ double StrutFriction::equivalent_damping_N_s_per_m(double s0, double V, double t
 }
 
 StrutFriction::State StrutFriction::karnopp(double v, double stick_force, double s, double t) const {
-  if (std::abs(v) < p_.stick_velocity_m_per_s && std::abs(stick_force) <= breakaway_N(s, t))
-    return {true, stick_force};
+  if (std::abs(v) < p_.stick_velocity_m_per_s && std::abs(stick_force) <= breakaway_N(s, t)) return {true, stick_force};
   if (std::abs(v) >= p_.stick_velocity_m_per_s) return {false, sliding_force_N(v, s, t)};
   // Breaking away inside the stick band: friction saturates at the sliding level in the
   // direction of the force it can no longer hold.

@@ -12,14 +12,14 @@
 namespace taxi::gear {
 
 struct FrictionParameters {
-  double breakaway_N = 0.0;              // static (sticking) limit, seal part
-  double sliding_N = 0.0;                // sliding level, seal part
+  double breakaway_N = 0.0;                 // static (sticking) limit, seal part
+  double sliding_N = 0.0;                   // sliding level, seal part
   double smoothing_velocity_m_per_s = 0.0;  // 0: sign function; > 0: tanh band
   double stick_velocity_m_per_s = 1e-3;     // δ of the stick test (Daniels: 0.0009 m/s)
   // Bearing friction of an offset wheel (both levels): μ ma |F_t| / (s + stp); μ = 0: none.
   double bearing_mu = 0.0;
   double moment_arm_m = 0.0;
-  double bearing_separation_m = 0.0;      // stp, bearing distance at full extension
+  double bearing_separation_m = 0.0;  // stp, bearing distance at full extension
 };
 
 class StrutFriction {
@@ -34,18 +34,15 @@ class StrutFriction {
   [[nodiscard]] double sliding_force_N(double rate_m_per_s, double stroke_m, double tyre_force_N) const;
   // First harmonic under s = s0 + X sin ωt, ṡ = ωX cos ωt: Coulomb (sign) gives
   // c_eq = 4 F / (π ω X), k_eq = 0; the tanh law is integrated numerically.
-  [[nodiscard]] Tangent describing_function(double s0, double amplitude_m, double omega,
-                                            double tyre_force_N) const;
-  [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double rate_amplitude,
-                                                    double tyre_force_N) const;
+  [[nodiscard]] Tangent describing_function(double s0, double amplitude_m, double omega, double tyre_force_N) const;
+  [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double rate_amplitude, double tyre_force_N) const;
 
   struct State {
     bool stuck = false;
     double force_N = 0.0;
   };
   // Karnopp's friction given the relative rate and the force that would keep it stuck.
-  [[nodiscard]] State karnopp(double rate_m_per_s, double stick_force_N, double stroke_m,
-                              double tyre_force_N) const;
+  [[nodiscard]] State karnopp(double rate_m_per_s, double stick_force_N, double stroke_m, double tyre_force_N) const;
 
  private:
   FrictionParameters p_;

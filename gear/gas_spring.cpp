@@ -8,8 +8,8 @@
 
 namespace taxi::gear {
 
-PolytropicGasSpring::PolytropicGasSpring(double area, GasChamber stage1, double n_c, double n_e,
-                                         double stroke_max, bool has_stage2, GasChamber stage2)
+PolytropicGasSpring::PolytropicGasSpring(double area, GasChamber stage1, double n_c, double n_e, double stroke_max,
+                                         bool has_stage2, GasChamber stage2)
     : area_(area), s1_(stage1), s2_(stage2), two_stage_(has_stage2), n_c_(n_c), n_e_(n_e) {
   detail::require_positive(area_, "gas.piston_area_m2");
   detail::require_positive(s1_.p0_Pa, "gas.p0_pa");
@@ -26,22 +26,20 @@ PolytropicGasSpring::PolytropicGasSpring(double area, GasChamber stage1, double 
                     "gas volume of both stages must exceed piston_area_m2 * stroke_max_m");
   } else {
     detail::require(s1_.v0_m3 > area_ * stroke_max, "gas.v0_m3",
-                    "must exceed piston_area_m2 * stroke_max_m = " +
-                        std::to_string(area_ * stroke_max) +
+                    "must exceed piston_area_m2 * stroke_max_m = " + std::to_string(area_ * stroke_max) +
                         " m3 (the gas volume would vanish before full stroke)");
   }
 }
 
-PolytropicGasSpring PolytropicGasSpring::daniels(double area, double p_si, double x_si,
-                                                 double gamma, double x_max, double stroke_max) {
+PolytropicGasSpring PolytropicGasSpring::daniels(double area, double p_si, double x_si, double gamma, double x_max,
+                                                 double stroke_max) {
   detail::require_positive(p_si, "gas.p_si_pa");
   detail::require_positive(x_si, "gas.x_si_m");
   detail::require_positive(x_max, "gas.x_max_m");
   detail::require_positive(gamma, "gas.gamma");
   // Gas column proportional to the remaining stroke: V = A (X_max − s), so V0 = A X_max and the
   // charge state (X_si, P_si) fixes p0 = P_si (X_si / X_max)^γ.
-  return PolytropicGasSpring(area, {p_si * std::pow(x_si / x_max, gamma), area * x_max}, gamma,
-                             gamma, stroke_max);
+  return PolytropicGasSpring(area, {p_si * std::pow(x_si / x_max, gamma), area * x_max}, gamma, gamma, stroke_max);
 }
 
 double PolytropicGasSpring::stage2_stroke_m(double n) const {
@@ -59,16 +57,14 @@ double PolytropicGasSpring::pressure_with_n(double s, double n) const {
   const double volume = volume_with_n(s, n);
   if (volume <= 0.0) return std::numeric_limits<double>::infinity();
   if (two_stage_ && s > stage2_stroke_m(n)) {
-    const double mass_like = std::pow(s1_.p0_Pa, 1.0 / n) * s1_.v0_m3 +
-                             std::pow(s2_.p0_Pa, 1.0 / n) * s2_.v0_m3;  // Σ p_i^{1/n} V_i
+    const double mass_like =
+        std::pow(s1_.p0_Pa, 1.0 / n) * s1_.v0_m3 + std::pow(s2_.p0_Pa, 1.0 / n) * s2_.v0_m3;  // Σ p_i^{1/n} V_i
     return std::pow(mass_like / volume, n);
   }
   return s1_.p0_Pa * std::pow(s1_.v0_m3 / volume, n);
 }
 
-double PolytropicGasSpring::pressure_Pa(double s, double v) const {
-  return pressure_with_n(s, v >= 0.0 ? n_c_ : n_e_);
-}
+double PolytropicGasSpring::pressure_Pa(double s, double v) const { return pressure_with_n(s, v >= 0.0 ? n_c_ : n_e_); }
 double PolytropicGasSpring::force_N(double s, double v) const { return area_ * pressure_Pa(s, v); }
 
 Tangent PolytropicGasSpring::tangent(double s, double v) const {
@@ -96,8 +92,7 @@ double PolytropicGasSpring::potential_energy_J(double s) const {
 }
 std::string PolytropicGasSpring::describe() const {
   std::ostringstream o;
-  o << "polytropic gas spring A=" << area_ << " m2, p0=" << s1_.p0_Pa << " Pa, V0=" << s1_.v0_m3
-    << " m3, n=" << n_c_;
+  o << "polytropic gas spring A=" << area_ << " m2, p0=" << s1_.p0_Pa << " Pa, V0=" << s1_.v0_m3 << " m3, n=" << n_c_;
   if (n_e_ != n_c_) o << " (extension " << n_e_ << ")";
   if (two_stage_) o << ", stage 2 p0=" << s2_.p0_Pa << " Pa, V0=" << s2_.v0_m3 << " m3";
   return o.str();

@@ -13,19 +13,18 @@
 namespace taxi::gear {
 
 struct GasChamber {
-  double p0_Pa = 0.0;   // charge pressure at full extension (stage 2: its own preload)
-  double v0_m3 = 0.0;   // gas volume at charge
+  double p0_Pa = 0.0;  // charge pressure at full extension (stage 2: its own preload)
+  double v0_m3 = 0.0;  // gas volume at charge
 };
 
 class PolytropicGasSpring final : public StrutElement {
  public:
   // stroke_max_m: the strut's full stroke; the gas volume must stay positive up to it.
-  PolytropicGasSpring(double piston_area_m2, GasChamber stage1, double n_compression,
-                      double n_extension, double stroke_max_m, bool has_stage2 = false,
-                      GasChamber stage2 = {});
+  PolytropicGasSpring(double piston_area_m2, GasChamber stage1, double n_compression, double n_extension,
+                      double stroke_max_m, bool has_stage2 = false, GasChamber stage2 = {});
   // P = P_si (X_si / (X_max − s))^γ
-  static PolytropicGasSpring daniels(double piston_area_m2, double p_si_Pa, double x_si_m,
-                                     double gamma, double x_max_m, double stroke_max_m);
+  static PolytropicGasSpring daniels(double piston_area_m2, double p_si_Pa, double x_si_m, double gamma, double x_max_m,
+                                     double stroke_max_m);
 
   [[nodiscard]] double pressure_Pa(double s, double v) const;
   [[nodiscard]] double force_N(double s, double v) const override;

@@ -41,8 +41,8 @@ LinearGear linearize(const Gear& gear, double u, double d0, double tyre_force) {
   return lin;
 }
 
-LinearGear describing_gear(const Gear& gear, double u, double d0, double tyre_force, double xs,
-                           double xd, double omega) {
+LinearGear describing_gear(const Gear& gear, double u, double d0, double tyre_force, double xs, double xd,
+                           double omega) {
   constexpr double kTiny = 1e-12;
   const double s = gear.geometry.stroke_m(u);
   Tangent strut;
@@ -52,8 +52,8 @@ LinearGear describing_gear(const Gear& gear, double u, double d0, double tyre_fo
     strut = {gear.strut.linear_stiffness_N_per_m(s), gear.strut.tangent(s, 0.0).damping_N_s_per_m};
   }
   LinearGear lin = refer_to_wheel(gear, u, strut.stiffness_N_per_m, strut.damping_N_s_per_m);
-  const Tangent tyre = (xd > kTiny && omega > 0.0) ? gear.tyre.describing_function(d0, xd, omega)
-                                                   : gear.tyre.tangent(d0, 0.0);
+  const Tangent tyre =
+      (xd > kTiny && omega > 0.0) ? gear.tyre.describing_function(d0, xd, omega) : gear.tyre.tangent(d0, 0.0);
   lin.tyre_stiffness_N_per_m = tyre.stiffness_N_per_m;
   lin.tyre_damping_N_s_per_m = tyre.damping_N_s_per_m;
   return lin;

@@ -35,7 +35,7 @@ struct LinearGear {
   double strut_damping_N_s_per_m = 0.0;  // at the wheel
   double tyre_stiffness_N_per_m = 0.0;
   double tyre_damping_N_s_per_m = 0.0;
-  double ratio = 1.0;                     // r at the operating point (stroke = travel / r)
+  double ratio = 1.0;                         // r at the operating point (stroke = travel / r)
   double strut_axis_stiffness_N_per_m = 0.0;  // ∂F_s/∂s, for the strut-force channel
   double strut_axis_damping_N_s_per_m = 0.0;  // ∂F_s/∂ṡ
 };
@@ -49,8 +49,7 @@ LinearGear linearize(const Gear& gear, double travel_m, double tyre_deflection_m
 // Describing-function gear for harmonic motion at ω with strut-stroke amplitude X_s and tyre-
 // deflection amplitude X_d about the static state (first harmonic; the mean held at static).
 // Amplitudes below 1e-12 m fall back to the tangent law.
-LinearGear describing_gear(const Gear& gear, double travel_m, double tyre_deflection_m,
-                           double tyre_force_N, double stroke_amplitude_m,
-                           double tyre_amplitude_m, double omega_rad_per_s);
+LinearGear describing_gear(const Gear& gear, double travel_m, double tyre_deflection_m, double tyre_force_N,
+                           double stroke_amplitude_m, double tyre_amplitude_m, double omega_rad_per_s);
 
 }  // namespace taxi::gear

@@ -15,8 +15,7 @@ GearGeometry::GearGeometry(std::vector<double> travel, std::vector<double> ratio
     : u_(std::move(travel)), r_(std::move(ratio)) {
   detail::require(u_.size() == r_.size() && u_.size() >= 2, "strut_to_wheel_ratio_table",
                   "needs matching wheel_travel_m and ratio lists of at least two points");
-  detail::require(u_.front() == 0.0, "strut_to_wheel_ratio_table.wheel_travel_m",
-                  "must start at 0 (full extension)");
+  detail::require(u_.front() == 0.0, "strut_to_wheel_ratio_table.wheel_travel_m", "must start at 0 (full extension)");
   for (size_t i = 0; i < u_.size(); ++i) {
     detail::require_positive(r_[i], "strut_to_wheel_ratio_table.ratio");
     if (i > 0)

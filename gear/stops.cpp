@@ -18,8 +18,7 @@ double StrutStops::force_N(double s, double v) const {
   return 0.0;
 }
 Tangent StrutStops::tangent(double s, double v) const {
-  if ((s < 0.0 && k_ * s + c_ * v < 0.0) || (s > s_max_ && k_ * (s - s_max_) + c_ * v > 0.0))
-    return {k_, c_};
+  if ((s < 0.0 && k_ * s + c_ * v < 0.0) || (s > s_max_ && k_ * (s - s_max_) + c_ * v > 0.0)) return {k_, c_};
   return {0.0, 0.0};
 }
 double StrutStops::elastic_force_N(double s) const {

@@ -21,12 +21,10 @@ class StrutElement {
   // First harmonic of F(s0 + X sin θ, ωX cos θ): k = (1/πX)∫F sinθ dθ, c = (1/πωX)∫F cosθ dθ.
   // The default integrates numerically (describing_function.hpp); laws with a closed form
   // override it.
-  [[nodiscard]] virtual Tangent describing_function(double s0_m, double amplitude_m,
-                                                    double omega_rad_per_s) const;
+  [[nodiscard]] virtual Tangent describing_function(double s0_m, double amplitude_m, double omega_rad_per_s) const;
   // Equivalent viscous damping of the rate-dependent part at a stroke-rate amplitude V with the
   // stroke held at s0 (the limit X → 0 at fixed ωX = V); the tangent damping for linear laws.
-  [[nodiscard]] virtual double equivalent_damping_N_s_per_m(double s0_m,
-                                                            double rate_amplitude_m_per_s) const;
+  [[nodiscard]] virtual double equivalent_damping_N_s_per_m(double s0_m, double rate_amplitude_m_per_s) const;
   // Stiffness of the law for small motions about s0, used by linear analyses: the tangent, or
   // for measured dynamic characteristics their small-amplitude value.
   [[nodiscard]] virtual double linear_stiffness_N_per_m(double s0_m) const {

@@ -22,14 +22,10 @@ class StrutLaw {
   [[nodiscard]] Tangent tangent(double stroke_m, double rate_m_per_s) const;
   [[nodiscard]] double linear_stiffness_N_per_m(double s0_m) const;
   // Elements and friction (friction's normal load at the given tyre force).
-  [[nodiscard]] Tangent describing_function(double s0_m, double amplitude_m, double omega,
-                                            double tyre_force_N) const;
-  [[nodiscard]] double equivalent_damping_N_s_per_m(double s0_m, double rate_amplitude,
-                                                    double tyre_force_N) const;
+  [[nodiscard]] Tangent describing_function(double s0_m, double amplitude_m, double omega, double tyre_force_N) const;
+  [[nodiscard]] double equivalent_damping_N_s_per_m(double s0_m, double rate_amplitude, double tyre_force_N) const;
   [[nodiscard]] double stroke_max_m() const { return stroke_max_m_; }
-  [[nodiscard]] const std::vector<std::shared_ptr<const StrutElement>>& elements() const {
-    return elements_;
-  }
+  [[nodiscard]] const std::vector<std::shared_ptr<const StrutElement>>& elements() const { return elements_; }
   [[nodiscard]] const std::optional<StrutFriction>& friction() const { return friction_; }
   // True when every element is linear (a LinearSpringDamper) and there is no friction.
   [[nodiscard]] bool is_linear() const;

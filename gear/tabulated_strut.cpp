@@ -109,8 +109,8 @@ double TabulatedStrut::linear_stiffness_N_per_m(double s0) const {
 }
 std::string TabulatedStrut::describe() const {
   std::ostringstream o;
-  o << "tabulated strut: " << t_.preload_N.size() << " preloads x " << t_.frequency_hz.size()
-    << " frequencies x " << t_.amplitude_m.size() << " amplitudes";
+  o << "tabulated strut: " << t_.preload_N.size() << " preloads x " << t_.frequency_hz.size() << " frequencies x "
+    << t_.amplitude_m.size() << " amplitudes";
   return o.str();
 }
 

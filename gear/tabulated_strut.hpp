@@ -12,7 +12,7 @@
 namespace taxi::gear {
 
 struct StrutCyclingTable {
-  std::vector<double> static_stroke_m, static_force_N;   // load-stroke curve, both increasing
+  std::vector<double> static_stroke_m, static_force_N;       // load-stroke curve, both increasing
   std::vector<double> preload_N, frequency_hz, amplitude_m;  // grid axes, strictly increasing
   // [preload][frequency][amplitude], flattened with amplitude fastest.
   std::vector<double> stiffness_N_per_m, damping_N_s_per_m;

@@ -49,7 +49,8 @@ double TyreLaw::static_deflection_m(double force) const {
   double lo = 0.0, hi = 1e-3;
   while (spring_->force_N(hi) < force) {
     hi *= 2.0;
-    if (hi > 1e3) throw std::invalid_argument("tyre: no deflection carries the static load " + std::to_string(force) + " N");
+    if (hi > 1e3)
+      throw std::invalid_argument("tyre: no deflection carries the static load " + std::to_string(force) + " N");
   }
   if (spring_->force_N(1e-300) >= force)
     throw std::invalid_argument("tyre: the force at first contact already exceeds the static load");

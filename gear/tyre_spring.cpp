@@ -8,8 +8,7 @@
 
 namespace taxi::gear {
 
-PolynomialTyreSpring::PolynomialTyreSpring(std::vector<double> a, double d_max)
-    : a_(std::move(a)), d_max_(d_max) {
+PolynomialTyreSpring::PolynomialTyreSpring(std::vector<double> a, double d_max) : a_(std::move(a)), d_max_(d_max) {
   detail::require(a_.size() >= 2, "tyre.force_n_of_deflection_m", "needs at least a linear term");
   for (double c : a_) detail::require(std::isfinite(c), "tyre.force_n_of_deflection_m", "coefficients must be finite");
   detail::require(a_[0] >= 0.0, "tyre.force_n_of_deflection_m", "the constant term (force at contact) must be >= 0");
@@ -49,15 +48,14 @@ std::string PolynomialTyreSpring::describe() const {
   return o.str();
 }
 
-PiecewiseLinearTyreSpring::PiecewiseLinearTyreSpring(std::vector<TyreSegment> segments)
-    : s_(std::move(segments)) {
+PiecewiseLinearTyreSpring::PiecewiseLinearTyreSpring(std::vector<TyreSegment> segments) : s_(std::move(segments)) {
   detail::require(!s_.empty(), "tyre.segments", "needs at least one segment");
   detail::require(s_.front().from_m == 0.0, "tyre.segments", "the first segment must start at from_m = 0");
   for (size_t i = 0; i < s_.size(); ++i) {
     detail::require(std::isfinite(s_[i].slope_N_per_m) && s_[i].slope_N_per_m > 0.0,
                     "tyre.segments[" + std::to_string(i + 1) + "].slope_n_per_m", "must be positive");
-    detail::require(std::isfinite(s_[i].intercept_N),
-                    "tyre.segments[" + std::to_string(i + 1) + "].intercept_n", "must be finite");
+    detail::require(std::isfinite(s_[i].intercept_N), "tyre.segments[" + std::to_string(i + 1) + "].intercept_n",
+                    "must be finite");
     if (i > 0)
       detail::require(s_[i].from_m > s_[i - 1].from_m, "tyre.segments[" + std::to_string(i + 1) + "].from_m",
                       "must be strictly increasing (segments are not monotonic)");
@@ -113,8 +111,7 @@ std::vector<double> parse_tyre_polynomial(const std::string& text) {
     size_t end = pos;
     while (end < compact.size()) {
       const char ch = compact[end];
-      if ((ch == '+' || ch == '-') && end > pos && !(compact[end - 1] == 'e' || compact[end - 1] == 'E'))
-        break;
+      if ((ch == '+' || ch == '-') && end > pos && !(compact[end - 1] == 'e' || compact[end - 1] == 'E')) break;
       ++end;
     }
     const std::string term = compact.substr(pos, end - pos);

@@ -16,7 +16,7 @@ struct FrfDof {
 };
 
 struct FrfSet {
-  std::vector<double> freq_hz;       // increasing, > 0
+  std::vector<double> freq_hz;  // increasing, > 0
   std::vector<FrfDof> outputs, inputs;
   // [frequencies x (outputs * inputs)]: column o * inputs + i holds H_oi.
   Eigen::MatrixXcd h;

@@ -14,8 +14,7 @@ std::string num(double v) {
   const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
   std::string s(buf.data(), res.ptr);
   // Keep a decimal point or an exponent so the column reads as a real number.
-  if (s.find_first_of(".eE") == std::string::npos && s.find_first_of("ni") == std::string::npos)
-    s += ".0";
+  if (s.find_first_of(".eE") == std::string::npos && s.find_first_of("ni") == std::string::npos) s += ".0";
   return s;
 }
 
@@ -30,8 +29,10 @@ std::string name_cell(const std::string& s, const std::string& what) {
 
 std::string text_cell(std::string s) {
   for (auto& c : s)
-    if (c == ',') c = ';';
-    else if (c == '\r' || c == '\n') c = ' ';
+    if (c == ',')
+      c = ';';
+    else if (c == '\r' || c == '\n')
+      c = ' ';
   const auto b = s.find_first_not_of(' ');
   if (b == std::string::npos) return {};
   return s.substr(b, s.find_last_not_of(' ') - b + 1);
@@ -63,8 +64,8 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 std::string modes_csv(const ModalData& d) {
   std::string s = "mode,description,symmetry,freq_hz,gen_mass_kg,damping_pct_crit\n";
   for (const auto& m : d.modes)
-    s += name_cell(m.name, "mode") + "," + text_cell(m.description) + "," + text_cell(m.symmetry) +
-         "," + num(m.freq_hz) + "," + num(m.gen_mass_kg) + "," + num(m.damping_ratio * 100.0) + "\n";
+    s += name_cell(m.name, "mode") + "," + text_cell(m.description) + "," + text_cell(m.symmetry) + "," +
+         num(m.freq_hz) + "," + num(m.gen_mass_kg) + "," + num(m.damping_ratio * 100.0) + "\n";
   return s;
 }
 
@@ -105,8 +106,8 @@ std::string suspension_csv(const ModalData& d) {
 
 GvtTableFiles write_gvt_tables(const ModalData& data, const std::filesystem::path& dir) {
   // Format everything first so a bad name writes nothing.
-  const std::string modes = modes_csv(data), points = points_csv(data),
-                    shapes = mode_shapes_csv(data), susp = suspension_csv(data);
+  const std::string modes = modes_csv(data), points = points_csv(data), shapes = mode_shapes_csv(data),
+                    susp = suspension_csv(data);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());

@@ -37,12 +37,10 @@ struct ModeSet {
 
 }  // namespace
 
-std::string dof_name(int node, int direction) {
-  return std::to_string(node) + ":" + uff::direction_name(direction);
-}
+std::string dof_name(int node, int direction) { return std::to_string(node) + ":" + uff::direction_name(direction); }
 
-ModalData modal_data_from_uff(const uff::File& file, const std::string& fname,
-                              const GvtImportSpec& spec, std::vector<std::string>& notes) {
+ModalData modal_data_from_uff(const uff::File& file, const std::string& fname, const GvtImportSpec& spec,
+                              std::vector<std::string>& notes) {
   if (spec.points.empty()) throw std::runtime_error(fname + ": the map names no point");
   // Modes of the file, by mode number.
   std::vector<ModeSet> found;
@@ -52,16 +50,14 @@ ModalData modal_data_from_uff(const uff::File& file, const std::string& fname,
     const auto* d = std::get_if<uff::NodalData55>(&ds.content);
     if (!d) continue;
     if (!d->is_normal_mode() && !d->is_complex_mode()) {
-      notes.push_back(at(fname, ds) + "analysis type " + std::to_string(d->analysis_type) +
-                      " is not a mode; skipped");
+      notes.push_back(at(fname, ds) + "analysis type " + std::to_string(d->analysis_type) + " is not a mode; skipped");
       continue;
     }
     if (spec.load_case != 0 && d->load_case() != spec.load_case) continue;
     for (const auto& f : found)
       if (f.d->mode_number() == d->mode_number())
-        throw std::runtime_error(at(fname, ds) + "mode " + std::to_string(d->mode_number()) +
-                                 " again (first at line " + std::to_string(f.ds->line) +
-                                 "); select a load case in the map ([options] load_case)");
+        throw std::runtime_error(at(fname, ds) + "mode " + std::to_string(d->mode_number()) + " again (first at line " +
+                                 std::to_string(f.ds->line) + "); select a load case in the map ([options] load_case)");
     found.push_back({&ds, d});
     index_of.push_back(i);
   }
@@ -124,7 +120,8 @@ ModalData modal_data_from_uff(const uff::File& file, const std::string& fname,
     }
     if (!(mass > 0.0)) {
       if (!spec.unit_modal_mass)
-        throw std::runtime_error(where + "no modal mass in the file (field 0); if the shapes are scaled "
+        throw std::runtime_error(where +
+                                 "no modal mass in the file (field 0); if the shapes are scaled "
                                  "to unit modal mass, say so in the map ([options] unit_modal_mass = true)");
       mass = 1.0;
     }
@@ -306,15 +303,16 @@ FrfSet frf_set_from_uff(const uff::File& file, const std::string& fname, std::ve
     const int i = in_index[{f.reference_node, f.reference_direction}];
     const auto col = s.column(o, i);
     if (filled[static_cast<size_t>(col)])
-      throw std::runtime_error(at(fname, *it.ds) + "a second FRF of response " + s.outputs[static_cast<size_t>(o)].name +
-                               " for reference " + s.inputs[static_cast<size_t>(i)].name + " (first at line " +
+      throw std::runtime_error(at(fname, *it.ds) + "a second FRF of response " +
+                               s.outputs[static_cast<size_t>(o)].name + " for reference " +
+                               s.inputs[static_cast<size_t>(i)].name + " (first at line " +
                                std::to_string(filled[static_cast<size_t>(col)]->line) + ")");
     filled[static_cast<size_t>(col)] = it.ds;
     const int t = f.ordinate.specific_data_type;
     const int kd = t == 12 ? 2 : t == 11 ? 1 : 0;
     if (kd != s.output_derivative[static_cast<size_t>(o)])
-      throw std::runtime_error(at(fname, *it.ds) + "response " + s.outputs[static_cast<size_t>(o)].name +
-                               " is " + uff::data_type_name(t) + " here but not in its other FRFs");
+      throw std::runtime_error(at(fname, *it.ds) + "response " + s.outputs[static_cast<size_t>(o)].name + " is " +
+                               uff::data_type_name(t) + " here but not in its other FRFs");
     const int dt = f.denominator.specific_data_type;
     if (dt == 8 || dt == 11 || dt == 12) force = false;
     num_units = t == 8 ? "m" : t == 11 ? "m/s" : t == 12 ? "m/s^2" : (t == 9 || t == 13) ? "N" : "?";

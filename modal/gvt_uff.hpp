@@ -19,15 +19,15 @@ namespace taxi::modal {
 struct GvtPointMap {
   std::string point;
   int node = 0;
-  int direction = 3;   // UFF code; the case's z (up) is this direction (sign included)
+  int direction = 3;  // UFF code; the case's z (up) is this direction (sign included)
   PointRole role = PointRole::response;
   bool has_xyz = false;  // coordinates given here (m) instead of from the UFF nodes
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;
-  std::string where;   // "<map file>:<line>: point[<k>]" for messages
+  std::string where;  // "<map file>:<line>: point[<k>]" for messages
 };
 
 struct GvtModeMap {
-  int number = 0;      // UFF mode number (dataset 55 record 7 field 4)
+  int number = 0;  // UFF mode number (dataset 55 record 7 field 4)
   std::string name, description, symmetry;
   std::string where;
 };
@@ -44,8 +44,8 @@ struct GvtImportSpec {
 
 // Throws std::runtime_error "<file>:<line>: dataset 55: ..." or "<map>:<line>: point[k]: ...".
 // `notes` receives what was assumed (hysteretic damping converted, complex modes realized, ...).
-ModalData modal_data_from_uff(const uff::File& file, const std::string& file_name,
-                              const GvtImportSpec& spec, std::vector<std::string>& notes);
+ModalData modal_data_from_uff(const uff::File& file, const std::string& file_name, const GvtImportSpec& spec,
+                              std::vector<std::string>& notes);
 
 struct GvtExportOptions {
   bool wide_values = false;  // dataset 55 record 10 in 3E25.16 (lossless) instead of 6E13.5
@@ -58,8 +58,7 @@ uff::File modal_data_to_uff(const ModalData& data, const GvtExportOptions& optio
 // Every FRF (function type 4) of the file on one axis: outputs are the response DOFs, inputs the
 // reference DOFs ("<node>:<direction>"), all combinations present. Lines at f <= 0 are dropped.
 // Other datasets 58 (time histories, spectra, coherences) are skipped with a note.
-FrfSet frf_set_from_uff(const uff::File& file, const std::string& file_name,
-                        std::vector<std::string>& notes);
+FrfSet frf_set_from_uff(const uff::File& file, const std::string& file_name, std::vector<std::string>& notes);
 
 std::string dof_name(int node, int direction);
 

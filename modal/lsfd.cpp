@@ -78,8 +78,8 @@ LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSe
     for (Eigen::Index r = 0; r < n; ++r) {
       const cd lambda = poles[static_cast<size_t>(r)].lambda;
       const cd g = 1.0 / (iw(k) - lambda), gc = 1.0 / (iw(k) - std::conj(lambda));
-      const cd b1 = g + gc;                        // real part of the residue
-      const cd b2 = cd(0.0, 1.0) * (g - gc);       // imaginary part
+      const cd b1 = g + gc;                   // real part of the residue
+      const cd b2 = cd(0.0, 1.0) * (g - gc);  // imaginary part
       A(2 * k, 2 * r) = wk * b1.real();
       A(2 * k + 1, 2 * r) = wk * b1.imag();
       A(2 * k, 2 * r + 1) = wk * b2.real();
@@ -96,8 +96,10 @@ LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSe
   }
   Eigen::VectorXd scale = A.colwise().norm().transpose();
   for (Eigen::Index c = 0; c < ncol; ++c)
-    if (scale(c) > 0.0) A.col(c) /= scale(c);
-    else scale(c) = 1.0;
+    if (scale(c) > 0.0)
+      A.col(c) /= scale(c);
+    else
+      scale(c) = 1.0;
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
   Eigen::MatrixXd X = qr.solve(B);
   for (Eigen::Index c = 0; c < ncol; ++c) X.row(c) /= scale(c);

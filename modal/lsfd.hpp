@@ -28,19 +28,19 @@ struct LsfdSettings {
 
 struct LsfdResult {
   std::vector<std::complex<double>> poles;  // λ_r
-  Eigen::MatrixXcd residues;        // [modes x (outputs * inputs)] R_r,oi, FrfSet column order
-  Eigen::MatrixXcd shapes;          // [outputs x modes] ψ_or
-  Eigen::MatrixXcd participation;   // [inputs x modes] l_ir
-  Eigen::MatrixXd lower, upper;     // [outputs x inputs] residual terms (0 when not fitted)
+  Eigen::MatrixXcd residues;                // [modes x (outputs * inputs)] R_r,oi, FrfSet column order
+  Eigen::MatrixXcd shapes;                  // [outputs x modes] ψ_or
+  Eigen::MatrixXcd participation;           // [inputs x modes] l_ir
+  Eigen::MatrixXd lower, upper;             // [outputs x inputs] residual terms (0 when not fitted)
   std::vector<int> output_derivative;
 };
 
 struct ModeEstimate {
   double freq_hz = 0.0;
-  double damping = 0.0;           // fraction of critical
-  Eigen::VectorXd shape;          // [outputs] real-normalized shape, max |value| = 1 (> 0)
-  Eigen::VectorXcd complex_shape; // [outputs] ψ_r rotated to be as real as possible, same scale
-  double mpc = 0.0;               // modal phase collinearity, 1 for a real (normal) mode
+  double damping = 0.0;            // fraction of critical
+  Eigen::VectorXd shape;           // [outputs] real-normalized shape, max |value| = 1 (> 0)
+  Eigen::VectorXcd complex_shape;  // [outputs] ψ_r rotated to be as real as possible, same scale
+  double mpc = 0.0;                // modal phase collinearity, 1 for a real (normal) mode
   // Generalized mass for `shape` from the driving points (output and input the same DOF), by a
   // least-squares fit of φ_o² = M · A_oo over them (A the modal constant 2iω_d R_r,oo);
   // 0 when the set has no driving point or its inputs are not forces.

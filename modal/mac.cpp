@@ -6,8 +6,8 @@ namespace taxi::modal {
 
 Eigen::MatrixXd mac_matrix(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) {
   if (a.rows() != b.rows())
-    throw std::invalid_argument("MAC: the two shape sets have " + std::to_string(a.rows()) +
-                                " and " + std::to_string(b.rows()) + " DOFs");
+    throw std::invalid_argument("MAC: the two shape sets have " + std::to_string(a.rows()) + " and " +
+                                std::to_string(b.rows()) + " DOFs");
   const Eigen::MatrixXcd cross = a.adjoint() * b;
   const Eigen::VectorXd na = a.colwise().squaredNorm().transpose();
   const Eigen::VectorXd nb = b.colwise().squaredNorm().transpose();
@@ -21,8 +21,7 @@ Eigen::MatrixXd mac_matrix(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b)
 }
 
 Eigen::MatrixXd mac_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return mac_matrix(Eigen::MatrixXcd(a.cast<std::complex<double>>()),
-                    Eigen::MatrixXcd(b.cast<std::complex<double>>()));
+  return mac_matrix(Eigen::MatrixXcd(a.cast<std::complex<double>>()), Eigen::MatrixXcd(b.cast<std::complex<double>>()));
 }
 
 double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {

@@ -22,15 +22,13 @@ ModalModel::ModalModel(ModalData data) : data_(std::move(data)) {
   require(np > 0, "modal model: no points");
   require(data_.shapes.rows() == np && data_.shapes.cols() == n,
           "modal model: mode-shape table is " + std::to_string(data_.shapes.rows()) + " x " +
-              std::to_string(data_.shapes.cols()) + ", expected points x modes = " +
-              std::to_string(np) + " x " + std::to_string(n));
+              std::to_string(data_.shapes.cols()) + ", expected points x modes = " + std::to_string(np) + " x " +
+              std::to_string(n));
   std::set<std::string> names;
   for (const auto& m : data_.modes) {
     require(names.insert(m.name).second, "mode " + m.name + ": duplicate name");
-    require(std::isfinite(m.freq_hz) && m.freq_hz >= 0.0,
-            "mode " + m.name + ": freq_hz must be finite and >= 0");
-    require(std::isfinite(m.gen_mass_kg) && m.gen_mass_kg > 0.0,
-            "mode " + m.name + ": gen_mass_kg must be positive");
+    require(std::isfinite(m.freq_hz) && m.freq_hz >= 0.0, "mode " + m.name + ": freq_hz must be finite and >= 0");
+    require(std::isfinite(m.gen_mass_kg) && m.gen_mass_kg > 0.0, "mode " + m.name + ": gen_mass_kg must be positive");
     require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0.0 && m.damping_ratio < 1.0,
             "mode " + m.name + ": damping must be in [0, 100) % of critical");
   }
@@ -42,9 +40,9 @@ ModalModel::ModalModel(ModalData data) : data_(std::move(data)) {
   }
   for (Eigen::Index i = 0; i < np; ++i)
     for (Eigen::Index r = 0; r < n; ++r)
-      require(std::isfinite(data_.shapes(i, r)),
-              "mode shape of " + data_.modes[static_cast<size_t>(r)].name + " at point " +
-                  data_.points[static_cast<size_t>(i)].name + " is not finite");
+      require(std::isfinite(data_.shapes(i, r)), "mode shape of " + data_.modes[static_cast<size_t>(r)].name +
+                                                     " at point " + data_.points[static_cast<size_t>(i)].name +
+                                                     " is not finite");
 
   suspension_ = Eigen::VectorXd::Zero(np);
   for (const auto& [point_name, k] : data_.suspension_N_per_m) {

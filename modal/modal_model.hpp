@@ -10,18 +10,18 @@
 namespace taxi::modal {
 
 struct Mode {
-  std::string name;         // e.g. "RB1", "S1"; channel and table key
-  std::string description;  // free text
-  std::string symmetry;     // "S", "A" or "" (used to select subsets)
-  double freq_hz = 0.0;     // GVT (suspended) natural frequency
-  double gen_mass_kg = 0.0; // generalized mass M_rr for the shapes as given
+  std::string name;            // e.g. "RB1", "S1"; channel and table key
+  std::string description;     // free text
+  std::string symmetry;        // "S", "A" or "" (used to select subsets)
+  double freq_hz = 0.0;        // GVT (suspended) natural frequency
+  double gen_mass_kg = 0.0;    // generalized mass M_rr for the shapes as given
   double damping_ratio = 0.0;  // fraction of critical (0.016 for 1.6 %); 0 for rigid-body modes
 };
 
 enum class PointRole { gear, response };
 
 struct Point {
-  std::string name;  // kept verbatim from the GVT point list: channels are addressed by it
+  std::string name;                        // kept verbatim from the GVT point list: channels are addressed by it
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;  // x aft, y right, z up
   PointRole role = PointRole::response;
 };

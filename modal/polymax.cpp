@@ -84,8 +84,8 @@ void FrfSet::validate() const {
   if (nf < 2) throw std::invalid_argument("FRF set: fewer than 2 frequencies");
   if (outputs.empty() || inputs.empty()) throw std::invalid_argument("FRF set: no outputs or no inputs");
   if (h.rows() != nf || h.cols() != static_cast<Eigen::Index>(outputs.size() * inputs.size()))
-    throw std::invalid_argument("FRF set: data are " + std::to_string(h.rows()) + " x " +
-                                std::to_string(h.cols()) + ", expected frequencies x (outputs * inputs)");
+    throw std::invalid_argument("FRF set: data are " + std::to_string(h.rows()) + " x " + std::to_string(h.cols()) +
+                                ", expected frequencies x (outputs * inputs)");
   if (output_derivative.size() != outputs.size())
     throw std::invalid_argument("FRF set: one derivative order per output expected");
   for (size_t k = 0; k < freq_hz.size(); ++k)
@@ -108,8 +108,8 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
                                 std::to_string(P));
   const double dt = 1.0 / (2.0 * band.f_max);
   const Eigen::Index mm = m;
-  const Eigen::Index nb = P + 1;          // basis functions at the highest order
-  const Eigen::Index nt = nb * mm;        // size of T
+  const Eigen::Index nb = P + 1;    // basis functions at the highest order
+  const Eigen::Index nt = nb * mm;  // size of T
 
   // z_k^d for d = -P..P.
   Eigen::MatrixXcd Z(n_lines, 2 * P + 1);
@@ -153,8 +153,7 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
     const Eigen::MatrixXd so = (Zw.transpose() * hd).real();
     // t_o(d, c, c') = Re Σ W² z^d conj(H_c) H_c', d = 0..P: [(P+1) x m²].
     for (Eigen::Index c = 0; c < mm; ++c)
-      for (Eigen::Index c2 = 0; c2 < mm; ++c2)
-        prod.col(c * mm + c2) = hd.col(c).conjugate().cwiseProduct(hd.col(c2));
+      for (Eigen::Index c2 = 0; c2 < mm; ++c2) prod.col(c * mm + c2) = hd.col(c).conjugate().cwiseProduct(hd.col(c2));
     const Eigen::MatrixXd to = (Zw.rightCols(P + 1).transpose() * prod).real();
     for (Eigen::Index j = 0; j < nb; ++j)
       for (Eigen::Index jj = 0; jj < nb; ++jj) {
@@ -209,8 +208,10 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
       const Eigen::MatrixXd Maa = M.topLeftCorner(na, na);
       const Eigen::MatrixXd Mab = M.topRightCorner(na, mm);
       const Eigen::LDLT<Eigen::MatrixXd> ldlt(Maa);
-      if (ldlt.info() == Eigen::Success && ldlt.isPositive()) alpha_low = -ldlt.solve(Mab);
-      else alpha_low = -Maa.colPivHouseholderQr().solve(Mab);
+      if (ldlt.info() == Eigen::Success && ldlt.isPositive())
+        alpha_low = -ldlt.solve(Mab);
+      else
+        alpha_low = -Maa.colPivHouseholderQr().solve(Mab);
     }
     std::vector<Eigen::MatrixXd> alpha(static_cast<size_t>(p + 1));
     for (int j = 0; j < p; ++j) alpha[static_cast<size_t>(j)] = alpha_low.block(j * mm, 0, mm, mm);
@@ -255,9 +256,9 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
         const bool d_ok = std::abs(best->damping - pole.damping) <= s.stability.damping_tol * std::abs(pole.damping);
         const bool v_ok = m == 1 || mac(best->participation, pole.participation) >= s.stability.mac_min;
         pole.stability = d_ok && v_ok ? Stability::stable
-                         : d_ok      ? Stability::damping
-                         : v_ok      ? Stability::vector
-                                     : Stability::frequency;
+                         : d_ok       ? Stability::damping
+                         : v_ok       ? Stability::vector
+                                      : Stability::frequency;
       }
     diagram.orders.push_back(p);
     diagram.poles.push_back(std::move(poles));

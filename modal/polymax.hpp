@@ -15,9 +15,9 @@
 namespace taxi::modal {
 
 struct StabilityCriteria {
-  double freq_tol = 0.01;      // |Δf| / f against the nearest pole of the previous order
-  double damping_tol = 0.05;   // |Δζ| / ζ
-  double mac_min = 0.98;       // MAC of the participation vectors
+  double freq_tol = 0.01;     // |Δf| / f against the nearest pole of the previous order
+  double damping_tol = 0.05;  // |Δζ| / ζ
+  double mac_min = 0.98;      // MAC of the participation vectors
 };
 
 // Weighting of the equations of one output at one line: `relative` divides by the mean |H_oi(ω)|
@@ -29,14 +29,14 @@ enum class Weighting { relative, uniform };
 struct PolymaxSettings {
   double f_min_hz = 0.0, f_max_hz = 0.0;  // analysis band; 0 = the data's first / last line
   int min_order = 1;
-  int max_order = 0;   // 0: chosen from the number of inputs (max_order * inputs >= 96, 8..64)
+  int max_order = 0;  // 0: chosen from the number of inputs (max_order * inputs >= 96, 8..64)
   Weighting weighting = Weighting::relative;
   // Generalized total least squares: removes the bias that FRF noise (variance taken as
   // proportional to |H|², as for H1 estimates at good coherence) puts in the linearized
   // equations; off = the classical constraint α_p = I.
   bool noise_compensation = true;
   StabilityCriteria stability;
-  double max_damping = 0.20;          // physical poles: 0 < ζ < this
+  double max_damping = 0.20;  // physical poles: 0 < ζ < this
   // Poles that count for the automatic selection: fully stable ones and, when set, also those
   // stable in frequency and participation vector (damping is the most scattered estimate; the
   // cluster's median damping is what is reported).
@@ -55,10 +55,10 @@ enum class Stability : char {
 
 struct Pole {
   int order = 0;
-  std::complex<double> lambda;        // continuous-time pole (rad/s), Im > 0
-  double freq_hz = 0.0;               // |λ| / 2π
-  double damping = 0.0;               // −Re λ / |λ| (fraction of critical)
-  Eigen::VectorXcd participation;     // [inputs], unit norm
+  std::complex<double> lambda;     // continuous-time pole (rad/s), Im > 0
+  double freq_hz = 0.0;            // |λ| / 2π
+  double damping = 0.0;            // −Re λ / |λ| (fraction of critical)
+  Eigen::VectorXcd participation;  // [inputs], unit norm
   Stability stability = Stability::new_pole;
   [[nodiscard]] bool physical(double max_damping) const { return damping > 0.0 && damping < max_damping; }
 };
@@ -71,8 +71,8 @@ struct StabilizationDiagram {
 
 struct PolymaxResult {
   StabilizationDiagram diagram;
-  std::vector<Pole> selected;       // by increasing frequency
-  std::vector<int> cluster_sizes;   // stable poles behind each selected pole
+  std::vector<Pole> selected;      // by increasing frequency
+  std::vector<int> cluster_sizes;  // stable poles behind each selected pole
 };
 
 // Throws std::invalid_argument for an empty band or too few lines for the highest order.

@@ -104,8 +104,7 @@ class Reader {
     size_t start = 0;
     while (start <= text.size()) {
       const auto nl = text.find('\n', start);
-      std::string_view line = text.substr(start, nl == std::string_view::npos ? std::string_view::npos
-                                                                              : nl - start);
+      std::string_view line = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
       if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       if (nl == std::string_view::npos) {
         if (!line.empty()) lines_.push_back(line);
@@ -125,8 +124,7 @@ class Reader {
         ++i;
         continue;
       }
-      if (trim(lines_[i]) != "-1")
-        fail_outside(i, "expected the dataset delimiter '-1', got " + shown(lines_[i]));
+      if (trim(lines_[i]) != "-1") fail_outside(i, "expected the dataset delimiter '-1', got " + shown(lines_[i]));
       const size_t open = i++;
       while (i < n && trim(lines_[i]).empty()) ++i;
       if (i >= n) fail_outside(open, "'-1' at the end of the file opens no dataset");
@@ -145,8 +143,7 @@ class Reader {
       type_ = type;
       if (binary)
         fail(i, "binary dataset " + std::to_string(type) +
-                    "b is not supported; export the file as ASCII UFF (dataset " +
-                    std::to_string(type) + ")");
+                    "b is not supported; export the file as ASCII UFF (dataset " + std::to_string(type) + ")");
       size_t close = i + 1;
       while (close < n && trim(lines_[close]) != "-1") ++close;
       if (close >= n) fail(open, "no closing '-1' before the end of the file");
@@ -158,12 +155,24 @@ class Reader {
       pos_ = begin_;
       end_ = close;
       switch (type) {
-        case 151: d.content = read_151(); break;
-        case 164: d.content = read_164(); break;
-        case 15: d.content = read_15(); break;
-        case 2411: d.content = read_2411(); break;
-        case 55: d.content = read_55(); break;
-        case 58: d.content = read_58(); break;
+        case 151:
+          d.content = read_151();
+          break;
+        case 164:
+          d.content = read_164();
+          break;
+        case 15:
+          d.content = read_15();
+          break;
+        case 2411:
+          d.content = read_2411();
+          break;
+        case 55:
+          d.content = read_55();
+          break;
+        case 58:
+          d.content = read_58();
+          break;
         default: {
           Unsupported u;
           u.header = std::string(lines_[i]);
@@ -179,8 +188,7 @@ class Reader {
 
  private:
   [[noreturn]] void fail(size_t line_index, const std::string& what) const {
-    throw UffError(file_ + ":" + std::to_string(line_index + 1) + ": dataset " +
-                   std::to_string(type_) + ": " + what);
+    throw UffError(file_ + ":" + std::to_string(line_index + 1) + ": dataset " + std::to_string(type_) + ": " + what);
   }
   [[noreturn]] void fail_outside(size_t line_index, const std::string& what) const {
     throw UffError(file_ + ":" + std::to_string(line_index + 1) + ": " + what);
@@ -190,16 +198,14 @@ class Reader {
 
   // The next line of the dataset, for the record named.
   std::pair<std::string_view, size_t> next_line(const std::string& record) {
-    if (pos_ >= end_)
-      fail(end_, record + " is missing (the dataset closes here)");
+    if (pos_ >= end_) fail(end_, record + " is missing (the dataset closes here)");
     const size_t at = pos_++;
     return {lines_[at], at};
   }
 
   std::string text_record(const std::string& record) { return rtrim(next_line(record).first); }
 
-  int int_field(std::string_view line, size_t line_index, size_t b, size_t e,
-                const std::string& what) const {
+  int int_field(std::string_view line, size_t line_index, size_t b, size_t e, const std::string& what) const {
     const std::string_view f = columns(line, b, e);
     if (trim(f).empty()) return 0;  // a blank field reads as 0 (Fortran I format)
     int v = 0;
@@ -210,18 +216,17 @@ class Reader {
   }
 
   // Exactly `count` blank-separated integers on one line.
-  std::vector<int> ints_on_line(const std::string& record, size_t count,
-                                const std::vector<std::string>& names) {
+  std::vector<int> ints_on_line(const std::string& record, size_t count, const std::vector<std::string>& names) {
     const auto [line, at] = next_line(record);
     const auto fs = fields(line);
     if (fs.size() != count)
-      fail(at, record + ": expected " + std::to_string(count) + " integers (" + join(names) +
-                   "), got " + std::to_string(fs.size()) + " fields: " + shown(line));
+      fail(at, record + ": expected " + std::to_string(count) + " integers (" + join(names) + "), got " +
+                   std::to_string(fs.size()) + " fields: " + shown(line));
     std::vector<int> out(count);
     for (size_t k = 0; k < count; ++k)
       if (!parse_int(fs[k], out[k]))
-        fail(at, record + " field " + std::to_string(k + 1) + " (" + names[k] +
-                     "): expected an integer, got " + shown(fs[k]));
+        fail(at, record + " field " + std::to_string(k + 1) + " (" + names[k] + "): expected an integer, got " +
+                     shown(fs[k]));
     return out;
   }
 
@@ -251,8 +256,10 @@ class Reader {
         widest_ = std::max(widest_, f.size());
         T v{};
         bool ok = false;
-        if constexpr (std::is_same_v<T, int>) ok = parse_int(f, v);
-        else ok = parse_double(f, v);
+        if constexpr (std::is_same_v<T, int>)
+          ok = parse_int(f, v);
+        else
+          ok = parse_double(f, v);
         if (!ok)
           fail(at, record + ": value " + std::to_string(out.size() + 1) + ": expected " +
                        (std::is_same_v<T, int> ? "an integer" : "a finite number") + ", got " + shown(f));
@@ -289,7 +296,9 @@ class Reader {
     for (size_t k = 0; k < 3; ++k)
       if (!(f[k] > 0.0))
         fail(factors_line, std::string("record 2: the ") +
-                               (k == 0 ? "length" : k == 1 ? "force" : "temperature") +
+                               (k == 0   ? "length"
+                                : k == 1 ? "force"
+                                         : "temperature") +
                                " factor must be positive, got " + fmt_g(f[k]));
     u.length = f[0];
     u.force = f[1];
@@ -308,8 +317,10 @@ class Reader {
       const auto fs = fields(line);
       if (fs.empty()) continue;
       if (fs.size() != 7)
-        fail(at, "record 1: expected 7 fields (node label, definition and displacement coordinate "
-                 "systems, color, x, y, z), got " + std::to_string(fs.size()) + ": " + shown(line));
+        fail(at,
+             "record 1: expected 7 fields (node label, definition and displacement coordinate "
+             "systems, color, x, y, z), got " +
+                 std::to_string(fs.size()) + ": " + shown(line));
       Node nd;
       int* ints[4] = {&nd.label, &nd.definition_cs, &nd.displacement_cs, &nd.color};
       for (size_t k = 0; k < 4; ++k)
@@ -334,9 +345,8 @@ class Reader {
         continue;
       }
       Node nd;
-      const auto r1 = ints_on_line("record 1", 4,
-                                   {"node label", "export coordinate system",
-                                    "displacement coordinate system", "color"});
+      const auto r1 = ints_on_line(
+          "record 1", 4, {"node label", "export coordinate system", "displacement coordinate system", "color"});
       nd.label = r1[0];
       nd.definition_cs = r1[1];
       nd.displacement_cs = r1[2];
@@ -360,9 +370,9 @@ class Reader {
     NodalData55 d;
     for (size_t k = 0; k < 5; ++k) d.id[k] = text_record("record " + std::to_string(k + 1) + " (ID line)");
     const size_t r6_line = pos_;
-    const auto r6 = ints_on_line("record 6", 6,
-                                 {"model type", "analysis type", "data characteristic",
-                                  "specific data type", "data type", "values per node"});
+    const auto r6 = ints_on_line(
+        "record 6", 6,
+        {"model type", "analysis type", "data characteristic", "specific data type", "data type", "values per node"});
     d.model_type = r6[0];
     d.analysis_type = r6[1];
     d.data_characteristic = r6[2];
@@ -370,11 +380,11 @@ class Reader {
     d.data_type = r6[4];
     d.values_per_node = r6[5];
     if (d.data_type != 2 && d.data_type != 5)
-      fail(r6_line, "record 6 field 5 (data type): expected 2 (real) or 5 (complex), got " +
-                        std::to_string(d.data_type));
+      fail(r6_line,
+           "record 6 field 5 (data type): expected 2 (real) or 5 (complex), got " + std::to_string(d.data_type));
     if (d.values_per_node < 1 || d.values_per_node > 1000)
-      fail(r6_line, "record 6 field 6 (values per node): expected a positive count, got " +
-                        std::to_string(d.values_per_node));
+      fail(r6_line,
+           "record 6 field 6 (values per node): expected a positive count, got " + std::to_string(d.values_per_node));
     // Record 7: NINT, NREAL, then NINT integers (8 a line).
     const size_t r7_line = pos_;
     const auto [l7, at7] = next_line("record 7 (number of integer and real values, parameters)");
@@ -445,16 +455,18 @@ class Reader {
       if (std::abs(f.response_direction) > 6)
         fail(at, "record 6 field 7 (response direction): expected -6..6, got " + std::to_string(f.response_direction));
       if (std::abs(f.reference_direction) > 6)
-        fail(at, "record 6 field 10 (reference direction): expected -6..6, got " + std::to_string(f.reference_direction));
+        fail(at,
+             "record 6 field 10 (reference direction): expected -6..6, got " + std::to_string(f.reference_direction));
     }
     size_t n = 0;
     {
       const auto [line, at] = next_line("record 7 (data form)");
       const auto fs = fields(line);
       if (fs.size() != 6)
-        fail(at, "record 7: expected 6 fields (ordinate data type, number of values, abscissa "
-                 "spacing, abscissa minimum, increment, z-axis value), got " +
-                     std::to_string(fs.size()) + ": " + shown(line));
+        fail(at,
+             "record 7: expected 6 fields (ordinate data type, number of values, abscissa "
+             "spacing, abscissa minimum, increment, z-axis value), got " +
+                 std::to_string(fs.size()) + ": " + shown(line));
       int count = 0, spacing = 0;
       if (!parse_int(fs[0], f.ordinate_data_type))
         fail(at, "record 7 field 1 (ordinate data type): expected an integer, got " + shown(fs[0]));
@@ -466,21 +478,25 @@ class Reader {
       const char* names[3] = {"abscissa minimum", "abscissa increment", "z-axis value"};
       for (size_t k = 0; k < 3; ++k)
         if (!parse_double(fs[k + 3], *r[k]))
-          fail(at, "record 7 field " + std::to_string(k + 4) + " (" + names[k] +
-                       "): expected a finite number, got " + shown(fs[k + 3]));
+          fail(at, "record 7 field " + std::to_string(k + 4) + " (" + names[k] + "): expected a finite number, got " +
+                       shown(fs[k + 3]));
       const int t = f.ordinate_data_type;
       if (t != 2 && t != 4 && t != 5 && t != 6)
-        fail(at, "record 7 field 1 (ordinate data type): expected 2 (real single), 4 (real "
-                 "double), 5 (complex single) or 6 (complex double), got " + std::to_string(t));
+        fail(at,
+             "record 7 field 1 (ordinate data type): expected 2 (real single), 4 (real "
+             "double), 5 (complex single) or 6 (complex double), got " +
+                 std::to_string(t));
       if (spacing != 0 && spacing != 1)
-        fail(at, "record 7 field 3 (abscissa spacing): expected 0 (uneven) or 1 (even), got " +
-                     std::to_string(spacing));
+        fail(at,
+             "record 7 field 3 (abscissa spacing): expected 0 (uneven) or 1 (even), got " + std::to_string(spacing));
       if (count < 1)
         fail(at, "record 7 field 2 (number of values): expected a positive count, got " + std::to_string(count));
       f.even = spacing == 1;
       if (f.even && count > 1 && !(f.abscissa_increment > 0.0))
-        fail(at, "record 7 field 5 (abscissa increment): expected a positive increment for even "
-                 "spacing, got " + fmt_g(f.abscissa_increment));
+        fail(at,
+             "record 7 field 5 (abscissa increment): expected a positive increment for even "
+             "spacing, got " +
+                 fmt_g(f.abscissa_increment));
       n = static_cast<size_t>(count);
     }
     f.abscissa = read_axis("record 8 (abscissa data characteristics)");
@@ -505,8 +521,8 @@ class Reader {
     if (!f.even)
       for (size_t k = 1; k < n; ++k)
         if (!(f.x[k] > f.x[k - 1]))
-          fail(data_line, "record 12: the abscissa must increase, value " + std::to_string(k + 1) +
-                              " (" + fmt_g(f.x[k]) + ") follows " + fmt_g(f.x[k - 1]));
+          fail(data_line, "record 12: the abscissa must increase, value " + std::to_string(k + 1) + " (" +
+                              fmt_g(f.x[k]) + ") follows " + fmt_g(f.x[k - 1]));
     return f;
   }
 
@@ -534,9 +550,7 @@ class Writer {
     const int n = std::snprintf(buf, sizeof buf, format, args...);
     if (n > 0) out_.append(buf, std::min(static_cast<size_t>(n), sizeof buf - 1));
   }
-  void open(int type) {
-    printf("%6d\n%6d\n", -1, type);
-  }
+  void open(int type) { printf("%6d\n%6d\n", -1, type); }
   void close() { printf("%6d\n", -1); }
 
   // Numbers in fields of the given printf format, `per_line` a line.
@@ -604,8 +618,8 @@ void write_nodes(Writer& w, const Nodes& nodes) {
 void write_55(Writer& w, const NodalData55& d) {
   w.open(55);
   for (const auto& id : d.id) w.line(id);
-  w.printf("%10d%10d%10d%10d%10d%10d\n", d.model_type, d.analysis_type, d.data_characteristic,
-           d.specific_data_type, d.data_type, d.values_per_node);
+  w.printf("%10d%10d%10d%10d%10d%10d\n", d.model_type, d.analysis_type, d.data_characteristic, d.specific_data_type,
+           d.data_type, d.values_per_node);
   std::vector<int> r7 = {static_cast<int>(d.int_params.size()), static_cast<int>(d.real_params.size())};
   r7.insert(r7.end(), d.int_params.begin(), d.int_params.end());
   w.ints(r7, 8);
@@ -619,15 +633,17 @@ void write_55(Writer& w, const NodalData55& d) {
       v.push_back(c.real());
       if (d.is_complex()) v.push_back(c.imag());
     }
-    if (d.wide_values) w.numbers(v, "%25.16E", 3);
-    else w.numbers(v, "%13.5E", 6);
+    if (d.wide_values)
+      w.numbers(v, "%25.16E", 3);
+    else
+      w.numbers(v, "%13.5E", 6);
   }
   w.close();
 }
 
 void write_axis(Writer& w, const AxisUnits& a) {
-  w.printf("%10d%5d%5d%5d %-20s %-20s\n", a.specific_data_type, a.length_exp, a.force_exp,
-           a.temperature_exp, fit(a.label, 20).c_str(), fit(a.units_label, 20).c_str());
+  w.printf("%10d%5d%5d%5d %-20s %-20s\n", a.specific_data_type, a.length_exp, a.force_exp, a.temperature_exp,
+           fit(a.label, 20).c_str(), fit(a.units_label, 20).c_str());
 }
 
 void write_58(Writer& w, const Function58& f) {
@@ -638,8 +654,8 @@ void write_58(Writer& w, const Function58& f) {
     throw std::invalid_argument("dataset 58: ordinate data type must be 2, 4, 5 or 6");
   w.open(58);
   for (const auto& id : f.id) w.line(id);
-  w.printf("%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", f.function_type, f.function_id, f.version,
-           f.load_case, fit(f.response_entity, 10).c_str(), f.response_node, f.response_direction,
+  w.printf("%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", f.function_type, f.function_id, f.version, f.load_case,
+           fit(f.response_entity, 10).c_str(), f.response_node, f.response_direction,
            fit(f.reference_entity, 10).c_str(), f.reference_node, f.reference_direction);
   w.printf("%10d%10d%10d", t, static_cast<int>(f.y.size()), f.even ? 1 : 0);
   w.number(f.even ? f.abscissa_min : 0.0, "%13.5E");
@@ -717,9 +733,7 @@ bool File::has_units() const {
                      [](const Dataset& d) { return std::holds_alternative<Units164>(d.content); });
 }
 
-File parse(std::string_view text, const std::string& file_name) {
-  return Reader(text, file_name).read();
-}
+File parse(std::string_view text, const std::string& file_name) { return Reader(text, file_name).read(); }
 
 File read(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -737,11 +751,16 @@ std::string format(const File& file) {
     std::visit(
         [&](const auto& c) {
           using T = std::decay_t<decltype(c)>;
-          if constexpr (std::is_same_v<T, Header151>) write_151(w, c);
-          else if constexpr (std::is_same_v<T, Units164>) write_164(w, c);
-          else if constexpr (std::is_same_v<T, Nodes>) write_nodes(w, c);
-          else if constexpr (std::is_same_v<T, NodalData55>) write_55(w, c);
-          else if constexpr (std::is_same_v<T, Function58>) write_58(w, c);
+          if constexpr (std::is_same_v<T, Header151>)
+            write_151(w, c);
+          else if constexpr (std::is_same_v<T, Units164>)
+            write_164(w, c);
+          else if constexpr (std::is_same_v<T, Nodes>)
+            write_nodes(w, c);
+          else if constexpr (std::is_same_v<T, NodalData55>)
+            write_55(w, c);
+          else if constexpr (std::is_same_v<T, Function58>)
+            write_58(w, c);
           else {
             w.printf("%6d\n", -1);
             w.line(c.header.empty() ? std::to_string(d.type) : c.header);
@@ -805,83 +824,143 @@ int parse_direction(const std::string& text) {
   for (int k = 0; k < 6; ++k)
     if (t == names[k]) return sign * (k + 1);
   if (t == "SCALAR") return 0;
-  throw std::invalid_argument("expected a direction such as \"+Z\", \"-X\", \"+RY\" or a code -6..6, got \"" + text + "\"");
+  throw std::invalid_argument("expected a direction such as \"+Z\", \"-X\", \"+RY\" or a code -6..6, got \"" + text +
+                              "\"");
 }
 
 std::string function_type_name(int type) {
   switch (type) {
-    case 0: return "general";
-    case 1: return "time response";
-    case 2: return "auto spectrum";
-    case 3: return "cross spectrum";
-    case 4: return "FRF";
-    case 5: return "transmissibility";
-    case 6: return "coherence";
-    case 7: return "auto correlation";
-    case 8: return "cross correlation";
-    case 9: return "PSD";
-    case 10: return "ESD";
-    case 11: return "probability density";
-    case 12: return "spectrum";
-    case 13: return "cumulative frequency distribution";
-    case 14: return "peaks valley";
-    case 15: return "stress/cycles";
-    case 16: return "strain/cycles";
-    case 17: return "orbit";
-    case 18: return "mode indicator function";
-    case 19: return "force pattern";
-    case 20: return "partial power";
-    case 21: return "partial coherence";
-    case 22: return "eigenvalue";
-    case 23: return "eigenvector";
-    case 24: return "shock response spectrum";
-    case 25: return "FIR filter";
-    case 26: return "multiple coherence";
-    case 27: return "order function";
-    default: return "function type " + std::to_string(type);
+    case 0:
+      return "general";
+    case 1:
+      return "time response";
+    case 2:
+      return "auto spectrum";
+    case 3:
+      return "cross spectrum";
+    case 4:
+      return "FRF";
+    case 5:
+      return "transmissibility";
+    case 6:
+      return "coherence";
+    case 7:
+      return "auto correlation";
+    case 8:
+      return "cross correlation";
+    case 9:
+      return "PSD";
+    case 10:
+      return "ESD";
+    case 11:
+      return "probability density";
+    case 12:
+      return "spectrum";
+    case 13:
+      return "cumulative frequency distribution";
+    case 14:
+      return "peaks valley";
+    case 15:
+      return "stress/cycles";
+    case 16:
+      return "strain/cycles";
+    case 17:
+      return "orbit";
+    case 18:
+      return "mode indicator function";
+    case 19:
+      return "force pattern";
+    case 20:
+      return "partial power";
+    case 21:
+      return "partial coherence";
+    case 22:
+      return "eigenvalue";
+    case 23:
+      return "eigenvector";
+    case 24:
+      return "shock response spectrum";
+    case 25:
+      return "FIR filter";
+    case 26:
+      return "multiple coherence";
+    case 27:
+      return "order function";
+    default:
+      return "function type " + std::to_string(type);
   }
 }
 
 std::string data_type_name(int type) {
   switch (type) {
-    case 0: return "unknown";
-    case 1: return "general";
-    case 2: return "stress";
-    case 3: return "strain";
-    case 5: return "temperature";
-    case 6: return "heat flux";
-    case 8: return "displacement";
-    case 9: return "reaction force";
-    case 11: return "velocity";
-    case 12: return "acceleration";
-    case 13: return "excitation force";
-    case 15: return "pressure";
-    case 16: return "mass";
-    case 17: return "time";
-    case 18: return "frequency";
-    case 19: return "rpm";
-    case 20: return "order";
-    case 21: return "sound pressure";
-    case 22: return "sound intensity";
-    case 23: return "sound power";
-    default: return "data type " + std::to_string(type);
+    case 0:
+      return "unknown";
+    case 1:
+      return "general";
+    case 2:
+      return "stress";
+    case 3:
+      return "strain";
+    case 5:
+      return "temperature";
+    case 6:
+      return "heat flux";
+    case 8:
+      return "displacement";
+    case 9:
+      return "reaction force";
+    case 11:
+      return "velocity";
+    case 12:
+      return "acceleration";
+    case 13:
+      return "excitation force";
+    case 15:
+      return "pressure";
+    case 16:
+      return "mass";
+    case 17:
+      return "time";
+    case 18:
+      return "frequency";
+    case 19:
+      return "rpm";
+    case 20:
+      return "order";
+    case 21:
+      return "sound pressure";
+    case 22:
+      return "sound intensity";
+    case 23:
+      return "sound power";
+    default:
+      return "data type " + std::to_string(type);
   }
 }
 
 double si_factor(const Units164& u, int length_exp, int force_exp, int temperature_exp) {
-  return std::pow(u.length, -length_exp) * std::pow(u.force, -force_exp) *
-         std::pow(u.temperature, -temperature_exp);
+  return std::pow(u.length, -length_exp) * std::pow(u.force, -force_exp) * std::pow(u.temperature, -temperature_exp);
 }
 
 std::array<int, 3> axis_exponents(const AxisUnits& a) {
   if (a.length_exp != 0 || a.force_exp != 0 || a.temperature_exp != 0)
     return {a.length_exp, a.force_exp, a.temperature_exp};
   switch (a.specific_data_type) {
-    case 8: case 11: case 12: return {1, 0, 0};  // displacement, velocity, acceleration
-    case 9: case 13: return {0, 1, 0};           // forces
-    case 2: case 15: case 21: return {-2, 1, 0};  // stress, pressure
-    case 16: return {-1, 1, 0};                   // mass = force s^2 / length
-    default: return {0, 0, 0};
+    case 8:
+    case 11:
+    case 12:
+      return {1, 0, 0};  // displacement, velocity, acceleration
+    case 9:
+    case 13:
+      return {0, 1, 0};  // forces
+    case 2:
+    case 15:
+    case 21:
+      return {-2, 1, 0};  // stress, pressure
+    case 16:
+      return {-1, 1, 0};  // mass = force s^2 / length
+    default:
+      return {0, 0, 0};
   }
 }
 

@@ -33,9 +33,9 @@ struct Header151 {
 // Dataset 164: units. A value in file units divided by the factor gives SI (factor = file units
 // per SI unit: 1000 for mm, 39.37 for inch).
 struct Units164 {
-  int code = 1;                  // 1 SI, 2 BG, 3 MG, 4 BA, 5 MM, 6 CM, 7 IN, 8 GM, 9 user, 10 MN
+  int code = 1;  // 1 SI, 2 BG, 3 MG, 4 BA, 5 MM, 6 CM, 7 IN, 8 GM, 9 user, 10 MN
   std::string description = "SI";
-  int temperature_mode = 2;      // 1 absolute, 2 relative; 0 = field absent in the file
+  int temperature_mode = 2;  // 1 absolute, 2 relative; 0 = field absent in the file
   double length = 1.0, force = 1.0, temperature = 1.0;
   double temperature_offset = 273.15;
 };
@@ -55,13 +55,13 @@ struct Nodes {
 // Dataset 55: data at nodes (here: normal or complex mode shapes, or other nodal results).
 struct NodalData55 {
   std::array<std::string, 5> id{"NONE", "NONE", "NONE", "NONE", "NONE"};
-  int model_type = 1;           // 1 structural
-  int analysis_type = 2;        // 2 normal mode, 3 complex eigenvalue (1st order), 7 (2nd order),
-                                // 5 frequency response, 4 transient, 1 static, 6 buckling
-  int data_characteristic = 2;  // 1 scalar, 2 3-DOF translation, 3 6-DOF translation+rotation
-  int specific_data_type = 8;   // 8 displacement, 11 velocity, 12 acceleration, ...
-  int data_type = 2;            // 2 real, 5 complex
-  int values_per_node = 3;      // NDV
+  int model_type = 1;               // 1 structural
+  int analysis_type = 2;            // 2 normal mode, 3 complex eigenvalue (1st order), 7 (2nd order),
+                                    // 5 frequency response, 4 transient, 1 static, 6 buckling
+  int data_characteristic = 2;      // 1 scalar, 2 3-DOF translation, 3 6-DOF translation+rotation
+  int specific_data_type = 8;       // 8 displacement, 11 velocity, 12 acceleration, ...
+  int data_type = 2;                // 2 real, 5 complex
+  int values_per_node = 3;          // NDV
   std::vector<int> int_params;      // record 7 after NINT, NREAL: load case, mode number, ...
   std::vector<double> real_params;  // record 8: normal mode: frequency (Hz), modal mass, viscous
                                     // damping ratio, hysteretic damping ratio; complex: Re/Im of
@@ -77,9 +77,7 @@ struct NodalData55 {
   [[nodiscard]] bool is_complex_mode() const { return analysis_type == 3 || analysis_type == 7; }
   [[nodiscard]] int load_case() const { return int_param(0); }
   [[nodiscard]] int mode_number() const { return int_param(1); }
-  [[nodiscard]] double real_param(size_t i) const {
-    return i < real_params.size() ? real_params[i] : 0.0;
-  }
+  [[nodiscard]] double real_param(size_t i) const { return i < real_params.size() ? real_params[i] : 0.0; }
   [[nodiscard]] int int_param(size_t i) const { return i < int_params.size() ? int_params[i] : 0; }
   // Normal mode (analysis type 2): record 8 fields 1-4.
   [[nodiscard]] double frequency_hz() const;  // complex modes: |λ| / 2π
@@ -115,8 +113,8 @@ struct Function58 {
   bool even = true;            // even abscissa: x = abscissa_min + k * abscissa_increment
   double abscissa_min = 0.0, abscissa_increment = 0.0, z_axis_value = 0.0;
   AxisUnits abscissa, ordinate, denominator, z_axis;
-  std::vector<double> x;                  // abscissa of every value (computed when even)
-  std::vector<std::complex<double>> y;    // ordinate; real data: imaginary part 0
+  std::vector<double> x;                // abscissa of every value (computed when even)
+  std::vector<std::complex<double>> y;  // ordinate; real data: imaginary part 0
 
   [[nodiscard]] bool is_complex() const { return ordinate_data_type == 5 || ordinate_data_type == 6; }
   [[nodiscard]] bool is_double() const { return ordinate_data_type == 4 || ordinate_data_type == 6; }
@@ -124,15 +122,15 @@ struct Function58 {
 
 // Any other dataset: its lines after the dataset-number line, kept to be written back.
 struct Unsupported {
-  std::string header;              // the dataset-number line as read
+  std::string header;  // the dataset-number line as read
   std::vector<std::string> lines;
 };
 
 using Content = std::variant<Header151, Units164, Nodes, NodalData55, Function58, Unsupported>;
 
 struct Dataset {
-  int type = 0;   // dataset number
-  int line = 0;   // line of its opening -1 in the file it was read from (0 = not read)
+  int type = 0;  // dataset number
+  int line = 0;  // line of its opening -1 in the file it was read from (0 = not read)
   Content content;
 };
 

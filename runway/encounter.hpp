@@ -13,10 +13,10 @@
 namespace taxi::runway {
 
 struct Motion {
-  double x0_m = 0.0;                    // nose-gear runway position at t = 0
-  double initial_speed_m_per_s = 0.0;   // v0 ≥ 0
-  double acceleration_m_per_s2 = 0.0;   // a (negative: braking)
-  double duration_s = 0.0;              // T > 0; v0 + a T ≥ 0 (speed never negative)
+  double x0_m = 0.0;                   // nose-gear runway position at t = 0
+  double initial_speed_m_per_s = 0.0;  // v0 ≥ 0
+  double acceleration_m_per_s2 = 0.0;  // a (negative: braking)
+  double duration_s = 0.0;             // T > 0; v0 + a T ≥ 0 (speed never negative)
 
   [[nodiscard]] static Motion constant_speed(double x0_m, double speed_m_per_s, double duration_s);
   [[nodiscard]] static Motion constant_acceleration(double x0_m, double v0_m_per_s, double a_m_per_s2,

@@ -150,7 +150,8 @@ class CosineSum final : public ProfileNode {
 
 class Sum final : public ProfileNode {
  public:
-  Sum(std::shared_ptr<const ProfileNode> a, std::shared_ptr<const ProfileNode> b) : a_(std::move(a)), b_(std::move(b)) {}
+  Sum(std::shared_ptr<const ProfileNode> a, std::shared_ptr<const ProfileNode> b)
+      : a_(std::move(a)), b_(std::move(b)) {}
   [[nodiscard]] double elevation(double x) const override { return a_->elevation(x) + b_->elevation(x); }
   [[nodiscard]] double slope(double x) const override { return a_->slope(x) + b_->slope(x); }
   [[nodiscard]] double integral(double a, double b) const override { return a_->integral(a, b) + b_->integral(a, b); }
@@ -259,8 +260,8 @@ Profile repair_mats(double start_m, double ramp_m, double flat_m, double height_
   if (count < 1) reject(where, "count must be >= 1, got " + std::to_string(count));
   const double length = 2.0 * ramp_m + flat_m;
   if (count > 1 && !(std::isfinite(spacing_m) && spacing_m >= length))
-    reject(where, "spacing_m (start to start) must be >= the mat length 2 ramp_m + flat_m = " +
-                      std::to_string(length) + ", got " + std::to_string(spacing_m));
+    reject(where, "spacing_m (start to start) must be >= the mat length 2 ramp_m + flat_m = " + std::to_string(length) +
+                      ", got " + std::to_string(spacing_m));
   const double s = height_m / ramp_m;
   auto p = std::make_shared<PiecewiseLinear>();
   for (int k = 0; k < count; ++k) {
@@ -305,8 +306,8 @@ Profile ramp(double start_m, double slope) {
 Profile measured(std::vector<double> x_m, std::vector<double> z_m) {
   const std::string where = "measured";
   if (x_m.size() != z_m.size())
-    reject(where, "x_m and z_m differ in length (" + std::to_string(x_m.size()) + " and " +
-                      std::to_string(z_m.size()) + ")");
+    reject(where,
+           "x_m and z_m differ in length (" + std::to_string(x_m.size()) + " and " + std::to_string(z_m.size()) + ")");
   if (x_m.size() < 2) reject(where, "x_m needs at least 2 points, got " + std::to_string(x_m.size()));
   for (size_t i = 0; i < x_m.size(); ++i) {
     const std::string at = " at point " + std::to_string(i);
@@ -327,8 +328,8 @@ void RoughnessSpec::validate() const {
   require_finite(where, "waviness", waviness);
   require_positive(where, "omega_min_rad_per_m", omega_min_rad_per_m);
   if (!(std::isfinite(omega_max_rad_per_m) && omega_max_rad_per_m > omega_min_rad_per_m))
-    reject(where, "omega_max_rad_per_m must be finite and > omega_min_rad_per_m, got " +
-                      std::to_string(omega_max_rad_per_m));
+    reject(where,
+           "omega_max_rad_per_m must be finite and > omega_min_rad_per_m, got " + std::to_string(omega_max_rad_per_m));
   if (components < 1) reject(where, "components must be >= 1, got " + std::to_string(components));
 }
 

@@ -51,8 +51,8 @@ class Profile {
 
 [[nodiscard]] Profile agard_bump(double start_m, double ramp_length_m, double height_m);
 [[nodiscard]] Profile repair_mat(double start_m, double ramp_m, double flat_m, double height_m);
-[[nodiscard]] Profile repair_mats(double start_m, double ramp_m, double flat_m, double height_m,
-                                  double spacing_m, int count);
+[[nodiscard]] Profile repair_mats(double start_m, double ramp_m, double flat_m, double height_m, double spacing_m,
+                                  int count);
 [[nodiscard]] Profile one_minus_cosine(double start_m, double wavelength_m, double height_m, int count = 1);
 [[nodiscard]] Profile step(double at_m, double height_m);
 [[nodiscard]] Profile ramp(double start_m, double slope);
@@ -64,15 +64,15 @@ class Profile {
 // [0, 2π) from std::mt19937_64(seed) (φ_k = 2π · (draw >> 11) · 2⁻⁵³, so the same on every
 // platform). Mean-square elevation Σ a_k²/2 = Σ Φ(Ω_k) ΔΩ ≈ ∫Φ dΩ = variance_m2().
 struct RoughnessSpec {
-  double phi0_m3_per_rad = 0.0;        // Φ0 = Φ(Ω0), > 0
-  double omega0_rad_per_m = 1.0;       // Ω0, > 0
-  double waviness = 2.0;               // w, finite
-  double omega_min_rad_per_m = 0.0;    // Ω_min, > 0
-  double omega_max_rad_per_m = 0.0;    // Ω_max, > Ω_min
-  int components = 256;                // N ≥ 1
+  double phi0_m3_per_rad = 0.0;      // Φ0 = Φ(Ω0), > 0
+  double omega0_rad_per_m = 1.0;     // Ω0, > 0
+  double waviness = 2.0;             // w, finite
+  double omega_min_rad_per_m = 0.0;  // Ω_min, > 0
+  double omega_max_rad_per_m = 0.0;  // Ω_max, > Ω_min
+  int components = 256;              // N ≥ 1
   std::uint64_t seed = 0;
-  void validate() const;                         // throws std::invalid_argument naming the field
-  [[nodiscard]] double variance_m2() const;      // ∫_{Ω_min}^{Ω_max} Φ dΩ, closed form
+  void validate() const;                                              // throws std::invalid_argument naming the field
+  [[nodiscard]] double variance_m2() const;                           // ∫_{Ω_min}^{Ω_max} Φ dΩ, closed form
   [[nodiscard]] double psd_m3_per_rad(double omega_rad_per_m) const;  // Φ(Ω), 0 outside the band
 };
 [[nodiscard]] Profile random_roughness(const RoughnessSpec& spec);

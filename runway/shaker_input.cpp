@@ -26,7 +26,8 @@ double SweptSine::frequency_hz(double t) const {
 double SweptSine::elevation_m(double t) const {
   if (t <= 0.0) return 0.0;
   const double tc = std::min(t, duration_s);
-  const double phase = 2.0 * std::numbers::pi * (f_start_hz * tc + (f_end_hz - f_start_hz) * tc * tc / (2.0 * duration_s));
+  const double phase =
+      2.0 * std::numbers::pi * (f_start_hz * tc + (f_end_hz - f_start_hz) * tc * tc / (2.0 * duration_s));
   return amplitude_m * std::sin(phase);
 }
 

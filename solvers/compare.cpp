@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <exception>
+#include <numbers>
 #include <stdexcept>
 #include <thread>
 
@@ -44,7 +44,8 @@ std::vector<CoupledMode> coupled_modes(const Aircraft& aircraft, const StaticSta
       // T_u / T = Σ m_u |Φ_g q + Δq_g|² / xᴴ M_c x (the common ω² cancels).
       const Eigen::VectorXcd wheel = phi_l * x.head(nq) + x.tail(m);
       double t_u = 0.0;
-      for (int g = 0; g < m; ++g) t_u += aircraft.gears()[static_cast<size_t>(g)].unsprung_mass_kg * std::norm(wheel(g));
+      for (int g = 0; g < m; ++g)
+        t_u += aircraft.gears()[static_cast<size_t>(g)].unsprung_mass_kg * std::norm(wheel(g));
       const double t = (x.adjoint() * mc * x)(0).real();
       mode.unsprung_energy_fraction = t > 0.0 ? t_u / t : 0.0;
     }
@@ -106,7 +107,8 @@ ModalComparison compare_modes(std::vector<CoupledMode> locked, std::vector<Coupl
       std::vector<std::string> tags;
       const double dz = b.damping_ratio - a.damping_ratio;
       if (dz > s.damping_floor && b.damping_ratio > s.damping_factor * a.damping_ratio) tags.emplace_back("damped");
-      if (-dz > s.damping_floor && a.damping_ratio > s.damping_factor * b.damping_ratio) tags.emplace_back("less damped");
+      if (-dz > s.damping_floor && a.damping_ratio > s.damping_factor * b.damping_ratio)
+        tags.emplace_back("less damped");
       const double shift = b.freq_hz / a.freq_hz - 1.0;
       if (shift < -s.shift) tags.emplace_back("shifted down");
       if (shift > s.shift) tags.emplace_back("shifted up");
@@ -171,7 +173,8 @@ FrfComparison compare_frf(const Aircraft& aircraft, const FrfSettings& settings,
 }
 
 std::vector<PeakRow> time_peaks(const TimeResult& locked, const TimeResult& unlocked) {
-  if (locked.channels != unlocked.channels) throw std::invalid_argument("time_peaks: the two runs have different channels");
+  if (locked.channels != unlocked.channels)
+    throw std::invalid_argument("time_peaks: the two runs have different channels");
   if (locked.t_s != unlocked.t_s) throw std::invalid_argument("time_peaks: the two runs have different output times");
   std::vector<PeakRow> out;
   for (size_t c = 0; c < locked.channels.size(); ++c) {

@@ -91,10 +91,10 @@ std::vector<PeakRow> frf_peaks(const FrfResult& locked, const FrfResult& unlocke
 
 // The same ground input (a taxi run over a profile, or shakers) in time, locked and unlocked.
 struct TimeComparison {
-  TimeSettings settings;               // as run (configuration: unlocked; locked differs only there)
-  TimeResult locked, unlocked;         // same output times and channels
+  TimeSettings settings;                        // as run (configuration: unlocked; locked differs only there)
+  TimeResult locked, unlocked;                  // same output times and channels
   std::vector<std::vector<double>> difference;  // unlocked − locked, [channel][sample]
-  std::vector<PeakRow> peaks;          // largest |value| and its time (s)
+  std::vector<PeakRow> peaks;                   // largest |value| and its time (s)
   ModalComparison modes;
 };
 

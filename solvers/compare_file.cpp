@@ -21,11 +21,13 @@ void check(const FrfComparison& c, const std::string& ctx) {
   if (a.freq_hz.empty()) h5::fail(ctx, "freq_hz", "is empty");
   if (a.freq_hz != b.freq_hz) h5::fail(ctx, "freq_hz", "the locked and unlocked grids differ");
   for (size_t k = 1; k < a.freq_hz.size(); ++k)
-    if (!(a.freq_hz[k] > a.freq_hz[k - 1])) h5::fail(ctx, "freq_hz", "not strictly increasing at index " + std::to_string(k));
+    if (!(a.freq_hz[k] > a.freq_hz[k - 1]))
+      h5::fail(ctx, "freq_hz", "not strictly increasing at index " + std::to_string(k));
   if (a.channels != b.channels) h5::fail(ctx, "channels", "the locked and unlocked channels differ");
   const size_t nc = a.channels.size(), nf = a.freq_hz.size();
   for (const FrfResult* r : {&c.locked, &c.unlocked})
-    if (r->response.size() != nc || r->channel_units.size() != nc) h5::fail(ctx, "channels", "responses or units do not match the channels");
+    if (r->response.size() != nc || r->channel_units.size() != nc)
+      h5::fail(ctx, "channels", "responses or units do not match the channels");
   if (c.difference.size() != nc) h5::fail(ctx, "difference", "one difference per channel expected");
   for (size_t i = 0; i < nc; ++i) {
     try {
@@ -54,8 +56,10 @@ template <class T>
 h5::SeriesGroup<T> read_channels(hid_t file, const std::string& group, size_t n, const std::string& ctx) {
   h5::Handle g = h5::open_group(file, group, ctx);
   h5::Handle ch = h5::open_group(g.get(), "channels", ctx + group + "/");
-  if constexpr (std::is_same_v<T, double>) return h5::read_real_series_group(ch.get(), n, ctx, group + "/channels");
-  else return h5::read_complex_series_group(ch.get(), n, ctx, group + "/channels");
+  if constexpr (std::is_same_v<T, double>)
+    return h5::read_real_series_group(ch.get(), n, ctx, group + "/channels");
+  else
+    return h5::read_complex_series_group(ch.get(), n, ctx, group + "/channels");
 }
 
 void write_modes(hid_t loc, const std::string& name, const std::vector<CoupledMode>& modes, const std::string& ctx) {
@@ -67,8 +71,8 @@ void write_modes(hid_t loc, const std::string& name, const std::vector<CoupledMo
 }
 
 // /peaks (one group per channel; at_unit: the unit of the peaks' positions) and /modes.
-void write_peaks_and_modes(hid_t f, const std::vector<PeakRow>& peaks, const ModalComparison& modes, const char* at_unit,
-                           const std::string& ctx) {
+void write_peaks_and_modes(hid_t f, const std::vector<PeakRow>& peaks, const ModalComparison& modes,
+                           const char* at_unit, const std::string& ctx) {
   {
     const std::string pctx = ctx + "peaks/";
     h5::Handle g = h5::create_group(f, "peaks", ctx);
@@ -102,7 +106,8 @@ void write_peaks_and_modes(hid_t f, const std::vector<PeakRow>& peaks, const Mod
   }
 }
 
-void write_file(const std::filesystem::path& temp, const FrfComparison& c, const RunMetadata& m, const std::string& ctx) {
+void write_file(const std::filesystem::path& temp, const FrfComparison& c, const RunMetadata& m,
+                const std::string& ctx) {
   const FrfSettings& s = c.locked.settings;
   h5::Handle f = h5::create_file(temp, ctx);
   h5::write_result_header(f.get(), kKind, "frf", "", m, ctx);
@@ -240,11 +245,13 @@ void check_time(const TimeComparison& c, const std::string& ctx) {
   if (c.locked.t_s.empty()) h5::fail(ctx, "t_s", "is empty");
   if (c.locked.t_s != c.unlocked.t_s) h5::fail(ctx, "t_s", "the locked and unlocked output times differ");
   for (size_t k = 1; k < c.locked.t_s.size(); ++k)
-    if (!(c.locked.t_s[k] > c.locked.t_s[k - 1])) h5::fail(ctx, "t_s", "not strictly increasing at index " + std::to_string(k));
+    if (!(c.locked.t_s[k] > c.locked.t_s[k - 1]))
+      h5::fail(ctx, "t_s", "not strictly increasing at index " + std::to_string(k));
   if (c.locked.channels != c.unlocked.channels) h5::fail(ctx, "channels", "the locked and unlocked channels differ");
   const size_t nc = c.locked.channels.size(), nt = c.locked.t_s.size();
   for (const TimeResult* r : {&c.locked, &c.unlocked})
-    if (r->values.size() != nc || r->units.size() != nc) h5::fail(ctx, "channels", "values or units do not match the channels");
+    if (r->values.size() != nc || r->units.size() != nc)
+      h5::fail(ctx, "channels", "values or units do not match the channels");
   if (c.difference.size() != nc) h5::fail(ctx, "difference", "one difference per channel expected");
   for (size_t i = 0; i < nc; ++i) {
     try {

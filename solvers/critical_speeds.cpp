@@ -88,8 +88,10 @@ std::vector<int> lead_and_aft(const Aircraft& aircraft, double& wheelbase_m, boo
     const double x = pts[static_cast<size_t>(aircraft.gear_points()[static_cast<size_t>(g)])].x_m;
     if (x - x_lead < 1e-3) continue;
     group[static_cast<size_t>(g)] = 1;
-    if (!any_aft) x_aft = x;
-    else if (std::abs(x - x_aft) > 1e-3) two_groups = false;
+    if (!any_aft)
+      x_aft = x;
+    else if (std::abs(x - x_aft) > 1e-3)
+      two_groups = false;
     any_aft = true;
   }
   if (!any_aft) two_groups = false;
@@ -133,9 +135,10 @@ double olsen_multiplier(double alpha, std::complex<double> ratio, double lambda)
   return std::abs(std::exp(std::complex<double>(-alpha * lambda, lambda)) + ratio);
 }
 
-std::vector<OlsenExtremum> olsen_extrema(double alpha, std::complex<double> ratio, double lambda_min,
-                                         double lambda_max, int n_max) {
-  if (!(alpha >= 0.0) || !std::isfinite(alpha)) throw std::invalid_argument("olsen_extrema: alpha must be finite and >= 0");
+std::vector<OlsenExtremum> olsen_extrema(double alpha, std::complex<double> ratio, double lambda_min, double lambda_max,
+                                         int n_max) {
+  if (!(alpha >= 0.0) || !std::isfinite(alpha))
+    throw std::invalid_argument("olsen_extrema: alpha must be finite and >= 0");
   if (!(std::abs(ratio) > 0.0) || !std::isfinite(std::abs(ratio)))
     throw std::invalid_argument("olsen_extrema: ratio must be finite and non-zero");
   if (!(lambda_max > lambda_min) || !(lambda_min >= 0.0))
@@ -192,7 +195,8 @@ CriticalSpeedResult critical_speeds(const Aircraft& aircraft, const CriticalSpee
     const auto p = f.poles(k);
     if (p.imag() > 0.0 && std::abs(p) / (2 * kPi) <= s.fmax_hz) idx.push_back(k);
   }
-  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(f.poles(a)) < std::abs(f.poles(b)); });
+  std::sort(idx.begin(), idx.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return std::abs(f.poles(a)) < std::abs(f.poles(b)); });
 
   // Participation: residue of the gear point's airframe displacement to the ground under that
   // gear, (Φ_g q_k)(u_k (B₀,g + s_k B₁,g)), independent of the eigenvector scaling.
@@ -237,7 +241,8 @@ CriticalSpeedResult critical_speeds(const Aircraft& aircraft, const CriticalSpee
     mode.excited = most >= s.min_participation;
     if (two_groups) {
       std::complex<double> lead_sum = 0.0, aft_sum = 0.0;
-      for (int g = 0; g < m; ++g) (group[static_cast<size_t>(g)] ? aft_sum : lead_sum) += drive[j][static_cast<size_t>(g)];
+      for (int g = 0; g < m; ++g)
+        (group[static_cast<size_t>(g)] ? aft_sum : lead_sum) += drive[j][static_cast<size_t>(g)];
       // A feature across the runway meets both mains at once: antisymmetric modes cancel in the
       // aft sum (and have no nose participation), left to round-off; they get no wheelbase row.
       double scale = 0.0;
@@ -247,7 +252,8 @@ CriticalSpeedResult critical_speeds(const Aircraft& aircraft, const CriticalSpee
     }
     if (!mode.excited) continue;
     const double omega = 2 * kPi * mode.damped_freq_hz;
-    for (auto& c : speeds_for(static_cast<int>(j), omega, mode.alpha, s.ratio, s.spacing_m, s)) res.spacing.push_back(c);
+    for (auto& c : speeds_for(static_cast<int>(j), omega, mode.alpha, s.ratio, s.spacing_m, s))
+      res.spacing.push_back(c);
     if (mode.wheelbase_ratio)
       for (auto& c : speeds_for(static_cast<int>(j), omega, mode.alpha, *mode.wheelbase_ratio, wheelbase, s))
         res.wheelbase.push_back(c);
@@ -406,7 +412,8 @@ void confirm_critical_speeds(const Aircraft& aircraft, CriticalSpeedResult& resu
   std::atomic<size_t> next{0};
   std::vector<std::exception_ptr> errors;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const size_t nthreads = std::min<size_t>(cs.threads > 0 ? static_cast<size_t>(cs.threads) : hw, result.spacing.size());
+  const size_t nthreads =
+      std::min<size_t>(cs.threads > 0 ? static_cast<size_t>(cs.threads) : hw, result.spacing.size());
   errors.resize(nthreads);
   auto work = [&](size_t worker) {
     try {

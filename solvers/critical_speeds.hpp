@@ -39,29 +39,29 @@ struct OlsenExtremum {
 // The stationary points of G with λ_min ≤ λ_exact ≤ λ_max, at most n_max of them (n counts
 // every positive root, also those below λ_min). alpha ≥ 0; ratio ≠ 0. Throws
 // std::invalid_argument naming the argument otherwise.
-std::vector<OlsenExtremum> olsen_extrema(double alpha, std::complex<double> ratio, double lambda_min,
-                                         double lambda_max, int n_max);
+std::vector<OlsenExtremum> olsen_extrema(double alpha, std::complex<double> ratio, double lambda_min, double lambda_max,
+                                         int n_max);
 
 // The multiplier √G(λ) itself.
 double olsen_multiplier(double alpha, std::complex<double> ratio, double lambda);
 
 struct CriticalSpeedSettings {
   Configuration configuration = Configuration::unlocked;  // locked or unlocked
-  double spacing_m = 0.0;          // L, > 0
-  double ratio = -1.0;             // r = second / first disturbance (−1: AGARD bump, +1: two ramps up)
+  double spacing_m = 0.0;                                 // L, > 0
+  double ratio = -1.0;  // r = second / first disturbance (−1: AGARD bump, +1: two ramps up)
   double vmin_m_per_s = 1.0, vmax_m_per_s = 100.0;
-  int n_max = 6;                   // per mode and table
-  double fmax_hz = 50.0;           // modes above this undamped frequency are not listed
+  int n_max = 6;          // per mode and table
+  double fmax_hz = 50.0;  // modes above this undamped frequency are not listed
   // Modes whose participation at every gear is below this fraction of the largest one are
   // "not excited from the ground" and get no speeds.
   double min_participation = 1e-4;
 };
 
 struct ModeAtGears {
-  double freq_hz = 0;             // undamped |s|/2π
-  double damped_freq_hz = 0;      // Im s / 2π
-  double damping_ratio = 0;       // −Re s / |s|
-  double alpha = 0;               // −Re s / Im s = ζ/√(1−ζ²)
+  double freq_hz = 0;         // undamped |s|/2π
+  double damped_freq_hz = 0;  // Im s / 2π
+  double damping_ratio = 0;   // −Re s / |s|
+  double alpha = 0;           // −Re s / Im s = ζ/√(1−ζ²)
   // |u_k (B_k,g + s B_d,g)| · |Φ_g v_k| per gear, relative to the largest over modes and gears:
   // how strongly ground motion under gear g excites the mode, seen at that gear.
   std::vector<double> participation;
@@ -70,11 +70,11 @@ struct ModeAtGears {
   // the lead gear, then by the gears behind it): the r of the wheelbase table. Absent with one
   // gear group.
   std::optional<std::complex<double>> wheelbase_ratio;
-  std::string kind;               // "airframe" or "gear" (unsprung kinetic energy > half)
+  std::string kind;  // "airframe" or "gear" (unsprung kinetic energy > half)
 };
 
 struct CriticalSpeed {
-  int mode = 0;                  // index into CriticalSpeedResult::modes
+  int mode = 0;  // index into CriticalSpeedResult::modes
   OlsenExtremum extremum;
   double speed_approx_m_per_s = 0, speed_exact_m_per_s = 0;
   // Filled by confirm_critical_speeds: the speed of the extremum of the simulated multiplier and
@@ -101,13 +101,13 @@ struct CriticalSpeedResult {
 CriticalSpeedResult critical_speeds(const Aircraft& aircraft, const CriticalSpeedSettings& s);
 
 struct ConfirmSettings {
-  std::string gear;               // the gear that meets both disturbances (empty: the lead gear)
-  std::string channel;            // output channel fitted (empty: <gear>.acc_z)
-  double slope = 0.01;            // ramp slope θ of the first disturbance (the second: ratio·θ)
-  double span = 0.15;             // search V_exact·(1 ± span)
-  int grid_points = 7;            // coarse grid over the span, then golden section
+  std::string gear;                  // the gear that meets both disturbances (empty: the lead gear)
+  std::string channel;               // output channel fitted (empty: <gear>.acc_z)
+  double slope = 0.01;               // ramp slope θ of the first disturbance (the second: ratio·θ)
+  double span = 0.15;                // search V_exact·(1 ± span)
+  int grid_points = 7;               // coarse grid over the span, then golden section
   double relative_tolerance = 1e-4;  // of the golden-section bracket in speed
-  int threads = 0;                // 0: hardware concurrency
+  int threads = 0;                   // 0: hardware concurrency
   double rtol = 1e-8, atol = 1e-10;  // integrator
 };
 

@@ -22,14 +22,13 @@ std::vector<cd> drive_vector(const Aircraft& aircraft, const FrfSettings& s) {
     for (const auto& g : aircraft.gears()) gears.push_back(g.point);
   if (phases.empty()) phases.assign(gears.size(), 0.0);
   if (phases.size() != gears.size())
-    throw std::invalid_argument("shaker phases: " + std::to_string(phases.size()) +
-                                " given for " + std::to_string(gears.size()) + " driven gears");
+    throw std::invalid_argument("shaker phases: " + std::to_string(phases.size()) + " given for " +
+                                std::to_string(gears.size()) + " driven gears");
   std::set<std::string> seen;
   for (size_t k = 0; k < gears.size(); ++k) {
     const int g = aircraft.gear_index(gears[k]);
     if (g < 0) throw std::invalid_argument("driven gear '" + gears[k] + "' is not a gear of the case");
-    if (!seen.insert(gears[k]).second)
-      throw std::invalid_argument("driven gear '" + gears[k] + "' is listed twice");
+    if (!seen.insert(gears[k]).second) throw std::invalid_argument("driven gear '" + gears[k] + "' is listed twice");
     if (!std::isfinite(phases[k])) throw std::invalid_argument("shaker phase is not finite");
     xi[static_cast<size_t>(g)] = std::polar(1.0, phases[k] * std::numbers::pi / 180.0);
   }
@@ -80,15 +79,14 @@ FrfResult frf_direct(const Aircraft& aircraft, const LinearSystem& sys, const Fr
 }
 
 struct PoleResidueModel::Impl {
-  Eigen::VectorXcd poles;      // λ_k
-  Eigen::MatrixXcd residues;   // R [channels x 2·dof]
-  Eigen::VectorXcd constant;   // E [channels]
-  Eigen::VectorXcd linear;     // F [channels], multiplies iω
+  Eigen::VectorXcd poles;     // λ_k
+  Eigen::MatrixXcd residues;  // R [channels x 2·dof]
+  Eigen::VectorXcd constant;  // E [channels]
+  Eigen::VectorXcd linear;    // F [channels], multiplies iω
   std::vector<cd> pole_list;
 };
 
-PoleResidueModel::PoleResidueModel(const Aircraft& aircraft, const LinearSystem& sys,
-                                   const FrfSettings& s)
+PoleResidueModel::PoleResidueModel(const Aircraft& aircraft, const LinearSystem& sys, const FrfSettings& s)
     : impl_(std::make_unique<Impl>()) {
   const OutputMap out = build_output_map(aircraft, sys, channels_or_default(aircraft, s));
   const Eigen::VectorXcd xi = to_eigen(drive_vector(aircraft, s));
@@ -115,8 +113,7 @@ PoleResidueModel::PoleResidueModel(const Aircraft& aircraft, const LinearSystem&
   const Eigen::MatrixXd d1 = out.ed + out.ca * minv_bd;
 
   Eigen::EigenSolver<Eigen::MatrixXd> es(a);
-  if (es.info() != Eigen::Success)
-    throw std::runtime_error("pole-residue FRF: eigendecomposition failed");
+  if (es.info() != Eigen::Success) throw std::runtime_error("pole-residue FRF: eigendecomposition failed");
   const Eigen::MatrixXcd v = es.eigenvectors();
   const Eigen::VectorXcd lambda = es.eigenvalues();
   const auto v_lu = v.partialPivLu();
@@ -157,8 +154,7 @@ std::vector<std::vector<cd>> PoleResidueModel::evaluate(const std::vector<double
     for (Eigen::Index j = 0; j < nb; ++j) {
       const cd iw(0.0, 2.0 * std::numbers::pi * freq_hz[static_cast<size_t>(j0 + j)]);
       for (Eigen::Index c = 0; c < nc; ++c)
-        out[static_cast<size_t>(c)][static_cast<size_t>(j0 + j)] =
-            h(c, j) + impl_->constant(c) + iw * impl_->linear(c);
+        out[static_cast<size_t>(c)][static_cast<size_t>(j0 + j)] = h(c, j) + impl_->constant(c) + iw * impl_->linear(c);
     }
   }
   return out;
@@ -188,8 +184,7 @@ std::vector<double> frequency_grid(double fmin_hz, double fmax_hz, double df_hz)
 }
 
 std::string resolve_method(const Aircraft& aircraft, const FrfSettings& s) {
-  if (s.method == "auto")
-    return has_nonlinear_gear(aircraft, s.configuration) ? "harmonic-balance" : "pole-residue";
+  if (s.method == "auto") return has_nonlinear_gear(aircraft, s.configuration) ? "harmonic-balance" : "pole-residue";
   return s.method;
 }
 
@@ -222,8 +217,7 @@ FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
   }
   // Stepped sine: the nonlinear gears in time, first harmonic at steady state (default options).
   if (method == "stepped-sine") return frf_stepped_sine(aircraft, st, s);
-  const LinearSystem sys =
-      assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
+  const LinearSystem sys = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
   FrfResult r;
   if (method == "direct") {
     r = frf_direct(aircraft, sys, s);

@@ -29,8 +29,7 @@ class PoleResidueModel {
   PoleResidueModel(PoleResidueModel&&) noexcept;
   PoleResidueModel& operator=(PoleResidueModel&&) noexcept;
   // response[c][k] for the given frequencies.
-  [[nodiscard]] std::vector<std::vector<std::complex<double>>> evaluate(
-      const std::vector<double>& freq_hz) const;
+  [[nodiscard]] std::vector<std::vector<std::complex<double>>> evaluate(const std::vector<double>& freq_hz) const;
   [[nodiscard]] const std::vector<std::complex<double>>& poles() const;
   [[nodiscard]] const std::vector<std::string>& channel_names() const { return names_; }
   [[nodiscard]] const std::vector<std::string>& channel_units() const { return units_; }

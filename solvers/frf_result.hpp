@@ -16,7 +16,7 @@ struct FrfSettings {
   std::vector<double> phase_deg;          // one per driven gear
   double amplitude_m = 0.01;              // shaker displacement amplitude
   std::vector<double> freq_hz;
-  std::vector<std::string> channels;      // "point.quantity"
+  std::vector<std::string> channels;  // "point.quantity"
   // "auto", "direct", "pole-residue" (linearized gear) or "harmonic-balance" (amplitude-
   // dependent, describing functions at amplitude_m).
   std::string method = "auto";

@@ -67,7 +67,8 @@ std::vector<double> RunwayGround::breakpoints_s() const {
 
 ShakerSignal ShakerSignal::swept_sine(const runway::SweptSine& sweep) {
   sweep.validate();
-  return {[sweep](double t) { return sweep.elevation_m(t); }, [sweep](double t) { return sweep.rate_m_per_s(t); },
+  return {[sweep](double t) { return sweep.elevation_m(t); },
+          [sweep](double t) { return sweep.rate_m_per_s(t); },
           {0.0, sweep.duration_s}};
 }
 

@@ -43,8 +43,8 @@ struct ShakerSignal {
   std::function<double(double)> rate_m_per_s;
   std::vector<double> breakpoints_s;
 
-  static ShakerSignal swept_sine(const runway::SweptSine& sweep);        // breakpoints 0, T
-  static ShakerSignal history(const runway::ShakerHistory& history);    // every sample time
+  static ShakerSignal swept_sine(const runway::SweptSine& sweep);     // breakpoints 0, T
+  static ShakerSignal history(const runway::ShakerHistory& history);  // every sample time
   // z = A sin(2π f t + φ) for t ≥ 0 (zero before).
   static ShakerSignal harmonic(double amplitude_m, double frequency_hz, double phase_rad);
   // The same signal scaled by a factor (−1 for a shaker driven in anti-phase).

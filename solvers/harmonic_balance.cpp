@@ -48,14 +48,14 @@ Amplitudes amplitudes_of(const Aircraft& a, const LinearSystem& sys, const Eigen
   return amp;
 }
 
-std::vector<gear::LinearGear> describing_gears(const Aircraft& a, const StaticState& st,
-                                               const Amplitudes& amp, double w) {
+std::vector<gear::LinearGear> describing_gears(const Aircraft& a, const StaticState& st, const Amplitudes& amp,
+                                               double w) {
   std::vector<gear::LinearGear> out;
   for (int g = 0; g < a.num_gears(); ++g) {
     const auto& gs = st.gears[static_cast<size_t>(g)];
-    out.push_back(gear::describing_gear(a.gears()[static_cast<size_t>(g)], gs.wheel_travel_m,
-                                        gs.tyre_deflection_m, gs.tyre_force_N,
-                                        amp.stroke[static_cast<size_t>(g)], amp.tyre[static_cast<size_t>(g)], w));
+    out.push_back(gear::describing_gear(a.gears()[static_cast<size_t>(g)], gs.wheel_travel_m, gs.tyre_deflection_m,
+                                        gs.tyre_force_N, amp.stroke[static_cast<size_t>(g)],
+                                        amp.tyre[static_cast<size_t>(g)], w));
   }
   return out;
 }
@@ -124,10 +124,10 @@ FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, 
       result.response.assign(out.names.size(), std::vector<cd>(s.freq_hz.size()));
     }
     const cd iw(0.0, w);
-    const Eigen::VectorXcd y = out.cx.cast<cd>() * x + iw * (out.cv.cast<cd>() * x) - (w * w) * (out.ca.cast<cd>() * x) +
-                               out.ek.cast<cd>() * drive + iw * (out.ed.cast<cd>() * drive);
-    for (Eigen::Index c = 0; c < y.size(); ++c)
-      result.response[static_cast<size_t>(c)][k] = y(c) / s.amplitude_m;
+    const Eigen::VectorXcd y = out.cx.cast<cd>() * x + iw * (out.cv.cast<cd>() * x) -
+                               (w * w) * (out.ca.cast<cd>() * x) + out.ek.cast<cd>() * drive +
+                               iw * (out.ed.cast<cd>() * drive);
+    for (Eigen::Index c = 0; c < y.size(); ++c) result.response[static_cast<size_t>(c)][k] = y(c) / s.amplitude_m;
   }
   if (report) *report = rep;
   return result;

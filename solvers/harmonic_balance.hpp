@@ -15,7 +15,7 @@ namespace taxi::solvers {
 struct HarmonicBalanceOptions {
   double relative_tolerance = 1e-8;  // on every amplitude between two iterations
   int max_iterations = 300;
-  double relaxation = 0.6;           // geometric relaxation of the amplitudes, (0, 1]
+  double relaxation = 0.6;  // geometric relaxation of the amplitudes, (0, 1]
 };
 
 struct HarmonicBalanceReport {
@@ -25,9 +25,8 @@ struct HarmonicBalanceReport {
 };
 
 // settings.amplitude_m is the shaker displacement amplitude; the result is per metre of it.
-FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st,
-                               const FrfSettings& settings, const HarmonicBalanceOptions& options = {},
-                               HarmonicBalanceReport* report = nullptr);
+FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
+                               const HarmonicBalanceOptions& options = {}, HarmonicBalanceReport* report = nullptr);
 
 // True when the gears of the configuration are nonlinear (so the FRF depends on amplitude).
 bool has_nonlinear_gear(const Aircraft& aircraft, Configuration configuration);

@@ -48,22 +48,21 @@ herr_t innermost_error(unsigned n, const H5E_error2_t* err, void* client) {
   return 0;
 }
 
-Handle checked(hid_t id, Handle::Closer closer, const std::string& context,
-               const std::string& field, const char* what) {
+Handle checked(hid_t id, Handle::Closer closer, const std::string& context, const std::string& field,
+               const char* what) {
   if (id < 0) fail_hdf5(context, field, what);
   return Handle(id, closer);
 }
 
-void check(herr_t status, const std::string& context, const std::string& field,
-           const char* what) {
+void check(herr_t status, const std::string& context, const std::string& field, const char* what) {
   if (status < 0) fail_hdf5(context, field, what);
 }
 
 // A string datatype in memory: variable-length or of `size` bytes, null-terminated, in cset.
 Handle memory_string_type(bool variable, std::size_t size, H5T_cset_t cset) {
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (!t.valid() || H5Tset_size(t.get(), variable ? H5T_VARIABLE : size) < 0 ||
-      H5Tset_cset(t.get(), cset) < 0 || H5Tset_strpad(t.get(), H5T_STR_NULLTERM) < 0) {
+  if (!t.valid() || H5Tset_size(t.get(), variable ? H5T_VARIABLE : size) < 0 || H5Tset_cset(t.get(), cset) < 0 ||
+      H5Tset_strpad(t.get(), H5T_STR_NULLTERM) < 0) {
     throw std::runtime_error("HDF5: cannot build a string datatype: " + last_error());
   }
   return t;
@@ -71,22 +70,20 @@ Handle memory_string_type(bool variable, std::size_t size, H5T_cset_t cset) {
 
 Handle utf8_vlen_type() { return memory_string_type(true, 0, H5T_CSET_UTF8); }
 
-void require_no_nul(const std::string& value, const std::string& context,
-                    const std::string& field) {
+void require_no_nul(const std::string& value, const std::string& context, const std::string& field) {
   if (value.find('\0') != std::string::npos) fail(context, field, "string contains a NUL byte");
 }
 
 // Reads one string from an attribute or dataset whose file type is ftype.
 // read(memtype, buffer) does the actual H5Aread / H5Dread.
 template <class Read>
-std::string read_one_string(hid_t ftype, hid_t space, const std::string& context,
-                            const std::string& field, Read&& read) {
+std::string read_one_string(hid_t ftype, hid_t space, const std::string& context, const std::string& field,
+                            Read&& read) {
   if (H5Tget_class(ftype) != H5T_STRING) fail(context, field, "is not a string");
   const H5S_class_t sclass = H5Sget_simple_extent_type(space);
   const hssize_t npoints = H5Sget_simple_extent_npoints(space);
   if (sclass == H5S_NULL || npoints != 1) {
-    fail(context, field, "expected a single string, found " + std::to_string(npoints) +
-                             " elements");
+    fail(context, field, "expected a single string, found " + std::to_string(npoints) + " elements");
   }
   const H5T_cset_t cset = H5Tget_cset(ftype);
   if (cset < 0) fail_hdf5(context, field, "cannot query the character set");
@@ -119,27 +116,22 @@ std::string read_one_string(hid_t ftype, hid_t space, const std::string& context
   return out;
 }
 
-Handle open_attribute(hid_t obj, const std::string& name, const std::string& context,
-                      const std::string& field) {
+Handle open_attribute(hid_t obj, const std::string& name, const std::string& context, const std::string& field) {
   if (!has_attribute(obj, name)) fail(context, field, "missing required attribute");
-  return checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, context, field,
-                 "cannot open the attribute");
+  return checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, context, field, "cannot open the attribute");
 }
 
 // Reads one numeric element of an attribute into the native memory type mtype.
-void read_one_number(hid_t obj, const std::string& name, hid_t mtype, void* out,
-                     const std::string& context, const std::string& field, H5T_class_t* cls) {
+void read_one_number(hid_t obj, const std::string& name, hid_t mtype, void* out, const std::string& context,
+                     const std::string& field, H5T_class_t* cls) {
   Handle attr = open_attribute(obj, name, context, field);
-  Handle ftype = checked(H5Aget_type(attr.get()), H5Tclose, context, field,
-                         "cannot query the attribute type");
+  Handle ftype = checked(H5Aget_type(attr.get()), H5Tclose, context, field, "cannot query the attribute type");
   *cls = H5Tget_class(ftype.get());
   if (*cls != H5T_INTEGER && *cls != H5T_FLOAT) fail(context, field, "is not a number");
-  Handle space = checked(H5Aget_space(attr.get()), H5Sclose, context, field,
-                         "cannot query the attribute shape");
+  Handle space = checked(H5Aget_space(attr.get()), H5Sclose, context, field, "cannot query the attribute shape");
   const hssize_t npoints = H5Sget_simple_extent_npoints(space.get());
   if (H5Sget_simple_extent_type(space.get()) == H5S_NULL || npoints != 1) {
-    fail(context, field, "expected a single number, found " + std::to_string(npoints) +
-                             " elements");
+    fail(context, field, "expected a single number, found " + std::to_string(npoints) + " elements");
   }
   check(H5Aread(attr.get(), mtype, out), context, field, "cannot read the attribute");
 }
@@ -157,15 +149,13 @@ std::vector<std::string> link_names_by(hid_t group, H5_index_t index, hsize_t co
   std::vector<std::string> names;
   names.reserve(count);
   for (hsize_t i = 0; i < count; ++i) {
-    const ssize_t len =
-        H5Lget_name_by_idx(group, ".", index, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    const ssize_t len = H5Lget_name_by_idx(group, ".", index, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     if (len < 0) {
       *ok = false;
       return {};
     }
     std::vector<char> buffer(static_cast<std::size_t>(len) + 1, '\0');
-    if (H5Lget_name_by_idx(group, ".", index, H5_ITER_INC, i, buffer.data(), buffer.size(),
-                           H5P_DEFAULT) < 0) {
+    if (H5Lget_name_by_idx(group, ".", index, H5_ITER_INC, i, buffer.data(), buffer.size(), H5P_DEFAULT) < 0) {
       *ok = false;
       return {};
     }
@@ -199,16 +189,15 @@ namespace {
 void set_creation_order(hid_t plist, const std::string& context, const std::string& field) {
   const unsigned flags = H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED;
   check(H5Pset_link_creation_order(plist, flags), context, field, "cannot track link order");
-  check(H5Pset_attr_creation_order(plist, flags), context, field,
-        "cannot track attribute order");
+  check(H5Pset_attr_creation_order(plist, flags), context, field, "cannot track attribute order");
 }
 }  // namespace
 
 Handle create_file(const std::filesystem::path& path, const std::string& context) {
   Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), H5Pclose, context, "", "H5Pcreate failed");
   set_creation_order(fcpl.get(), context, "");
-  return checked(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), H5Fclose,
-                 context, "", "cannot create the HDF5 file");
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), H5Fclose, context, "",
+                 "cannot create the HDF5 file");
 }
 
 Handle open_file_read(const std::filesystem::path& path, const std::string& context) {
@@ -229,15 +218,14 @@ void close_file(Handle& file, const std::string& context) {
 }
 
 Handle open_root(hid_t file, const std::string& context) {
-  return checked(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose, context, "",
-                 "cannot open the root group");
+  return checked(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose, context, "", "cannot open the root group");
 }
 
 Handle create_group(hid_t loc, const std::string& name, const std::string& context) {
   Handle gcpl = checked(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, context, name, "H5Pcreate failed");
   set_creation_order(gcpl.get(), context, name);
-  return checked(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
-                 context, name, "cannot create the group");
+  return checked(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose, context, name,
+                 "cannot create the group");
 }
 
 namespace {
@@ -252,14 +240,12 @@ void require_object(hid_t loc, const std::string& name, ObjectKind wanted, const
 
 Handle open_group(hid_t loc, const std::string& name, const std::string& context) {
   require_object(loc, name, ObjectKind::group, "group", context);
-  return checked(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), H5Gclose, context, name,
-                 "cannot open the group");
+  return checked(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), H5Gclose, context, name, "cannot open the group");
 }
 
 Handle open_dataset(hid_t loc, const std::string& name, const std::string& context) {
   require_object(loc, name, ObjectKind::dataset, "dataset", context);
-  return checked(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose, context, name,
-                 "cannot open the dataset");
+  return checked(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose, context, name, "cannot open the dataset");
 }
 
 ObjectKind object_kind(hid_t loc, const std::string& name) {
@@ -267,18 +253,18 @@ ObjectKind object_kind(hid_t loc, const std::string& name) {
   Handle obj(H5Oopen(loc, name.c_str(), H5P_DEFAULT), H5Oclose);
   if (!obj.valid()) return ObjectKind::other;  // e.g. a dangling soft or external link
   switch (H5Iget_type(obj.get())) {
-    case H5I_GROUP: return ObjectKind::group;
-    case H5I_DATASET: return ObjectKind::dataset;
-    default: return ObjectKind::other;
+    case H5I_GROUP:
+      return ObjectKind::group;
+    case H5I_DATASET:
+      return ObjectKind::dataset;
+    default:
+      return ObjectKind::other;
   }
 }
 
-bool has_attribute(hid_t obj, const std::string& name) {
-  return H5Aexists(obj, name.c_str()) > 0;
-}
+bool has_attribute(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
-std::vector<std::string> member_names(hid_t group, const std::string& context,
-                                      const std::string& field) {
+std::vector<std::string> member_names(hid_t group, const std::string& context, const std::string& field) {
   H5G_info_t info;
   check(H5Gget_info(group, &info), context, field, "cannot list the group");
   unsigned flags = 0;
@@ -296,8 +282,7 @@ std::vector<std::string> member_names(hid_t group, const std::string& context,
   return names;
 }
 
-std::vector<std::string> attribute_names(hid_t group, const std::string& context,
-                                         const std::string& field) {
+std::vector<std::string> attribute_names(hid_t group, const std::string& context, const std::string& field) {
   unsigned flags = 0;
   {
     Handle gcpl(H5Gget_create_plist(group), H5Pclose);
@@ -306,79 +291,68 @@ std::vector<std::string> attribute_names(hid_t group, const std::string& context
   NameList list;
   if ((flags & H5P_CRT_ORDER_TRACKED) != 0) {
     hsize_t idx = 0;
-    if (H5Aiterate2(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect_attribute_name,
-                    &list) >= 0) {
+    if (H5Aiterate2(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect_attribute_name, &list) >= 0) {
       return list.names;
     }
     list.names.clear();
   }
   hsize_t idx = 0;
-  check(H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute_name, &list),
-        context, field, "cannot list the attributes");
+  check(H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute_name, &list), context, field,
+        "cannot list the attributes");
   return list.names;
 }
 
 // ---- writing ---------------------------------------------------------------------------------
 
-void write_string_attribute(hid_t obj, const std::string& name, const std::string& value,
-                            const std::string& context) {
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& context) {
   require_no_nul(value, context, name);
   Handle type = utf8_vlen_type();
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, context, name, "H5Screate failed");
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                        H5Aclose, context, name, "cannot create the attribute");
+  Handle attr = checked(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                        context, name, "cannot create the attribute");
   const char* text = value.c_str();
   check(H5Awrite(attr.get(), type.get(), &text), context, name, "cannot write the attribute");
 }
 
 namespace {
 // A scalar attribute of file type ftype from one value of memory type mtype.
-void write_scalar_attribute(hid_t obj, const std::string& name, hid_t ftype, hid_t mtype,
-                            const void* value, const std::string& context) {
+void write_scalar_attribute(hid_t obj, const std::string& name, hid_t ftype, hid_t mtype, const void* value,
+                            const std::string& context) {
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, context, name, "H5Screate failed");
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), ftype, space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                        H5Aclose, context, name, "cannot create the attribute");
+  Handle attr = checked(H5Acreate2(obj, name.c_str(), ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, context,
+                        name, "cannot create the attribute");
   check(H5Awrite(attr.get(), mtype, value), context, name, "cannot write the attribute");
 }
 }  // namespace
 
-void write_int_attribute(hid_t obj, const std::string& name, int value,
-                         const std::string& context) {
+void write_int_attribute(hid_t obj, const std::string& name, int value, const std::string& context) {
   write_scalar_attribute(obj, name, H5T_STD_I32LE, H5T_NATIVE_INT, &value, context);
 }
 
-void write_int64_attribute(hid_t obj, const std::string& name, long long value,
-                           const std::string& context) {
+void write_int64_attribute(hid_t obj, const std::string& name, long long value, const std::string& context) {
   write_scalar_attribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value, context);
 }
 
-void write_double_attribute(hid_t obj, const std::string& name, double value,
-                            const std::string& context) {
+void write_double_attribute(hid_t obj, const std::string& name, double value, const std::string& context) {
   write_scalar_attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, context);
 }
 
-void write_string_dataset(hid_t loc, const std::string& name, const std::string& value,
-                          const std::string& context) {
+void write_string_dataset(hid_t loc, const std::string& name, const std::string& value, const std::string& context) {
   require_no_nul(value, context, name);
   Handle type = utf8_vlen_type();
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, context, name, "H5Screate failed");
-  Handle dset = checked(H5Dcreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT, H5P_DEFAULT),
+  Handle dset = checked(H5Dcreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                         H5Dclose, context, name, "cannot create the dataset");
   const char* text = value.c_str();
   check(H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), context, name,
         "cannot write the dataset");
 }
 
-Handle write_double_dataset(hid_t loc, const std::string& name, const double* data,
-                            const std::vector<hsize_t>& dims, bool compress,
-                            const std::string& context) {
-  Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                         H5Sclose, context, name, "H5Screate_simple failed");
-  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, context, name,
-                        "H5Pcreate failed");
+Handle write_double_dataset(hid_t loc, const std::string& name, const double* data, const std::vector<hsize_t>& dims,
+                            bool compress, const std::string& context) {
+  Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, context, name,
+                         "H5Screate_simple failed");
+  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, context, name, "H5Pcreate failed");
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
   if (compress && count > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
@@ -390,32 +364,30 @@ Handle write_double_dataset(hid_t loc, const std::string& name, const double* da
     check(H5Pset_shuffle(dcpl.get()), context, name, "cannot set the shuffle filter");
     check(H5Pset_deflate(dcpl.get(), 4), context, name, "cannot set the deflate filter");
   }
-  Handle dset = checked(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                   dcpl.get(), H5P_DEFAULT),
-                        H5Dclose, context, name, "cannot create the dataset");
+  Handle dset =
+      checked(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+              H5Dclose, context, name, "cannot create the dataset");
   if (count > 0) {
-    check(H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context,
-          name, "cannot write the dataset");
+    check(H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context, name,
+          "cannot write the dataset");
   }
   return dset;
 }
 
-Handle write_complex_dataset(hid_t loc, const std::string& name,
-                             const std::vector<std::complex<double>>& values,
+Handle write_complex_dataset(hid_t loc, const std::string& name, const std::vector<std::complex<double>>& values,
                              const std::string& context) {
   const auto* data = reinterpret_cast<const double*>(values.data());
   return write_double_dataset(loc, name, data, {values.size(), 2}, true, context);
 }
 
-void write_series(hid_t group, const std::string& name, const std::vector<double>& values,
-                  const std::string& unit, const std::string& context) {
+void write_series(hid_t group, const std::string& name, const std::vector<double>& values, const std::string& unit,
+                  const std::string& context) {
   Handle dset = write_double_dataset(group, name, values.data(), {values.size()}, true, context);
   write_string_attribute(dset.get(), "unit", unit, context + name + "/");
 }
 
-void write_series(hid_t group, const std::string& name,
-                  const std::vector<std::complex<double>>& values, const std::string& unit,
-                  const std::string& context) {
+void write_series(hid_t group, const std::string& name, const std::vector<std::complex<double>>& values,
+                  const std::string& unit, const std::string& context) {
   Handle dset = write_complex_dataset(group, name, values, context);
   write_string_attribute(dset.get(), "unit", unit, context + name + "/");
 }
@@ -425,24 +397,19 @@ void write_series(hid_t group, const std::string& name,
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context,
                                   const std::string& field) {
   Handle attr = open_attribute(obj, name, context, field);
-  Handle ftype = checked(H5Aget_type(attr.get()), H5Tclose, context, field,
-                         "cannot query the attribute type");
-  Handle space = checked(H5Aget_space(attr.get()), H5Sclose, context, field,
-                         "cannot query the attribute shape");
-  return read_one_string(ftype.get(), space.get(), context, field, [&](hid_t mtype, void* buffer) {
-    return H5Aread(attr.get(), mtype, buffer);
-  });
+  Handle ftype = checked(H5Aget_type(attr.get()), H5Tclose, context, field, "cannot query the attribute type");
+  Handle space = checked(H5Aget_space(attr.get()), H5Sclose, context, field, "cannot query the attribute shape");
+  return read_one_string(ftype.get(), space.get(), context, field,
+                         [&](hid_t mtype, void* buffer) { return H5Aread(attr.get(), mtype, buffer); });
 }
 
 std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
-                                                          const std::string& context,
-                                                          const std::string& field) {
+                                                          const std::string& context, const std::string& field) {
   if (!has_attribute(obj, name)) return std::nullopt;
   return read_string_attribute(obj, name, context, field);
 }
 
-double read_double_attribute(hid_t obj, const std::string& name, const std::string& context,
-                             const std::string& field) {
+double read_double_attribute(hid_t obj, const std::string& name, const std::string& context, const std::string& field) {
   double value = 0.0;
   H5T_class_t cls = H5T_NO_CLASS;
   read_one_number(obj, name, H5T_NATIVE_DOUBLE, &value, context, field, &cls);
@@ -455,8 +422,7 @@ long long read_integer_attribute(hid_t obj, const std::string& name, const std::
   double as_double = 0.0;
   read_one_number(obj, name, H5T_NATIVE_DOUBLE, &as_double, context, field, &cls);
   if (cls == H5T_FLOAT) {
-    if (!std::isfinite(as_double) || std::trunc(as_double) != as_double ||
-        std::fabs(as_double) > 9.0e15) {
+    if (!std::isfinite(as_double) || std::trunc(as_double) != as_double || std::fabs(as_double) > 9.0e15) {
       fail(context, field, "expected an integer");
     }
     return static_cast<long long>(as_double);
@@ -469,10 +435,8 @@ long long read_integer_attribute(hid_t obj, const std::string& name, const std::
 std::string read_string_dataset(hid_t loc, const std::string& name, const std::string& context,
                                 const std::string& field) {
   Handle dset = open_dataset(loc, name, context);
-  Handle ftype = checked(H5Dget_type(dset.get()), H5Tclose, context, field,
-                         "cannot query the dataset type");
-  Handle space = checked(H5Dget_space(dset.get()), H5Sclose, context, field,
-                         "cannot query the dataset shape");
+  Handle ftype = checked(H5Dget_type(dset.get()), H5Tclose, context, field, "cannot query the dataset type");
+  Handle space = checked(H5Dget_space(dset.get()), H5Sclose, context, field, "cannot query the dataset shape");
   return read_one_string(ftype.get(), space.get(), context, field, [&](hid_t mtype, void* buffer) {
     return H5Dread(dset.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
   });
@@ -481,12 +445,10 @@ std::string read_string_dataset(hid_t loc, const std::string& name, const std::s
 DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::string& context,
                                 const std::string& field) {
   Handle dset = open_dataset(loc, name, context);
-  Handle ftype = checked(H5Dget_type(dset.get()), H5Tclose, context, field,
-                         "cannot query the dataset type");
+  Handle ftype = checked(H5Dget_type(dset.get()), H5Tclose, context, field, "cannot query the dataset type");
   const H5T_class_t cls = H5Tget_class(ftype.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER) fail(context, field, "is not a numeric dataset");
-  Handle space = checked(H5Dget_space(dset.get()), H5Sclose, context, field,
-                         "cannot query the dataset shape");
+  Handle space = checked(H5Dget_space(dset.get()), H5Sclose, context, field, "cannot query the dataset shape");
   DoubleArray out;
   if (H5Sget_simple_extent_type(space.get()) == H5S_NULL) return out;  // no elements at all
   const int rank = H5Sget_simple_extent_ndims(space.get());
@@ -497,9 +459,8 @@ DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::s
   for (hsize_t d : out.dims) count *= d;
   out.values.resize(count);
   if (count > 0) {
-    check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                  out.values.data()),
-          context, field, "cannot read the dataset");
+    check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()), context, field,
+          "cannot read the dataset");
   }
   return out;
 }
@@ -517,8 +478,7 @@ std::vector<double> read_vector(hid_t loc, const std::string& name, const std::s
   return std::move(a.values);
 }
 
-std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name,
-                                                       std::size_t n,
+std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name, std::size_t n,
                                                        const std::string& context) {
   const DoubleArray a = read_double_dataset(loc, name, context, name);
   if (a.dims.size() != 2 || a.dims[0] != n || a.dims[1] != 2) {
@@ -533,8 +493,8 @@ namespace {
 
 // read(group, name, n, member context) gives one series' values.
 template <class T, class Read>
-SeriesGroup<T> read_series_group(hid_t group, std::size_t n, const std::string& context,
-                                 const std::string& field, Read&& read) {
+SeriesGroup<T> read_series_group(hid_t group, std::size_t n, const std::string& context, const std::string& field,
+                                 Read&& read) {
   SeriesGroup<T> out;
   const std::string gctx = context + field + "/";
   out.names = member_names(group, context, field);
@@ -550,15 +510,13 @@ SeriesGroup<T> read_series_group(hid_t group, std::size_t n, const std::string& 
 
 SeriesGroup<double> read_real_series_group(hid_t group, std::size_t n, const std::string& context,
                                            const std::string& field) {
-  return read_series_group<double>(
-      group, n, context, field,
-      [](hid_t g, const std::string& name, std::size_t count, const std::string& ctx) {
-        return read_vector(g, name, ctx, count);
-      });
+  return read_series_group<double>(group, n, context, field,
+                                   [](hid_t g, const std::string& name, std::size_t count, const std::string& ctx) {
+                                     return read_vector(g, name, ctx, count);
+                                   });
 }
 
-SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n,
-                                                            const std::string& context,
+SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n, const std::string& context,
                                                             const std::string& field) {
   return read_series_group<std::complex<double>>(group, n, context, field, read_complex_dataset);
 }
@@ -575,8 +533,7 @@ std::string utc_now() {
 }
 
 void write_result_header(hid_t file, const std::string& kind, const std::string& domain,
-                         const std::string& configuration, const RunMetadata& m,
-                         const std::string& context) {
+                         const std::string& configuration, const RunMetadata& m, const std::string& context) {
   {
     Handle root = open_root(file, context);
     write_string_attribute(root.get(), "format", kResultFormat, context);
@@ -596,15 +553,13 @@ void write_result_header(hid_t file, const std::string& kind, const std::string&
   write_string_dataset(case_group.get(), "text", m.case_text, context + "case/");
 }
 
-void check_format_version(hid_t root, const std::string& format, long long version,
-                          const std::string& context) {
+void check_format_version(hid_t root, const std::string& format, long long version, const std::string& context) {
   const std::string found = read_string_attribute(root, "format", context, "format");
   if (found != format) fail(context, "format", "'" + found + "' is not '" + format + "'");
   const long long v = read_integer_attribute(root, "version", context, "version");
   if (v != version) {
     fail(context, "version",
-         "unsupported version " + std::to_string(v) + " (this reader reads version " +
-             std::to_string(version) + ")");
+         "unsupported version " + std::to_string(v) + " (this reader reads version " + std::to_string(version) + ")");
   }
 }
 
@@ -614,13 +569,11 @@ std::string read_result_kind(hid_t file, const std::string& context) {
   return read_string_attribute(root.get(), "kind", context, "kind");
 }
 
-void require_kind(const std::string& kind, const std::string& expected,
-                  const std::string& context) {
+void require_kind(const std::string& kind, const std::string& expected, const std::string& context) {
   if (kind != expected) fail(context, "kind", "'" + kind + "' is not '" + expected + "'");
 }
 
-Handle open_result(const std::filesystem::path& path, const std::string& kind,
-                   const std::string& context) {
+Handle open_result(const std::filesystem::path& path, const std::string& kind, const std::string& context) {
   Handle file = open_file_read(path, context);
   require_kind(read_result_kind(file.get(), context), kind, context);
   return file;
@@ -628,8 +581,7 @@ Handle open_result(const std::filesystem::path& path, const std::string& kind,
 
 Configuration read_configuration(hid_t file, const std::string& context) {
   Handle root = open_root(file, context);
-  const std::string text =
-      read_string_attribute(root.get(), "configuration", context, "configuration");
+  const std::string text = read_string_attribute(root.get(), "configuration", context, "configuration");
   try {
     return configuration_from_string(text);
   } catch (const std::invalid_argument& e) {
@@ -637,8 +589,7 @@ Configuration read_configuration(hid_t file, const std::string& context) {
   }
 }
 
-void read_run_metadata(hid_t file, RunMetadata& m, std::string& created_utc,
-                       const std::string& context) {
+void read_run_metadata(hid_t file, RunMetadata& m, std::string& created_utc, const std::string& context) {
   {
     Handle root = open_root(file, context);
     m.taxi_version = read_string_attribute(root.get(), "taxi_version", context, "taxi_version");
@@ -658,10 +609,8 @@ void write_shaker_settings(hid_t settings, const FrfSettings& s, const std::stri
 }
 
 void read_shaker_settings(hid_t settings, FrfSettings& s, const std::string& context) {
-  s.driven_gears =
-      split_list(read_string_attribute(settings, "driven_gears", context, "driven_gears"));
-  const std::string phases =
-      read_string_attribute(settings, "shaker_phase_deg", context, "shaker_phase_deg");
+  s.driven_gears = split_list(read_string_attribute(settings, "driven_gears", context, "driven_gears"));
+  const std::string phases = read_string_attribute(settings, "shaker_phase_deg", context, "shaker_phase_deg");
   try {
     s.phase_deg = parse_doubles(phases);
   } catch (const std::invalid_argument& e) {
@@ -669,11 +618,9 @@ void read_shaker_settings(hid_t settings, FrfSettings& s, const std::string& con
   }
   if (s.phase_deg.size() != s.driven_gears.size()) {
     fail(context, "shaker_phase_deg",
-         std::to_string(s.phase_deg.size()) + " phases for " +
-             std::to_string(s.driven_gears.size()) + " driven gears");
+         std::to_string(s.phase_deg.size()) + " phases for " + std::to_string(s.driven_gears.size()) + " driven gears");
   }
-  s.amplitude_m =
-      read_double_attribute(settings, "shaker_amplitude_m", context, "shaker_amplitude_m");
+  s.amplitude_m = read_double_attribute(settings, "shaker_amplitude_m", context, "shaker_amplitude_m");
 }
 
 void write_time_settings(hid_t settings, const TimeSettings& s, const std::string& context) {
@@ -687,15 +634,12 @@ void write_time_settings(hid_t settings, const TimeSettings& s, const std::strin
 void read_time_settings(hid_t settings, TimeSettings& s, const std::string& context) {
   s.t_end_s = read_double_attribute(settings, "t_end_s", context, "t_end_s");
   s.output_rate_hz = read_double_attribute(settings, "output_rate_hz", context, "output_rate_hz");
-  s.relative_tolerance =
-      read_double_attribute(settings, "relative_tolerance", context, "relative_tolerance");
-  s.absolute_tolerance =
-      read_double_attribute(settings, "absolute_tolerance", context, "absolute_tolerance");
+  s.relative_tolerance = read_double_attribute(settings, "relative_tolerance", context, "relative_tolerance");
+  s.absolute_tolerance = read_double_attribute(settings, "absolute_tolerance", context, "absolute_tolerance");
   s.friction = read_string_attribute(settings, "friction", context, "friction");
 }
 
-void write_extra_settings(hid_t settings,
-                          const std::vector<std::pair<std::string, std::string>>& pairs,
+void write_extra_settings(hid_t settings, const std::vector<std::pair<std::string, std::string>>& pairs,
                           std::span<const char* const> skipped, const std::string& context) {
   std::vector<std::string> written;
   for (const auto& [key, value] : pairs) {

@@ -67,11 +67,9 @@ class QuietErrors {
 // The innermost message on HDF5's default error stack ("" when the stack is empty).
 std::string last_error();
 
-[[noreturn]] void fail(const std::string& context, const std::string& field,
-                       const std::string& problem);
+[[noreturn]] void fail(const std::string& context, const std::string& field, const std::string& problem);
 // As fail(), with HDF5's last error message appended.
-[[noreturn]] void fail_hdf5(const std::string& context, const std::string& field,
-                            const std::string& problem);
+[[noreturn]] void fail_hdf5(const std::string& context, const std::string& field, const std::string& problem);
 
 // ---- files and groups ------------------------------------------------------------------------
 // A new file (fails if it exists); links and attributes of the root group keep creation order.
@@ -90,50 +88,39 @@ enum class ObjectKind { missing, group, dataset, other };
 ObjectKind object_kind(hid_t loc, const std::string& name);
 bool has_attribute(hid_t obj, const std::string& name);
 // Link names of a group: in creation order where the group tracks it, otherwise by name.
-std::vector<std::string> member_names(hid_t group, const std::string& context,
-                                      const std::string& field);
+std::vector<std::string> member_names(hid_t group, const std::string& context, const std::string& field);
 // Attribute names of a group: in creation order where tracked, otherwise by name.
-std::vector<std::string> attribute_names(hid_t group, const std::string& context,
-                                         const std::string& field);
+std::vector<std::string> attribute_names(hid_t group, const std::string& context, const std::string& field);
 
 // ---- writing ---------------------------------------------------------------------------------
 // Scalar variable-length UTF-8 string attribute.
-void write_string_attribute(hid_t obj, const std::string& name, const std::string& value,
-                            const std::string& context);
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& context);
 // Scalar 32-bit little-endian integer attribute.
-void write_int_attribute(hid_t obj, const std::string& name, int value,
-                         const std::string& context);
+void write_int_attribute(hid_t obj, const std::string& name, int value, const std::string& context);
 // Scalar 64-bit little-endian integer attribute (solver counters can outgrow 32 bits on long runs).
-void write_int64_attribute(hid_t obj, const std::string& name, long long value,
-                           const std::string& context);
+void write_int64_attribute(hid_t obj, const std::string& name, long long value, const std::string& context);
 // Scalar IEEE float64 attribute.
-void write_double_attribute(hid_t obj, const std::string& name, double value,
-                            const std::string& context);
+void write_double_attribute(hid_t obj, const std::string& name, double value, const std::string& context);
 // Scalar variable-length UTF-8 string dataset.
-void write_string_dataset(hid_t loc, const std::string& name, const std::string& value,
-                          const std::string& context);
+void write_string_dataset(hid_t loc, const std::string& name, const std::string& value, const std::string& context);
 // float64 dataset of the given dims, row-major data. compress: chunked, shuffle + deflate.
 // Returns the open dataset so callers can attach attributes.
-Handle write_double_dataset(hid_t loc, const std::string& name, const double* data,
-                            const std::vector<hsize_t>& dims, bool compress,
-                            const std::string& context);
+Handle write_double_dataset(hid_t loc, const std::string& name, const double* data, const std::vector<hsize_t>& dims,
+                            bool compress, const std::string& context);
 
 // [n, 2] float64 dataset of (real, imag) rows, chunked and compressed (std::complex<double> is
 // layout-compatible with double[2]). Returns the open dataset so callers can attach attributes.
-Handle write_complex_dataset(hid_t loc, const std::string& name,
-                             const std::vector<std::complex<double>>& values,
+Handle write_complex_dataset(hid_t loc, const std::string& name, const std::vector<std::complex<double>>& values,
                              const std::string& context);
 // A series: a chunked, compressed dataset with a string attribute "unit" ([n] for real values,
 // [n, 2] (real, imag) rows for complex ones). context names the group that holds it.
-void write_series(hid_t group, const std::string& name, const std::vector<double>& values,
-                  const std::string& unit, const std::string& context);
-void write_series(hid_t group, const std::string& name,
-                  const std::vector<std::complex<double>>& values, const std::string& unit,
+void write_series(hid_t group, const std::string& name, const std::vector<double>& values, const std::string& unit,
                   const std::string& context);
+void write_series(hid_t group, const std::string& name, const std::vector<std::complex<double>>& values,
+                  const std::string& unit, const std::string& context);
 // One series per name, in order (names, units and values of the same length).
 template <class T>
-void write_series_group(hid_t group, const std::vector<std::string>& names,
-                        const std::vector<std::string>& units,
+void write_series_group(hid_t group, const std::vector<std::string>& names, const std::vector<std::string>& units,
                         const std::vector<std::vector<T>>& values, const std::string& context) {
   for (std::size_t i = 0; i < names.size(); ++i) {
     write_series(group, names[i], values[i], units[i], context);
@@ -145,11 +132,9 @@ void write_series_group(hid_t group, const std::vector<std::string>& names,
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& context,
                                   const std::string& field);
 std::optional<std::string> read_optional_string_attribute(hid_t obj, const std::string& name,
-                                                          const std::string& context,
-                                                          const std::string& field);
+                                                          const std::string& context, const std::string& field);
 // Reads a single number of any HDF5 integer or float type, converted to double.
-double read_double_attribute(hid_t obj, const std::string& name, const std::string& context,
-                             const std::string& field);
+double read_double_attribute(hid_t obj, const std::string& name, const std::string& context, const std::string& field);
 // Reads a single integer of any HDF5 integer width (or an integral float).
 long long read_integer_attribute(hid_t obj, const std::string& name, const std::string& context,
                                  const std::string& field);
@@ -169,8 +154,7 @@ DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::s
 std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& context,
                                 std::optional<std::size_t> n = std::nullopt);
 // An [n, 2] (real, imag) dataset as complex values; fails on any other shape.
-std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name,
-                                                       std::size_t n,
+std::vector<std::complex<double>> read_complex_dataset(hid_t loc, const std::string& name, std::size_t n,
                                                        const std::string& context);
 
 // The series of a group (every dataset, in creation order), each of n values, with its unit.
@@ -183,8 +167,7 @@ struct SeriesGroup {
 };
 SeriesGroup<double> read_real_series_group(hid_t group, std::size_t n, const std::string& context,
                                            const std::string& field);
-SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n,
-                                                            const std::string& context,
+SeriesGroup<std::complex<double>> read_complex_series_group(hid_t group, std::size_t n, const std::string& context,
                                                             const std::string& field);
 
 // ---- taxi-result layout ----------------------------------------------------------------------
@@ -200,23 +183,19 @@ std::string utc_now();
 // case_name, [configuration,] created_utc (in this order; an empty domain or configuration is left
 // out), then the case text as the dataset /case/text.
 void write_result_header(hid_t file, const std::string& kind, const std::string& domain,
-                         const std::string& configuration, const RunMetadata& metadata,
-                         const std::string& context);
+                         const std::string& configuration, const RunMetadata& metadata, const std::string& context);
 // Checks the root attributes format (== `format`) and version (== `version`).
-void check_format_version(hid_t root, const std::string& format, long long version,
-                          const std::string& context);
+void check_format_version(hid_t root, const std::string& format, long long version, const std::string& context);
 // Checks format and version of a taxi-result file and returns its kind.
 std::string read_result_kind(hid_t file, const std::string& context);
 // Fails unless kind == expected.
 void require_kind(const std::string& kind, const std::string& expected, const std::string& context);
 // Opens a taxi-result file for reading and checks format, version and kind.
-Handle open_result(const std::filesystem::path& path, const std::string& kind,
-                   const std::string& context);
+Handle open_result(const std::filesystem::path& path, const std::string& kind, const std::string& context);
 // The root attribute configuration ("locked", "unlocked" or "gvt").
 Configuration read_configuration(hid_t file, const std::string& context);
 // The RunMetadata written by write_result_header (settings excepted) and created_utc.
-void read_run_metadata(hid_t file, RunMetadata& metadata, std::string& created_utc,
-                       const std::string& context);
+void read_run_metadata(hid_t file, RunMetadata& metadata, std::string& created_utc, const std::string& context);
 
 // Settings attributes driven_gears, shaker_phase_deg, shaker_amplitude_m of a settings group.
 void write_shaker_settings(hid_t settings, const FrfSettings& s, const std::string& context);
@@ -231,8 +210,7 @@ void read_time_settings(hid_t settings, TimeSettings& s, const std::string& cont
 // The RunMetadata settings pairs as string attributes of the settings group, written after the
 // writer's own attributes: keys in `skipped` are left out (the writer filled them from its own
 // settings); an empty key, a key given twice or one the writer already wrote fails.
-void write_extra_settings(hid_t settings,
-                          const std::vector<std::pair<std::string, std::string>>& pairs,
+void write_extra_settings(hid_t settings, const std::vector<std::pair<std::string, std::string>>& pairs,
                           std::span<const char* const> skipped, const std::string& context);
 
 // ---- text encodings of list attributes ---------------------------------------------------------

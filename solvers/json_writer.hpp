@@ -12,10 +12,28 @@ namespace taxi::solvers {
 class Json {
  public:
   std::string& str() { return s_; }
-  Json& begin_object() { sep(); s_ += '{'; first_ = true; return *this; }
-  Json& end_object() { s_ += '}'; first_ = false; return *this; }
-  Json& begin_array() { sep(); s_ += '['; first_ = true; return *this; }
-  Json& end_array() { s_ += ']'; first_ = false; return *this; }
+  Json& begin_object() {
+    sep();
+    s_ += '{';
+    first_ = true;
+    return *this;
+  }
+  Json& end_object() {
+    s_ += '}';
+    first_ = false;
+    return *this;
+  }
+  Json& begin_array() {
+    sep();
+    s_ += '[';
+    first_ = true;
+    return *this;
+  }
+  Json& end_array() {
+    s_ += ']';
+    first_ = false;
+    return *this;
+  }
   Json& key(const std::string& k) {
     sep();
     quote(k);
@@ -23,7 +41,11 @@ class Json {
     first_ = true;  // the value follows without a comma
     return *this;
   }
-  Json& value(const std::string& v) { sep(); quote(v); return *this; }
+  Json& value(const std::string& v) {
+    sep();
+    quote(v);
+    return *this;
+  }
   Json& value(const char* v) { return value(std::string(v)); }
   Json& value(double v) {
     sep();
@@ -36,17 +58,36 @@ class Json {
     s_ += buf;
     return *this;
   }
-  Json& value(int v) { sep(); s_ += std::to_string(v); return *this; }
-  Json& value(long v) { sep(); s_ += std::to_string(v); return *this; }
-  Json& value(size_t v) { sep(); s_ += std::to_string(v); return *this; }
-  Json& value(bool v) { sep(); s_ += v ? "true" : "false"; return *this; }
+  Json& value(int v) {
+    sep();
+    s_ += std::to_string(v);
+    return *this;
+  }
+  Json& value(long v) {
+    sep();
+    s_ += std::to_string(v);
+    return *this;
+  }
+  Json& value(size_t v) {
+    sep();
+    s_ += std::to_string(v);
+    return *this;
+  }
+  Json& value(bool v) {
+    sep();
+    s_ += v ? "true" : "false";
+    return *this;
+  }
   Json& numbers(const std::vector<double>& v) {
     begin_array();
     for (double x : v) value(x);
     return end_array();
   }
   template <class T>
-  Json& field(const std::string& k, const T& v) { key(k); return value(v); }
+  Json& field(const std::string& k, const T& v) {
+    key(k);
+    return value(v);
+  }
   void set_precision(int p) { precision_ = p; }
   void newline() { s_ += '\n'; }
 
@@ -59,11 +100,21 @@ class Json {
     s_ += '"';
     for (char c : v) {
       switch (c) {
-        case '"': s_ += "\\\""; break;
-        case '\\': s_ += "\\\\"; break;
-        case '\n': s_ += "\\n"; break;
-        case '\r': s_ += "\\r"; break;
-        case '\t': s_ += "\\t"; break;
+        case '"':
+          s_ += "\\\"";
+          break;
+        case '\\':
+          s_ += "\\\\";
+          break;
+        case '\n':
+          s_ += "\\n";
+          break;
+        case '\r':
+          s_ += "\\r";
+          break;
+        case '\t':
+          s_ += "\\t";
+          break;
         default:
           if (static_cast<unsigned char>(c) < 0x20) {
             char buf[8];

@@ -12,14 +12,13 @@ std::vector<gear::LinearGear> linearize_gears(const Aircraft& aircraft, const St
   std::vector<gear::LinearGear> out;
   for (int i = 0; i < aircraft.num_gears(); ++i) {
     const auto& gs = st.gears[static_cast<size_t>(i)];
-    out.push_back(gear::linearize(aircraft.gears()[static_cast<size_t>(i)], gs.wheel_travel_m,
-                                  gs.tyre_deflection_m, gs.tyre_force_N));
+    out.push_back(gear::linearize(aircraft.gears()[static_cast<size_t>(i)], gs.wheel_travel_m, gs.tyre_deflection_m,
+                                  gs.tyre_force_N));
   }
   return out;
 }
 
-LinearSystem assemble_linear_system(const Aircraft& aircraft,
-                                    const std::vector<gear::LinearGear>& gears,
+LinearSystem assemble_linear_system(const Aircraft& aircraft, const std::vector<gear::LinearGear>& gears,
                                     Configuration configuration) {
   const auto& modal = aircraft.modal();
   const int n = modal.num_modes(), m = aircraft.num_gears();
@@ -37,8 +36,7 @@ LinearSystem assemble_linear_system(const Aircraft& aircraft,
   }
   if (configuration == Configuration::gvt) {
     // The suspension replaces tyre (series spring ≈ c_S since c_S ≪ c_T), undamped.
-    for (int i = 0; i < m; ++i)
-      c_t(i) = modal.suspension_at_points()(aircraft.gear_points()[static_cast<size_t>(i)]);
+    for (int i = 0; i < m; ++i) c_t(i) = modal.suspension_at_points()(aircraft.gear_points()[static_cast<size_t>(i)]);
     d_t.setZero();
   }
 
@@ -48,8 +46,7 @@ LinearSystem assemble_linear_system(const Aircraft& aircraft,
   const Eigen::MatrixXd phi_t_ct = phi.transpose() * c_t.asDiagonal();  // Φ_Lᵀ c_T [n x m]
   const Eigen::MatrixXd phi_t_dt = phi.transpose() * d_t.asDiagonal();
   const Eigen::MatrixXd k_air = modal.stiffness() + phi_t_ct * phi;
-  const Eigen::MatrixXd d_air =
-      Eigen::MatrixXd(modal.modal_damping().asDiagonal()) + phi_t_dt * phi;
+  const Eigen::MatrixXd d_air = Eigen::MatrixXd(modal.modal_damping().asDiagonal()) + phi_t_dt * phi;
   if (configuration != Configuration::unlocked) {
     sys.mass = modal.generalized_mass().asDiagonal();
     sys.damping = d_air;
@@ -87,8 +84,7 @@ std::vector<std::string> default_channels(const Aircraft& aircraft) {
   std::vector<std::string> out;
   for (const auto& p : aircraft.modal().points()) out.push_back(p.name + ".acc_z");
   for (const auto& g : aircraft.gears())
-    for (const char* q : {"axle_acc_z", "strut_stroke", "strut_force", "tyre_force"})
-      out.push_back(g.point + "." + q);
+    for (const char* q : {"axle_acc_z", "strut_stroke", "strut_force", "tyre_force"}) out.push_back(g.point + "." + q);
   return out;
 }
 
@@ -108,8 +104,7 @@ OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys,
   for (Eigen::Index c = 0; c < nc; ++c) {
     const std::string& name = channels[static_cast<size_t>(c)];
     const auto dot = name.find('.');
-    if (dot == std::string::npos)
-      throw std::invalid_argument("channel '" + name + "': expected <point>.<quantity>");
+    if (dot == std::string::npos) throw std::invalid_argument("channel '" + name + "': expected <point>.<quantity>");
     const std::string point = name.substr(0, dot), quantity = name.substr(dot + 1);
     const int p = modal.point_index(point);
     if (p < 0) throw std::invalid_argument("channel '" + name + "': unknown point '" + point + "'");
@@ -121,14 +116,13 @@ OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys,
       continue;
     }
     const int g = aircraft.gear_index(point);
-    if (quantity != "axle_acc_z" && quantity != "strut_stroke" && quantity != "tyre_force" &&
-        quantity != "strut_force")
+    if (quantity != "axle_acc_z" && quantity != "strut_stroke" && quantity != "tyre_force" && quantity != "strut_force")
       throw std::invalid_argument("channel '" + name + "': unknown quantity '" + quantity +
                                   "' (expected acc_z, disp_z, axle_acc_z, strut_stroke, "
                                   "tyre_force or strut_force)");
     if (g < 0)
-      throw std::invalid_argument("channel '" + name + "': point '" + point +
-                                  "' carries no gear, so it has no " + quantity);
+      throw std::invalid_argument("channel '" + name + "': point '" + point + "' carries no gear, so it has no " +
+                                  quantity);
     const auto& gear_def = aircraft.gears()[static_cast<size_t>(g)];
     const auto& lg = sys.gears[static_cast<size_t>(g)];
     const double r = lg.ratio;
@@ -191,8 +185,7 @@ std::vector<SystemMode> system_modes(const LinearSystem& sys) {
     sm.damping_ratio = -lambda.real() / std::abs(lambda);
     modes.push_back(sm);
   }
-  std::sort(modes.begin(), modes.end(),
-            [](const SystemMode& x, const SystemMode& y) { return x.freq_hz < y.freq_hz; });
+  std::sort(modes.begin(), modes.end(), [](const SystemMode& x, const SystemMode& y) { return x.freq_hz < y.freq_hz; });
   return modes;
 }
 

@@ -23,17 +23,16 @@ namespace taxi::solvers {
 
 struct LinearSystem {
   Configuration configuration = Configuration::unlocked;
-  Eigen::MatrixXd mass, damping, stiffness;      // [dof x dof]
+  Eigen::MatrixXd mass, damping, stiffness;        // [dof x dof]
   Eigen::MatrixXd input_stiffness, input_damping;  // B_k, B_d [dof x gears]
-  std::vector<gear::LinearGear> gears;           // the linear gear laws used
+  std::vector<gear::LinearGear> gears;             // the linear gear laws used
   [[nodiscard]] Eigen::Index dof() const { return mass.rows(); }
 };
 
 // Linear gear laws about the static state (gear::linearize per gear).
 std::vector<gear::LinearGear> linearize_gears(const Aircraft& aircraft, const StaticState& st);
 
-LinearSystem assemble_linear_system(const Aircraft& aircraft,
-                                    const std::vector<gear::LinearGear>& gears,
+LinearSystem assemble_linear_system(const Aircraft& aircraft, const std::vector<gear::LinearGear>& gears,
                                     Configuration configuration);
 
 // Output rows for a list of channels "point.quantity" (vocabulary of the taxi-measured spec).
@@ -44,8 +43,7 @@ struct OutputMap {
 };
 // Throws std::invalid_argument naming the channel when its point or quantity is unknown, or a
 // gear quantity is asked of a point that carries no gear.
-OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys,
-                           const std::vector<std::string>& channels);
+OutputMap build_output_map(const Aircraft& aircraft, const LinearSystem& sys, const std::vector<std::string>& channels);
 
 // The default channel list: acc_z at every point, then every gear channel of every gear.
 std::vector<std::string> default_channels(const Aircraft& aircraft);

@@ -32,46 +32,44 @@ std::string index_text(std::size_t i) {
   return out;
 }
 
-void check_finite(const std::vector<double>& values, const std::string& ctx,
-                  const std::string& field) {
+void check_finite(const std::vector<double>& values, const std::string& ctx, const std::string& field) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      fail(ctx, field, "non-finite value " + h5::format_double(values[i]) + " at index " +
-                           std::to_string(i));
+      fail(ctx, field, "non-finite value " + h5::format_double(values[i]) + " at index " + std::to_string(i));
     }
   }
 }
 
-void check_increasing(const std::vector<double>& values, const std::string& ctx,
-                      const std::string& field) {
+void check_increasing(const std::vector<double>& values, const std::string& ctx, const std::string& field) {
   if (values.empty()) fail(ctx, field, "is empty");
   check_finite(values, ctx, field);
   for (std::size_t i = 1; i < values.size(); ++i) {
     if (!(values[i] > values[i - 1])) {
-      fail(ctx, field, "not strictly increasing: " + index_text(i) + " = " +
-                           h5::format_double(values[i]) + " after " + index_text(i - 1) + " = " +
-                           h5::format_double(values[i - 1]));
+      fail(ctx, field,
+           "not strictly increasing: " + index_text(i) + " = " + h5::format_double(values[i]) + " after " +
+               index_text(i - 1) + " = " + h5::format_double(values[i - 1]));
     }
   }
 }
 
-void check_length(std::size_t length, std::size_t expected, const std::string& ctx,
-                  const std::string& field, const char* of_what) {
+void check_length(std::size_t length, std::size_t expected, const std::string& ctx, const std::string& field,
+                  const char* of_what) {
   if (length != expected) {
-    fail(ctx, field, "length " + std::to_string(length) + ", expected " +
-                         std::to_string(expected) + " (the length of " + of_what + ")");
+    fail(ctx, field,
+         "length " + std::to_string(length) + ", expected " + std::to_string(expected) + " (the length of " + of_what +
+             ")");
   }
 }
 
-void check_known_point(const std::string& point, const std::vector<std::string>& known,
-                       const std::string& ctx, const std::string& field) {
+void check_known_point(const std::string& point, const std::vector<std::string>& known, const std::string& ctx,
+                       const std::string& field) {
   if (!known.empty() && std::find(known.begin(), known.end(), point) == known.end()) {
     fail(ctx, field, "point '" + point + "' is not a point of the case");
   }
 }
 
-void check_channel_name(const std::string& name, const std::vector<std::string>& known,
-                        const std::string& ctx, const std::string& field) {
+void check_channel_name(const std::string& name, const std::vector<std::string>& known, const std::string& ctx,
+                        const std::string& field) {
   std::pair<std::string, std::string> parts;
   try {
     parts = split_channel_name(name);
@@ -81,8 +79,8 @@ void check_channel_name(const std::string& name, const std::vector<std::string>&
   check_known_point(parts.first, known, ctx, field);
 }
 
-void check_point_name(const std::string& point, const std::vector<std::string>& known,
-                      const std::string& ctx, const std::string& field) {
+void check_point_name(const std::string& point, const std::vector<std::string>& known, const std::string& ctx,
+                      const std::string& field) {
   if (point.empty() || !std::all_of(point.begin(), point.end(), is_point_char)) {
     fail(ctx, field, "'" + point + "' is not a valid point name");
   }
@@ -100,8 +98,7 @@ void check_unique(const std::vector<T>& names, const std::string& ctx, const std
 
 // The checks on values shared by the reader (after it checked presence, rank and length) and the
 // writer. ctx names the file and the test.
-void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
-                   const std::string& ctx) {
+void validate_test(const MeasuredTest& t, const std::vector<std::string>& known, const std::string& ctx) {
   if (t.kind != "frf" && t.kind != "time") {
     fail(ctx, "kind", "'" + t.kind + "' is not one of frf, time");
   }
@@ -118,8 +115,8 @@ void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
     check_unique(t.driven_gears, ctx, "driven_gears");
     if (t.shaker_phase_deg.size() != t.driven_gears.size()) {
       fail(ctx, "shaker_phase_deg",
-           std::to_string(t.shaker_phase_deg.size()) + " phases for " +
-               std::to_string(t.driven_gears.size()) + " driven gears");
+           std::to_string(t.shaker_phase_deg.size()) + " phases for " + std::to_string(t.driven_gears.size()) +
+               " driven gears");
     }
     check_finite(t.shaker_phase_deg, ctx, "shaker_phase_deg");
     if (!std::isfinite(t.shaker_amplitude_m) || !(t.shaker_amplitude_m > 0.0)) {
@@ -128,8 +125,9 @@ void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
     }
     check_increasing(t.freq_hz, ctx, "freq_hz");
     if (t.frf_channels.size() != t.channel_names.size()) {
-      fail(ctx, "channels", std::to_string(t.frf_channels.size()) + " FRF channels for " +
-                                std::to_string(t.channel_names.size()) + " channel names");
+      fail(ctx, "channels",
+           std::to_string(t.frf_channels.size()) + " FRF channels for " + std::to_string(t.channel_names.size()) +
+               " channel names");
     }
     for (std::size_t c = 0; c < t.frf_channels.size(); ++c) {
       const std::string field = "channels/" + t.channel_names[c];
@@ -148,8 +146,9 @@ void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
   }
   check_increasing(t.t_s, ctx, "t_s");
   if (t.time_channels.size() != t.channel_names.size()) {
-    fail(ctx, "channels", std::to_string(t.time_channels.size()) + " time channels for " +
-                              std::to_string(t.channel_names.size()) + " channel names");
+    fail(ctx, "channels",
+         std::to_string(t.time_channels.size()) + " time channels for " + std::to_string(t.channel_names.size()) +
+             " channel names");
   }
   for (std::size_t c = 0; c < t.time_channels.size(); ++c) {
     const std::string field = "channels/" + t.channel_names[c];
@@ -188,38 +187,35 @@ std::string dims_text(const std::vector<hsize_t>& dims) {
 }
 
 // A rank-1 dataset; expected_length (if given) names what it must match.
-std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& ctx,
-                                const std::string& field,
-                                std::optional<std::size_t> expected_length = std::nullopt,
-                                const char* of_what = "") {
+std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& ctx, const std::string& field,
+                                std::optional<std::size_t> expected_length = std::nullopt, const char* of_what = "") {
   h5::DoubleArray a = h5::read_double_dataset(loc, name, ctx, field);
   if (a.dims.size() != 1) {
-    fail(ctx, field, "shape " + dims_text(a.dims) + " has rank " + std::to_string(a.dims.size()) +
-                         ", expected rank 1");
+    fail(ctx, field, "shape " + dims_text(a.dims) + " has rank " + std::to_string(a.dims.size()) + ", expected rank 1");
   }
   if (expected_length) check_length(a.values.size(), *expected_length, ctx, field, of_what);
   return std::move(a.values);
 }
 
-std::vector<std::complex<double>> read_frf_channel(hid_t loc, const std::string& name,
-                                                   const std::string& ctx,
+std::vector<std::complex<double>> read_frf_channel(hid_t loc, const std::string& name, const std::string& ctx,
                                                    const std::string& field, std::size_t n) {
   h5::DoubleArray a = h5::read_double_dataset(loc, name, ctx, field);
   if (a.dims.size() != 2) {
-    fail(ctx, field, "shape " + dims_text(a.dims) + " has rank " + std::to_string(a.dims.size()) +
-                         ", expected rank 2 ([" + std::to_string(n) + ", 2])");
+    fail(ctx, field,
+         "shape " + dims_text(a.dims) + " has rank " + std::to_string(a.dims.size()) + ", expected rank 2 ([" +
+             std::to_string(n) + ", 2])");
   }
   if (a.dims[0] != n || a.dims[1] != 2) {
-    fail(ctx, field, "shape " + dims_text(a.dims) + ", expected [" + std::to_string(n) +
-                         ", 2] (freq_hz has " + std::to_string(n) + " values)");
+    fail(ctx, field,
+         "shape " + dims_text(a.dims) + ", expected [" + std::to_string(n) + ", 2] (freq_hz has " + std::to_string(n) +
+             " values)");
   }
   std::vector<std::complex<double>> out(n);
   for (std::size_t k = 0; k < n; ++k) out[k] = {a.values[2 * k], a.values[2 * k + 1]};
   return out;
 }
 
-std::vector<std::string> parse_names(const std::string& text, const std::string& ctx,
-                                     const std::string& field) {
+std::vector<std::string> parse_names(const std::string& text, const std::string& ctx, const std::string& field) {
   std::vector<std::string> names = h5::split_list(text);
   for (const std::string& name : names) {
     if (name.empty()) fail(ctx, field, "'" + text + "' has an empty item");
@@ -235,26 +231,22 @@ MeasuredTest read_test(hid_t tests, const std::string& id, const std::vector<std
   t.id = id;
   t.kind = h5::read_string_attribute(g.get(), "kind", ctx, "kind");
   t.configuration = h5::read_string_attribute(g.get(), "configuration", ctx, "configuration");
-  t.description =
-      h5::read_optional_string_attribute(g.get(), "description", ctx, "description").value_or("");
+  t.description = h5::read_optional_string_attribute(g.get(), "description", ctx, "description").value_or("");
   if (t.kind != "frf" && t.kind != "time") {
     fail(ctx, "kind", "'" + t.kind + "' is not one of frf, time");
   }
 
   std::size_t n = 0;
   if (t.kind == "frf") {
-    t.driven_gears = parse_names(
-        h5::read_string_attribute(g.get(), "driven_gears", ctx, "driven_gears"), ctx,
-        "driven_gears");
-    const std::string phases =
-        h5::read_string_attribute(g.get(), "shaker_phase_deg", ctx, "shaker_phase_deg");
+    t.driven_gears =
+        parse_names(h5::read_string_attribute(g.get(), "driven_gears", ctx, "driven_gears"), ctx, "driven_gears");
+    const std::string phases = h5::read_string_attribute(g.get(), "shaker_phase_deg", ctx, "shaker_phase_deg");
     try {
       t.shaker_phase_deg = h5::parse_doubles(phases);
     } catch (const std::invalid_argument& e) {
       fail(ctx, "shaker_phase_deg", std::string(e.what()) + " in '" + phases + "'");
     }
-    t.shaker_amplitude_m =
-        h5::read_double_attribute(g.get(), "shaker_amplitude_m", ctx, "shaker_amplitude_m");
+    t.shaker_amplitude_m = h5::read_double_attribute(g.get(), "shaker_amplitude_m", ctx, "shaker_amplitude_m");
     t.freq_hz = read_vector(g.get(), "freq_hz", ctx, "freq_hz");
     n = t.freq_hz.size();
   } else {
@@ -266,12 +258,10 @@ MeasuredTest read_test(hid_t tests, const std::string& id, const std::vector<std
     n = t.t_s.size();
     if (t.input == "runway") {
       t.speed_mps = h5::read_double_attribute(g.get(), "speed_mps", ctx, "speed_mps");
-      t.nose_gear_start_m =
-          h5::read_double_attribute(g.get(), "nose_gear_start_m", ctx, "nose_gear_start_m");
+      t.nose_gear_start_m = h5::read_double_attribute(g.get(), "nose_gear_start_m", ctx, "nose_gear_start_m");
       h5::Handle profile = h5::open_group(g.get(), "profile", ctx);
       t.profile_x_m = read_vector(profile.get(), "x_m", ctx + "profile/", "x_m");
-      t.profile_z_m = read_vector(profile.get(), "z_m", ctx + "profile/", "z_m",
-                                  t.profile_x_m.size(), "profile/x_m");
+      t.profile_z_m = read_vector(profile.get(), "z_m", ctx + "profile/", "z_m", t.profile_x_m.size(), "profile/x_m");
     } else {
       h5::Handle inputs = h5::open_group(g.get(), "inputs", ctx);
       for (const std::string& gear : h5::member_names(inputs.get(), ctx, "inputs")) {
@@ -307,15 +297,12 @@ void write_test(hid_t tests, const MeasuredTest& t, const std::string& file_ctx)
   h5::write_string_attribute(g.get(), "description", t.description, ctx);
   if (t.kind == "frf") {
     h5::write_string_attribute(g.get(), "driven_gears", h5::join_list(t.driven_gears), ctx);
-    h5::write_string_attribute(g.get(), "shaker_phase_deg", h5::join_doubles(t.shaker_phase_deg),
-                               ctx);
+    h5::write_string_attribute(g.get(), "shaker_phase_deg", h5::join_doubles(t.shaker_phase_deg), ctx);
     h5::write_double_attribute(g.get(), "shaker_amplitude_m", t.shaker_amplitude_m, ctx);
-    h5::write_double_dataset(g.get(), "freq_hz", t.freq_hz.data(), {t.freq_hz.size()}, false,
-                             ctx);
+    h5::write_double_dataset(g.get(), "freq_hz", t.freq_hz.data(), {t.freq_hz.size()}, false, ctx);
     h5::Handle channels = h5::create_group(g.get(), "channels", ctx);
     for (std::size_t c = 0; c < t.channel_names.size(); ++c) {
-      h5::write_complex_dataset(channels.get(), t.channel_names[c], t.frf_channels[c],
-                                ctx + "channels/");
+      h5::write_complex_dataset(channels.get(), t.channel_names[c], t.frf_channels[c], ctx + "channels/");
     }
     return;
   }
@@ -325,21 +312,20 @@ void write_test(hid_t tests, const MeasuredTest& t, const std::string& file_ctx)
     h5::write_double_attribute(g.get(), "speed_mps", t.speed_mps, ctx);
     h5::write_double_attribute(g.get(), "nose_gear_start_m", t.nose_gear_start_m, ctx);
     h5::Handle profile = h5::create_group(g.get(), "profile", ctx);
-    h5::write_double_dataset(profile.get(), "x_m", t.profile_x_m.data(), {t.profile_x_m.size()},
-                             false, ctx + "profile/");
-    h5::write_double_dataset(profile.get(), "z_m", t.profile_z_m.data(), {t.profile_z_m.size()},
-                             false, ctx + "profile/");
+    h5::write_double_dataset(profile.get(), "x_m", t.profile_x_m.data(), {t.profile_x_m.size()}, false,
+                             ctx + "profile/");
+    h5::write_double_dataset(profile.get(), "z_m", t.profile_z_m.data(), {t.profile_z_m.size()}, false,
+                             ctx + "profile/");
   } else {
     h5::Handle inputs = h5::create_group(g.get(), "inputs", ctx);
     for (const auto& [gear, values] : t.shaker_inputs) {
-      h5::write_double_dataset(inputs.get(), gear, values.data(), {values.size()}, true,
-                               ctx + "inputs/");
+      h5::write_double_dataset(inputs.get(), gear, values.data(), {values.size()}, true, ctx + "inputs/");
     }
   }
   h5::Handle channels = h5::create_group(g.get(), "channels", ctx);
   for (std::size_t c = 0; c < t.channel_names.size(); ++c) {
-    h5::write_double_dataset(channels.get(), t.channel_names[c], t.time_channels[c].data(),
-                             {t.time_channels[c].size()}, true, ctx + "channels/");
+    h5::write_double_dataset(channels.get(), t.channel_names[c], t.time_channels[c].data(), {t.time_channels[c].size()},
+                             true, ctx + "channels/");
   }
 }
 
@@ -348,8 +334,8 @@ void write_test(hid_t tests, const MeasuredTest& t, const std::string& file_ctx)
 // ---- channel names ---------------------------------------------------------------------------
 
 const std::vector<std::string>& channel_quantities() {
-  static const std::vector<std::string> quantities = {
-      "acc_z", "disp_z", "axle_acc_z", "strut_stroke", "tyre_force", "strut_force"};
+  static const std::vector<std::string> quantities = {"acc_z",        "disp_z",     "axle_acc_z",
+                                                      "strut_stroke", "tyre_force", "strut_force"};
   return quantities;
 }
 
@@ -363,8 +349,7 @@ std::string quantity_unit(const std::string& quantity) {
 std::pair<std::string, std::string> split_channel_name(const std::string& channel) {
   const std::size_t dot = channel.find('.');
   if (dot == std::string::npos || channel.find('.', dot + 1) != std::string::npos) {
-    throw std::invalid_argument("channel name '" + channel +
-                                "' is not of the form <point>.<quantity>");
+    throw std::invalid_argument("channel name '" + channel + "' is not of the form <point>.<quantity>");
   }
   std::string point = channel.substr(0, dot);
   std::string quantity = channel.substr(dot + 1);
@@ -383,8 +368,7 @@ std::pair<std::string, std::string> split_channel_name(const std::string& channe
 
 bool is_valid_test_id(const std::string& id) {
   return !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
   });
 }
 
@@ -418,8 +402,7 @@ void write_measured(const std::filesystem::path& path, const MeasuredFile& file)
   });
 }
 
-MeasuredFile read_measured(const std::filesystem::path& path,
-                           const std::vector<std::string>& known_points) {
+MeasuredFile read_measured(const std::filesystem::path& path, const std::vector<std::string>& known_points) {
   const std::string file_ctx = path.string() + ": ";
   h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path, file_ctx);
@@ -427,9 +410,7 @@ MeasuredFile read_measured(const std::filesystem::path& path,
   h5::check_format_version(root.get(), kFormat, kVersion, file_ctx);
   MeasuredFile out;
   out.aircraft = h5::read_string_attribute(root.get(), "aircraft", file_ctx, "aircraft");
-  out.description =
-      h5::read_optional_string_attribute(root.get(), "description", file_ctx, "description")
-          .value_or("");
+  out.description = h5::read_optional_string_attribute(root.get(), "description", file_ctx, "description").value_or("");
   h5::Handle tests = h5::open_group(f.get(), "tests", file_ctx);
   for (const std::string& id : h5::member_names(tests.get(), file_ctx, "tests")) {
     if (!is_valid_test_id(id)) {
@@ -440,21 +421,19 @@ MeasuredFile read_measured(const std::filesystem::path& path,
   return out;
 }
 
-MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id,
-                                         std::string description) {
+MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id, std::string description) {
   if (!is_valid_test_id(id)) {
     throw std::invalid_argument("test id '" + id + "' must be letters, digits, '_' and '-'");
   }
   const FrfSettings& s = result.settings;
   if (s.configuration == Configuration::gvt) {
-    throw std::invalid_argument(
-        "test '" + id + "': a gvt-configuration FRF cannot stand in for a measurement "
-                        "(measured tests are locked or unlocked)");
+    throw std::invalid_argument("test '" + id +
+                                "': a gvt-configuration FRF cannot stand in for a measurement "
+                                "(measured tests are locked or unlocked)");
   }
   if (result.response.size() != s.channels.size()) {
-    throw std::invalid_argument("test '" + id + "': " + std::to_string(result.response.size()) +
-                                " responses for " + std::to_string(s.channels.size()) +
-                                " channels");
+    throw std::invalid_argument("test '" + id + "': " + std::to_string(result.response.size()) + " responses for " +
+                                std::to_string(s.channels.size()) + " channels");
   }
   MeasuredTest t;
   t.id = std::move(id);
@@ -471,8 +450,7 @@ MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id
 }
 
 MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuration configuration,
-                                          const TimeInputRecord& input, std::string id,
-                                          std::string description) {
+                                          const TimeInputRecord& input, std::string id, std::string description) {
   if (!is_valid_test_id(id)) {
     throw std::invalid_argument("test id '" + id + "' must be letters, digits, '_' and '-'");
   }
@@ -480,9 +458,8 @@ MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuratio
     throw std::invalid_argument("test '" + id + "': measured tests are locked or unlocked, not gvt");
   }
   if (result.values.size() != result.channels.size()) {
-    throw std::invalid_argument("test '" + id + "': " + std::to_string(result.values.size()) +
-                                " value arrays for " + std::to_string(result.channels.size()) +
-                                " channels");
+    throw std::invalid_argument("test '" + id + "': " + std::to_string(result.values.size()) + " value arrays for " +
+                                std::to_string(result.channels.size()) + " channels");
   }
   MeasuredTest t;
   t.id = std::move(id);
@@ -493,9 +470,10 @@ MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuratio
   t.t_s = result.t_s;
   if (input.kind == "runway") {
     if (input.acceleration_mps2 != 0.0) {
-      throw std::invalid_argument("test '" + t.id + "': a taxi-measured runway test has a constant speed; "
-                                  "this run accelerates at " + h5::format_double(input.acceleration_mps2) +
-                                  " m/s^2");
+      throw std::invalid_argument("test '" + t.id +
+                                  "': a taxi-measured runway test has a constant speed; "
+                                  "this run accelerates at " +
+                                  h5::format_double(input.acceleration_mps2) + " m/s^2");
     }
     t.speed_mps = input.speed_mps;
     t.nose_gear_start_m = input.nose_gear_start_m;

@@ -19,18 +19,18 @@ struct MeasuredTest {
   std::string description;
 
   // kind == "frf"
-  std::vector<std::string> driven_gears;   // gear point names
-  std::vector<double> shaker_phase_deg;    // one per driven gear
-  double shaker_amplitude_m = 0.0;         // displacement amplitude of every driven shaker
-  std::vector<double> freq_hz;             // increasing
+  std::vector<std::string> driven_gears;  // gear point names
+  std::vector<double> shaker_phase_deg;   // one per driven gear
+  double shaker_amplitude_m = 0.0;        // displacement amplitude of every driven shaker
+  std::vector<double> freq_hz;            // increasing
 
   // kind == "time"
-  std::string input;                       // "runway" | "shaker"
-  std::vector<double> t_s;                 // increasing
-  double speed_mps = 0.0;                  // input == "runway"
-  double nose_gear_start_m = 0.0;          // input == "runway"
-  std::vector<double> profile_x_m;         // input == "runway", increasing
-  std::vector<double> profile_z_m;         // input == "runway", same length
+  std::string input;                // "runway" | "shaker"
+  std::vector<double> t_s;          // increasing
+  double speed_mps = 0.0;           // input == "runway"
+  double nose_gear_start_m = 0.0;   // input == "runway"
+  std::vector<double> profile_x_m;  // input == "runway", increasing
+  std::vector<double> profile_z_m;  // input == "runway", same length
   // input == "shaker": (gear point, ground displacement under that tyre [t_s.size()]).
   std::vector<std::pair<std::string, std::vector<double>>> shaker_inputs;
 
@@ -54,13 +54,11 @@ void write_measured(const std::filesystem::path& path, const MeasuredFile& file)
 // Reads and validates a taxi-measured file. known_points: the case's point names; every
 // channel's point, driven gear and shaker input must be one of them (empty = don't check).
 // Throws std::runtime_error naming the file, the test and the field.
-MeasuredFile read_measured(const std::filesystem::path& path,
-                           const std::vector<std::string>& known_points = {});
+MeasuredFile read_measured(const std::filesystem::path& path, const std::vector<std::string>& known_points = {});
 
 // A simulated FRF standing in for a measurement (e.g. to test the comparison chain). The
 // configuration must be locked or unlocked (std::invalid_argument for gvt or a bad id).
-MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id,
-                                         std::string description);
+MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id, std::string description);
 
 // A simulated time history standing in for a measurement (kind "time"). A runway input needs a
 // constant speed (acceleration 0: the format has no other motion) and its sampled profile
@@ -68,8 +66,7 @@ MeasuredTest frf_result_as_measured_test(const FrfResult& result, std::string id
 // inputs/<gear> from input.ground (every gear; undriven ones at 0). std::invalid_argument for
 // a gvt configuration, a bad id, an accelerating run or mismatched sizes.
 MeasuredTest time_result_as_measured_test(const TimeResult& result, Configuration configuration,
-                                          const TimeInputRecord& input, std::string id,
-                                          std::string description);
+                                          const TimeInputRecord& input, std::string id, std::string description);
 
 // ---- channel names ---------------------------------------------------------------------------
 // The quantities of the spec's channel table, in its order.

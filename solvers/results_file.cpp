@@ -16,12 +16,11 @@ namespace {
 constexpr const char* kKindFrf = "frf";
 
 // /settings attributes the writer fills from FrfSettings.
-constexpr std::array<const char*, 4> kReservedSettings = {"driven_gears", "shaker_phase_deg",
-                                                          "shaker_amplitude_m", "method"};
+constexpr std::array<const char*, 4> kReservedSettings = {"driven_gears", "shaker_phase_deg", "shaker_amplitude_m",
+                                                          "method"};
 
 bool is_reserved_setting(const std::string& key) {
-  return std::any_of(kReservedSettings.begin(), kReservedSettings.end(),
-                     [&](const char* r) { return key == r; });
+  return std::any_of(kReservedSettings.begin(), kReservedSettings.end(), [&](const char* r) { return key == r; });
 }
 
 // Size and value checks that need no file; ctx names the file.
@@ -37,12 +36,12 @@ void check_result(const FrfResult& r, const std::string& ctx) {
     }
   }
   if (r.response.size() != s.channels.size()) {
-    h5::fail(ctx, "channels", std::to_string(r.response.size()) + " responses for " +
-                                  std::to_string(s.channels.size()) + " channels");
+    h5::fail(ctx, "channels",
+             std::to_string(r.response.size()) + " responses for " + std::to_string(s.channels.size()) + " channels");
   }
   if (r.channel_units.size() != s.channels.size()) {
-    h5::fail(ctx, "channels", std::to_string(r.channel_units.size()) + " units for " +
-                                  std::to_string(s.channels.size()) + " channels");
+    h5::fail(ctx, "channels",
+             std::to_string(r.channel_units.size()) + " units for " + std::to_string(s.channels.size()) + " channels");
   }
   for (std::size_t c = 0; c < r.response.size(); ++c) {
     const std::string& name = s.channels[c];
@@ -55,15 +54,15 @@ void check_result(const FrfResult& r, const std::string& ctx) {
       h5::fail(ctx, "channels/" + name, "channel given twice");
     }
     if (r.response[c].size() != s.freq_hz.size()) {
-      h5::fail(ctx, "channels/" + s.channels[c],
-               std::to_string(r.response[c].size()) + " values for " +
-                   std::to_string(s.freq_hz.size()) + " frequencies");
+      h5::fail(
+          ctx, "channels/" + s.channels[c],
+          std::to_string(r.response[c].size()) + " values for " + std::to_string(s.freq_hz.size()) + " frequencies");
     }
   }
   if (s.phase_deg.size() != s.driven_gears.size()) {
-    h5::fail(ctx, "settings/shaker_phase_deg",
-             std::to_string(s.phase_deg.size()) + " phases for " +
-                 std::to_string(s.driven_gears.size()) + " driven gears");
+    h5::fail(
+        ctx, "settings/shaker_phase_deg",
+        std::to_string(s.phase_deg.size()) + " phases for " + std::to_string(s.driven_gears.size()) + " driven gears");
   }
   for (const std::string& gear : s.driven_gears) {
     if (gear.empty() || gear.find(',') != std::string::npos) {
@@ -72,8 +71,7 @@ void check_result(const FrfResult& r, const std::string& ctx) {
   }
 }
 
-void write_file(const std::filesystem::path& temp, const FrfResult& r, const RunMetadata& m,
-                const std::string& ctx) {
+void write_file(const std::filesystem::path& temp, const FrfResult& r, const RunMetadata& m, const std::string& ctx) {
   const FrfSettings& s = r.settings;
   h5::Handle f = h5::create_file(temp, ctx);
   h5::write_result_header(f.get(), kKindFrf, "", to_string(s.configuration), m, ctx);
@@ -87,22 +85,18 @@ void write_file(const std::filesystem::path& temp, const FrfResult& r, const Run
   h5::write_double_dataset(f.get(), "freq_hz", s.freq_hz.data(), {s.freq_hz.size()}, false, ctx);
   {
     h5::Handle channels = h5::create_group(f.get(), "channels", ctx);
-    h5::write_series_group(channels.get(), s.channels, r.channel_units, r.response,
-                           ctx + "channels/");
+    h5::write_series_group(channels.get(), s.channels, r.channel_units, r.response, ctx + "channels/");
   }
   h5::close_file(f, ctx);
 }
 
 }  // namespace
 
-void write_frf_result(const std::filesystem::path& path, const FrfResult& result,
-                      const RunMetadata& metadata) {
+void write_frf_result(const std::filesystem::path& path, const FrfResult& result, const RunMetadata& metadata) {
   const std::string ctx = "cannot write '" + path.string() + "': ";
   check_result(result, ctx);
   h5::QuietErrors quiet;
-  write_atomically(path, [&](const std::filesystem::path& temp) {
-    write_file(temp, result, metadata, ctx);
-  });
+  write_atomically(path, [&](const std::filesystem::path& temp) { write_file(temp, result, metadata, ctx); });
 }
 
 StoredFrfResult read_frf_result_file(const std::filesystem::path& path) {
@@ -135,8 +129,6 @@ StoredFrfResult read_frf_result_file(const std::filesystem::path& path) {
   return out;
 }
 
-FrfResult read_frf_result(const std::filesystem::path& path) {
-  return read_frf_result_file(path).result;
-}
+FrfResult read_frf_result(const std::filesystem::path& path) { return read_frf_result_file(path).result; }
 
 }  // namespace taxi::solvers

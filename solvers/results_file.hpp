@@ -15,8 +15,7 @@ namespace taxi::solvers {
 // non-finite frequencies, duplicate or empty settings keys, or an HDF5 failure.
 // RunMetadata::settings pairs whose key is one the writer fills from FrfSettings (driven_gears,
 // shaker_phase_deg, shaker_amplitude_m, method) are not written: FrfSettings is authoritative.
-void write_frf_result(const std::filesystem::path& path, const FrfResult& result,
-                      const RunMetadata& metadata);
+void write_frf_result(const std::filesystem::path& path, const FrfResult& result, const RunMetadata& metadata);
 
 // Reads a `taxi-result` v1 file of kind "frf"; throws std::runtime_error naming the file and
 // the field on anything malformed.

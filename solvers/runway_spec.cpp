@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -152,11 +152,12 @@ Term measured_term(const std::string& term, const std::string& file) {
     const cases::CsvTable t = cases::read_csv(trim(file), "given by --profile measured:");
     const int cx = t.column("x_m"), cz = t.column("z_m");
     if (cx < 0 || cz < 0)
-      fail(term, t.file + ": needs columns x_m and z_m (has " + [&] {
-        std::string h;
-        for (const auto& c : t.header) h += (h.empty() ? "" : ", ") + c;
-        return h;
-      }() + ")");
+      fail(
+          term, t.file + ": needs columns x_m and z_m (has " + [&] {
+            std::string h;
+            for (const auto& c : t.header) h += (h.empty() ? "" : ", ") + c;
+            return h;
+          }() + ")");
     std::vector<double> x, z;
     for (const auto& row : t.rows) {
       x.push_back(cases::csv_number(t, row, cx));
@@ -178,8 +179,7 @@ Term make_term(const std::string& term) {
   const std::string args = colon == std::string::npos ? std::string() : term.substr(colon + 1);
   if (name == "measured") return measured_term(term, args);
   const auto kind = std::find_if(kinds().begin(), kinds().end(), [&](const Kind& k) { return name == k.name; });
-  if (kind == kinds().end())
-    fail(term, "unknown profile kind '" + name + "' (valid kinds: " + kind_list() + ")");
+  if (kind == kinds().end()) fail(term, "unknown profile kind '" + name + "' (valid kinds: " + kind_list() + ")");
   auto a = read_args(*kind, term, args);
   try {
     if (name == "repair-mat") {
@@ -253,8 +253,7 @@ ProfileSpec parse_profile_spec(const std::string& text) {
     const Term t = make_term(term);
     out.profile = first ? t.profile : runway::sum(out.profile, t.profile);
     out.sample_spacing_m = first ? t.spacing_m : std::min(out.sample_spacing_m, t.spacing_m);
-    out.end_m = first ? t.end_m
-                      : (std::isnan(t.end_m) || std::isnan(out.end_m) ? kNaN : std::max(out.end_m, t.end_m));
+    out.end_m = first ? t.end_m : (std::isnan(t.end_m) || std::isnan(out.end_m) ? kNaN : std::max(out.end_m, t.end_m));
     first = false;
   }
   out.sample_spacing_m = std::clamp(out.sample_spacing_m, 1e-3, 0.05);

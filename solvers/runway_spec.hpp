@@ -17,7 +17,7 @@ namespace taxi::solvers {
 
 struct ProfileSpec {
   runway::Profile profile;
-  std::string text;             // the spec as given (trimmed)
+  std::string text;  // the spec as given (trimmed)
   // Spacing at which the profile is sampled for output files so that linear interpolation of
   // the samples reproduces it: piecewise-linear terms are exact with their kinks added; curved
   // terms (1−cos, roughness) need sampling well below their shortest wavelength.

@@ -33,9 +33,7 @@ void scale(double c, N_Vector x, N_Vector z) { map(z) = c * map(x); }
 void abs(N_Vector x, N_Vector z) { map(z) = map(x).cwiseAbs(); }
 void inv(N_Vector x, N_Vector z) { map(z) = map(x).cwiseInverse(); }
 void add_const(N_Vector x, double b, N_Vector z) { map(z) = map(x).array() + b; }
-void compare(double c, N_Vector x, N_Vector z) {
-  map(z) = (map(x).array().abs() >= c).cast<double>();
-}
+void compare(double c, N_Vector x, N_Vector z) { map(z) = (map(x).array().abs() >= c).cast<double>(); }
 
 // Reductions: sequential sums in index order, as the library's (a vectorized sum reorders the
 // additions and would change step-size decisions in the last bit).

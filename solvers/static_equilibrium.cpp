@@ -8,10 +8,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <memory>
-#include <utility>
-#include <vector>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "solvers/serial_vector.hpp"
 #include "solvers/sundials_context.hpp"
@@ -159,8 +159,9 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     const double d = gi.tyre.static_deflection_m(start_load(i));
     // The secant stiffness to the starting load (never zero, unlike the tangent at contact of a
     // power-law tyre).
-    problem.contact_stiffness[static_cast<size_t>(i)] =
-        d > 0.0 ? (gi.tyre.force_N(d, 0.0) - gi.tyre.force_N(0.0, 0.0)) / d : gi.tyre.tangent(0.0, 0.0).stiffness_N_per_m;
+    problem.contact_stiffness[static_cast<size_t>(i)] = d > 0.0
+                                                            ? (gi.tyre.force_N(d, 0.0) - gi.tyre.force_N(0.0, 0.0)) / d
+                                                            : gi.tyre.tangent(0.0, 0.0).stiffness_N_per_m;
     one_sided = one_sided || gi.tyre.lifts_off();
     const double u = travel_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
     x0[static_cast<size_t>(n + i)] = u;
@@ -219,7 +220,8 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   flag |= KINSetNumMaxIters(mem.get(), 200);
   flag |= KINSetMaxSetupCalls(mem.get(), 1);  // exact Newton: fresh Jacobian every iteration
   flag |= KINSetPrintLevel(mem.get(), 0);
-  flag |= KINSetErrHandlerFn(mem.get(), [](int, const char*, const char*, char*, void*) {}, nullptr);
+  flag |= KINSetErrHandlerFn(
+      mem.get(), [](int, const char*, const char*, char*, void*) {}, nullptr);
   if (flag != 0) {
     N_VDestroy(fscale);
     cleanup();
@@ -269,8 +271,8 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   // (flag −5 with 1e-10 N left), which is a solution.
   if (!(max_res <= 1e-6 * problem.weight_N)) {
     std::ostringstream msg;
-    msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual "
-        << max_res << " N after " << iterations << " iterations)";
+    msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual " << max_res << " N after "
+        << iterations << " iterations)";
     throw std::runtime_error(msg.str());
   }
   for (int i = 0; i < m; ++i) {
@@ -278,9 +280,8 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     const auto& gs = st.gears[static_cast<size_t>(i)];
     if (gs.tyre_deflection_m <= 0.0 || gs.stroke_m < 0.0 || gs.stroke_m > gi.strut.stroke_max_m()) {
       std::ostringstream msg;
-      msg << "static equilibrium: gear " << gi.point << " is outside its working range (stroke "
-          << gs.stroke_m << " m of " << gi.strut.stroke_max_m() << " m, tyre deflection "
-          << gs.tyre_deflection_m << " m)";
+      msg << "static equilibrium: gear " << gi.point << " is outside its working range (stroke " << gs.stroke_m
+          << " m of " << gi.strut.stroke_max_m() << " m, tyre deflection " << gs.tyre_deflection_m << " m)";
       throw std::runtime_error(msg.str());
     }
   }

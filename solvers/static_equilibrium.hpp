@@ -16,18 +16,18 @@
 namespace taxi::solvers {
 
 struct GearStaticState {
-  double stroke_m = 0.0;             // strut compression from full extension
+  double stroke_m = 0.0;  // strut compression from full extension
   double tyre_deflection_m = 0.0;
-  double tyre_force_N = 0.0;         // vertical ground load
-  double strut_force_N = 0.0;        // axial strut force
-  double wheel_travel_m = 0.0;       // u, with s = s(u)
+  double tyre_force_N = 0.0;    // vertical ground load
+  double strut_force_N = 0.0;   // axial strut force
+  double wheel_travel_m = 0.0;  // u, with s = s(u)
 };
 
 struct StaticState {
-  Eigen::VectorXd q;                 // modal coordinates
+  Eigen::VectorXd q;  // modal coordinates
   std::vector<GearStaticState> gears;
   int newton_iterations = 0;
-  double residual_N = 0.0;           // max |residual| at the solution
+  double residual_N = 0.0;  // max |residual| at the solution
 };
 
 StaticState solve_static_equilibrium(const Aircraft& aircraft);

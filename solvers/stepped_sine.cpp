@@ -23,7 +23,8 @@ using cd = std::complex<double>;
 
 void SteppedSineOptions::validate() const {
   const auto fail = [](const std::string& what) { throw std::invalid_argument("stepped sine: " + what); };
-  if (samples_per_period < 8) fail("samples_per_period must be at least 8 (got " + std::to_string(samples_per_period) + ")");
+  if (samples_per_period < 8)
+    fail("samples_per_period must be at least 8 (got " + std::to_string(samples_per_period) + ")");
   if (ramp_periods < 0) fail("ramp_periods must be >= 0");
   if (average_periods < 1) fail("average_periods must be >= 1");
   if (min_periods < average_periods + 2)
@@ -54,8 +55,8 @@ Harmonic first_harmonic(const double* y, int n, double t0_s, double dt_s, double
     residual2 += r * r;
   }
   const double rms_residual = std::sqrt(residual2 / n), rms_first = std::abs(h.first) / std::numbers::sqrt2;
-  h.distortion = rms_first > 0.0 ? rms_residual / rms_first
-                                 : (rms_residual > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+  h.distortion =
+      rms_first > 0.0 ? rms_residual / rms_first : (rms_residual > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
   return h;
 }
 
@@ -97,9 +98,9 @@ struct Job {
   const StaticState* st;
   const FrfSettings* settings;
   const SteppedSineOptions* opt;
-  std::vector<cd> xi;                 // unit drive per gear
+  std::vector<cd> xi;  // unit drive per gear
   std::vector<std::string> channels;
-  std::vector<int> unit_group;        // channel → index of its unit
+  std::vector<int> unit_group;  // channel → index of its unit
   int groups = 0;
 };
 
@@ -180,11 +181,13 @@ Outcome run_frequency(const Job& job, double f) {
   };
   const TimeResult r = simulate(*job.aircraft, *job.st, ground, ts);
   // The last sample (t_end) may complete a period the callback has not seen.
-  while (r.t_s.size() >= first + (y.size() + 1) * static_cast<size_t>(P) && y.size() < static_cast<size_t>(o.max_periods))
+  while (r.t_s.size() >= first + (y.size() + 1) * static_cast<size_t>(P) &&
+         y.size() < static_cast<size_t>(o.max_periods))
     period_done(r);
   const int periods = static_cast<int>(y.size());
   if (periods < o.average_periods + 1)
-    throw std::runtime_error("stepped sine: the integrator returned fewer samples than asked at " + std::to_string(f) + " Hz");
+    throw std::runtime_error("stepped sine: the integrator returned fewer samples than asked at " + std::to_string(f) +
+                             " Hz");
 
   Outcome out;
   out.info.freq_hz = f;
@@ -215,7 +218,8 @@ FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
                            const SteppedSineOptions& opt, SteppedSineReport* report) {
   opt.validate();
   if (s.configuration == Configuration::gvt)
-    throw std::invalid_argument("stepped sine: the gvt configuration has no shaker input under the tyres; use locked or unlocked");
+    throw std::invalid_argument(
+        "stepped sine: the gvt configuration has no shaker input under the tyres; use locked or unlocked");
   if (!(s.amplitude_m > 0.0) || !std::isfinite(s.amplitude_m))
     throw std::invalid_argument("stepped sine: the shaker amplitude must be a positive length in m");
   for (double f : s.freq_hz)

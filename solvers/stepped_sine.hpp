@@ -34,17 +34,17 @@
 namespace taxi::solvers {
 
 struct SteppedSineOptions {
-  int samples_per_period = 64;  // P, output samples per period (≥ 8)
-  int ramp_periods = 3;         // T_r = ramp_periods / f (≥ 0)
-  int min_periods = 12;         // periods simulated after the ramp at the first attempt
-  int max_periods = 200;        // cap on periods after the ramp
-  int average_periods = 4;      // the harmonic is taken over the last average_periods periods
-  double tolerance = 1e-4;      // steady-state test above
-  int threads = 0;              // 0: std::thread::hardware_concurrency()
-  double relative_tolerance = 1e-8;   // integrator (TimeSettings)
+  int samples_per_period = 64;       // P, output samples per period (≥ 8)
+  int ramp_periods = 3;              // T_r = ramp_periods / f (≥ 0)
+  int min_periods = 12;              // periods simulated after the ramp at the first attempt
+  int max_periods = 200;             // cap on periods after the ramp
+  int average_periods = 4;           // the harmonic is taken over the last average_periods periods
+  double tolerance = 1e-4;           // steady-state test above
+  int threads = 0;                   // 0: std::thread::hardware_concurrency()
+  double relative_tolerance = 1e-8;  // integrator (TimeSettings)
   double absolute_tolerance = 1e-10;
-  std::string friction = "karnopp";   // TimeSettings::friction
-  void validate() const;  // throws std::invalid_argument naming the option
+  std::string friction = "karnopp";  // TimeSettings::friction
+  void validate() const;             // throws std::invalid_argument naming the option
 };
 
 // First harmonic of samples y_k = y(t0 + k dt), k = 0..n−1, n a whole number of periods of ω:
@@ -62,10 +62,10 @@ Harmonic first_harmonic(const double* y, int n, double t0_s, double dt_s, double
 struct SteppedSineFrequency {
   double freq_hz = 0.0;
   bool converged = false;
-  int periods_to_steady = -1;   // periods after the ramp until the test first held (−1: never)
-  int periods_simulated = 0;    // after the ramp
-  int attempts = 0;             // simulations run (always 1: one run, stopped once steady)
-  double relative_change = 0.0; // the steady-state measure at the last period
+  int periods_to_steady = -1;      // periods after the ramp until the test first held (−1: never)
+  int periods_simulated = 0;       // after the ramp
+  int attempts = 0;                // simulations run (always 1: one run, stopped once steady)
+  double relative_change = 0.0;    // the steady-state measure at the last period
   std::vector<double> distortion;  // per channel, over the averaging window
   std::vector<double> mean;        // per channel, mean offset from the static state (channel unit)
   long steps = 0;                  // integrator steps, all attempts

@@ -36,9 +36,12 @@ struct SweepWorker::Prepared {
 SweepChannels sweep_channels(const SweepSpec& spec) {
   const cases::Case c = cases::load_case(spec.case_path);
   SweepChannels out;
-  if (!spec.channels.empty()) out.names = spec.channels;
-  else if (!c.output_channels.empty()) out.names = c.output_channels;
-  else out.names = default_channels(Aircraft(c));
+  if (!spec.channels.empty())
+    out.names = spec.channels;
+  else if (!c.output_channels.empty())
+    out.names = c.output_channels;
+  else
+    out.names = default_channels(Aircraft(c));
   // Checked here once, so an unknown channel stops the sweep before it starts.
   const Aircraft a(c);
   for (const auto& n : out.names) {
@@ -126,8 +129,9 @@ SweepRecord SweepWorker::run(std::int64_t index) {
     const TimeResult res = simulate(aircraft, prep->st, ground, ts);
 
     rec.duration_s = duration;
-    rec.stats = {res.steps, res.rhs_evaluations, res.jacobian_evaluations, res.root_events,
-                 res.reinitializations, res.stick_events, res.slip_events};
+    rec.stats = {res.steps,       res.rhs_evaluations,   res.jacobian_evaluations,
+                 res.root_events, res.reinitializations, res.stick_events,
+                 res.slip_events};
     const std::size_t nc = res.values.size(), ns = res.t_s.size();
     rec.peak.resize(nc);
     rec.peak_time_s.resize(nc);

@@ -53,8 +53,8 @@ void check(herr_t s, const std::string& ctx, const std::string& field, const std
 void set_int64_attribute(hid_t obj, const char* name, std::int64_t v, const std::string& ctx) {
   if (H5Aexists(obj, name) > 0) check(H5Adelete(obj, name), ctx, name, "cannot replace the attribute");
   Handle space = check(H5Screate(H5S_SCALAR), H5Sclose, ctx, name, "H5Screate failed");
-  Handle attr = check(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                      ctx, name, "cannot create the attribute");
+  Handle attr = check(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, ctx, name,
+                      "cannot create the attribute");
   check(H5Awrite(attr.get(), H5T_NATIVE_INT64, &v), ctx, name, "cannot write the attribute");
 }
 
@@ -88,13 +88,13 @@ void create_column(hid_t group, const Column& c, const std::string& ctx) {
     type = Handle(vlen_string_type(), H5Tclose);
     ftype = type.get();
   }
-  Handle ds = check(H5Dcreate2(group, c.name, ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
-                    ctx, c.name, "cannot create the dataset");
+  Handle ds = check(H5Dcreate2(group, c.name, ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose, ctx,
+                    c.name, "cannot create the dataset");
 }
 
 // Appends `n` rows at row `at` of a column.
-void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t at, hsize_t n,
-                 const void* data, const std::string& ctx) {
+void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t at, hsize_t n, const void* data,
+                 const std::string& ctx) {
   Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
   const int rank = cols ? 2 : 1;
   const hsize_t size[2] = {at + n, cols};
@@ -106,7 +106,7 @@ void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hs
         "hyperslab failed");
   Handle mspace = check(H5Screate_simple(rank, count, nullptr), H5Sclose, ctx, name, "H5Screate failed");
   check(H5Dwrite(ds.get(), mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, data), ctx, name,
-          "cannot write the rows");
+        "cannot write the rows");
 }
 
 // Reads rows [0, rows) of a column into `out` (resized).
@@ -120,8 +120,7 @@ void read_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsiz
   hsize_t dims[2] = {0, 0};
   const int rank = H5Sget_simple_extent_dims(fspace.get(), dims, nullptr);
   if (rank < 1 || dims[0] < rows || (cols && (rank != 2 || dims[1] != cols)))
-    h5::fail(ctx, name, "expected at least " + std::to_string(rows) + " rows of " + std::to_string(cols) +
-                            " columns");
+    h5::fail(ctx, name, "expected at least " + std::to_string(rows) + " rows of " + std::to_string(cols) + " columns");
   const hsize_t start[2] = {0, 0}, count[2] = {rows, cols};
   check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), ctx, name,
         "hyperslab failed");
@@ -235,8 +234,10 @@ void SweepFileWriter::Impl::write_rows(const std::vector<SweepRecord>& batch) {
     status.push_back(static_cast<std::int8_t>(r.status));
     errors.push_back(r.error.c_str());
     const auto put = [&](std::vector<double>& dst, const std::vector<double>& src) {
-      if (src.size() == nc) dst.insert(dst.end(), src.begin(), src.end());
-      else dst.insert(dst.end(), nc, std::numeric_limits<double>::quiet_NaN());  // failed case
+      if (src.size() == nc)
+        dst.insert(dst.end(), src.begin(), src.end());
+      else
+        dst.insert(dst.end(), nc, std::numeric_limits<double>::quiet_NaN());  // failed case
     };
     put(peak, r.peak);
     put(peak_t, r.peak_time_s);
@@ -302,8 +303,7 @@ void SweepFileWriter::Impl::seed_journal_from_file() {
   m.journal->append(batch);
 }
 
-SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, const SweepFileInfo& info,
-                                 bool overwrite)
+SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, const SweepFileInfo& info, bool overwrite)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
@@ -417,7 +417,8 @@ SweepTable read_sweep_file(const fs::path& path) {
     for (const auto& nm : h5::member_names(axes.get(), ctx, "axes")) {
       Handle ds = h5::open_dataset(axes.get(), nm, ctx);
       t.parameter_names.push_back(h5::read_string_attribute(ds.get(), "name", ctx, "axes/" + nm + "/name"));
-      t.parameter_labels.push_back(split_lines(h5::read_string_attribute(ds.get(), "labels", ctx, "axes/" + nm + "/labels")));
+      t.parameter_labels.push_back(
+          split_lines(h5::read_string_attribute(ds.get(), "labels", ctx, "axes/" + nm + "/labels")));
     }
   }
   Handle g = h5::open_group(f.get(), "cases", ctx);
@@ -449,13 +450,15 @@ SweepTable read_sweep_file(const fs::path& path) {
   for (std::size_t i = 0; i < rows; ++i) {
     SweepRecord& r = t.records[i];
     r.index = index[i];
-    r.parameters.assign(params.begin() + static_cast<std::ptrdiff_t>(i * np), params.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
+    r.parameters.assign(params.begin() + static_cast<std::ptrdiff_t>(i * np),
+                        params.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
     r.status = static_cast<SweepStatus>(status[i]);
     r.error = errors[i] ? errors[i] : "";
     std::free(errors[i]);  // NOLINT: HDF5 allocated the variable-length strings with malloc
     if (r.status == SweepStatus::ok) {
       const auto slice = [&](const std::vector<double>& v) {
-        return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(i * nc), v.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc));
+        return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(i * nc),
+                                   v.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc));
       };
       r.peak = slice(peak);
       r.peak_time_s = slice(peak_t);

@@ -31,8 +31,7 @@ class SweepFileWriter {
   // cases become the journal), else starts a sweep. Throws std::runtime_error naming the file
   // when the file or the journal is not a sweep's, or is of another spec or other channels;
   // overwrite = true starts again instead (the journal is dropped, the file replaced at finish).
-  SweepFileWriter(const std::filesystem::path& path, const SweepSpec& spec, const SweepFileInfo& info,
-                  bool overwrite);
+  SweepFileWriter(const std::filesystem::path& path, const SweepSpec& spec, const SweepFileInfo& info, bool overwrite);
   ~SweepFileWriter();
   SweepFileWriter(const SweepFileWriter&) = delete;
   SweepFileWriter& operator=(const SweepFileWriter&) = delete;
@@ -58,10 +57,10 @@ struct SweepTable {
   std::string spec_hash, spec_text;
   std::int64_t case_count = 0;
   bool complete = false;
-  std::vector<std::string> parameter_names;          // one per axis
+  std::vector<std::string> parameter_names;                // one per axis
   std::vector<std::vector<std::string>> parameter_labels;  // per axis (empty: numeric)
   std::vector<std::string> channels, units;
-  std::vector<SweepRecord> records;                   // histories not loaded
+  std::vector<SweepRecord> records;  // histories not loaded
 };
 SweepTable read_sweep_file(const std::filesystem::path& path);
 // Full history of one case (t_s, history [channel][sample] flattened); empty when not stored.

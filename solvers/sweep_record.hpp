@@ -14,21 +14,21 @@ enum class SweepStatus : std::int8_t { ok = 0, failed = 1 };
 // Solver statistics, in this order (names in kSweepStatNames).
 constexpr std::size_t kSweepStats = 7;
 constexpr std::array<const char*, kSweepStats> kSweepStatNames{
-    "steps", "rhs_evaluations", "jacobian_evaluations", "root_events", "reinitializations",
+    "steps",        "rhs_evaluations", "jacobian_evaluations", "root_events", "reinitializations",
     "stick_events", "slip_events"};
 
 struct SweepRecord {
   std::int64_t index = -1;
   std::vector<double> parameters;  // one per spec axis
   SweepStatus status = SweepStatus::ok;
-  std::string error;               // failed: why
+  std::string error;  // failed: why
   // Per channel (empty when failed): peak = the sample of largest |value| (first if tied, signed),
   // its time and the nose-gear runway position then, and the RMS over all output samples.
   std::vector<double> peak, peak_time_s, peak_position_m, rms;
-  std::int8_t tyre_left_ground = 0;   // 1: some tyre lost contact at some sample; -1 unknown
-  double duration_s = 0.0;            // simulated time
+  std::int8_t tyre_left_ground = 0;  // 1: some tyre lost contact at some sample; -1 unknown
+  double duration_s = 0.0;           // simulated time
   std::array<std::int64_t, kSweepStats> stats{};
-  double wall_time_s = 0.0;           // not reproducible; excluded from comparisons
+  double wall_time_s = 0.0;  // not reproducible; excluded from comparisons
   // Full history (spec histories = true): t_s[k], history[channel * samples + k].
   std::vector<double> t_s, history;
 };

@@ -17,9 +17,7 @@ static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from
 
 constexpr std::size_t kQueueCapacity = 4096;  // records waiting for the writer, at most
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
@@ -35,8 +33,7 @@ void request_sweep_stop() noexcept { g_stop.store(true); }
 void reset_sweep_stop() noexcept { g_stop.store(false); }
 bool sweep_stop_requested() noexcept { return g_stop.load(); }
 
-SweepCoordinator::SweepCoordinator(const SweepSpec& spec, const std::filesystem::path& out,
-                                   const SweepOptions& opt)
+SweepCoordinator::SweepCoordinator(const SweepSpec& spec, const std::filesystem::path& out, const SweepOptions& opt)
     : spec_(spec), opt_(opt), channels_(sweep_channels(spec)) {
   writer_ = std::make_unique<SweepFileWriter>(
       out, spec, SweepFileInfo{opt.command_line, opt.taxi_version, channels_.names, channels_.units}, opt.overwrite);
@@ -75,8 +72,7 @@ void SweepCoordinator::abort() noexcept {
 
 void SweepCoordinator::submit(SweepRecord r, bool may_wait) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (may_wait)
-    drained_.wait(lock, [&] { return queue_.size() < kQueueCapacity || aborted_.load(); });
+  if (may_wait) drained_.wait(lock, [&] { return queue_.size() < kQueueCapacity || aborted_.load(); });
   queue_.push_back(std::move(r));
   arrived_.notify_one();
 }
@@ -101,8 +97,9 @@ void SweepCoordinator::service(double wait_s, bool force) {
     // Write in slices of batch_size rows, each committed and flushed.
     for (std::size_t b = 0; b < batch_.size(); b += opt_.batch_size) {
       const auto e = std::min(batch_.size(), b + opt_.batch_size);
-      writer_->append(std::vector<SweepRecord>(std::make_move_iterator(batch_.begin() + static_cast<std::ptrdiff_t>(b)),
-                                               std::make_move_iterator(batch_.begin() + static_cast<std::ptrdiff_t>(e))));
+      writer_->append(
+          std::vector<SweepRecord>(std::make_move_iterator(batch_.begin() + static_cast<std::ptrdiff_t>(b)),
+                                   std::make_move_iterator(batch_.begin() + static_cast<std::ptrdiff_t>(e))));
     }
     batch_.clear();
     last_write_s_ = t;
@@ -125,9 +122,9 @@ void SweepCoordinator::redraw(bool final_line) {
   const int filled = static_cast<int>(frac * width);
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar += std::string(static_cast<std::size_t>(width - filled), '.');
-  std::fprintf(stderr, "%ssweep [%s] %lld/%lld %5.1f%%  %.1f cases/s  ETA %s%s%s", tty_ ? "\r" : "",
-               bar.c_str(), static_cast<long long>(summary_.run_now), static_cast<long long>(limit_), 100.0 * frac,
-               rate, final_line ? hms(0).c_str() : hms(eta).c_str(),
+  std::fprintf(stderr, "%ssweep [%s] %lld/%lld %5.1f%%  %.1f cases/s  ETA %s%s%s", tty_ ? "\r" : "", bar.c_str(),
+               static_cast<long long>(summary_.run_now), static_cast<long long>(limit_), 100.0 * frac, rate,
+               final_line ? hms(0).c_str() : hms(eta).c_str(),
                summary_.failed_now ? ("  " + std::to_string(summary_.failed_now) + " failed").c_str() : "",
                tty_ && !final_line ? "" : "\n");
   std::fflush(stderr);

@@ -23,23 +23,23 @@
 namespace taxi::solvers {
 
 struct SweepOptions {
-  int threads = 1;                 // worker threads (per MPI rank)
-  std::int64_t stop_after = -1;    // >= 0: run at most this many new cases, then stop as if interrupted
-  bool overwrite = false;          // start again when the output exists
-  bool progress = true;            // progress bar on stderr
+  int threads = 1;               // worker threads (per MPI rank)
+  std::int64_t stop_after = -1;  // >= 0: run at most this many new cases, then stop as if interrupted
+  bool overwrite = false;        // start again when the output exists
+  bool progress = true;          // progress bar on stderr
   std::string command_line, taxi_version;
-  std::size_t batch_size = 256;    // rows per write at most
-  double flush_interval_s = 0.5;   // and at least this often while cases finish
+  std::size_t batch_size = 256;   // rows per write at most
+  double flush_interval_s = 0.5;  // and at least this often while cases finish
 };
 
 struct SweepSummary {
-  std::int64_t case_count = 0;     // cases in the product
-  std::int64_t already_done = 0;   // found in the journal or the file (resumed)
-  std::int64_t run_now = 0;        // run by this invocation
-  std::int64_t failed_now = 0;     // of which failed
-  std::int64_t rows = 0;           // rows in the file at the end
-  bool complete = false;           // every case has a row
-  bool interrupted = false;        // stopped by a signal or stop_after
+  std::int64_t case_count = 0;    // cases in the product
+  std::int64_t already_done = 0;  // found in the journal or the file (resumed)
+  std::int64_t run_now = 0;       // run by this invocation
+  std::int64_t failed_now = 0;    // of which failed
+  std::int64_t rows = 0;          // rows in the file at the end
+  bool complete = false;          // every case has a row
+  bool interrupted = false;       // stopped by a signal or stop_after
   double wall_s = 0.0;
 };
 

@@ -40,18 +40,21 @@ constexpr std::array<ProfileParameter, 7> kProfileParameters{{
     {"wavelength_m", Sign::positive, false},
 }};
 
-constexpr std::array<const char*, 5> kKindNames{"agard_bump", "repair_mat", "repair_mats",
-                                                 "one_minus_cosine", "step"};
+constexpr std::array<const char*, 5> kKindNames{"agard_bump", "repair_mat", "repair_mats", "one_minus_cosine", "step"};
 
 // The parameters a kind needs (start_m and count have defaults).
 std::vector<std::string> needed(SweepProfileKind k) {
   switch (k) {
-    case SweepProfileKind::agard_bump: return {"start_m", "ramp_length_m", "height_m"};
-    case SweepProfileKind::repair_mat: return {"start_m", "ramp_length_m", "flat_length_m", "height_m"};
+    case SweepProfileKind::agard_bump:
+      return {"start_m", "ramp_length_m", "height_m"};
+    case SweepProfileKind::repair_mat:
+      return {"start_m", "ramp_length_m", "flat_length_m", "height_m"};
     case SweepProfileKind::repair_mats:
       return {"start_m", "ramp_length_m", "flat_length_m", "height_m", "spacing_m", "count"};
-    case SweepProfileKind::one_minus_cosine: return {"start_m", "wavelength_m", "height_m", "count"};
-    case SweepProfileKind::step: return {"start_m", "height_m"};
+    case SweepProfileKind::one_minus_cosine:
+      return {"start_m", "wavelength_m", "height_m", "count"};
+    case SweepProfileKind::step:
+      return {"start_m", "height_m"};
   }
   return {};
 }
@@ -99,7 +102,9 @@ class SpecReader {
     const toml::node* file = c.get("file");
     const toml::node* builtin = c.get("builtin");
     if ((file != nullptr) == (builtin != nullptr))
-      r_.fail_at(&c, "case", "give exactly one of case.file (a case file, relative to the spec) and case.builtin (a shipped case name)");
+      r_.fail_at(
+          &c, "case",
+          "give exactly one of case.file (a case file, relative to the spec) and case.builtin (a shipped case name)");
     if (file) {
       const fs::path rel(r_.as_string(*file, "case.file"));
       spec.case_path = rel.is_absolute() ? rel : path_.parent_path() / rel;
@@ -116,9 +121,9 @@ class SpecReader {
 
     // [run]
     const toml::table& run = r_.table(root, "", "run");
-    r_.allow_keys(run, "run", {"speed_m_per_s", "configuration", "duration_s", "settle_s",
-                               "output_rate_hz", "relative_tolerance", "absolute_tolerance",
-                               "friction", "contact_length_m", "channels", "histories"});
+    r_.allow_keys(run, "run",
+                  {"speed_m_per_s", "configuration", "duration_s", "settle_s", "output_rate_hz", "relative_tolerance",
+                   "absolute_tolerance", "friction", "contact_length_m", "channels", "histories"});
     const toml::node* speed = run.get("speed_m_per_s");
     if (!speed) r_.missing(run, "run", "speed_m_per_s", "a speed, a list of speeds or {from, to, count} (m/s)");
     SweepAxis speed_axis = numeric_axis("speed_m_per_s", *speed, "run.speed_m_per_s", Sign::positive, false);
@@ -160,7 +165,8 @@ class SpecReader {
     for (const auto& p : kProfileParameters) allowed.emplace_back(p.name);
     r_.allow_keys(prof, "profile", allowed);
     if (!prof.get("kind"))
-      r_.missing(prof, "profile", "kind", "a profile kind or a list of them: " + cases::detail::join({kKindNames.begin(), kKindNames.end()}));
+      r_.missing(prof, "profile", "kind",
+                 "a profile kind or a list of them: " + cases::detail::join({kKindNames.begin(), kKindNames.end()}));
     SweepAxis kind_axis{"profile.kind", {}, {}, {}};
     std::vector<SweepProfileKind> kinds;
     for (const auto& [label, node] : labels(prof.get("kind"), "profile.kind", {})) {
@@ -169,7 +175,8 @@ class SpecReader {
         std::string what = "unknown profile kind \"" + label + "\"";
         if (auto s = cases::detail::suggestion(label, {kKindNames.begin(), kKindNames.end()}))
           what += " (did you mean \"" + *s + "\"?)";
-        r_.fail_at(node, "profile.kind", what + "; expected one of " + cases::detail::join({kKindNames.begin(), kKindNames.end()}));
+        r_.fail_at(node, "profile.kind",
+                   what + "; expected one of " + cases::detail::join({kKindNames.begin(), kKindNames.end()}));
       }
       kinds.push_back(static_cast<SweepProfileKind>(it - kKindNames.begin()));
       add_label(kind_axis, label, node, "profile.kind");
@@ -227,7 +234,8 @@ class SpecReader {
       const double to = r_.number(*t, key, "to", Sign::any);
       const double count = r_.number(*t, key, "count", Sign::positive);
       if (count != std::floor(count) || count > 1e7)
-        r_.fail_at(t->get("count"), key + ".count", "expected a whole number of values (1 to 1e7), got " + cases::detail::fmt(count));
+        r_.fail_at(t->get("count"), key + ".count",
+                   "expected a whole number of values (1 to 1e7), got " + cases::detail::fmt(count));
       const auto m = static_cast<int>(count);
       for (int i = 0; i < m; ++i)
         a.values.push_back(m == 1 ? from : from + (to - from) * static_cast<double>(i) / static_cast<double>(m - 1));
@@ -240,8 +248,7 @@ class SpecReader {
     }
     for (double v : a.values) {
       TomlReader::check_number(r_.at(&n, key), v, sign);
-      if (integer && v != std::floor(v))
-        r_.fail_at(&n, key, "expected whole numbers, got " + cases::detail::fmt(v));
+      if (integer && v != std::floor(v)) r_.fail_at(&n, key, "expected whole numbers, got " + cases::detail::fmt(v));
     }
     for (size_t i = 0; i < a.values.size(); ++i)
       for (size_t j = 0; j < i; ++j)
@@ -265,24 +272,33 @@ class SpecReader {
     SweepAxis a{"case:" + key, {}, {}, {}};
     if (numeric) {
       a = numeric_axis("case:" + key, n, where, Sign::any, false);
-      const bool all_int = arr && std::all_of(arr->begin(), arr->end(), [](const toml::node& x) { return x.is_integer(); });
+      const bool all_int =
+          arr && std::all_of(arr->begin(), arr->end(), [](const toml::node& x) { return x.is_integer(); });
       for (double v : a.values)
-        a.override_text.push_back(all_int || n.is_integer() ? std::to_string(static_cast<long long>(v)) : float_text(v));
+        a.override_text.push_back(all_int || n.is_integer() ? std::to_string(static_cast<long long>(v))
+                                                            : float_text(v));
       return a;
     }
     const auto add = [&](const toml::node& x) {
       std::ostringstream os;
-      if (x.is_table()) os << *x.as_table();
-      else if (x.is_array()) os << *x.as_array();
-      else if (const auto* s = x.as_string()) os << toml::value<std::string>(s->get());
-      else if (const auto* b = x.as_boolean()) os << (b->get() ? "true" : "false");
-      else os << TomlReader::describe(x);
+      if (x.is_table())
+        os << *x.as_table();
+      else if (x.is_array())
+        os << *x.as_array();
+      else if (const auto* s = x.as_string())
+        os << toml::value<std::string>(s->get());
+      else if (const auto* b = x.as_boolean())
+        os << (b->get() ? "true" : "false");
+      else
+        os << TomlReader::describe(x);
       a.values.push_back(static_cast<double>(a.labels.size()));
       a.labels.push_back(os.str());
       a.override_text.push_back(os.str());
     };
-    if (arr) for (const auto& x : *arr) add(x);
-    else add(n);
+    if (arr)
+      for (const auto& x : *arr) add(x);
+    else
+      add(n);
     return a;
   }
 
@@ -294,7 +310,7 @@ class SpecReader {
   }
 
   std::vector<std::pair<std::string, const toml::node*>> labels(const toml::node* n, const std::string& key,
-                                                                 const std::vector<std::string>& fallback) {
+                                                                const std::vector<std::string>& fallback) {
     std::vector<std::pair<std::string, const toml::node*>> out;
     if (!n) {
       for (const auto& f : fallback) out.emplace_back(f, nullptr);
@@ -327,9 +343,9 @@ class SpecReader {
       os << "\n";
     }
     os << "duration_s " << (s.duration_s ? sweep_number_text(*s.duration_s) : "auto") << "\nsettle_s "
-       << sweep_number_text(s.settle_s) << "\noutput_rate_hz " << sweep_number_text(s.output_rate_hz)
-       << "\nrtol " << sweep_number_text(s.relative_tolerance) << "\natol "
-       << sweep_number_text(s.absolute_tolerance) << "\nfriction " << s.friction << "\ncontact";
+       << sweep_number_text(s.settle_s) << "\noutput_rate_hz " << sweep_number_text(s.output_rate_hz) << "\nrtol "
+       << sweep_number_text(s.relative_tolerance) << "\natol " << sweep_number_text(s.absolute_tolerance)
+       << "\nfriction " << s.friction << "\ncontact";
     for (double c : s.contact_length_m) os << " " << sweep_number_text(c);
     os << "\nchannels";
     for (const auto& c : s.channels) os << " " << c;
@@ -412,14 +428,16 @@ SweepPoint SweepSpec::point(std::int64_t index) const {
 
 runway::Profile sweep_profile(const SweepPoint& p) {
   switch (p.kind) {
-    case SweepProfileKind::agard_bump: return runway::agard_bump(p.start_m, p.ramp_length_m, p.height_m);
+    case SweepProfileKind::agard_bump:
+      return runway::agard_bump(p.start_m, p.ramp_length_m, p.height_m);
     case SweepProfileKind::repair_mat:
       return runway::repair_mat(p.start_m, p.ramp_length_m, p.flat_length_m, p.height_m);
     case SweepProfileKind::repair_mats:
       return runway::repair_mats(p.start_m, p.ramp_length_m, p.flat_length_m, p.height_m, p.spacing_m, p.count);
     case SweepProfileKind::one_minus_cosine:
       return runway::one_minus_cosine(p.start_m, p.wavelength_m, p.height_m, p.count);
-    case SweepProfileKind::step: return runway::step(p.start_m, p.height_m);
+    case SweepProfileKind::step:
+      return runway::step(p.start_m, p.height_m);
   }
   throw std::invalid_argument("unknown profile kind");
 }

@@ -21,9 +21,9 @@ const char* to_string(SweepProfileKind k);
 
 // One axis of the product. values: the numbers (for a label axis, the label index 0, 1, ...).
 struct SweepAxis {
-  std::string name;                  // "case:<key>", "configuration", "profile.kind", "profile.<p>", "speed_m_per_s"
+  std::string name;  // "case:<key>", "configuration", "profile.kind", "profile.<p>", "speed_m_per_s"
   std::vector<double> values;
-  std::vector<std::string> labels;   // label axes (kind, configuration, non-numeric overrides)
+  std::vector<std::string> labels;         // label axes (kind, configuration, non-numeric overrides)
   std::vector<std::string> override_text;  // case axes: the TOML text of each value
   [[nodiscard]] bool is_case_parameter() const { return name.rfind("case:", 0) == 0; }
   [[nodiscard]] std::size_t size() const { return values.size(); }
@@ -32,22 +32,21 @@ struct SweepAxis {
 // One case of the product, resolved.
 struct SweepPoint {
   std::int64_t index = 0;
-  std::vector<double> values;           // one per axis
-  std::vector<std::string> overrides;   // "key = value", for load_case
-  std::int64_t case_variant = 0;        // index of the combination of case-parameter values
+  std::vector<double> values;          // one per axis
+  std::vector<std::string> overrides;  // "key = value", for load_case
+  std::int64_t case_variant = 0;       // index of the combination of case-parameter values
   SweepProfileKind kind = SweepProfileKind::repair_mat;
-  double start_m = 0, height_m = 0, ramp_length_m = 0, flat_length_m = 0, spacing_m = 0,
-         wavelength_m = 0;
+  double start_m = 0, height_m = 0, ramp_length_m = 0, flat_length_m = 0, spacing_m = 0, wavelength_m = 0;
   int count = 1;
   double speed_m_per_s = 0;
   Configuration configuration = Configuration::unlocked;
 };
 
 struct SweepSpec {
-  std::filesystem::path source;      // the spec file
-  std::filesystem::path case_path;   // the case file, resolved
-  std::string text;                  // the spec file as read
-  std::vector<SweepAxis> axes;       // product order, slowest first
+  std::filesystem::path source;     // the spec file
+  std::filesystem::path case_path;  // the case file, resolved
+  std::string text;                 // the spec file as read
+  std::vector<SweepAxis> axes;      // product order, slowest first
   // Time settings shared by every case.
   std::optional<double> duration_s;  // fixed duration; else the last gear's passage + settle_s
   double settle_s = 1.0;

@@ -67,14 +67,14 @@ int sign_of(double v) { return v > 0.0 ? 1 : -1; }
 
 }  // namespace
 
-TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
-                    const TimeSettings& s) {
+TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground, const TimeSettings& s) {
   if (s.configuration == Configuration::gvt)
     throw std::invalid_argument("time integration: the gvt configuration has no ground input; use locked or unlocked");
   if (!(s.t_end_s > 0.0) || !(s.output_rate_hz > 0.0))
     throw std::invalid_argument("time integration: t_end_s and output_rate_hz must be positive");
   if (s.friction != "karnopp" && s.friction != "smoothed")
-    throw std::invalid_argument("time integration: friction = \"" + s.friction + "\", expected \"karnopp\" or \"smoothed\"");
+    throw std::invalid_argument("time integration: friction = \"" + s.friction +
+                                "\", expected \"karnopp\" or \"smoothed\"");
   if (s.jacobian != "analytic" && s.jacobian != "difference_quotient")
     throw std::invalid_argument("time integration: jacobian = \"" + s.jacobian +
                                 "\", expected \"analytic\" or \"difference_quotient\"");
@@ -95,7 +95,8 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   res.channels = map.names;
   for (const auto& name : map.names) {
     const std::string q = name.substr(name.find('.') + 1);
-    res.units.push_back(q == "acc_z" || q == "axle_acc_z" ? "m/s^2" : (q == "tyre_force" || q == "strut_force" ? "N" : "m"));
+    res.units.push_back(q == "acc_z" || q == "axle_acc_z" ? "m/s^2"
+                                                          : (q == "tyre_force" || q == "strut_force" ? "N" : "m"));
   }
   res.values.assign(names.size(), {});
   // What each channel reads, decided once (record() runs at every output sample).
@@ -214,18 +215,19 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
         } else {
           const double u = x(n + g);
           v = quantity == Quantity::strut_stroke ? sys.stroke_m(g) - gs.stroke_m
-                                         : sys.wheel_force_N(g) * gear.geometry.ratio(u) - gs.strut_force_N;
+                                                 : sys.wheel_force_N(g) * gear.geometry.ratio(u) - gs.strut_force_N;
         }
       }
       res.values[c].push_back(v);
     }
     for (int g = 0; g < m && s.gear_states; ++g) {
-      const std::array<double, 6> values = {sys.stroke_m(g),
-                                            sys.stroke_rate_m_per_s(g),
-                                            sys.tyre_deflection_m(g),
-                                            sys.friction_force_N(g),
-                                            sys.mode(g) == FrictionMode::stuck ? 1.0 : 0.0,
-                                            sys.tyre_deflection_m(g) > 0.0 || !aircraft.gears()[static_cast<size_t>(g)].tyre.lifts_off() ? 1.0 : 0.0};
+      const std::array<double, 6> values = {
+          sys.stroke_m(g),
+          sys.stroke_rate_m_per_s(g),
+          sys.tyre_deflection_m(g),
+          sys.friction_force_N(g),
+          sys.mode(g) == FrictionMode::stuck ? 1.0 : 0.0,
+          sys.tyre_deflection_m(g) > 0.0 || !aircraft.gears()[static_cast<size_t>(g)].tyre.lifts_off() ? 1.0 : 0.0};
       for (size_t k = 0; k < values.size(); ++k)
         res.gear_states[static_cast<size_t>(g) * kStates.size() + k].values.push_back(values[k]);
     }
@@ -305,8 +307,10 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   {
     std::vector<double> merged;
     for (double b : stops)
-      if (merged.empty() || !same_instant(merged.back(), b)) merged.push_back(b);
-      else merged.back() = std::max(merged.back(), b);
+      if (merged.empty() || !same_instant(merged.back(), b))
+        merged.push_back(b);
+      else
+        merged.back() = std::max(merged.back(), b);
     stops.swap(merged);
   }
   const double dt = 1.0 / s.output_rate_hz;

@@ -19,15 +19,15 @@ constexpr std::array<const char*, 5> kReservedSettings = {"t_end_s", "output_rat
                                                           "absolute_tolerance", "friction"};
 
 // Solver statistics under /solver, in this order.
-constexpr std::array<const char*, 7> kStats = {"steps",        "rhs_evaluations",   "jacobian_evaluations",
-                                               "root_events",  "reinitializations", "stick_events",
+constexpr std::array<const char*, 7> kStats = {"steps",       "rhs_evaluations",   "jacobian_evaluations",
+                                               "root_events", "reinitializations", "stick_events",
                                                "slip_events"};
 
 // Pointer to counter i of kStats (const for a const result).
 template <class Result>
 auto stat_field(Result& r, std::size_t i) {
-  std::array f = {&r.steps,       &r.rhs_evaluations,   &r.jacobian_evaluations, &r.root_events,
-                            &r.reinitializations, &r.stick_events, &r.slip_events};
+  std::array f = {&r.steps,        &r.rhs_evaluations, &r.jacobian_evaluations, &r.root_events, &r.reinitializations,
+                  &r.stick_events, &r.slip_events};
   return f[i];
 }
 
@@ -54,11 +54,13 @@ void check(const TimeResult& r, const TimeInputRecord& in, const std::string& ct
   if (n == 0) h5::fail(ctx, "t_s", "is empty");
   for (std::size_t k = 0; k < n; ++k) {
     if (!std::isfinite(r.t_s[k])) h5::fail(ctx, "t_s", "non-finite value at index " + std::to_string(k));
-    if (k > 0 && !(r.t_s[k] > r.t_s[k - 1])) h5::fail(ctx, "t_s", "not strictly increasing at index " + std::to_string(k));
+    if (k > 0 && !(r.t_s[k] > r.t_s[k - 1]))
+      h5::fail(ctx, "t_s", "not strictly increasing at index " + std::to_string(k));
   }
   if (r.values.size() != r.channels.size() || r.units.size() != r.channels.size())
-    h5::fail(ctx, "channels", std::to_string(r.channels.size()) + " channels, " + std::to_string(r.units.size()) +
-                                  " units, " + std::to_string(r.values.size()) + " value arrays");
+    h5::fail(ctx, "channels",
+             std::to_string(r.channels.size()) + " channels, " + std::to_string(r.units.size()) + " units, " +
+                 std::to_string(r.values.size()) + " value arrays");
   for (std::size_t c = 0; c < r.channels.size(); ++c) {
     try {
       (void)split_channel_name(r.channels[c]);
@@ -73,13 +75,14 @@ void check(const TimeResult& r, const TimeInputRecord& in, const std::string& ct
   }
   check_series(r.gear_states, n, ctx, "gear_states");
   check_series(r.energy, n, ctx, "energy");
-  if (in.kind != "runway" && in.kind != "shaker") h5::fail(ctx, "input", "kind '" + in.kind + "' is not runway or shaker");
+  if (in.kind != "runway" && in.kind != "shaker")
+    h5::fail(ctx, "input", "kind '" + in.kind + "' is not runway or shaker");
   check_series(in.ground, n, ctx, "input/ground");
   if (in.kind == "runway") {
     check_series(in.distance, n, ctx, "input/distance");
     if (in.profile_x_m.size() != in.profile_z_m.size())
-      h5::fail(ctx, "input/profile", std::to_string(in.profile_x_m.size()) + " x_m for " +
-                                         std::to_string(in.profile_z_m.size()) + " z_m");
+      h5::fail(ctx, "input/profile",
+               std::to_string(in.profile_x_m.size()) + " x_m for " + std::to_string(in.profile_z_m.size()) + " z_m");
     for (std::size_t k = 1; k < in.profile_x_m.size(); ++k)
       if (!(in.profile_x_m[k] > in.profile_x_m[k - 1]))
         h5::fail(ctx, "input/profile/x_m", "not strictly increasing at index " + std::to_string(k));
@@ -155,7 +158,8 @@ void write_time_result(const std::filesystem::path& path, const TimeResult& resu
   const std::string ctx = "cannot write '" + path.string() + "': ";
   check(result, input, ctx);
   h5::QuietErrors quiet;
-  write_atomically(path, [&](const std::filesystem::path& temp) { write_file(temp, result, settings, input, metadata, ctx); });
+  write_atomically(
+      path, [&](const std::filesystem::path& temp) { write_file(temp, result, settings, input, metadata, ctx); });
 }
 
 std::string result_file_kind(const std::filesystem::path& path) {

@@ -32,15 +32,14 @@ struct TimeInputRecord {
 // field for sizes that do not match t_s, non-increasing or non-finite t_s, channel names not of
 // the form <point>.<quantity>, duplicate names, duplicate or empty settings keys, or an HDF5
 // failure. RunMetadata::settings go to /settings after the TimeSettings fields.
-void write_time_result(const std::filesystem::path& path, const TimeResult& result,
-                       const TimeSettings& settings, const TimeInputRecord& input,
-                       const RunMetadata& metadata);
+void write_time_result(const std::filesystem::path& path, const TimeResult& result, const TimeSettings& settings,
+                       const TimeInputRecord& input, const RunMetadata& metadata);
 
 struct StoredTimeResult {
   TimeResult result;
-  TimeSettings settings;        // configuration, t_end_s, output_rate_hz, tolerances, channels, friction
+  TimeSettings settings;  // configuration, t_end_s, output_rate_hz, tolerances, channels, friction
   TimeInputRecord input;
-  RunMetadata metadata;         // settings: the extra pairs, in their order
+  RunMetadata metadata;  // settings: the extra pairs, in their order
   std::string created_utc;
 };
 

@@ -47,8 +47,8 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
       dof_(n_ + (unlocked_ ? m_ : 0)) {
   // The constant mass matrix of the configuration (the linear assembly holds it).
   mass_ = assemble_linear_system(aircraft, linearize_gears(aircraft, st), configuration).mass;
-  gravity_force_ = -aircraft.gravity_m_per_s2() *
-                   (aircraft.modal().generalized_mass().asDiagonal() * aircraft.unit_heave());
+  gravity_force_ =
+      -aircraft.gravity_m_per_s2() * (aircraft.modal().generalized_mass().asDiagonal() * aircraft.unit_heave());
   const auto mg = static_cast<size_t>(m_);
   mode_.assign(mg, FrictionMode::none);
   sign_.assign(mg, 0);
@@ -117,7 +117,8 @@ void TimeSystem::update_mass_inverse() {
   const Eigen::MatrixXd inv = mff.ldlt().solve(Eigen::MatrixXd::Identity(nf, nf));
   mass_inverse_ = Eigen::MatrixXd::Zero(dof_, dof_);
   for (Eigen::Index i = 0; i < nf; ++i)
-    for (Eigen::Index j = 0; j < nf; ++j) mass_inverse_(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = inv(i, j);
+    for (Eigen::Index j = 0; j < nf; ++j)
+      mass_inverse_(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = inv(i, j);
   // The constant parts of the Jacobian in this mode (acceleration_jacobian).
   const Aircraft& a = *aircraft_;
   minv_stiffness_.setZero(dof_, dof_);
@@ -200,7 +201,8 @@ void TimeSystem::evaluate(double t, const double* y) {
   f_.head(n_).noalias() += a.gear_shapes().transpose() * tyre_force_;
   if (unlocked_)
     for (int g = 0; g < m_; ++g)
-      f_(n_ + g) = tyre_force_(g) - wheel_force_(g) - a.gears()[static_cast<size_t>(g)].unsprung_mass_kg * a.gravity_m_per_s2();
+      f_(n_ + g) =
+          tyre_force_(g) - wheel_force_(g) - a.gears()[static_cast<size_t>(g)].unsprung_mass_kg * a.gravity_m_per_s2();
   acc_.noalias() = mass_inverse_ * f_;
   if (unlocked_)
     for (int g = 0; g < m_; ++g)

@@ -31,8 +31,8 @@ class TimeSystem {
  public:
   // karnopp: every friction law gets the stuck/sliding modes (all start stuck); otherwise
   // they are smoothed over their smoothing band (or, for a sign law, their stick velocity).
-  TimeSystem(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
-             Configuration configuration, bool karnopp);
+  TimeSystem(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground, Configuration configuration,
+             bool karnopp);
 
   [[nodiscard]] int num_modes() const { return n_; }
   [[nodiscard]] int num_gears() const { return m_; }
@@ -114,8 +114,8 @@ class TimeSystem {
   std::vector<char> has_stops_;
   std::vector<double> stop_max_;
   std::vector<double> xi_, xi_dot_;
-  Eigen::VectorXd z_, z_dot_, f_, acc_, deflection_, deflection_rate_, tyre_force_, stroke_,
-      stroke_rate_, strut_force_, friction_, wheel_force_, ratio_, level_;
+  Eigen::VectorXd z_, z_dot_, f_, acc_, deflection_, deflection_rate_, tyre_force_, stroke_, stroke_rate_, strut_force_,
+      friction_, wheel_force_, ratio_, level_;
   // Jacobian: w_g per column (dof × m); M⁻¹(−K̃), M⁻¹(−D̃), M⁻¹W of the current mode; scratch blocks.
   Eigen::MatrixXd shape_w_, minv_stiffness_, minv_damping_, minv_w_, jac_x_, jac_v_;
   Eigen::VectorXd column_;

@@ -50,9 +50,8 @@ namespace fs = std::filesystem;
 
 // The spec's cause vocabulary (without "none"), in its order.
 inline const std::vector<std::string>& vocabulary() {
-  static const std::vector<std::string> v = {"gear_asymmetry", "strut_friction", "orifice_damping",
-                                             "gas_spring",     "tyre_liftoff",   "tyre_stiffening",
-                                             "missing_mode",   "tyre_footprint"};
+  static const std::vector<std::string> v = {"gear_asymmetry", "strut_friction",  "orifice_damping", "gas_spring",
+                                             "tyre_liftoff",   "tyre_stiffening", "missing_mode",    "tyre_footprint"};
   return v;
 }
 
@@ -97,9 +96,9 @@ inline std::uint64_t draw_seed(std::uint64_t seed, int draw) {
 
 // ---- what was planted ------------------------------------------------------------------------
 struct Planted {
-  std::string cause;  // "none" for the null draw
+  std::string cause;                                   // "none" for the null draw
   std::vector<std::pair<std::string, double>> values;  // drawn magnitudes, SI
-  std::vector<std::string> tests;                       // "id: what" per simulated test
+  std::vector<std::string> tests;                      // "id: what" per simulated test
   [[nodiscard]] std::string describe() const {
     std::ostringstream o;
     o << "planted " << cause;
@@ -114,10 +113,14 @@ struct GeneratorOptions {
   double noise_fraction = 0.02;  // σ of the noise model above (2 %)
   int frf_lines = 80;            // log-spaced lines on [f_min, f_max]
   double f_min_hz = 1.0, f_max_hz = 20.0;
-  double taxi_rate_hz = 200.0;   // sample rate of the taxi runs (10× the 20 Hz band)
+  double taxi_rate_hz = 200.0;  // sample rate of the taxi runs (10× the 20 Hz band)
   // Channels of every test (the wing tips for Freymann's finding, fuselage points, the main struts).
-  std::vector<std::string> channels = {"cockpit.acc_z",       "cg.acc_z",           "tail.acc_z",
-                                       "left_wingtip.acc_z",  "right_wingtip.acc_z", "left_main.strut_stroke",
+  std::vector<std::string> channels = {"cockpit.acc_z",
+                                       "cg.acc_z",
+                                       "tail.acc_z",
+                                       "left_wingtip.acc_z",
+                                       "right_wingtip.acc_z",
+                                       "left_main.strut_stroke",
                                        "right_main.strut_stroke"};
   // Test plan override: empty = the plan chosen for the cause (plan_for below).
   std::string plan;
@@ -154,9 +157,12 @@ inline BaselineInfo baseline_info(const fs::path& baseline) {
   const solvers::Aircraft a(b.c);
   b.st = solvers::solve_static_equilibrium(a);
   for (const auto& g : b.c.gears) {
-    if (g.point.find("nose") != std::string::npos) b.nose = g.point;
-    else if (g.point.find("left") != std::string::npos) b.left = g.point;
-    else if (g.point.find("right") != std::string::npos) b.right = g.point;
+    if (g.point.find("nose") != std::string::npos)
+      b.nose = g.point;
+    else if (g.point.find("left") != std::string::npos)
+      b.left = g.point;
+    else if (g.point.find("right") != std::string::npos)
+      b.right = g.point;
   }
   if (b.nose.empty() || b.left.empty() || b.right.empty())
     throw std::invalid_argument("generator: the baseline " + baseline.string() +
@@ -233,7 +239,8 @@ inline std::vector<std::pair<std::string, double>> plant(cases::CaseDocument& do
     // a stroke-rate amplitude V_m drawn in 0.02-0.1 m/s (describing function 8 c₂ V/(3π) = c):
     //   c₂ = 3π c / (8 V_m),  A_o = sqrt(ρ A_h³ / (2 C_d² c₂)),  ρ = 870 kg/m³, C_d = 0.8,
     // A_h = 2e-3 m² (nose), 5e-3 m² (mains): the yf16 struts. Equal areas both ways.
-    for (const auto& [p, label, ah] : {std::tuple{b.nose, std::string("nose"), 2e-3}, std::tuple{b.left, std::string("mains"), 5e-3}}) {
+    for (const auto& [p, label, ah] :
+         {std::tuple{b.nose, std::string("nose"), 2e-3}, std::tuple{b.left, std::string("mains"), 5e-3}}) {
       const double c = doc.get_number(gear_key(p, "strut.linear.damping_n_s_per_m"));
       const double vm = d.uniform(0.02, 0.10);
       const double c2 = 3.0 * std::numbers::pi * c / (8.0 * vm);
@@ -254,7 +261,8 @@ inline std::vector<std::pair<std::string, double>> plant(cases::CaseDocument& do
     // The linear spring F_pre + K s replaced by a polytropic gas spring of the same static force
     // F0 and tangent K at the static stroke s0, exponent n drawn in 1.1-1.4 per group:
     //   V_s = n A F0 / K,  V0 = V_s + A s0,  p0 = (F0/A)(V_s/V0)^n,  A = 2e-3 / 5e-3 m².
-    for (const auto& [p, label, a] : {std::tuple{b.nose, std::string("nose"), 2e-3}, std::tuple{b.left, std::string("mains"), 5e-3}}) {
+    for (const auto& [p, label, a] :
+         {std::tuple{b.nose, std::string("nose"), 2e-3}, std::tuple{b.left, std::string("mains"), 5e-3}}) {
       const double kk = doc.get_number(gear_key(p, "strut.linear.stiffness_n_per_m"));
       const double s0 = b.at(p).stroke_m;
       const double f0 = number_or(doc, gear_key(p, "strut.linear.preload_n"), 0.0) + kk * s0;
@@ -310,7 +318,9 @@ inline std::vector<std::pair<std::string, double>> plant(cases::CaseDocument& do
     for (const char* p : {"cockpit", "cg", "tail", "left_wingtip", "right_wingtip"})
       x.shape.emplace_back(p, d.sign() * d.uniform(0.3, 1.0));
     doc.add_extra_mode(x);
-    v = {{"hidden.freq_hz", x.freq_hz}, {"hidden.damping_pct_crit", x.damping_pct_crit}, {"hidden.gen_mass_kg", x.gen_mass_kg}};
+    v = {{"hidden.freq_hz", x.freq_hz},
+         {"hidden.damping_pct_crit", x.damping_pct_crit},
+         {"hidden.gen_mass_kg", x.gen_mass_kg}};
     for (const auto& [p, s] : x.shape) v.emplace_back("hidden.shape." + p, s);
   } else if (cause == "tyre_footprint") {
     // A tyre footprint of 0.2-0.5 m per group (a fighter tyre's is ~0.15-0.3 m; 0.5 m a large one).
@@ -334,7 +344,9 @@ inline std::vector<double> log_lines(double lo, double hi, int n) {
 // Relative complex noise on every line (header comment).
 inline void add_frf_noise(solvers::MeasuredTest& t, double sigma, Draws& d) {
   for (auto& ch : t.frf_channels)
-    for (auto& h : ch) h *= std::complex<double>(1.0 + sigma * d.normal() / std::numbers::sqrt2, sigma * d.normal() / std::numbers::sqrt2);
+    for (auto& h : ch)
+      h *= std::complex<double>(1.0 + sigma * d.normal() / std::numbers::sqrt2,
+                                sigma * d.normal() / std::numbers::sqrt2);
 }
 
 inline void add_time_noise(solvers::MeasuredTest& t, double sigma, Draws& d) {
@@ -360,7 +372,8 @@ inline solvers::MeasuredTest frf_test(const solvers::Aircraft& a, const Generato
   s.channels = o.channels;
   s.method = "auto";
   const solvers::FrfResult r = solvers::compute_frf(a, s);
-  return solvers::frf_result_as_measured_test(r, id, "synthetic FRF, all gears in phase, " + std::to_string(amplitude_m) + " m");
+  return solvers::frf_result_as_measured_test(
+      r, id, "synthetic FRF, all gears in phase, " + std::to_string(amplitude_m) + " m");
 }
 
 // Runway bump for a taxi run, as the sampled profile the file carries: flat, then
@@ -400,7 +413,8 @@ inline solvers::MeasuredTest taxi_test(const solvers::Aircraft& a, const Generat
   // 10-30 % damping, are down by e^-(2π·1.5·0.1) ≈ 0.4 or less; the replay's cost is per sample).
   const double t_end = (x_b + bump.wavelength_m + (x_aft - x_lead) - x0_lead) / speed_mps + 1.0;
   const solvers::StaticState st = solvers::solve_static_equilibrium(a);
-  const solvers::RunwayGround ground(a, runway::measured(x, z), runway::Motion::constant_speed(x0_lead, speed_mps, t_end),
+  const solvers::RunwayGround ground(a, runway::measured(x, z),
+                                     runway::Motion::constant_speed(x0_lead, speed_mps, t_end),
                                      solvers::gear_contact_lengths_m(a));
   solvers::TimeSettings ts;
   ts.configuration = solvers::Configuration::unlocked;
@@ -486,8 +500,10 @@ inline Generated generate(const fs::path& baseline, const std::string& cause, st
   file.description = "synthetic measurements (diagnosis test generator)";
   const std::string plan = o.plan.empty() ? plan_for(cause == "none" ? "gear_asymmetry" : cause) : o.plan;
   const auto add = [&](solvers::MeasuredTest t, const std::string& what) {
-    if (t.kind == "frf") detail::add_frf_noise(t, o.noise_fraction, d);
-    else detail::add_time_noise(t, o.noise_fraction, d);
+    if (t.kind == "frf")
+      detail::add_frf_noise(t, o.noise_fraction, d);
+    else
+      detail::add_time_noise(t, o.noise_fraction, d);
     g.planted.tests.push_back(t.id + ": " + what);
     file.tests.push_back(std::move(t));
   };
@@ -530,8 +546,8 @@ inline Generated generate(const fs::path& baseline, const std::string& cause, st
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& [bump, v] = runs[i];
       add(detail::taxi_test(a, o, bump, v, "taxi_" + std::to_string(i + 1)),
-          "taxi run, (1-cos) " + std::to_string(bump.wavelength_m) + " m x " + std::to_string(bump.height_m) + " m at " +
-              std::to_string(v) + " m/s");
+          "taxi run, (1-cos) " + std::to_string(bump.wavelength_m) + " m x " + std::to_string(bump.height_m) +
+              " m at " + std::to_string(v) + " m/s");
     }
   } else {
     throw std::invalid_argument("generator: unknown plan '" + plan + "'");

@@ -80,7 +80,8 @@ inline Generated generate_nonlinear(const fs::path& baseline, const std::string&
   for (const auto& p : {b.nose, b.left, b.right})
     for (const char* key : {"strut.friction.sliding_n", "strut.friction.breakaway_n"}) {
       const std::string k = detail::gear_key(p, key);
-      if (!doc.has(k)) throw std::invalid_argument("generate_nonlinear: strut_friction needs " + k + " in " + baseline.string());
+      if (!doc.has(k))
+        throw std::invalid_argument("generate_nonlinear: strut_friction needs " + k + " in " + baseline.string());
       doc.set(k, scale * doc.get_number(k));
     }
   const fs::path edited = dir / "friction_scaled_case.toml";

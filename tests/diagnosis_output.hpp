@@ -7,13 +7,13 @@
 // case FILE is replayed as a user would run it and scored with the diagnosis' metric.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "cases/case.hpp"
@@ -69,8 +69,10 @@ for c in d['candidates']:
 inline std::vector<std::string> split_tabs(const std::string& line) {
   std::vector<std::string> out(1);
   for (char ch : line) {
-    if (ch == '\t') out.emplace_back();
-    else out.back() += ch;
+    if (ch == '\t')
+      out.emplace_back();
+    else
+      out.back() += ch;
   }
   return out;
 }
@@ -94,8 +96,10 @@ inline DiagnosisOutput read_diagnosis(const fs::path& out_dir) {
   std::string line;
   while (std::getline(lines, line)) {
     const auto f = split_tabs(line);
-    if (f[0] == "cause") d.cause = f.at(1);
-    else if (f[0] == "extended") d.extended_case = f.at(1);
+    if (f[0] == "cause")
+      d.cause = f.at(1);
+    else if (f[0] == "extended")
+      d.extended_case = f.at(1);
     else if (f[0] == "gain") {
       d.before = std::stod(f.at(1));
       d.after = std::stod(f.at(2));
@@ -174,7 +178,8 @@ inline void expect_within_noise(const DiagnosisOutput& d, const Generated& g, co
   for (std::size_t t = 0; t < ext.size(); ++t)
     EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)
         << "extended case on " << ext[t].test << ": error " << ext[t].error << ", true model " << truth[t].error
-        << ", diagnosis noise floor " << ext[t].floor << "\n" << context;
+        << ", diagnosis noise floor " << ext[t].floor << "\n"
+        << context;
 }
 
 }  // namespace taxi::diagnosis_testing

@@ -74,7 +74,8 @@ gear::LinearGear linear_gear(const cases::Case& c, const std::string& p) {
   const solvers::Aircraft a(c);
   const auto st = solvers::solve_static_equilibrium(a);
   const std::size_t i = gear_at(c, p);
-  return gear::linearize(c.gears[i], st.gears[i].wheel_travel_m, st.gears[i].tyre_deflection_m, st.gears[i].tyre_force_N);
+  return gear::linearize(c.gears[i], st.gears[i].wheel_travel_m, st.gears[i].tyre_deflection_m,
+                         st.gears[i].tyre_force_N);
 }
 
 solvers::FrfSettings symmetric_drive(double amplitude_m) {
@@ -175,7 +176,8 @@ TEST(CandidateApply, TyreStiffeningKeepsTheTangentAndAddsCurvature) {
   const auto& tyre = c.gears[i].tyre;
   const double slope = (tyre.elastic_force_N(d0 + h) - tyre.elastic_force_N(d0 - h)) / (2.0 * h);
   EXPECT_NEAR(slope, k, 1e-6 * k);  // central difference of a quadratic: exact to round-off
-  const double curv = (tyre.elastic_force_N(d0 + h) - 2.0 * tyre.elastic_force_N(d0) + tyre.elastic_force_N(d0 - h)) / (h * h);
+  const double curv =
+      (tyre.elastic_force_N(d0 + h) - 2.0 * tyre.elastic_force_N(d0) + tyre.elastic_force_N(d0 - h)) / (h * h);
   EXPECT_NEAR(curv, 2.0 * 4e6, 1e-3 * 8e6);
   // The yf16 polynomial is parsed and its quadratic term refitted the same way.
   Inputs y("yf16");
@@ -230,7 +232,8 @@ fs::path write_truth(const cases::CaseDocument& truth, const fs::path& dir) {
   for (int t = 1; t <= 2; ++t) {
     auto s = symmetric_drive(0.001 * t);
     s.method = "pole-residue";
-    mf.tests.push_back(solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "sym" + std::to_string(t), "truth"));
+    mf.tests.push_back(
+        solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "sym" + std::to_string(t), "truth"));
   }
   const fs::path p = dir / "measured.h5";
   solvers::write_measured(p, mf);
@@ -283,7 +286,12 @@ TEST(CandidateFit, RecoversAPlantedMissingModeFrequency) {
   const double f = std::uniform_real_distribution<double>(6.5, 11.0)(rng);
   const fs::path dir = temp_dir("fit_mode");
   auto truth = cases::CaseDocument::read(case_path("yf16_linear"));
-  truth.add_extra_mode({"T1", "planted", "", f, 150.0, 2.0,
+  truth.add_extra_mode({"T1",
+                        "planted",
+                        "",
+                        f,
+                        150.0,
+                        2.0,
                         {{"left_wingtip", 1.0}, {"right_wingtip", 0.8}, {"left_main", 0.05}, {"right_main", 0.05}}});
   const fs::path m = write_truth(truth, dir);
   const auto d = validation::diagnose(case_path("yf16_linear"), m, dir / "out", only("missing_mode"));
@@ -326,7 +334,8 @@ TEST(CandidateFit, RecoversPlantedOrificeAreas) {
   for (int t = 1; t <= 2; ++t) {
     auto s = symmetric_drive(0.001 * t);
     s.freq_hz = solvers::frequency_grid(1.0, 12.0, 0.25);
-    mf.tests.push_back(solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "o" + std::to_string(t), "truth"));
+    mf.tests.push_back(
+        solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "o" + std::to_string(t), "truth"));
   }
   solvers::write_measured(dir / "m.h5", mf);
   const auto d = validation::diagnose(dir / "case.toml", dir / "m.h5", dir / "out", only("orifice_damping"));

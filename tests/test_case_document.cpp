@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -365,7 +365,8 @@ TEST(ExtraMode, AppendedAfterTheSubsetAndInTheStiffnessReconstruction) {
   // Eq. 8 for the new mode: K_xx = ω² M − Σ_p c_p φ_p², K_ix = −Σ_p c_p φ_pi φ_px over the
   // suspension points (Freymann Table 2: nose 1.34e5, left 1.56e5, right 1.50e5 N/m).
   const double w = 2.0 * std::numbers::pi * 9.3;
-  const std::vector<std::pair<std::string, double>> susp = {{"nose_gear", 1.34e5}, {"left_main", 1.56e5}, {"right_main", 1.50e5}};
+  const std::vector<std::pair<std::string, double>> susp = {
+      {"nose_gear", 1.34e5}, {"left_main", 1.56e5}, {"right_main", 1.50e5}};
   double kxx = w * w * 120.0;
   for (const auto& [p, k] : susp) kxx -= k * std::pow(m.shape_at(m.point_index(p))(5), 2);
   EXPECT_NEAR(m.stiffness()(5, 5), kxx, 1e-9 * kxx);
@@ -390,34 +391,37 @@ TEST(ExtraMode, LoaderChecks) {
   const std::string text = read_text(p);
   const auto with = [&](const std::string& extra) { return dir.write("e.toml", text + "\n" + extra); };
   // One more mode: 11, the extra one last.
-  const Case c = load_case(with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
-                                "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
+  const Case c =
+      load_case(with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
+                     "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
   ASSERT_EQ(c.modal.num_modes(), 11);
   EXPECT_EQ(c.modal.modes().back().name, "X1");
   EXPECT_EQ(c.modal.modes().back().freq_hz, 20.0);
   EXPECT_THAT(error_of([&] {
-                (void)load_case(with("[[extra_mode]]\nname = 'S1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
-                                     "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
+                (void)load_case(
+                    with("[[extra_mode]]\nname = 'S1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
+                         "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
               }),
               HasSubstr("extra_mode[1].name: mode name 'S1' is already used"));
   EXPECT_THAT(error_of([&] {
-                (void)load_case(with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
-                                     "damping_pct_crit = 1.5\nshape = { tial = 1.0 }\n"));
+                (void)load_case(
+                    with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 50\n"
+                         "damping_pct_crit = 1.5\nshape = { tial = 1.0 }\n"));
               }),
               HasSubstr("extra_mode[1].shape.tial: unknown point 'tial'"));
   EXPECT_THAT(error_of([&] {
-                (void)load_case(with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 0\n"
-                                     "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
+                (void)load_case(
+                    with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 0\n"
+                         "damping_pct_crit = 1.5\nshape = { tail = 1.0 }\n"));
               }),
               HasSubstr("extra_mode[1].gen_mass_kg: expected a positive number, got 0"));
   EXPECT_THAT(error_of([&] {
-                (void)load_case(with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 5\n"
-                                     "damping_pct_crit = 1.5\n"));
+                (void)load_case(
+                    with("[[extra_mode]]\nname = 'X1'\nfreq_hz = 20.0\ngen_mass_kg = 5\n"
+                         "damping_pct_crit = 1.5\n"));
               }),
               HasSubstr("extra_mode[1].shape: missing required key"));
-  EXPECT_THAT(error_of([&] {
-                (void)load_case(with("[[extra_mode]]\nname = 'X1'\nfrq_hz = 20.0\n"));
-              }),
+  EXPECT_THAT(error_of([&] { (void)load_case(with("[[extra_mode]]\nname = 'X1'\nfrq_hz = 20.0\n")); }),
               HasSubstr("unknown key 'frq_hz' (did you mean 'freq_hz'?)"));
 }
 
@@ -476,8 +480,10 @@ TEST(TyreTension, LoaderReadsTensionAndFootprint) {
   EXPECT_EQ(solvers::gear_contact_lengths_m(aircraft), (std::vector<double>{0.25, 0.0, 0.0}));
 
   doc.set("gear.nose_gear.tyre.tension", "yes");
-  EXPECT_THAT(error_of([&] { (void)doc.load(); }),
-              HasSubstr("gear[1].tyre.tension: expected true (a bilateral tyre, no lift-off) or false, got the string \"yes\""));
+  EXPECT_THAT(
+      error_of([&] { (void)doc.load(); }),
+      HasSubstr(
+          "gear[1].tyre.tension: expected true (a bilateral tyre, no lift-off) or false, got the string \"yes\""));
   doc.set("gear.nose_gear.tyre.tension", false);
   doc.set("gear.nose_gear.tyre.footprint_length_m", -0.1);
   EXPECT_THAT(error_of([&] { (void)doc.load(); }),

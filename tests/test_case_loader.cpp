@@ -45,8 +45,8 @@ class TempDir {
     static int counter = 0;
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
-           ("taxi_case_loader_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-            "_" + (info ? std::string(info->name()) : std::string("x")));
+           ("taxi_case_loader_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
+            (info ? std::string(info->name()) : std::string("x")));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -201,10 +201,9 @@ struct Variant {
 };
 
 std::string mini_case(Variant v = {}) {
-  return kHead + (v.modes_csv ? kModesFile : kModesInline) +
-         (v.points_csv ? kPointsFile : kPointsInline) +
-         (v.shapes_csv ? kShapesFile : kShapesInline) +
-         (v.suspension_csv ? kSuspensionFile : kSuspensionInline) + kTail;
+  return kHead + (v.modes_csv ? kModesFile : kModesInline) + (v.points_csv ? kPointsFile : kPointsInline) +
+         (v.shapes_csv ? kShapesFile : kShapesInline) + (v.suspension_csv ? kSuspensionFile : kSuspensionInline) +
+         kTail;
 }
 
 constexpr Variant kAllCsv{true, true, true, true};
@@ -259,8 +258,7 @@ class BrokenCase : public testing::Test {
   // "<dir>/<file>:<line of needle in file>: column <column>"
   [[nodiscard]] std::string at_csv(const std::string& file, const std::string& needle,
                                    const std::string& column) const {
-    return (dir_.path() / file).string() + ":" + std::to_string(line_of(needle, file)) +
-           ": column " + column;
+    return (dir_.path() / file).string() + ":" + std::to_string(line_of(needle, file)) + ": column " + column;
   }
 
   void write() const {
@@ -286,8 +284,7 @@ class BrokenCase : public testing::Test {
 
 TEST(ShippedCases, BuiltinCasePathIsTheYf16Folder) {
   EXPECT_EQ(taxi::cases::builtin_case_path(), fs::path(TAXI_CASES_DIR "/yf16/case.toml"));
-  EXPECT_EQ(taxi::cases::builtin_case_path("oscillator_1dof"),
-            fs::path(TAXI_CASES_DIR "/oscillator_1dof/case.toml"));
+  EXPECT_EQ(taxi::cases::builtin_case_path("oscillator_1dof"), fs::path(TAXI_CASES_DIR "/oscillator_1dof/case.toml"));
   try {
     (void)taxi::cases::builtin_case_path("no_such_case");
     ADD_FAILURE() << "no CaseError";
@@ -302,8 +299,7 @@ TEST(ShippedCases, Yf16LoadsWithTheValuesOfItsSourceTables) {
   EXPECT_EQ(c.name, "yf16");
   const auto& m = c.modal;
   ASSERT_EQ(m.num_modes(), 10);
-  const std::vector<std::string> mode_names = {"RB1", "RB2", "RB3", "S1", "S2",
-                                               "S3",  "A1",  "A2",  "A3", "A4"};
+  const std::vector<std::string> mode_names = {"RB1", "RB2", "RB3", "S1", "S2", "S3", "A1", "A2", "A3", "A4"};
   for (int i = 0; i < 10; ++i) EXPECT_EQ(m.modes()[static_cast<size_t>(i)].name, mode_names[static_cast<size_t>(i)]);
   // modes.csv (Freymann Table 1).
   EXPECT_EQ(m.modes()[3].description, "symmetric wing bending");
@@ -321,9 +317,8 @@ TEST(ShippedCases, Yf16LoadsWithTheValuesOfItsSourceTables) {
 
   // points.csv.
   ASSERT_EQ(m.num_points(), 9);
-  const std::vector<std::string> point_names = {"nose_gear", "left_main",    "right_main",
-                                                "cg",        "cockpit",      "nose_tip",
-                                                "tail",      "left_wingtip", "right_wingtip"};
+  const std::vector<std::string> point_names = {"nose_gear", "left_main", "right_main",   "cg",           "cockpit",
+                                                "nose_tip",  "tail",      "left_wingtip", "right_wingtip"};
   for (int i = 0; i < 9; ++i) EXPECT_EQ(m.point(i).name, point_names[static_cast<size_t>(i)]);
   EXPECT_EQ(m.point(0).role, taxi::modal::PointRole::gear);
   EXPECT_EQ(m.point(2).role, taxi::modal::PointRole::gear);
@@ -334,10 +329,10 @@ TEST(ShippedCases, Yf16LoadsWithTheValuesOfItsSourceTables) {
   EXPECT_DOUBLE_EQ(m.point(6).x_m, 14.6);
 
   // mode_shapes.csv.
-  EXPECT_DOUBLE_EQ(m.shape_at(0)(0), 3.652360e-01);       // nose_gear, RB1
-  EXPECT_DOUBLE_EQ(m.shape_at(2)(2), -2.329902e-01);      // right_main, RB3
-  EXPECT_DOUBLE_EQ(m.shape_at(8)(9), -2.033043e-02);      // right_wingtip, A4
-  EXPECT_DOUBLE_EQ(m.shape_at(4)(5), 8.016453e-01);       // cockpit, S3
+  EXPECT_DOUBLE_EQ(m.shape_at(0)(0), 3.652360e-01);   // nose_gear, RB1
+  EXPECT_DOUBLE_EQ(m.shape_at(2)(2), -2.329902e-01);  // right_main, RB3
+  EXPECT_DOUBLE_EQ(m.shape_at(8)(9), -2.033043e-02);  // right_wingtip, A4
+  EXPECT_DOUBLE_EQ(m.shape_at(4)(5), 8.016453e-01);   // cockpit, S3
 
   // suspension.csv (Freymann Table 2).
   ASSERT_EQ(m.suspension_at_points().size(), 9);
@@ -378,16 +373,14 @@ TEST(ShippedCases, Yf16LoadsWithTheValuesOfItsSourceTables) {
   EXPECT_NEAR(nose.strut.force_N(0.0, -1.0) - nose.strut.force_N(0.0, 0.0),
               -870.0 * std::pow(0.0020, 3) / (2.0 * 0.8 * 0.8 * 0.5e-5 * 0.5e-5), 1e-6);
   // Gas spring at s = 0.1: A p0 (V0 / (V0 - A s))^n.
-  EXPECT_NEAR(nose.strut.force_N(0.1, 0.0),
-              0.0020 * 2.245e6 * std::pow(5.0e-4 / (5.0e-4 - 0.0020 * 0.1), 1.1), 1e-6);
+  EXPECT_NEAR(nose.strut.force_N(0.1, 0.0), 0.0020 * 2.245e6 * std::pow(5.0e-4 / (5.0e-4 - 0.0020 * 0.1), 1.1), 1e-6);
 
   EXPECT_DOUBLE_EQ(left.unsprung_mass_kg, 60.0);
   EXPECT_DOUBLE_EQ(left.geometry.ratio(0.0), 2.5);
   EXPECT_DOUBLE_EQ(left.geometry.stroke_m(0.1), 0.1 / 2.5);
   EXPECT_DOUBLE_EQ(left.strut.stroke_max_m(), 0.12);
   EXPECT_NEAR(left.strut.force_N(0.0, 0.0), 0.0050 * 4.36e6, 1e-9);
-  EXPECT_NEAR(left.strut.force_N(0.05, 0.0),
-              0.0050 * 4.36e6 * std::pow(7.0e-4 / (7.0e-4 - 0.0050 * 0.05), 1.1), 1e-6);
+  EXPECT_NEAR(left.strut.force_N(0.05, 0.0), 0.0050 * 4.36e6 * std::pow(7.0e-4 / (7.0e-4 - 0.0050 * 0.05), 1.1), 1e-6);
   EXPECT_EQ(poly(left.tyre), (std::vector<double>{0.0, 9.0e5, 4.0e6}));
   EXPECT_DOUBLE_EQ(left.tyre.damping_N_s_per_m(), 800.0);
 
@@ -398,8 +391,7 @@ TEST(ShippedCases, Yf16LoadsWithTheValuesOfItsSourceTables) {
   EXPECT_DOUBLE_EQ(right.strut.stroke_max_m(), left.strut.stroke_max_m());
   EXPECT_EQ(right.strut.elements().size(), left.strut.elements().size());
   for (double s : {0.0, 0.03, 0.09})
-    for (double v : {-0.5, 0.0, 0.7})
-      EXPECT_DOUBLE_EQ(right.strut.force_N(s, v), left.strut.force_N(s, v));
+    for (double v : {-0.5, 0.0, 0.7}) EXPECT_DOUBLE_EQ(right.strut.force_N(s, v), left.strut.force_N(s, v));
   EXPECT_EQ(poly(right.tyre), poly(left.tyre));
   ASSERT_TRUE(right.strut.friction().has_value());
   EXPECT_DOUBLE_EQ(right.strut.friction()->parameters().breakaway_N, 1500.0);
@@ -460,7 +452,7 @@ TEST(ShippedCases, Oscillator1dofLoads) {
   const double cc = 2.0 * zeta * std::sqrt(k * m);
   ASSERT_EQ(poly(c.gears[0].tyre).size(), 2u);
   EXPECT_EQ(poly(c.gears[0].tyre)[0], 0.0);
-  EXPECT_NEAR(poly(c.gears[0].tyre)[1], k, 1e-9 * k);   // 10 significant digits
+  EXPECT_NEAR(poly(c.gears[0].tyre)[1], k, 1e-9 * k);  // 10 significant digits
   EXPECT_TRUE(c.gears[0].tyre.is_linear_spring());
   EXPECT_NEAR(c.gears[0].tyre.damping_N_s_per_m(), cc, 1e-9 * cc);
   EXPECT_DOUBLE_EQ(c.gears[0].unsprung_mass_kg, 1.0);
@@ -531,8 +523,8 @@ TEST_F(BrokenCase, MiniCaseLoadsWithItsValues) {
   EXPECT_EQ(c.modal.data().suspension_N_per_m[0].first, "left");
   EXPECT_DOUBLE_EQ(c.modal.data().suspension_N_per_m[0].second, 2.0e4);
   EXPECT_DOUBLE_EQ(c.modal.suspension_at_points()(1), 1.0e4);
-  EXPECT_DOUBLE_EQ(c.mass.y_cg_m, 0.0);                 // default
-  EXPECT_DOUBLE_EQ(c.mass.gravity_m_per_s2, 9.81);      // default
+  EXPECT_DOUBLE_EQ(c.mass.y_cg_m, 0.0);             // default
+  EXPECT_DOUBLE_EQ(c.mass.gravity_m_per_s2, 9.81);  // default
   ASSERT_EQ(c.gears.size(), 2u);
   EXPECT_EQ(c.gears[1].point, "right");
   EXPECT_DOUBLE_EQ(c.gears[1].geometry.ratio(0.0), 2.0);
@@ -605,14 +597,14 @@ TEST_F(BrokenCase, CsvFileNotFound) {
 TEST_F(BrokenCase, TomlSyntaxError) {
   replace("x_cg_m = 0.0", "x_cg_m = = 0.0");
   const std::string msg = error();
-  EXPECT_THAT(msg, HasSubstr(case_path().string() + ":" + std::to_string(line_of("x_cg_m = =")) +
-                             ": TOML syntax error"));
+  EXPECT_THAT(msg,
+              HasSubstr(case_path().string() + ":" + std::to_string(line_of("x_cg_m = =")) + ": TOML syntax error"));
 }
 
 TEST_F(BrokenCase, TomlSyntaxErrorUnterminatedString) {
   replace("name = \"mini\"", "name = \"mini");
-  EXPECT_THAT(error(), HasSubstr(case_path().string() + ":" +
-                                 std::to_string(line_of("name = \"mini")) + ": TOML syntax error"));
+  EXPECT_THAT(error(),
+              HasSubstr(case_path().string() + ":" + std::to_string(line_of("name = \"mini")) + ": TOML syntax error"));
 }
 
 struct Edit {
@@ -634,62 +626,58 @@ void check_edits(BrokenCase& t, const std::vector<Edit>& edits, Variant v = {}) 
   }
 }
 
-
 TEST_F(BrokenCase, UnknownKeysAtEveryLevel) {
-  check_edits(*this, {
-      {"[mass]", "[masses]", "[masses]", "masses", "unknown key 'masses' (did you mean 'mass'?)"},
-      {"description = \"test case\"", "descripton = \"test case\"", "descripton", "case.descripton",
-       "allowed keys in case: name, description"},
-      {"[modes]\n", "[modes]\nuses = [\"heave\"]\n", "uses", "modes.uses",
-       "allowed keys in modes: file, table, use, symmetry"},
-      {"gen_mass_kg = 20.0", "gen_mass = 20.0", "gen_mass = 20.0", "modes.table[2].gen_mass",
-       "did you mean 'gen_mass_kg'?"},
-      {"[points]\n", "[points]\nfiles = \"x.csv\"\n", "files", "points.files", "unknown key"},
-      {"role = \"response\"", "rol = \"response\"", "rol =", "points.table[3].rol", "unknown key"},
-      {"rows = {", "row = {", "row = {", "mode_shapes.row", "allowed keys in mode_shapes: file, rows"},
-      {"stiffness_n_per_m = { left", "stiffness = { left", "stiffness = {", "suspension.stiffness",
-       "unknown key"},
-      {"x_cg_m = 0.0", "x_cg = 0.0", "x_cg", "mass.x_cg", "did you mean 'x_cg_m'?"},
-      {"unsprung_mass_kg = 5.0", "unsprung_mass = 5.0", "unsprung_mass", "gear[1].unsprung_mass",
-       "(did you mean 'unsprung_mass_kg'?); allowed keys in gear[1]: point, same_as, "
-       "unsprung_mass_kg, strut_to_wheel_ratio, reference_stroke_rate_m_per_s, strut, tyre"},
-      {"stroke_max_m = 0.2", "stroke_max = 0.2", "stroke_max", "gear[1].strut.stroke_max",
-       "unknown key"},
-      {"p0_pa = 1.0e6", "p0 = 1.0e6", "p0 =", "gear[1].strut.gas.p0", "did you mean 'p0_pa'?"},
-      {"discharge_coefficient = 0.8", "discharge_coef = 0.8", "discharge_coef",
-       "gear[1].strut.orifice.discharge_coef", "unknown key"},
-      {"preload_n = 10.0", "preload = 10.0", "preload =", "gear[1].strut.linear.preload",
-       "unknown key"},
-      {"[gear.strut.orifice]", "[gear.strut.orifce]", "[gear.strut.orifce]", "gear[1].strut.orifce",
-       "allowed keys in gear[1].strut: stroke_max_m, gas, orifice, linear"},
-      {"damping_n_s_per_m = 100.0", "damping = 100.0", "damping = 100.0", "gear[1].tyre.damping",
-       "unknown key"},
-      {"channels =", "channel =", "channel =", "outputs.channel", "did you mean 'channels'?"},
-      {"same_as = \"left\"", "same_as = \"left\"\nunsprung_mass_kg = 3.0", "unsprung_mass_kg = 3.0",
-       "gear[2].unsprung_mass_kg", "no other key is allowed with same_as"},
-  });
+  check_edits(
+      *this,
+      {
+          {"[mass]", "[masses]", "[masses]", "masses", "unknown key 'masses' (did you mean 'mass'?)"},
+          {"description = \"test case\"", "descripton = \"test case\"", "descripton", "case.descripton",
+           "allowed keys in case: name, description"},
+          {"[modes]\n", "[modes]\nuses = [\"heave\"]\n", "uses", "modes.uses",
+           "allowed keys in modes: file, table, use, symmetry"},
+          {"gen_mass_kg = 20.0", "gen_mass = 20.0", "gen_mass = 20.0", "modes.table[2].gen_mass",
+           "did you mean 'gen_mass_kg'?"},
+          {"[points]\n", "[points]\nfiles = \"x.csv\"\n", "files", "points.files", "unknown key"},
+          {"role = \"response\"", "rol = \"response\"", "rol =", "points.table[3].rol", "unknown key"},
+          {"rows = {", "row = {", "row = {", "mode_shapes.row", "allowed keys in mode_shapes: file, rows"},
+          {"stiffness_n_per_m = { left", "stiffness = { left", "stiffness = {", "suspension.stiffness", "unknown key"},
+          {"x_cg_m = 0.0", "x_cg = 0.0", "x_cg", "mass.x_cg", "did you mean 'x_cg_m'?"},
+          {"unsprung_mass_kg = 5.0", "unsprung_mass = 5.0", "unsprung_mass", "gear[1].unsprung_mass",
+           "(did you mean 'unsprung_mass_kg'?); allowed keys in gear[1]: point, same_as, "
+           "unsprung_mass_kg, strut_to_wheel_ratio, reference_stroke_rate_m_per_s, strut, tyre"},
+          {"stroke_max_m = 0.2", "stroke_max = 0.2", "stroke_max", "gear[1].strut.stroke_max", "unknown key"},
+          {"p0_pa = 1.0e6", "p0 = 1.0e6", "p0 =", "gear[1].strut.gas.p0", "did you mean 'p0_pa'?"},
+          {"discharge_coefficient = 0.8", "discharge_coef = 0.8", "discharge_coef",
+           "gear[1].strut.orifice.discharge_coef", "unknown key"},
+          {"preload_n = 10.0", "preload = 10.0", "preload =", "gear[1].strut.linear.preload", "unknown key"},
+          {"[gear.strut.orifice]", "[gear.strut.orifce]", "[gear.strut.orifce]", "gear[1].strut.orifce",
+           "allowed keys in gear[1].strut: stroke_max_m, gas, orifice, linear"},
+          {"damping_n_s_per_m = 100.0", "damping = 100.0", "damping = 100.0", "gear[1].tyre.damping", "unknown key"},
+          {"channels =", "channel =", "channel =", "outputs.channel", "did you mean 'channels'?"},
+          {"same_as = \"left\"", "same_as = \"left\"\nunsprung_mass_kg = 3.0", "unsprung_mass_kg = 3.0",
+           "gear[2].unsprung_mass_kg", "no other key is allowed with same_as"},
+      });
 }
 
 TEST_F(BrokenCase, MissingRequiredKeys) {
-  check_edits(*this, {
-      {"name = \"mini\"\n", "", "[case]", "case.name", "missing required key, expected a string"},
-      {"gen_mass_kg = 100.0, ", "", "name = \"heave\"", "modes.table[1].gen_mass_kg",
-       "missing required key, expected a positive number"},
-      {", role = \"gear\" },\n  { name = \"right\"", " },\n  { name = \"right\"", "name = \"left\"",
-       "points.table[1].role", "missing required key"},
-      {"mass_kg = 100.0\n", "", "[mass]", "mass.mass_kg", "missing required key"},
-      {"point = \"left\"\n", "", "[[gear]]", "gear[1].point", "missing required key"},
-      {"unsprung_mass_kg = 5.0\n", "", "[[gear]]", "gear[1].unsprung_mass_kg",
-       "missing required key, expected a positive number"},
-      {"  stroke_max_m = 0.2\n", "", "[gear.strut]", "gear[1].strut.stroke_max_m",
-       "missing required key"},
-      {"v0_m3 = 5.0e-4\n", "", "[gear.strut.gas]", "gear[1].strut.gas.v0_m3",
-       "missing required key"},
-      {"  force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"\n", "", "[gear.tyre]", "gear[1].tyre",
-       "expected force_n_of_deflection_m"},
-      {"  [gear.tyre]\n  force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"\n  damping_n_s_per_m = 100.0\n",
-       "", "[[gear]]", "gear[1].tyre", "missing required key, expected a table [gear[1].tyre]"},
-  });
+  check_edits(*this,
+              {
+                  {"name = \"mini\"\n", "", "[case]", "case.name", "missing required key, expected a string"},
+                  {"gen_mass_kg = 100.0, ", "", "name = \"heave\"", "modes.table[1].gen_mass_kg",
+                   "missing required key, expected a positive number"},
+                  {", role = \"gear\" },\n  { name = \"right\"", " },\n  { name = \"right\"", "name = \"left\"",
+                   "points.table[1].role", "missing required key"},
+                  {"mass_kg = 100.0\n", "", "[mass]", "mass.mass_kg", "missing required key"},
+                  {"point = \"left\"\n", "", "[[gear]]", "gear[1].point", "missing required key"},
+                  {"unsprung_mass_kg = 5.0\n", "", "[[gear]]", "gear[1].unsprung_mass_kg",
+                   "missing required key, expected a positive number"},
+                  {"  stroke_max_m = 0.2\n", "", "[gear.strut]", "gear[1].strut.stroke_max_m", "missing required key"},
+                  {"v0_m3 = 5.0e-4\n", "", "[gear.strut.gas]", "gear[1].strut.gas.v0_m3", "missing required key"},
+                  {"  force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"\n", "", "[gear.tyre]", "gear[1].tyre",
+                   "expected force_n_of_deflection_m"},
+                  {"  [gear.tyre]\n  force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"\n  damping_n_s_per_m = 100.0\n",
+                   "", "[[gear]]", "gear[1].tyre", "missing required key, expected a table [gear[1].tyre]"},
+              });
 }
 
 TEST_F(BrokenCase, MissingSections) {
@@ -711,108 +699,106 @@ TEST_F(BrokenCase, MissingSections) {
 
 TEST_F(BrokenCase, FileAndInlineTableTogetherOrNeither) {
   check_edits(*this, {
-      {"[modes]\n", "[modes]\nfile = \"modes.csv\"\n", "[modes]", "modes",
-       "give either modes.file or modes.table, not both"},
-      {"[points]\ntable = [", "[points]\ntablex = [", "tablex", "points.tablex", "unknown key"},
-  });
+                         {"[modes]\n", "[modes]\nfile = \"modes.csv\"\n", "[modes]", "modes",
+                          "give either modes.file or modes.table, not both"},
+                         {"[points]\ntable = [", "[points]\ntablex = [", "tablex", "points.tablex", "unknown key"},
+                     });
   use({});
   erase_between("table = [\n  { name = \"left\"", "[mode_shapes]");
-  EXPECT_THAT(error(), HasSubstr(at("[points]", "points: expected points.file (a CSV file) or "
-                                                "points.table (inline)")));
+  EXPECT_THAT(error(), HasSubstr(at("[points]",
+                                    "points: expected points.file (a CSV file) or "
+                                    "points.table (inline)")));
 }
 
 TEST_F(BrokenCase, WrongTypes) {
-  check_edits(*this, {
-      {"unsprung_mass_kg = 5.0", "unsprung_mass_kg = \"5.0\"", "unsprung_mass_kg",
-       "gear[1].unsprung_mass_kg", "expected a positive number, got the string \"5.0\""},
-      {"name = \"mini\"", "name = 3", "name = 3", "case.name", "expected a string, got 3"},
-      {"x_cg_m = 0.0", "x_cg_m = true", "x_cg_m", "mass.x_cg_m",
-       "expected a finite number, got the boolean true"},
-      {"tip = [1.0, -2.0, 0.0]", "tip = [1.0, \"x\", 0.0]", "tip = [", "mode_shapes.rows.tip[2] (mode bend)",
-       "expected a finite number, got the string \"x\""},
-      {"channels = [\"tip.acc_z\", \"left.strut_stroke\"]", "channels = \"tip.acc_z\"", "channels",
-       "outputs.channels", "expected an array of strings"},
-      {"point = \"right\"", "point = [\"right\"]", "point = [", "gear[2].point",
-       "expected a string, got an array"},
-      {"stiffness_n_per_m = { left = 2.0e4, right = 1.0e4 }", "stiffness_n_per_m = 2.0e4",
-       "stiffness_n_per_m = 2.0e4", "suspension.stiffness_n_per_m", "expected a table"},
-      {"[case]\nname = \"mini\"\ndescription = \"test case\"\n", "case = \"mini\"\n", "case =",
-       "case", "expected a table, got the string \"mini\""},
-      {"force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"", "force_n_of_deflection_m = 5.0e5",
-       "force_n_of_deflection_m", "gear[1].tyre.force_n_of_deflection_m", "expected a string"},
-  });
+  check_edits(
+      *this,
+      {
+          {"unsprung_mass_kg = 5.0", "unsprung_mass_kg = \"5.0\"", "unsprung_mass_kg", "gear[1].unsprung_mass_kg",
+           "expected a positive number, got the string \"5.0\""},
+          {"name = \"mini\"", "name = 3", "name = 3", "case.name", "expected a string, got 3"},
+          {"x_cg_m = 0.0", "x_cg_m = true", "x_cg_m", "mass.x_cg_m", "expected a finite number, got the boolean true"},
+          {"tip = [1.0, -2.0, 0.0]", "tip = [1.0, \"x\", 0.0]", "tip = [", "mode_shapes.rows.tip[2] (mode bend)",
+           "expected a finite number, got the string \"x\""},
+          {"channels = [\"tip.acc_z\", \"left.strut_stroke\"]", "channels = \"tip.acc_z\"", "channels",
+           "outputs.channels", "expected an array of strings"},
+          {"point = \"right\"", "point = [\"right\"]", "point = [", "gear[2].point", "expected a string, got an array"},
+          {"stiffness_n_per_m = { left = 2.0e4, right = 1.0e4 }", "stiffness_n_per_m = 2.0e4",
+           "stiffness_n_per_m = 2.0e4", "suspension.stiffness_n_per_m", "expected a table"},
+          {"[case]\nname = \"mini\"\ndescription = \"test case\"\n", "case = \"mini\"\n", "case =", "case",
+           "expected a table, got the string \"mini\""},
+          {"force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"", "force_n_of_deflection_m = 5.0e5",
+           "force_n_of_deflection_m", "gear[1].tyre.force_n_of_deflection_m", "expected a string"},
+      });
 }
 
 TEST_F(BrokenCase, NonPositiveValuesWherePositivityIsRequired) {
   check_edits(*this, {
-      // The example of the format documentation, to the letter.
-      {"unsprung_mass_kg = 5.0", "unsprung_mass_kg = -3", "unsprung_mass_kg",
-       "gear[1].unsprung_mass_kg", "gear[1].unsprung_mass_kg: expected a positive number, got -3"},
-      {"gen_mass_kg = 20.0", "gen_mass_kg = 0.0", "gen_mass_kg = 0.0",
-       "modes.table[2].gen_mass_kg", "expected a positive number, got 0"},
-      {"freq_hz = 5.0", "freq_hz = -1.0", "freq_hz = -1.0", "modes.table[2].freq_hz",
-       "expected a non-negative number, got -1"},
-      {"damping_pct_crit = 2.0", "damping_pct_crit = -1.0", "damping_pct_crit = -1.0",
-       "modes.table[2].damping_pct_crit", "expected a non-negative number"},
-      {"damping_pct_crit = 2.0", "damping_pct_crit = 150.0", "damping_pct_crit = 150.0",
-       "modes.table[2].damping_pct_crit", "0 <= value < 100, got 150"},
-      {"mass_kg = 100.0\n", "mass_kg = 0\n", "mass_kg = 0", "mass.mass_kg",
-       "expected a positive number, got 0"},
-      {"left = 2.0e4", "left = 0.0", "left = 0.0", "suspension.stiffness_n_per_m.left",
-       "expected a positive number"},
-      {"stroke_max_m = 0.2", "stroke_max_m = 0.0", "stroke_max_m", "gear[1].strut.stroke_max_m",
-       "expected a positive number"},
-      {"piston_area_m2 = 0.002", "piston_area_m2 = 0", "piston_area_m2",
-       "gear[1].strut.gas.piston_area_m2", "expected a positive number, got 0"},
-      {"hydraulic_area_m2 = 0.002", "hydraulic_area_m2 = -1e-3", "hydraulic_area_m2",
-       "gear[1].strut.orifice.hydraulic_area_m2", "expected a positive number, got -0.001"},
-      {"oil_density_kg_m3 = 870.0", "oil_density_kg_m3 = 0.0", "oil_density_kg_m3",
-       "gear[1].strut.orifice.oil_density_kg_m3", "expected a positive number"},
-      {"discharge_coefficient = 0.8", "discharge_coefficient = 1.2", "discharge_coefficient",
-       "gear[1].strut.orifice.discharge_coefficient", "in (0, 1], got 1.2"},
-      {"strut_to_wheel_ratio = 2.0", "strut_to_wheel_ratio = -2.0", "strut_to_wheel_ratio",
-       "gear[1].strut_to_wheel_ratio", "expected a positive number"},
-      {"force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"", "stiffness_n_per_m = -1.0e5",
-       "stiffness_n_per_m = -1.0e5", "gear[1].tyre.stiffness_n_per_m", "expected a positive number"},
-      {"damping_n_s_per_m = 100.0", "damping_n_s_per_m = -100.0", "damping_n_s_per_m = -100.0",
-       "gear[1].tyre.damping_n_s_per_m", "expected a non-negative number"},
-      {"stiffness_n_per_m = 1.0e3\n    damping_n_s_per_m = 50.0",
-       "stiffness_n_per_m = 0.0\n    damping_n_s_per_m = 0.0", "[gear.strut.linear]",
-       "gear[1].strut.linear", "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0"},
-  });
+                         // The example of the format documentation, to the letter.
+                         {"unsprung_mass_kg = 5.0", "unsprung_mass_kg = -3", "unsprung_mass_kg",
+                          "gear[1].unsprung_mass_kg", "gear[1].unsprung_mass_kg: expected a positive number, got -3"},
+                         {"gen_mass_kg = 20.0", "gen_mass_kg = 0.0", "gen_mass_kg = 0.0", "modes.table[2].gen_mass_kg",
+                          "expected a positive number, got 0"},
+                         {"freq_hz = 5.0", "freq_hz = -1.0", "freq_hz = -1.0", "modes.table[2].freq_hz",
+                          "expected a non-negative number, got -1"},
+                         {"damping_pct_crit = 2.0", "damping_pct_crit = -1.0", "damping_pct_crit = -1.0",
+                          "modes.table[2].damping_pct_crit", "expected a non-negative number"},
+                         {"damping_pct_crit = 2.0", "damping_pct_crit = 150.0", "damping_pct_crit = 150.0",
+                          "modes.table[2].damping_pct_crit", "0 <= value < 100, got 150"},
+                         {"mass_kg = 100.0\n", "mass_kg = 0\n", "mass_kg = 0", "mass.mass_kg",
+                          "expected a positive number, got 0"},
+                         {"left = 2.0e4", "left = 0.0", "left = 0.0", "suspension.stiffness_n_per_m.left",
+                          "expected a positive number"},
+                         {"stroke_max_m = 0.2", "stroke_max_m = 0.0", "stroke_max_m", "gear[1].strut.stroke_max_m",
+                          "expected a positive number"},
+                         {"piston_area_m2 = 0.002", "piston_area_m2 = 0", "piston_area_m2",
+                          "gear[1].strut.gas.piston_area_m2", "expected a positive number, got 0"},
+                         {"hydraulic_area_m2 = 0.002", "hydraulic_area_m2 = -1e-3", "hydraulic_area_m2",
+                          "gear[1].strut.orifice.hydraulic_area_m2", "expected a positive number, got -0.001"},
+                         {"oil_density_kg_m3 = 870.0", "oil_density_kg_m3 = 0.0", "oil_density_kg_m3",
+                          "gear[1].strut.orifice.oil_density_kg_m3", "expected a positive number"},
+                         {"discharge_coefficient = 0.8", "discharge_coefficient = 1.2", "discharge_coefficient",
+                          "gear[1].strut.orifice.discharge_coefficient", "in (0, 1], got 1.2"},
+                         {"strut_to_wheel_ratio = 2.0", "strut_to_wheel_ratio = -2.0", "strut_to_wheel_ratio",
+                          "gear[1].strut_to_wheel_ratio", "expected a positive number"},
+                         {"force_n_of_deflection_m = \"5.0e5*d + 3.0e6*d^2\"", "stiffness_n_per_m = -1.0e5",
+                          "stiffness_n_per_m = -1.0e5", "gear[1].tyre.stiffness_n_per_m", "expected a positive number"},
+                         {"damping_n_s_per_m = 100.0", "damping_n_s_per_m = -100.0", "damping_n_s_per_m = -100.0",
+                          "gear[1].tyre.damping_n_s_per_m", "expected a non-negative number"},
+                         {"stiffness_n_per_m = 1.0e3\n    damping_n_s_per_m = 50.0",
+                          "stiffness_n_per_m = 0.0\n    damping_n_s_per_m = 0.0", "[gear.strut.linear]",
+                          "gear[1].strut.linear", "expected stiffness_n_per_m > 0 or damping_n_s_per_m > 0"},
+                     });
 }
 
 TEST_F(BrokenCase, NanAndInfinityAreRejected) {
-  check_edits(*this, {
-      {"mass_kg = 100.0\n", "mass_kg = nan\n", "mass_kg = nan", "mass.mass_kg",
-       "expected a positive number, got nan"},
-      {"x_cg_m = 0.0", "x_cg_m = inf", "x_cg_m", "mass.x_cg_m", "expected a finite number, got inf"},
-      {"p0_pa = 1.0e6", "p0_pa = +inf", "p0_pa", "gear[1].strut.gas.p0_pa", "got inf"},
-      {"z_m = 0.5", "z_m = -inf", "z_m = -inf", "points.table[3].z_m", "got -inf"},
-      {"right = [1.0, 0.5, 1.0]", "right = [1.0, nan, 1.0]", "right = [1.0, nan",
-       "mode_shapes.rows.right[2] (mode bend)", "expected a finite number, got nan"},
-      {"preload_n = 10.0", "preload_n = nan", "preload_n", "gear[1].strut.linear.preload_n",
-       "got nan"},
-  });
+  check_edits(*this,
+              {
+                  {"mass_kg = 100.0\n", "mass_kg = nan\n", "mass_kg = nan", "mass.mass_kg",
+                   "expected a positive number, got nan"},
+                  {"x_cg_m = 0.0", "x_cg_m = inf", "x_cg_m", "mass.x_cg_m", "expected a finite number, got inf"},
+                  {"p0_pa = 1.0e6", "p0_pa = +inf", "p0_pa", "gear[1].strut.gas.p0_pa", "got inf"},
+                  {"z_m = 0.5", "z_m = -inf", "z_m = -inf", "points.table[3].z_m", "got -inf"},
+                  {"right = [1.0, 0.5, 1.0]", "right = [1.0, nan, 1.0]", "right = [1.0, nan",
+                   "mode_shapes.rows.right[2] (mode bend)", "expected a finite number, got nan"},
+                  {"preload_n = 10.0", "preload_n = nan", "preload_n", "gear[1].strut.linear.preload_n", "got nan"},
+              });
 }
 
 TEST_F(BrokenCase, NanInCsvIsRejected) {
   use(kAllCsv);
   replace("bend,wing bending,S,5.0,20.0,2.0", "bend,wing bending,S,5.0,nan,2.0", "modes.csv");
   const std::string msg = error();
-  EXPECT_THAT(msg, HasSubstr(at_csv("modes.csv", "bend", "gen_mass_kg") +
-                             ": expected a finite number, got 'nan'"));
+  EXPECT_THAT(msg, HasSubstr(at_csv("modes.csv", "bend", "gen_mass_kg") + ": expected a finite number, got 'nan'"));
   use(kAllCsv);
   replace("tip,0.0,1.0,-2.0", "tip,0.0,inf,-2.0", "mode_shapes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("mode_shapes.csv", "tip", "heave") +
-                                 ": expected a finite number, got 'inf'"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("mode_shapes.csv", "tip", "heave") + ": expected a finite number, got 'inf'"));
 }
 
 TEST_F(BrokenCase, ModeShapeTableLacksOrHasUnknownPointOrMode) {
   // Inline.
   replace(", tip = [1.0, -2.0, 0.0]", "");
-  EXPECT_THAT(error(), HasSubstr(at("rows = {", "mode_shapes.rows") +
-                                 ": mode-shape table has no row for point 'tip'"));
+  EXPECT_THAT(error(), HasSubstr(at("rows = {", "mode_shapes.rows") + ": mode-shape table has no row for point 'tip'"));
   reset();
   replace("tip = [", "tipp = [");
   EXPECT_THAT(error(), HasSubstr(at("tipp", "mode_shapes.rows.tipp") +
@@ -824,8 +810,7 @@ TEST_F(BrokenCase, ModeShapeTableLacksOrHasUnknownPointOrMode) {
   // CSV.
   use(kAllCsv);
   csv_["mode_shapes.csv"] = "point,roll,heave\nleft,-1.0,1.0\ntip,0.0,1.0\nright,1.0,1.0\n";
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() +
-                                 ":1: no column for mode 'bend'"));
+  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() + ":1: no column for mode 'bend'"));
   use(kAllCsv);
   replace("point,roll,heave,bend", "point,roll,heave,bend,twist", "mode_shapes.csv");
   replace("left,-1.0,1.0,0.5", "left,-1.0,1.0,0.5,0.0", "mode_shapes.csv");
@@ -835,73 +820,70 @@ TEST_F(BrokenCase, ModeShapeTableLacksOrHasUnknownPointOrMode) {
                                  ":1: column 'twist' is not a mode of the mode table"));
   use(kAllCsv);
   replace("tip,0.0,1.0,-2.0\n", "", "mode_shapes.csv");
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() +
-                                 ": mode-shape table has no row for point 'tip'"));
+  EXPECT_THAT(error(),
+              HasSubstr((dir_.path() / "mode_shapes.csv").string() + ": mode-shape table has no row for point 'tip'"));
   use(kAllCsv);
   replace("tip,0.0,1.0,-2.0", "top,0.0,1.0,-2.0", "mode_shapes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("mode_shapes.csv", "top", "point") +
-                                 ": unknown point 'top'"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("mode_shapes.csv", "top", "point") + ": unknown point 'top'"));
   use(kAllCsv);
   replace("point,roll,heave,bend", "pt,roll,heave,bend", "mode_shapes.csv");
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() +
-                                 ":1: the first column must be 'point'"));
+  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() + ":1: the first column must be 'point'"));
 }
 
 TEST_F(BrokenCase, DuplicateNames) {
   check_edits(*this, {
-      {"name = \"tip\"", "name = \"left\"", "name = \"left\", x_m = 2.0", "points.table[3].name",
-       "duplicate point name 'left'"},
-      {"name = \"roll\"", "name = \"bend\"", "name = \"bend\", description = \"rigid roll\"",
-       "modes.table[3].name", "duplicate mode name 'bend'"},
-      {"point = \"right\"", "point = \"left\"", "point = \"left\"\nsame_as", "gear[2].point",
-       "a second gear at point 'left'"},
-      {"right = [1.0, 0.5, 1.0]", "right = [1.0, 0.5, 1.0], left = [1.0, 0.5, 1.0]",
-       "rows = {", "", "TOML syntax error"},  // TOML itself forbids a key twice
-  });
+                         {"name = \"tip\"", "name = \"left\"", "name = \"left\", x_m = 2.0", "points.table[3].name",
+                          "duplicate point name 'left'"},
+                         {"name = \"roll\"", "name = \"bend\"", "name = \"bend\", description = \"rigid roll\"",
+                          "modes.table[3].name", "duplicate mode name 'bend'"},
+                         {"point = \"right\"", "point = \"left\"", "point = \"left\"\nsame_as", "gear[2].point",
+                          "a second gear at point 'left'"},
+                         {"right = [1.0, 0.5, 1.0]", "right = [1.0, 0.5, 1.0], left = [1.0, 0.5, 1.0]", "rows = {", "",
+                          "TOML syntax error"},  // TOML itself forbids a key twice
+                     });
   use(kAllCsv);
-  replace("tip,2.0,0.0,0.5,response", "tip,2.0,0.0,0.5,response\nleft,1.0,0.0,0.0,response",
-          "points.csv");
+  replace("tip,2.0,0.0,0.5,response", "tip,2.0,0.0,0.5,response\nleft,1.0,0.0,0.0,response", "points.csv");
   EXPECT_THAT(error(), HasSubstr((dir_.path() / "points.csv").string() +
                                  ":5: column point: duplicate point name 'left' (first at " +
                                  (dir_.path() / "points.csv").string() + ":2)"));
   use(kAllCsv);
   replace("right,1.0,1.0,0.5", "right,1.0,1.0,0.5\nleft,1.0,1.0,0.5", "mode_shapes.csv");
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "mode_shapes.csv").string() +
-                                 ":5: column point: second row for point 'left'"));
+  EXPECT_THAT(error(),
+              HasSubstr((dir_.path() / "mode_shapes.csv").string() + ":5: column point: second row for point 'left'"));
   use(kAllCsv);
   replace("left,2.0e4", "left,2.0e4\nright,3.0e4", "suspension.csv");
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "suspension.csv").string() +
-                                 ":4: column point: point 'right' given twice"));
+  EXPECT_THAT(error(),
+              HasSubstr((dir_.path() / "suspension.csv").string() + ":4: column point: point 'right' given twice"));
 }
 
 TEST_F(BrokenCase, GearPointProblems) {
   check_edits(*this, {
-      {"point = \"right\"", "point = \"centre\"", "point = \"centre\"", "gear[2].point",
-       "unknown point 'centre'; points of the point table: left, right, tip"},
-      {"point = \"right\"", "point = \"tip\"", "point = \"tip\"", "gear[2].point",
-       "point 'tip' has role response, expected a point of role gear"},
-      {"role = \"response\"", "role = \"gear\"", "name = \"tip\"", "points.table[3].name",
-       "point 'tip' has role gear but no [[gear]] entry"},
-      {"role = \"response\"", "role = \"wheel\"", "role = \"wheel\"", "points.table[3].role",
-       "expected \"gear\" or \"response\", got \"wheel\""},
-  });
+                         {"point = \"right\"", "point = \"centre\"", "point = \"centre\"", "gear[2].point",
+                          "unknown point 'centre'; points of the point table: left, right, tip"},
+                         {"point = \"right\"", "point = \"tip\"", "point = \"tip\"", "gear[2].point",
+                          "point 'tip' has role response, expected a point of role gear"},
+                         {"role = \"response\"", "role = \"gear\"", "name = \"tip\"", "points.table[3].name",
+                          "point 'tip' has role gear but no [[gear]] entry"},
+                         {"role = \"response\"", "role = \"wheel\"", "role = \"wheel\"", "points.table[3].role",
+                          "expected \"gear\" or \"response\", got \"wheel\""},
+                     });
 }
 
 TEST_F(BrokenCase, UnknownChannels) {
   const std::string from = "channels = [\"tip.acc_z\", \"left.strut_stroke\"]";
   check_edits(*this, {
-      {from, "channels = [\"tip.accel_z\"]", "channels", "outputs.channels",
-       "channel \"tip.accel_z\": unknown quantity 'accel_z' (did you mean 'acc_z'?); quantities: "
-       "acc_z, disp_z, axle_acc_z, strut_stroke, tyre_force, strut_force"},
-      {from, "channels = [\"nose.acc_z\"]", "channels", "outputs.channels",
-       "channel \"nose.acc_z\": unknown point 'nose'"},
-      {from, "channels = [\"tip.strut_stroke\"]", "channels", "outputs.channels",
-       "quantity 'strut_stroke' exists at gear points only"},
-      {from, "channels = [\"tipacc\"]", "channels", "outputs.channels",
-       "expected \"point.quantity\", got \"tipacc\""},
-      {from, "channels = [\"tip.acc_z\",\n  \"tip.acc_z\"]", "  \"tip.acc_z\"]", "outputs.channels",
-       "listed twice"},
-  });
+                         {from, "channels = [\"tip.accel_z\"]", "channels", "outputs.channels",
+                          "channel \"tip.accel_z\": unknown quantity 'accel_z' (did you mean 'acc_z'?); quantities: "
+                          "acc_z, disp_z, axle_acc_z, strut_stroke, tyre_force, strut_force"},
+                         {from, "channels = [\"nose.acc_z\"]", "channels", "outputs.channels",
+                          "channel \"nose.acc_z\": unknown point 'nose'"},
+                         {from, "channels = [\"tip.strut_stroke\"]", "channels", "outputs.channels",
+                          "quantity 'strut_stroke' exists at gear points only"},
+                         {from, "channels = [\"tipacc\"]", "channels", "outputs.channels",
+                          "expected \"point.quantity\", got \"tipacc\""},
+                         {from, "channels = [\"tip.acc_z\",\n  \"tip.acc_z\"]", "  \"tip.acc_z\"]", "outputs.channels",
+                          "listed twice"},
+                     });
 }
 
 TEST_F(BrokenCase, SameAsUnknownOrLaterGear) {
@@ -911,23 +893,23 @@ TEST_F(BrokenCase, SameAsUnknownOrLaterGear) {
   reset();
   // right (same_as left) first, then left.
   replace("\n[[gear]]\npoint = \"right\"\nsame_as = \"left\"\n", "\n");
-  replace("\n[[gear]]\npoint = \"left\"", "\n[[gear]]\npoint = \"right\"\nsame_as = \"left\"\n\n"
-                                          "[[gear]]\npoint = \"left\"");
-  EXPECT_THAT(error(), HasSubstr(at("same_as", "gear[1].same_as") +
-                                 ": same_as 'left' names a later gear (gear[2])"));
+  replace("\n[[gear]]\npoint = \"left\"",
+          "\n[[gear]]\npoint = \"right\"\nsame_as = \"left\"\n\n"
+          "[[gear]]\npoint = \"left\"");
+  EXPECT_THAT(error(), HasSubstr(at("same_as", "gear[1].same_as") + ": same_as 'left' names a later gear (gear[2])"));
 }
 
 TEST_F(BrokenCase, ModeSelection) {
   check_edits(*this, {
-      {"[modes]\n", "[modes]\nuse = [\"heave\"]\nsymmetry = \"S\"\n", "symmetry = \"S\"\n",
-       "modes.symmetry", "give either modes.use or modes.symmetry, not both"},
-      {"[modes]\n", "[modes]\nuse = [\"heave\", \"twist\"]\n", "use =", "modes.use",
-       "unknown mode 'twist'; modes of the mode table: heave, bend, roll"},
-      {"[modes]\n", "[modes]\nuse = [\"heave\", \"heave\"]\n", "use =", "modes.use", "listed twice"},
-      {"[modes]\n", "[modes]\nuse = []\n", "use =", "modes.use", "expected a non-empty array"},
-      {"[modes]\n", "[modes]\nsymmetry = \"X\"\n", "symmetry = \"X\"", "modes.symmetry",
-       "expected \"S\" or \"A\", got \"X\""},
-  });
+                         {"[modes]\n", "[modes]\nuse = [\"heave\"]\nsymmetry = \"S\"\n", "symmetry = \"S\"\n",
+                          "modes.symmetry", "give either modes.use or modes.symmetry, not both"},
+                         {"[modes]\n", "[modes]\nuse = [\"heave\", \"twist\"]\n", "use =", "modes.use",
+                          "unknown mode 'twist'; modes of the mode table: heave, bend, roll"},
+                         {"[modes]\n", "[modes]\nuse = [\"heave\", \"heave\"]\n", "use =", "modes.use", "listed twice"},
+                         {"[modes]\n", "[modes]\nuse = []\n", "use =", "modes.use", "expected a non-empty array"},
+                         {"[modes]\n", "[modes]\nsymmetry = \"X\"\n", "symmetry = \"X\"", "modes.symmetry",
+                          "expected \"S\" or \"A\", got \"X\""},
+                     });
   // Valid selections.
   use({});
   replace("[modes]\n", "[modes]\nuse = [\"roll\", \"heave\"]\n");
@@ -950,16 +932,14 @@ TEST_F(BrokenCase, CsvWrongColumnCountOrNonNumeric) {
                                  ":3: expected 6 comma-separated columns as in the header (line 1), got 7"));
   use(kAllCsv);
   replace("roll,rigid roll,A,1.5,10.0,0.0", "roll,rigid roll,A,1.5,heavy,0.0", "modes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "roll", "gen_mass_kg") +
-                                 ": expected a number, got 'heavy'"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "roll", "gen_mass_kg") + ": expected a number, got 'heavy'"));
   use(kAllCsv);
   replace("roll,rigid roll,A,1.5,10.0,0.0", "roll,rigid roll,A,1.5 Hz,10.0,0.0", "modes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "roll", "freq_hz") +
-                                 ": expected a number, got '1.5 Hz'"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "roll", "freq_hz") + ": expected a number, got '1.5 Hz'"));
   use(kAllCsv);
   replace("right,1.0e4", "right,", "suspension.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("suspension.csv", "right", "stiffness_n_per_m") +
-                                 ": expected a number, got ''"));
+  EXPECT_THAT(error(),
+              HasSubstr(at_csv("suspension.csv", "right", "stiffness_n_per_m") + ": expected a number, got ''"));
   // Line numbers count blank lines.
   use(kAllCsv);
   replace("right,0.0,1.0,0.0,gear\n", "\n\nright,0.0,x,0.0,gear\n", "points.csv");
@@ -967,12 +947,11 @@ TEST_F(BrokenCase, CsvWrongColumnCountOrNonNumeric) {
   // Header problems.
   use(kAllCsv);
   replace("point,x_m,y_m,z_m,role", "point,x_m,y_m,z_m,rolee", "points.csv");
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "points.csv").string() +
-                                 ":1: unknown column 'rolee' (did you mean 'role'?)"));
+  EXPECT_THAT(error(),
+              HasSubstr((dir_.path() / "points.csv").string() + ":1: unknown column 'rolee' (did you mean 'role'?)"));
   use(kAllCsv);
   csv_["suspension.csv"] = "point,stiffness_n_per_m\n";
-  EXPECT_THAT(error(), HasSubstr((dir_.path() / "suspension.csv").string() +
-                                 ":1: no data rows after the header"));
+  EXPECT_THAT(error(), HasSubstr((dir_.path() / "suspension.csv").string() + ":1: no data rows after the header"));
   use(kAllCsv);
   csv_["modes.csv"] = "\n\n";
   EXPECT_THAT(error(), HasSubstr((dir_.path() / "modes.csv").string() + ": empty file"));
@@ -981,35 +960,32 @@ TEST_F(BrokenCase, CsvWrongColumnCountOrNonNumeric) {
 TEST_F(BrokenCase, CsvValueConstraints) {
   use(kAllCsv);
   replace("bend,wing bending,S,5.0,20.0,2.0", "bend,wing bending,S,5.0,-20.0,2.0", "modes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "bend", "gen_mass_kg") +
-                                 ": expected a positive number, got -20"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "bend", "gen_mass_kg") + ": expected a positive number, got -20"));
   use(kAllCsv);
   replace("bend,wing bending,S,5.0,20.0,2.0", "bend,wing bending,Q,5.0,20.0,2.0", "modes.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("modes.csv", "bend", "symmetry") +
-                                 ": expected \"S\", \"A\" or empty, got \"Q\""));
+  EXPECT_THAT(error(),
+              HasSubstr(at_csv("modes.csv", "bend", "symmetry") + ": expected \"S\", \"A\" or empty, got \"Q\""));
   use(kAllCsv);
   replace("left,2.0e4", "tip,0", "suspension.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("suspension.csv", "tip", "stiffness_n_per_m") +
-                                 ": expected a positive number, got 0"));
+  EXPECT_THAT(error(),
+              HasSubstr(at_csv("suspension.csv", "tip", "stiffness_n_per_m") + ": expected a positive number, got 0"));
   use(kAllCsv);
   replace("left,2.0e4", "nose,2.0e4", "suspension.csv");
-  EXPECT_THAT(error(), HasSubstr(at_csv("suspension.csv", "nose", "point") +
-                                 ": unknown point 'nose'"));
+  EXPECT_THAT(error(), HasSubstr(at_csv("suspension.csv", "nose", "point") + ": unknown point 'nose'"));
 }
 
 TEST_F(BrokenCase, GasVolumeMustExceedSweptVolume) {
   // A stroke_max = 0.002 * 0.2 = 4e-4 m^3: equal is not enough.
   check_edits(*this, {
-      {"v0_m3 = 5.0e-4", "v0_m3 = 4.0e-4", "v0_m3", "gear[1].strut.gas.v0_m3",
-       "expected more than piston_area_m2 * stroke_max_m = 0.002 * 0.2 = 0.0004"},
-      {"v0_m3 = 5.0e-4", "v0_m3 = 1.0e-4", "v0_m3", "gear[1].strut.gas.v0_m3", "got 0.0001"},
-  });
+                         {"v0_m3 = 5.0e-4", "v0_m3 = 4.0e-4", "v0_m3", "gear[1].strut.gas.v0_m3",
+                          "expected more than piston_area_m2 * stroke_max_m = 0.002 * 0.2 = 0.0004"},
+                         {"v0_m3 = 5.0e-4", "v0_m3 = 1.0e-4", "v0_m3", "gear[1].strut.gas.v0_m3", "got 0.0001"},
+                     });
 }
 
 TEST_F(BrokenCase, StrutNeedsAnElement) {
   erase_between("    [gear.strut.gas]", "  [gear.tyre]");
-  EXPECT_THAT(error(), HasSubstr(at("[gear.strut]", "gear[1].strut") +
-                                 ": expected at least one strut element"));
+  EXPECT_THAT(error(), HasSubstr(at("[gear.strut]", "gear[1].strut") + ": expected at least one strut element"));
 }
 
 TEST_F(BrokenCase, TyreNeedsExactlyOneLaw) {
@@ -1022,21 +998,22 @@ TEST_F(BrokenCase, GearLibraryErrorsAreRethrownWithFileAndKey) {
   // parse_tyre_polynomial rejects the term; PolynomialTyreSpring rejects a zero linear
   // coefficient or a negative constant. They throw std::invalid_argument, which must come back as
   // a CaseError naming file, line, the gear (index and point) and the key.
-  check_edits(*this, {
-      {"\"5.0e5*d + 3.0e6*d^2\"", "\"5.0e5*x + 3.0e6*d^2\"", "force_n_of_deflection_m",
-       "gear[1] (left).tyre.force_n_of_deflection_m", "tyre polynomial: term '5.0e5*x'"},
-      {"\"5.0e5*d + 3.0e6*d^2\"", "\"3.0e6*d^2\"", "force_n_of_deflection_m",
-       "gear[1] (left).tyre.force_n_of_deflection_m", "linear coefficient"},
-      {"\"5.0e5*d + 3.0e6*d^2\"", "\"-10.0 + 5.0e5*d\"", "force_n_of_deflection_m",
-       "gear[1] (left).tyre.force_n_of_deflection_m", "constant term (force at contact) must be >= 0"},
-  });
+  check_edits(*this,
+              {
+                  {"\"5.0e5*d + 3.0e6*d^2\"", "\"5.0e5*x + 3.0e6*d^2\"", "force_n_of_deflection_m",
+                   "gear[1] (left).tyre.force_n_of_deflection_m", "tyre polynomial: term '5.0e5*x'"},
+                  {"\"5.0e5*d + 3.0e6*d^2\"", "\"3.0e6*d^2\"", "force_n_of_deflection_m",
+                   "gear[1] (left).tyre.force_n_of_deflection_m", "linear coefficient"},
+                  {"\"5.0e5*d + 3.0e6*d^2\"", "\"-10.0 + 5.0e5*d\"", "force_n_of_deflection_m",
+                   "gear[1] (left).tyre.force_n_of_deflection_m", "constant term (force at contact) must be >= 0"},
+              });
 }
 
 TEST_F(BrokenCase, WrongArrayShapes) {
   check_edits(*this, {
-      {"table = [\n  { name = \"heave\"", "table = [\n  \"heave\",\n  { name = \"heave\"", "table = [",
-       "modes.table", "expected an array of inline tables"},
-  });
+                         {"table = [\n  { name = \"heave\"", "table = [\n  \"heave\",\n  { name = \"heave\"",
+                          "table = [", "modes.table", "expected an array of inline tables"},
+                     });
   use({});
   erase_between("  { name = \"left\"", "]\n\n[mode_shapes]");
   EXPECT_THAT(error(), HasSubstr("points.table: expected at least one entry"));
@@ -1045,15 +1022,14 @@ TEST_F(BrokenCase, WrongArrayShapes) {
 // ---------------------------------------------------------------------------------------------
 // The gear sections added with the gear library: shipped cases and a rich test case.
 
-constexpr double kLbf = 4.4482;  // N, as Daniels' code
-constexpr double kIn = 0.0254;   // m
+constexpr double kLbf = 4.4482;          // N, as Daniels' code
+constexpr double kIn = 0.0254;           // m
 constexpr double kPsi = 6894.757293168;  // Pa
 
 TEST(ShippedCases, Yf16HasTheFrictionOfGearJsonAndStops) {
   const Case c = load_case(taxi::cases::builtin_case_path("yf16"));
   ASSERT_EQ(c.gears.size(), 3u);
-  const std::vector<std::pair<double, double>> friction = {{600.0, 400.0}, {1500.0, 1000.0},
-                                                           {1500.0, 1000.0}};
+  const std::vector<std::pair<double, double>> friction = {{600.0, 400.0}, {1500.0, 1000.0}, {1500.0, 1000.0}};
   for (size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE(c.gears[i].point);
     const auto& strut = c.gears[i].strut;
@@ -1114,8 +1090,7 @@ TEST(ShippedCases, A6LoadsDanielsGear) {
   ASSERT_NE(orifice, nullptr);
   const std::vector<double> d_pin = {0.0133604, 0.021844, 0.022352, 0.022352, 0.026162, 0.026162};
   const std::vector<double> lng = {0.4461, 0.353314, 0.277114, 0.112014, 0.035814, -0.0254};
-  for (size_t i = 0; i < 6; ++i)
-    EXPECT_NEAR(orifice->pin_diameter_m(x_max - lng[i]), d_pin[i], 1e-12) << i;
+  for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(orifice->pin_diameter_m(x_max - lng[i]), d_pin[i], 1e-12) << i;
   // At 3.5 in remaining: 0.880 + 0.150 (4.41 - 3.5) / 3.0 in (METPIN interpolation).
   EXPECT_NEAR(orifice->pin_diameter_m(x_max - 3.5 * kIn), (0.88 + 0.15 * 0.91 / 3.0) * kIn, 1e-6);
   const double d_op = 0.0285877;
@@ -1158,8 +1133,7 @@ TEST(ShippedCases, A6LoadsDanielsGear) {
     EXPECT_NEAR(g.tyre.force_N(d_in * kIn, 0.0), expect, 1e-11 * expect) << d_in;
   }
   const double slope_25 = (-756.0 * 6.25 + 2794.0 * 2.5 + 4267.0) * kLbf / kIn;  // N/m at 2.5 in
-  EXPECT_NEAR(g.tyre.force_N(3.5 * kIn, 0.0), cubic_lbf(2.5) * kLbf + slope_25 * kIn,
-              1e-9 * cubic_lbf(3.5) * kLbf);
+  EXPECT_NEAR(g.tyre.force_N(3.5 * kIn, 0.0), cubic_lbf(2.5) * kLbf + slope_25 * kIn, 1e-9 * cubic_lbf(3.5) * kLbf);
   EXPECT_NEAR(g.tyre.tangent(3.5 * kIn, 0.0).stiffness_N_per_m, slope_25, 1e-9 * slope_25);
   EXPECT_DOUBLE_EQ(g.tyre.damping_N_s_per_m(), 5000.0);
   EXPECT_DOUBLE_EQ(g.tyre.force_N(0.0, 0.0), 0.0);  // lift-off: the 130 lbf contact force drops
@@ -1376,8 +1350,8 @@ TEST_F(RichCase, EveryNewSectionBuildsItsElement) {
   // Daniels' orifice: pin table as given, main orifice pi/4 (D_op^2 - D_pin^2).
   EXPECT_DOUBLE_EQ(orifice->pin_diameter_m(0.05), 0.021);
   EXPECT_DOUBLE_EQ(orifice->pin_diameter_m(0.2), 0.026);
-  EXPECT_NEAR(orifice->main_orifice_area_m2(0.1),
-              std::numbers::pi / 4.0 * (0.0285877 * 0.0285877 - 0.022 * 0.022), 1e-15);
+  EXPECT_NEAR(orifice->main_orifice_area_m2(0.1), std::numbers::pi / 4.0 * (0.0285877 * 0.0285877 - 0.022 * 0.022),
+              1e-15);
   EXPECT_GT(orifice->force_N(0.1, 1.0), 0.0);   // resists compression
   EXPECT_LT(orifice->force_N(0.1, -1.0), 0.0);  // and extension
   // Cycling table: static curve linear in between; at the midpoint of every axis the trilinear
@@ -1451,8 +1425,10 @@ TEST_F(RichCase, EveryNewSectionBuildsItsElement) {
 
 TEST_F(RichCase, FlatCyclingTableEqualsNested) {
   const Case nested = load();
-  replace("stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5, 1.8e5], [2.1e5, 2.0e5, 1.9e5]]]",
-          "stiffness_n_per_m = [1.0e5, 9.0e4, 8.0e4, 1.1e5, 1.0e5, 9.0e4, 2.0e5, 1.9e5, 1.8e5, 2.1e5, 2.0e5, 1.9e5]");
+  replace(
+      "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5, 1.8e5], [2.1e5, 2.0e5, "
+      "1.9e5]]]",
+      "stiffness_n_per_m = [1.0e5, 9.0e4, 8.0e4, 1.1e5, 1.0e5, 9.0e4, 2.0e5, 1.9e5, 1.8e5, 2.1e5, 2.0e5, 1.9e5]");
   const Case flat = load();
   const auto* a = element<taxi::gear::TabulatedStrut>(nested.gears[0].strut, 2);
   const auto* b = element<taxi::gear::TabulatedStrut>(flat.gears[0].strut, 2);
@@ -1477,196 +1453,227 @@ TEST_F(BrokenCase, PolynomialTyreWithConstantTermAndFitRange) {
 }
 
 TEST_F(RichCase, NegativeOrZeroValuesInNewSections) {
-  check_rich_edits(*this, {
-      {"piston_area_m2 = 0.002\n    p_si_pa", "piston_area_m2 = -0.002\n    p_si_pa", "piston_area_m2 = -0.002",
-       "gear[1].strut.gas_daniels.piston_area_m2", "expected a positive number, got -0.002"},
-      {"p_si_pa = 2.0e6", "p_si_pa = 0", "p_si_pa", "gear[1].strut.gas_daniels.p_si_pa",
-       "expected a positive number, got 0"},
-      {"ratio = [2.4, 2.5, 2.7]", "ratio = [2.4, -2.5, 2.7]", "ratio = [",
-       "gear[1].strut_to_wheel_ratio_table.ratio[2]", "expected a positive number, got -2.5"},
-      {"lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining",
-       "lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, -0.022, 0.026]\n    pin_remaining",
-       "pin_diameter_m = [0.020, -0.022", "gear[2].strut.orifice_daniels.pin_diameter_m[2]",
-       "expected a non-negative number, got -0.022"},
-      {"pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_stroke_m", "pin_diameter_m = [0.020, 0.03, 0.026]\n    pin_stroke_m",
-       "pin_diameter_m = [0.020, 0.03", "gear[1].strut.orifice_daniels.pin_diameter_m[2]",
-       "expected less than orifice_plate_diameter_m = 0.0285877 m"},
-      {"piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_stroke_m",
-       "piston_shaft_diameter_m = 0.16\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_stroke_m",
-       "piston_shaft_diameter_m = 0.16", "gear[1].strut.orifice_daniels.piston_shaft_diameter_m",
-       "expected less than lower_chamber_diameter_m = 0.1524 m"},
-      {"snubber_holes = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = 1.587503e-3\n    discharge",
-       "snubber_holes = 12.0\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = 1.587503e-3\n    discharge",
-       "snubber_holes = 12.0", "gear[1].strut.orifice_daniels.snubber_holes",
-       "expected a positive integer (the number of snubber holes), got 12"},
-      {"cd_multiplier_main_extension = 1.1", "cd_multiplier_main_extension = 0.0", "cd_multiplier_main_extension",
-       "gear[2].strut.orifice_daniels.cd_multiplier_main_extension", "expected a positive number, got 0"},
-      {"discharge_coefficient = 0.8", "discharge_coefficient = 1.2", "discharge_coefficient",
-       "gear[1].strut.orifice_daniels.discharge_coefficient", "in (0, 1], got 1.2"},
-      {"amplitude_m = [0.001, 0.01, 0.02]", "amplitude_m = [0.0, 0.01, 0.02]", "amplitude_m",
-       "gear[1].strut.table.amplitude_m[1]", "expected a positive number, got 0"},
-      {"[1.0e3, 9.0e2, 8.0e2]", "[1.0e3, -9.0e2, 8.0e2]", "damping_n_s_per_m = [[[",
-       "gear[1].strut.table.damping_n_s_per_m[1][1][2]", "expected a non-negative number, got -900"},
-      {"sliding_n = 1000.0", "sliding_n = -1.0", "sliding_n", "gear[1].strut.friction.sliding_n",
-       "expected a non-negative number, got -1"},
-      {"stick_velocity_m_per_s = 2.0e-3", "stick_velocity_m_per_s = 0.0", "stick_velocity_m_per_s",
-       "gear[1].strut.friction.stick_velocity_m_per_s", "expected a positive number, got 0"},
-      {"stiffness_n_per_m = 1.0e8", "stiffness_n_per_m = 0.0", "stiffness_n_per_m = 0.0",
-       "gear[1].strut.stops.stiffness_n_per_m", "expected a positive number, got 0"},
-      {"slope_n_per_m = 3.0e5", "slope_n_per_m = -3.0e5", "slope_n_per_m = -3.0e5",
-       "gear[1].tyre.segments[2].slope_n_per_m", "expected a positive number, got -300000"},
-      {"coefficient = 5.797e5", "coefficient = -5.797e5", "power_law =",
-       "gear[2].tyre.power_law.coefficient", "expected a positive number, got -579700"},
-  });
+  check_rich_edits(
+      *this,
+      {
+          {"piston_area_m2 = 0.002\n    p_si_pa", "piston_area_m2 = -0.002\n    p_si_pa", "piston_area_m2 = -0.002",
+           "gear[1].strut.gas_daniels.piston_area_m2", "expected a positive number, got -0.002"},
+          {"p_si_pa = 2.0e6", "p_si_pa = 0", "p_si_pa", "gear[1].strut.gas_daniels.p_si_pa",
+           "expected a positive number, got 0"},
+          {"ratio = [2.4, 2.5, 2.7]", "ratio = [2.4, -2.5, 2.7]", "ratio = [",
+           "gear[1].strut_to_wheel_ratio_table.ratio[2]", "expected a positive number, got -2.5"},
+          {"lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = "
+           "0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining",
+           "lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = "
+           "0.0285877\n    pin_diameter_m = [0.020, -0.022, 0.026]\n    pin_remaining",
+           "pin_diameter_m = [0.020, -0.022", "gear[2].strut.orifice_daniels.pin_diameter_m[2]",
+           "expected a non-negative number, got -0.022"},
+          {"pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_stroke_m",
+           "pin_diameter_m = [0.020, 0.03, 0.026]\n    pin_stroke_m", "pin_diameter_m = [0.020, 0.03",
+           "gear[1].strut.orifice_daniels.pin_diameter_m[2]",
+           "expected less than orifice_plate_diameter_m = 0.0285877 m"},
+          {"piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, "
+           "0.022, 0.026]\n    pin_stroke_m",
+           "piston_shaft_diameter_m = 0.16\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, "
+           "0.022, 0.026]\n    pin_stroke_m",
+           "piston_shaft_diameter_m = 0.16", "gear[1].strut.orifice_daniels.piston_shaft_diameter_m",
+           "expected less than lower_chamber_diameter_m = 0.1524 m"},
+          {"snubber_holes = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = "
+           "1.587503e-3\n    discharge",
+           "snubber_holes = 12.0\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = "
+           "1.587503e-3\n    discharge",
+           "snubber_holes = 12.0", "gear[1].strut.orifice_daniels.snubber_holes",
+           "expected a positive integer (the number of snubber holes), got 12"},
+          {"cd_multiplier_main_extension = 1.1", "cd_multiplier_main_extension = 0.0", "cd_multiplier_main_extension",
+           "gear[2].strut.orifice_daniels.cd_multiplier_main_extension", "expected a positive number, got 0"},
+          {"discharge_coefficient = 0.8", "discharge_coefficient = 1.2", "discharge_coefficient",
+           "gear[1].strut.orifice_daniels.discharge_coefficient", "in (0, 1], got 1.2"},
+          {"amplitude_m = [0.001, 0.01, 0.02]", "amplitude_m = [0.0, 0.01, 0.02]", "amplitude_m",
+           "gear[1].strut.table.amplitude_m[1]", "expected a positive number, got 0"},
+          {"[1.0e3, 9.0e2, 8.0e2]", "[1.0e3, -9.0e2, 8.0e2]", "damping_n_s_per_m = [[[",
+           "gear[1].strut.table.damping_n_s_per_m[1][1][2]", "expected a non-negative number, got -900"},
+          {"sliding_n = 1000.0", "sliding_n = -1.0", "sliding_n", "gear[1].strut.friction.sliding_n",
+           "expected a non-negative number, got -1"},
+          {"stick_velocity_m_per_s = 2.0e-3", "stick_velocity_m_per_s = 0.0", "stick_velocity_m_per_s",
+           "gear[1].strut.friction.stick_velocity_m_per_s", "expected a positive number, got 0"},
+          {"stiffness_n_per_m = 1.0e8", "stiffness_n_per_m = 0.0", "stiffness_n_per_m = 0.0",
+           "gear[1].strut.stops.stiffness_n_per_m", "expected a positive number, got 0"},
+          {"slope_n_per_m = 3.0e5", "slope_n_per_m = -3.0e5", "slope_n_per_m = -3.0e5",
+           "gear[1].tyre.segments[2].slope_n_per_m", "expected a positive number, got -300000"},
+          {"coefficient = 5.797e5", "coefficient = -5.797e5", "power_law =", "gear[2].tyre.power_law.coefficient",
+           "expected a positive number, got -579700"},
+      });
 }
 
 TEST_F(RichCase, GasVolumeAndGasColumnMustOutlastTheStroke) {
-  check_rich_edits(*this, {
-      // Two stages: 3e-4 + 0.5e-4 m^3 < A stroke_max = 4e-4 m^3.
-      {"      v0_m3 = 2.0e-4", "      v0_m3 = 0.5e-4", "      v0_m3 = 0.5e-4",
-       "gear[2].strut.gas.stage2.v0_m3",
-       "to exceed piston_area_m2 * stroke_max_m = 0.002 * 0.2 = 0.0004 m^3"},
-      {"      p0_pa = 4.0e6", "      p0_pa = 0.5e6", "      p0_pa = 0.5e6",
-       "gear[2].strut.gas.stage2.p0_pa", "expected more than gear[2].strut.gas.p0_pa = 1e+06 Pa"},
-      // Daniels' gas column x_max - s must stay positive up to stroke_max = 0.2.
-      {"x_max_m = 0.25", "x_max_m = 0.2", "x_max_m", "gear[1].strut.gas_daniels.x_max_m",
-       "expected more than stroke_max_m = 0.2 m"},
-  });
+  check_rich_edits(
+      *this,
+      {
+          // Two stages: 3e-4 + 0.5e-4 m^3 < A stroke_max = 4e-4 m^3.
+          {"      v0_m3 = 2.0e-4", "      v0_m3 = 0.5e-4", "      v0_m3 = 0.5e-4", "gear[2].strut.gas.stage2.v0_m3",
+           "to exceed piston_area_m2 * stroke_max_m = 0.002 * 0.2 = 0.0004 m^3"},
+          {"      p0_pa = 4.0e6", "      p0_pa = 0.5e6", "      p0_pa = 0.5e6", "gear[2].strut.gas.stage2.p0_pa",
+           "expected more than gear[2].strut.gas.p0_pa = 1e+06 Pa"},
+          // Daniels' gas column x_max - s must stay positive up to stroke_max = 0.2.
+          {"x_max_m = 0.25", "x_max_m = 0.2", "x_max_m", "gear[1].strut.gas_daniels.x_max_m",
+           "expected more than stroke_max_m = 0.2 m"},
+      });
   // Without stage 2 the single volume must exceed it.
   use_rich();
-  erase_between("      [gear.strut.gas.stage2]", "    [gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining");
+  erase_between("      [gear.strut.gas.stage2]",
+                "    [gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = "
+                "0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    "
+                "pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining");
   EXPECT_THAT(error(), HasSubstr(at("v0_m3 = 3.0e-4", "gear[2].strut.gas.v0_m3") +
                                  ": expected more than piston_area_m2 * stroke_max_m"));
 }
 
 TEST_F(RichCase, NonMonotonicAxes) {
-  check_rich_edits(*this, {
-      // Checked by the gear library: named with the point.
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.2, 0.1]", "pin_stroke_m",
-       "gear[1] (left).strut.orifice_daniels.pin_stroke_m",
-       "must be strictly increasing (table is not monotonic at entry 3)"},
-      {"wheel_travel_m = [0.0, 0.1, 0.3]", "wheel_travel_m = [0.0, 0.3, 0.1]", "wheel_travel_m",
-       "gear[1] (left).strut_to_wheel_ratio_table.wheel_travel_m",
-       "must be strictly increasing (table is not monotonic at entry 3)"},
-      {"wheel_travel_m = [0.0, 0.1, 0.3]", "wheel_travel_m = [0.05, 0.1, 0.3]", "wheel_travel_m",
-       "gear[1] (left).strut_to_wheel_ratio_table.wheel_travel_m", "must start at 0"},
-      {"amplitude_m = [0.001, 0.01, 0.02]", "amplitude_m = [0.001, 0.02, 0.01]", "amplitude_m",
-       "gear[1] (left).strut.table.amplitude_m", "must be strictly increasing (not monotonic at entry 3)"},
-      {"preload_n = [500.0, 2000.0]", "preload_n = [500.0, 500.0]", "preload_n = [500.0, 500.0]",
-       "gear[1] (left).strut.table.preload_n", "must be strictly increasing"},
-      {"static_force_n = [100.0, 1000.0, 5000.0]", "static_force_n = [100.0, 1000.0, 900.0]",
-       "static_force_n", "gear[1] (left).strut.table.static_force_n", "must be strictly increasing"},
-      {"{ from_m = 0.02, slope", "{ from_m = 0.0, slope", "{ from_m = 0.0, slope_n_per_m = 3.0e5",
-       "gear[1] (left).tyre.segments[2].from_m", "must be strictly increasing"},
-      {"{ from_m = 0.0, slope_n_per_m = 1.0e5", "{ from_m = 0.01, slope_n_per_m = 1.0e5", "segments = [",
-       "gear[1] (left).tyre.segments", "the first segment must start at from_m = 0"},
-      // Checked by the loader, which names the entry of the list as written.
-      {"pin_remaining_stroke_m = [0.3, 0.2, 0.1]", "pin_remaining_stroke_m = [0.3, 0.1, 0.2]",
-       "pin_remaining_stroke_m", "gear[2].strut.orifice_daniels.pin_remaining_stroke_m[3]",
-       "expected strictly decreasing remaining strokes (the list is not monotonic at entry 3: 0.2 after 0.1)"},
-  });
+  check_rich_edits(
+      *this,
+      {
+          // Checked by the gear library: named with the point.
+          {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.2, 0.1]", "pin_stroke_m",
+           "gear[1] (left).strut.orifice_daniels.pin_stroke_m",
+           "must be strictly increasing (table is not monotonic at entry 3)"},
+          {"wheel_travel_m = [0.0, 0.1, 0.3]", "wheel_travel_m = [0.0, 0.3, 0.1]", "wheel_travel_m",
+           "gear[1] (left).strut_to_wheel_ratio_table.wheel_travel_m",
+           "must be strictly increasing (table is not monotonic at entry 3)"},
+          {"wheel_travel_m = [0.0, 0.1, 0.3]", "wheel_travel_m = [0.05, 0.1, 0.3]", "wheel_travel_m",
+           "gear[1] (left).strut_to_wheel_ratio_table.wheel_travel_m", "must start at 0"},
+          {"amplitude_m = [0.001, 0.01, 0.02]", "amplitude_m = [0.001, 0.02, 0.01]", "amplitude_m",
+           "gear[1] (left).strut.table.amplitude_m", "must be strictly increasing (not monotonic at entry 3)"},
+          {"preload_n = [500.0, 2000.0]", "preload_n = [500.0, 500.0]", "preload_n = [500.0, 500.0]",
+           "gear[1] (left).strut.table.preload_n", "must be strictly increasing"},
+          {"static_force_n = [100.0, 1000.0, 5000.0]", "static_force_n = [100.0, 1000.0, 900.0]", "static_force_n",
+           "gear[1] (left).strut.table.static_force_n", "must be strictly increasing"},
+          {"{ from_m = 0.02, slope", "{ from_m = 0.0, slope", "{ from_m = 0.0, slope_n_per_m = 3.0e5",
+           "gear[1] (left).tyre.segments[2].from_m", "must be strictly increasing"},
+          {"{ from_m = 0.0, slope_n_per_m = 1.0e5", "{ from_m = 0.01, slope_n_per_m = 1.0e5", "segments = [",
+           "gear[1] (left).tyre.segments", "the first segment must start at from_m = 0"},
+          // Checked by the loader, which names the entry of the list as written.
+          {"pin_remaining_stroke_m = [0.3, 0.2, 0.1]", "pin_remaining_stroke_m = [0.3, 0.1, 0.2]",
+           "pin_remaining_stroke_m", "gear[2].strut.orifice_daniels.pin_remaining_stroke_m[3]",
+           "expected strictly decreasing remaining strokes (the list is not monotonic at entry 3: 0.2 after 0.1)"},
+      });
 }
 
 TEST_F(RichCase, ListsOfDifferentLengths) {
-  check_rich_edits(*this, {
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.1]", "pin_stroke_m",
-       "gear[1].strut.orifice_daniels.pin_stroke_m",
-       "expected as many values as pin_diameter_m (3), got 2"},
-      {"pin_remaining_stroke_m = [0.3, 0.2, 0.1]", "pin_remaining_stroke_m = [0.3, 0.2, 0.1, 0.05]",
-       "pin_remaining_stroke_m", "gear[2].strut.orifice_daniels.pin_remaining_stroke_m",
-       "expected as many values as pin_diameter_m (3), got 4"},
-      {"ratio = [2.4, 2.5, 2.7]", "ratio = [2.4, 2.5]", "ratio = [", "gear[1].strut_to_wheel_ratio_table.ratio",
-       "expected as many values as wheel_travel_m (3), got 2"},
-      {"static_force_n = [100.0, 1000.0, 5000.0]", "static_force_n = [100.0, 1000.0]", "static_force_n",
-       "gear[1].strut.table.static_force_n", "expected as many values as static_stroke_m (3), got 2"},
-  });
+  check_rich_edits(
+      *this, {
+                 {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.1]", "pin_stroke_m",
+                  "gear[1].strut.orifice_daniels.pin_stroke_m", "expected as many values as pin_diameter_m (3), got 2"},
+                 {"pin_remaining_stroke_m = [0.3, 0.2, 0.1]", "pin_remaining_stroke_m = [0.3, 0.2, 0.1, 0.05]",
+                  "pin_remaining_stroke_m", "gear[2].strut.orifice_daniels.pin_remaining_stroke_m",
+                  "expected as many values as pin_diameter_m (3), got 4"},
+                 {"ratio = [2.4, 2.5, 2.7]", "ratio = [2.4, 2.5]", "ratio = [",
+                  "gear[1].strut_to_wheel_ratio_table.ratio", "expected as many values as wheel_travel_m (3), got 2"},
+                 {"static_force_n = [100.0, 1000.0, 5000.0]", "static_force_n = [100.0, 1000.0]", "static_force_n",
+                  "gear[1].strut.table.static_force_n", "expected as many values as static_stroke_m (3), got 2"},
+             });
 }
 
 TEST_F(RichCase, CyclingTableSizeMismatch) {
   const std::string nested =
-      "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5, 1.8e5], [2.1e5, 2.0e5, 1.9e5]]]";
-  check_rich_edits(*this, {
-      {nested, "stiffness_n_per_m = [1.0e5, 9.0e4, 8.0e4, 1.1e5, 1.0e5, 9.0e4, 2.0e5, 1.9e5, 1.8e5, 2.1e5, 2.0e5]",
-       "stiffness_n_per_m = [1.0e5", "gear[1].strut.table.stiffness_n_per_m",
-       "expected preload_n x frequency_hz x amplitude_m = 2 x 2 x 3 = 12 values"},
-      {nested, "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5], [2.1e5, 2.0e5, 1.9e5]]]",
-       "stiffness_n_per_m = [[[", "gear[1].strut.table.stiffness_n_per_m[2][1]",
-       "expected 3 entries (one per amplitude_m value), got 2"},
-      {nested, "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]]]",
-       "stiffness_n_per_m = [[[", "gear[1].strut.table.stiffness_n_per_m",
-       "expected 2 entries (one per preload_n value), got 1"},
-      {"preload_n = [500.0, 2000.0]", "preload_n = [500.0, 2000.0, 4000.0]", "stiffness_n_per_m = [[[",
-       "gear[1].strut.table.stiffness_n_per_m", "expected 3 entries (one per preload_n value), got 2"},
-  });
+      "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5, 1.8e5], [2.1e5, 2.0e5, "
+      "1.9e5]]]";
+  check_rich_edits(
+      *this,
+      {
+          {nested, "stiffness_n_per_m = [1.0e5, 9.0e4, 8.0e4, 1.1e5, 1.0e5, 9.0e4, 2.0e5, 1.9e5, 1.8e5, 2.1e5, 2.0e5]",
+           "stiffness_n_per_m = [1.0e5", "gear[1].strut.table.stiffness_n_per_m",
+           "expected preload_n x frequency_hz x amplitude_m = 2 x 2 x 3 = 12 values"},
+          {nested,
+           "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]], [[2.0e5, 1.9e5], [2.1e5, 2.0e5, "
+           "1.9e5]]]",
+           "stiffness_n_per_m = [[[", "gear[1].strut.table.stiffness_n_per_m[2][1]",
+           "expected 3 entries (one per amplitude_m value), got 2"},
+          {nested, "stiffness_n_per_m = [[[1.0e5, 9.0e4, 8.0e4], [1.1e5, 1.0e5, 9.0e4]]]", "stiffness_n_per_m = [[[",
+           "gear[1].strut.table.stiffness_n_per_m", "expected 2 entries (one per preload_n value), got 1"},
+          {"preload_n = [500.0, 2000.0]", "preload_n = [500.0, 2000.0, 4000.0]", "stiffness_n_per_m = [[[",
+           "gear[1].strut.table.stiffness_n_per_m", "expected 3 entries (one per preload_n value), got 2"},
+      });
 }
 
 TEST_F(RichCase, AlternativesGivenTogether) {
-  check_rich_edits(*this, {
-      {"  damping_n_s_per_m = 100.0\n", "  damping_n_s_per_m = 100.0\n  stiffness_n_per_m = 1.0e5\n",
-       "stiffness_n_per_m = 1.0e5", "gear[1].tyre",
-       "give either stiffness_n_per_m or segments, not both (one tyre force law"},
-      {"  power_law = {", "  stiffness_n_per_m = 1.0e5\n  force_n_of_deflection_m = \"1.0e5*d\"\n  power_law = {",
-       "  power_law = {", "gear[2].tyre",
-       "give only one of force_n_of_deflection_m, stiffness_n_per_m, power_law"},
-      {"    [gear.strut.gas_daniels]\n", "    [gear.strut.gas]\n    piston_area_m2 = 0.002\n    p0_pa = 1.0e6\n    v0_m3 = 5.0e-4\n    polytropic_n = 1.1\n    [gear.strut.gas_daniels]\n",
-       "[gear.strut.gas_daniels]", "gear[1].strut.gas_daniels",
-       "give either gear[1].strut.gas or gear[1].strut.gas_daniels, not both"},
-      {"    [gear.strut.table]\n", "    [gear.strut.orifice]\n    oil_density_kg_m3 = 870.0\n    hydraulic_area_m2 = 0.002\n    discharge_coefficient = 0.8\n    orifice_area_compression_m2 = 1.0e-5\n    orifice_area_extension_m2 = 0.5e-5\n    [gear.strut.table]\n",
-       "[gear.strut.orifice]", "gear[1].strut.orifice",
-       "give either gear[1].strut.orifice or gear[1].strut.orifice_daniels, not both"},
-      {"reference_stroke_rate_m_per_s = 0.1\n", "reference_stroke_rate_m_per_s = 0.1\nstrut_to_wheel_ratio = 2.0\n",
-       "[gear.strut_to_wheel_ratio_table]", "gear[1].strut_to_wheel_ratio_table",
-       "give either gear[1].strut_to_wheel_ratio or gear[1].strut_to_wheel_ratio_table, not both"},
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.1, 0.2]\n    pin_remaining_stroke_m = [0.2, 0.1, 0.0]",
-       "pin_remaining_stroke_m = [0.2", "gear[1].strut.orifice_daniels.pin_remaining_stroke_m",
-       "give either gear[1].strut.orifice_daniels.pin_stroke_m or gear[1].strut.orifice_daniels.pin_remaining_stroke_m, not both"},
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.1, 0.2]\n    full_stroke_m = 0.3",
-       "full_stroke_m", "gear[1].strut.orifice_daniels.full_stroke_m", "goes with pin_remaining_stroke_m only"},
-      {"discharge_coefficient = 0.8", "discharge_coefficient = 0.8\n    main_beta2_coefficient = 1.0",
-       "main_beta2_coefficient = 1.0", "gear[1].strut.orifice_daniels.main_beta2_coefficient",
-       "which a constant discharge_coefficient replaces"},
-      {"  power_law = {", "  max_fit_deflection_m = 0.05\n  power_law = {", "max_fit_deflection_m",
-       "gear[2].tyre.max_fit_deflection_m", "goes with force_n_of_deflection_m only"},
-  });
+  check_rich_edits(
+      *this,
+      {
+          {"  damping_n_s_per_m = 100.0\n", "  damping_n_s_per_m = 100.0\n  stiffness_n_per_m = 1.0e5\n",
+           "stiffness_n_per_m = 1.0e5", "gear[1].tyre",
+           "give either stiffness_n_per_m or segments, not both (one tyre force law"},
+          {"  power_law = {", "  stiffness_n_per_m = 1.0e5\n  force_n_of_deflection_m = \"1.0e5*d\"\n  power_law = {",
+           "  power_law = {", "gear[2].tyre", "give only one of force_n_of_deflection_m, stiffness_n_per_m, power_law"},
+          {"    [gear.strut.gas_daniels]\n",
+           "    [gear.strut.gas]\n    piston_area_m2 = 0.002\n    p0_pa = 1.0e6\n    v0_m3 = 5.0e-4\n    polytropic_n "
+           "= 1.1\n    [gear.strut.gas_daniels]\n",
+           "[gear.strut.gas_daniels]", "gear[1].strut.gas_daniels",
+           "give either gear[1].strut.gas or gear[1].strut.gas_daniels, not both"},
+          {"    [gear.strut.table]\n",
+           "    [gear.strut.orifice]\n    oil_density_kg_m3 = 870.0\n    hydraulic_area_m2 = 0.002\n    "
+           "discharge_coefficient = 0.8\n    orifice_area_compression_m2 = 1.0e-5\n    orifice_area_extension_m2 = "
+           "0.5e-5\n    [gear.strut.table]\n",
+           "[gear.strut.orifice]", "gear[1].strut.orifice",
+           "give either gear[1].strut.orifice or gear[1].strut.orifice_daniels, not both"},
+          {"reference_stroke_rate_m_per_s = 0.1\n", "reference_stroke_rate_m_per_s = 0.1\nstrut_to_wheel_ratio = 2.0\n",
+           "[gear.strut_to_wheel_ratio_table]", "gear[1].strut_to_wheel_ratio_table",
+           "give either gear[1].strut_to_wheel_ratio or gear[1].strut_to_wheel_ratio_table, not both"},
+          {"pin_stroke_m = [0.0, 0.1, 0.2]",
+           "pin_stroke_m = [0.0, 0.1, 0.2]\n    pin_remaining_stroke_m = [0.2, 0.1, 0.0]",
+           "pin_remaining_stroke_m = [0.2", "gear[1].strut.orifice_daniels.pin_remaining_stroke_m",
+           "give either gear[1].strut.orifice_daniels.pin_stroke_m or "
+           "gear[1].strut.orifice_daniels.pin_remaining_stroke_m, not both"},
+          {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, 0.1, 0.2]\n    full_stroke_m = 0.3", "full_stroke_m",
+           "gear[1].strut.orifice_daniels.full_stroke_m", "goes with pin_remaining_stroke_m only"},
+          {"discharge_coefficient = 0.8", "discharge_coefficient = 0.8\n    main_beta2_coefficient = 1.0",
+           "main_beta2_coefficient = 1.0", "gear[1].strut.orifice_daniels.main_beta2_coefficient",
+           "which a constant discharge_coefficient replaces"},
+          {"  power_law = {", "  max_fit_deflection_m = 0.05\n  power_law = {", "max_fit_deflection_m",
+           "gear[2].tyre.max_fit_deflection_m", "goes with force_n_of_deflection_m only"},
+      });
 }
 
 TEST_F(RichCase, MissingKeysOfNewSections) {
-  check_rich_edits(*this, {
-      {"    full_stroke_m = 0.3\n", "", "[gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = 0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining",
-       "gear[2].strut.orifice_daniels.full_stroke_m", "missing required key, expected a positive number"},
-      {"    pin_stroke_m = [0.0, 0.1, 0.2]\n", "", "[gear.strut.orifice_daniels]",
-       "gear[1].strut.orifice_daniels.pin_stroke_m", "missing required key"},
-      {"    gamma = 1.1\n", "", "[gear.strut.gas_daniels]", "gear[1].strut.gas_daniels.gamma",
-       "missing required key, expected a positive number"},
-      {"    amplitude_m = [0.001, 0.01, 0.02]\n", "", "[gear.strut.table]",
-       "gear[1].strut.table.amplitude_m", "missing required key, expected an array of numbers"},
-      {"    breakaway_n = 1500.0\n", "", "[gear.strut.friction]", "gear[1].strut.friction.breakaway_n",
-       "missing required key"},
-      {"  ratio = [2.4, 2.5, 2.7]\n", "", "[gear.strut_to_wheel_ratio_table]",
-       "gear[1].strut_to_wheel_ratio_table.ratio", "missing required key"},
-      {"coefficient = 5.797e5, ", "", "power_law =", "gear[2].tyre.power_law.coefficient",
-       "missing required key"},
-  });
+  check_rich_edits(
+      *this,
+      {
+          {"    full_stroke_m = 0.3\n", "",
+           "[gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = 0.1524\n    "
+           "piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    pin_diameter_m = [0.020, "
+           "0.022, 0.026]\n    pin_remaining",
+           "gear[2].strut.orifice_daniels.full_stroke_m", "missing required key, expected a positive number"},
+          {"    pin_stroke_m = [0.0, 0.1, 0.2]\n", "", "[gear.strut.orifice_daniels]",
+           "gear[1].strut.orifice_daniels.pin_stroke_m", "missing required key"},
+          {"    gamma = 1.1\n", "", "[gear.strut.gas_daniels]", "gear[1].strut.gas_daniels.gamma",
+           "missing required key, expected a positive number"},
+          {"    amplitude_m = [0.001, 0.01, 0.02]\n", "", "[gear.strut.table]", "gear[1].strut.table.amplitude_m",
+           "missing required key, expected an array of numbers"},
+          {"    breakaway_n = 1500.0\n", "", "[gear.strut.friction]", "gear[1].strut.friction.breakaway_n",
+           "missing required key"},
+          {"  ratio = [2.4, 2.5, 2.7]\n", "", "[gear.strut_to_wheel_ratio_table]",
+           "gear[1].strut_to_wheel_ratio_table.ratio", "missing required key"},
+          {"coefficient = 5.797e5, ", "", "power_law =", "gear[2].tyre.power_law.coefficient", "missing required key"},
+      });
 }
 
 TEST_F(RichCase, FrictionLevelsAndBearingKeys) {
-  check_rich_edits(*this, {
-      // The library's check: the break-away level is at least the sliding level.
-      {"breakaway_n = 1500.0", "breakaway_n = 900.0", "breakaway_n",
-       "gear[1] (left).strut.friction.breakaway_n", "must be >= sliding_n"},
-      // bearing_mu > 0 needs the moment arm and the bearing separation.
-      {"    moment_arm_m = 0.2667\n", "", "[gear.strut.friction]",
-       "gear[1].strut.friction.moment_arm_m",
-       "missing required key, expected a positive number (the offset-wheel moment arm, which "
-       "bearing_mu > 0 needs)"},
-      {"    bearing_separation_m = 0.2413\n", "", "[gear.strut.friction]",
-       "gear[1].strut.friction.bearing_separation_m", "missing required key"},
-      // ... and they mean nothing without it.
-      {"    bearing_mu = 0.05\n", "", "moment_arm_m", "gear[1].strut.friction.moment_arm_m",
-       "belongs to the offset-wheel bearing friction; give bearing_mu too"},
-      {"moment_arm_m = 0.2667", "moment_arm_m = -0.2667", "moment_arm_m",
-       "gear[1].strut.friction.moment_arm_m", "expected a positive number"},
-  });
+  check_rich_edits(
+      *this, {
+                 // The library's check: the break-away level is at least the sliding level.
+                 {"breakaway_n = 1500.0", "breakaway_n = 900.0", "breakaway_n",
+                  "gear[1] (left).strut.friction.breakaway_n", "must be >= sliding_n"},
+                 // bearing_mu > 0 needs the moment arm and the bearing separation.
+                 {"    moment_arm_m = 0.2667\n", "", "[gear.strut.friction]", "gear[1].strut.friction.moment_arm_m",
+                  "missing required key, expected a positive number (the offset-wheel moment arm, which "
+                  "bearing_mu > 0 needs)"},
+                 {"    bearing_separation_m = 0.2413\n", "", "[gear.strut.friction]",
+                  "gear[1].strut.friction.bearing_separation_m", "missing required key"},
+                 // ... and they mean nothing without it.
+                 {"    bearing_mu = 0.05\n", "", "moment_arm_m", "gear[1].strut.friction.moment_arm_m",
+                  "belongs to the offset-wheel bearing friction; give bearing_mu too"},
+                 {"moment_arm_m = 0.2667", "moment_arm_m = -0.2667", "moment_arm_m",
+                  "gear[1].strut.friction.moment_arm_m", "expected a positive number"},
+             });
   // bearing_mu = 0 switches the bearing term off and needs no geometry.
   use_rich();
   replace("    bearing_mu = 0.05\n    moment_arm_m = 0.2667\n    bearing_separation_m = 0.2413\n",
@@ -1677,52 +1684,58 @@ TEST_F(RichCase, FrictionLevelsAndBearingKeys) {
 
 TEST_F(RichCase, LibraryChecksOfTyreLaws) {
   check_rich_edits(*this, {
-      {"exponent = 1.34", "exponent = 0.9", "power_law =", "gear[2] (right).tyre.power_law.exponent",
-       "must be >= 1"},
-  });
+                              {"exponent = 1.34", "exponent = 0.9",
+                               "power_law =", "gear[2] (right).tyre.power_law.exponent", "must be >= 1"},
+                          });
 }
 
 TEST_F(RichCase, UnknownKeysInNewSections) {
-  check_rich_edits(*this, {
-      {"p_si_pa = 2.0e6", "p_si = 2.0e6", "p_si =", "gear[1].strut.gas_daniels.p_si",
-       "(did you mean 'p_si_pa'?); allowed keys in gear[1].strut.gas_daniels: piston_area_m2, "
-       "p_si_pa, x_si_m, gamma, x_max_m"},
-      {"snubber_holes = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = 1.587503e-3\n    discharge",
-       "snubber_hole = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    snubber_diameter_extension_m = 1.587503e-3\n    discharge",
-       "snubber_hole =", "gear[1].strut.orifice_daniels.snubber_hole", "did you mean 'snubber_holes'?"},
-      {"    stick_velocity_m_per_s = 2.0e-3", "    stick_velocity = 2.0e-3", "stick_velocity =",
-       "gear[1].strut.friction.stick_velocity", "did you mean 'stick_velocity_m_per_s'?"},
-      {"  wheel_travel_m =", "  travel_m =", "travel_m =", "gear[1].strut_to_wheel_ratio_table.travel_m",
-       "allowed keys in gear[1].strut_to_wheel_ratio_table: wheel_travel_m, ratio"},
-      {"intercept_n = -4.0e3", "intercept = -4.0e3", "intercept = -4.0e3",
-       "gear[1].tyre.segments[2].intercept", "did you mean 'intercept_n'?"},
-      {"exponent = 1.34", "exponent = 1.34, offset = 0.0", "power_law =", "gear[2].tyre.power_law.offset",
-       "allowed keys in gear[2].tyre.power_law: coefficient, exponent"},
-      {"      v0_m3 = 2.0e-4", "      v0 = 2.0e-4", "      v0 = 2.0e-4", "gear[2].strut.gas.stage2.v0",
-       "did you mean 'v0_m3'?"},
-      {"    [gear.strut.stops]", "    [gear.strut.stop]", "[gear.strut.stop]", "gear[1].strut.stop",
-       "did you mean 'stops'?"},
-  });
+  check_rich_edits(
+      *this, {
+                 {"p_si_pa = 2.0e6", "p_si = 2.0e6", "p_si =", "gear[1].strut.gas_daniels.p_si",
+                  "(did you mean 'p_si_pa'?); allowed keys in gear[1].strut.gas_daniels: piston_area_m2, "
+                  "p_si_pa, x_si_m, gamma, x_max_m"},
+                 {"snubber_holes = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    "
+                  "snubber_diameter_extension_m = 1.587503e-3\n    discharge",
+                  "snubber_hole = 12\n    snubber_diameter_compression_m = 3.98781e-3\n    "
+                  "snubber_diameter_extension_m = 1.587503e-3\n    discharge",
+                  "snubber_hole =", "gear[1].strut.orifice_daniels.snubber_hole", "did you mean 'snubber_holes'?"},
+                 {"    stick_velocity_m_per_s = 2.0e-3", "    stick_velocity = 2.0e-3", "stick_velocity =",
+                  "gear[1].strut.friction.stick_velocity", "did you mean 'stick_velocity_m_per_s'?"},
+                 {"  wheel_travel_m =", "  travel_m =", "travel_m =", "gear[1].strut_to_wheel_ratio_table.travel_m",
+                  "allowed keys in gear[1].strut_to_wheel_ratio_table: wheel_travel_m, ratio"},
+                 {"intercept_n = -4.0e3", "intercept = -4.0e3", "intercept = -4.0e3",
+                  "gear[1].tyre.segments[2].intercept", "did you mean 'intercept_n'?"},
+                 {"exponent = 1.34", "exponent = 1.34, offset = 0.0", "power_law =", "gear[2].tyre.power_law.offset",
+                  "allowed keys in gear[2].tyre.power_law: coefficient, exponent"},
+                 {"      v0_m3 = 2.0e-4", "      v0 = 2.0e-4", "      v0 = 2.0e-4", "gear[2].strut.gas.stage2.v0",
+                  "did you mean 'v0_m3'?"},
+                 {"    [gear.strut.stops]", "    [gear.strut.stop]", "[gear.strut.stop]", "gear[1].strut.stop",
+                  "did you mean 'stops'?"},
+             });
 }
 
 TEST_F(RichCase, WrongTypesInNewSections) {
-  check_rich_edits(*this, {
-      {"  segments = [", "  segments = 3\n  old_segments = [", "old_segments", "gear[1].tyre.old_segments",
-       "unknown key"},
-      {"power_law = { coefficient = 5.797e5, exponent = 1.34 }", "power_law = 5.797e5", "power_law =",
-       "gear[2].tyre.power_law", "expected a table, got 579700"},
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = 0.1", "pin_stroke_m",
-       "gear[1].strut.orifice_daniels.pin_stroke_m", "expected an array of numbers, got 0.1"},
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, \"a\", 0.2]", "pin_stroke_m",
-       "gear[1].strut.orifice_daniels.pin_stroke_m[2]", "expected a finite number, got the string \"a\""},
-      {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = []", "pin_stroke_m",
-       "gear[1].strut.orifice_daniels.pin_stroke_m", "expected a non-empty array of numbers"},
-      {"p_si_pa = 2.0e6", "p_si_pa = nan", "p_si_pa", "gear[1].strut.gas_daniels.p_si_pa", "got nan"},
-  });
+  check_rich_edits(
+      *this, {
+                 {"  segments = [", "  segments = 3\n  old_segments = [", "old_segments", "gear[1].tyre.old_segments",
+                  "unknown key"},
+                 {"power_law = { coefficient = 5.797e5, exponent = 1.34 }", "power_law = 5.797e5",
+                  "power_law =", "gear[2].tyre.power_law", "expected a table, got 579700"},
+                 {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = 0.1", "pin_stroke_m",
+                  "gear[1].strut.orifice_daniels.pin_stroke_m", "expected an array of numbers, got 0.1"},
+                 {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = [0.0, \"a\", 0.2]", "pin_stroke_m",
+                  "gear[1].strut.orifice_daniels.pin_stroke_m[2]", "expected a finite number, got the string \"a\""},
+                 {"pin_stroke_m = [0.0, 0.1, 0.2]", "pin_stroke_m = []", "pin_stroke_m",
+                  "gear[1].strut.orifice_daniels.pin_stroke_m", "expected a non-empty array of numbers"},
+                 {"p_si_pa = 2.0e6", "p_si_pa = nan", "p_si_pa", "gear[1].strut.gas_daniels.p_si_pa", "got nan"},
+             });
   // A segments value that is not an array of tables.
   use_rich();
-  replace("  segments = [\n    { from_m = 0.0, slope_n_per_m = 1.0e5, intercept_n = 0.0 },\n    { from_m = 0.02, slope_n_per_m = 3.0e5, intercept_n = -4.0e3 },\n  ]",
-          "  segments = [1.0, 2.0]");
+  replace(
+      "  segments = [\n    { from_m = 0.0, slope_n_per_m = 1.0e5, intercept_n = 0.0 },\n    { from_m = 0.02, "
+      "slope_n_per_m = 3.0e5, intercept_n = -4.0e3 },\n  ]",
+      "  segments = [1.0, 2.0]");
   EXPECT_THAT(error(), HasSubstr(at("segments = [1.0", "gear[1].tyre.segments") +
                                  ": expected a non-empty array of inline tables"));
 }

@@ -20,9 +20,8 @@ using taxi::testing_support::CommandRun;
 CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi(args); }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("taxi_cli_" + std::to_string(::getpid()) + "_" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path d = fs::temp_directory_path() / ("taxi_cli_" + std::to_string(::getpid()) + "_" +
+                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::create_directories(d);
   return d;
 }
@@ -40,8 +39,8 @@ TEST(Cli, EveryCommandHasHelpWithExamples) {
 TEST(Cli, InfoPrintsStaticLoadsAndConfigurations) {
   const CommandRun r = run("info");
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* s : {"nose_gear", "left_main", "gvt configuration", "locked configuration",
-                        "unlocked configuration", "0.621"})
+  for (const char* s :
+       {"nose_gear", "left_main", "gvt configuration", "locked configuration", "unlocked configuration", "0.621"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
 }
 
@@ -57,11 +56,11 @@ TEST(Cli, FrfWritesAResultWithTheRequestedGrid) {
 
 TEST(Cli, AsMeasuredWritesTheMeasuredLayout) {
   const fs::path out = temp_dir() / "sim.h5";
-  const CommandRun r = run("frf --drive nose_gear,left_main --phase 0,90 --amplitude 0.005 --df 0.5 --as-measured -o " + out.string());
+  const CommandRun r =
+      run("frf --drive nose_gear,left_main --phase 0,90 --amplitude 0.005 --df 0.5 --as-measured -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto m = taxi::solvers::read_measured(out, {"nose_gear", "left_main", "right_main", "cg",
-                                                    "cockpit", "nose_tip", "tail", "left_wingtip",
-                                                    "right_wingtip"});
+  const auto m = taxi::solvers::read_measured(out, {"nose_gear", "left_main", "right_main", "cg", "cockpit", "nose_tip",
+                                                    "tail", "left_wingtip", "right_wingtip"});
   ASSERT_EQ(m.tests.size(), 1u);
   EXPECT_EQ(m.tests[0].kind, "frf");
   EXPECT_EQ(m.tests[0].configuration, "unlocked");

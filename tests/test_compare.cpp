@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "runway/profile.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/compare.hpp"
 #include "solvers/compare_file.hpp"
@@ -14,7 +15,6 @@
 #include "solvers/ground_input.hpp"
 #include "solvers/linear_system.hpp"
 #include "solvers/time_response.hpp"
-#include "runway/profile.hpp"
 #include "test_support.hpp"
 
 using namespace taxi;
@@ -158,8 +158,10 @@ TEST(Compare, QuarterCarFileHoldsBothTheDifferenceAndThePeaks) {
 TEST(Compare, YF16CommandWritesAValidFileAndThePeaksTable) {
   const auto out = std::filesystem::path(::testing::TempDir()) / "yf16_compare.h5";
   std::filesystem::remove(out);
-  const auto run = testing_support::run_taxi("compare --method pole-residue --fmin 0.5 --fmax 20 --df 0.05 "
-                                             "--modes-fmax 200 -o " + out.string());
+  const auto run = testing_support::run_taxi(
+      "compare --method pole-residue --fmin 0.5 --fmax 20 --df 0.05 "
+      "--modes-fmax 200 -o " +
+      out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("Peaks"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("added by the gear"), std::string::npos) << run.output;
@@ -198,7 +200,8 @@ TEST(Compare, YF16CommandWritesAValidFileAndThePeaksTable) {
       ++checked;
     }
     if (p.unlocked_at > fmin && p.unlocked_at < fmax) {
-      EXPECT_TRUE(near_a_mode(p.unlocked_at, c.modes.unlocked, 0.05)) << p.channel << " unlocked peak at " << p.unlocked_at;
+      EXPECT_TRUE(near_a_mode(p.unlocked_at, c.modes.unlocked, 0.05))
+          << p.channel << " unlocked peak at " << p.unlocked_at;
       ++checked;
     }
   }
@@ -210,7 +213,8 @@ TEST(Compare, TimeModeIsBothRunsTheirDifferenceAndTheDecay) {
   // t = 0.6 s. Locked, the tyre is undamped, so the 4.03 Hz bounce rings on undiminished; unlocked,
   // the strut damps the body mode (ζ ≈ 0.3, e^{−ζωt} ≈ e^{−5} two seconds later).
   const solvers::Aircraft a(testing_support::load_shipped("oscillator_2dof"));
-  const solvers::RunwayGround ground(a, runway::one_minus_cosine(1.0, 5.0, 0.02), runway::Motion::constant_speed(0.0, 10.0, 4.0));
+  const solvers::RunwayGround ground(a, runway::one_minus_cosine(1.0, 5.0, 0.02),
+                                     runway::Motion::constant_speed(0.0, 10.0, 4.0));
   solvers::TimeSettings s;
   s.t_end_s = 4.0;
   s.output_rate_hz = 200.0;
@@ -266,9 +270,11 @@ TEST(Compare, TimeModeCommandAndPlot) {
   const auto out = std::filesystem::path(::testing::TempDir()) / "qc_time.h5";
   const auto png = std::filesystem::path(::testing::TempDir()) / "qc_time.png";
   std::filesystem::remove(png);
-  const auto run = testing_support::run_taxi("compare " + std::string(TAXI_CASES_DIR) +
-                                             "/oscillator_2dof --profile one-minus-cosine:wavelength=5,height=0.02,start=1 "
-                                             "--speed 10 --rate 200 -o " + out.string());
+  const auto run =
+      testing_support::run_taxi("compare " + std::string(TAXI_CASES_DIR) +
+                                "/oscillator_2dof --profile one-minus-cosine:wavelength=5,height=0.02,start=1 "
+                                "--speed 10 --rate 200 -o " +
+                                out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("wheel.acc_z"), std::string::npos) << run.output;
   const auto c = solvers::read_time_comparison(out);

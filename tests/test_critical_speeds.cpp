@@ -3,14 +3,14 @@
 // simulations.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
-#include <cmath>
 #include <fstream>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
@@ -200,7 +200,8 @@ TEST(CriticalSpeeds, YF16ListsExcitedModesAndTheWheelbase) {
 // disturbance r times the first: for r = −1 Olsen's equal and opposite ramps, for r = +1 two
 // equal ramps (maxima and minima swapped).
 TEST(CriticalSpeeds, WheelbaseTableOfASymmetricHalfCarIsTheSpacingTableWithRatioPlusOrMinusOne) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("taxi_test_half_car_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("taxi_test_half_car_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path file = dir / "case.toml";
   {
@@ -277,7 +278,8 @@ same_as = "front"
     for (size_t i = 0; i < got.size(); ++i) {
       EXPECT_EQ(got[i]->extremum.maximum, expected[i]->extremum.maximum) << "mode " << k << " row " << i;
       // The ratios differ from ±1 by round-off only: speeds agree to far below 1e-6 relative.
-      EXPECT_NEAR(got[i]->speed_exact_m_per_s, expected[i]->speed_exact_m_per_s, 1e-6 * expected[i]->speed_exact_m_per_s)
+      EXPECT_NEAR(got[i]->speed_exact_m_per_s, expected[i]->speed_exact_m_per_s,
+                  1e-6 * expected[i]->speed_exact_m_per_s)
           << "mode " << k << " row " << i;
     }
   }
@@ -303,8 +305,9 @@ TEST(CriticalSpeeds, BadSettingsAreRejectedByName) {
 
 TEST(CriticalSpeeds, CommandPrintsTheTableAndWritesJson) {
   const std::string json = ::testing::TempDir() + "/olsen_speeds.json";
-  const auto run = testing_support::run_taxi("critical-speeds " + std::string(TAXI_CASES_DIR) +
-                                             "/oscillator_1dof --config locked --spacing 20 --vmin 5 --vmax 50 --json " + json);
+  const auto run =
+      testing_support::run_taxi("critical-speeds " + std::string(TAXI_CASES_DIR) +
+                                "/oscillator_1dof --config locked --spacing 20 --vmin 5 --vmax 50 --json " + json);
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("42.139"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("6.663"), std::string::npos) << run.output;
@@ -312,7 +315,8 @@ TEST(CriticalSpeeds, CommandPrintsTheTableAndWritesJson) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_NE(ss.str().find("\"speed_exact_m_per_s\":42.139"), std::string::npos) << ss.str();
-  const auto bad = testing_support::run_taxi("critical-speeds " + std::string(TAXI_CASES_DIR) + "/oscillator_1dof --spacing -1");
+  const auto bad =
+      testing_support::run_taxi("critical-speeds " + std::string(TAXI_CASES_DIR) + "/oscillator_1dof --spacing -1");
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--spacing"), std::string::npos) << bad.output;
 }

@@ -642,7 +642,8 @@ TEST(DiagnoseCommand, WritesDiagnosisJsonAndReport) {
       "assert all(a < 3*b for a,b in zip(e,f)), (e,f)\n"
       "print('ok')\n";
   std::ofstream(dir / "check.py") << py;
-  const std::string cmd = "/usr/bin/python3 " + (dir / "check.py").string() + " " + (out / "diagnosis.json").string() + " 2>&1";
+  const std::string cmd =
+      "/usr/bin/python3 " + (dir / "check.py").string() + " " + (out / "diagnosis.json").string() + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
   std::string text;
   char buf[512];
@@ -686,7 +687,8 @@ TEST(DiagnoseCommand, UnusableInputsFailClearly) {
                " --out " + (dir / "o").string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("yf16.h5"), std::string::npos) << r.output;
-  EXPECT_TRUE(r.output.find("'cg'") != std::string::npos || r.output.find("nose_gear") != std::string::npos) << r.output;
+  EXPECT_TRUE(r.output.find("'cg'") != std::string::npos || r.output.find("nose_gear") != std::string::npos)
+      << r.output;
   fs::remove_all(dir);
 }
 

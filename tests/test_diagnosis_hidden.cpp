@@ -59,7 +59,8 @@ TEST_P(HiddenEffect, DiagnosisNamesThePlantedCause) {
 
 INSTANTIATE_TEST_SUITE_P(LinearBaseline, HiddenEffect, ::testing::Range(0, kDraws),
                          [](const ::testing::TestParamInfo<int>& i) {
-                           return "draw" + std::to_string(i.param) + "_" + gen::draw_cause(kSeed, i.param, gen::vocabulary());
+                           return "draw" + std::to_string(i.param) + "_" +
+                                  gen::draw_cause(kSeed, i.param, gen::vocabulary());
                          });
 
 // ---- null test ------------------------------------------------------------------------------
@@ -91,7 +92,8 @@ TEST(HiddenEffectFreymann, GearAsymmetryOnTheWingTips) {
   std::sort(disc.begin(), disc.end(), [](const auto& a, const auto& b) { return a.error > b.error; });
   ASSERT_GE(disc.size(), 2u) << d.raw;
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_NE(disc[i].channel.find("wingtip"), std::string::npos) << disc[i].test << " " << disc[i].channel << "\n" << d.raw;
+    EXPECT_NE(disc[i].channel.find("wingtip"), std::string::npos) << disc[i].test << " " << disc[i].channel << "\n"
+                                                                  << d.raw;
     const bool a1 = disc[i].band_lo <= 5.73 && 5.73 <= disc[i].band_hi;
     const bool a2 = disc[i].band_lo <= 8.2 && 8.2 <= disc[i].band_hi;
     EXPECT_TRUE(a1 || a2) << disc[i].channel << " band " << disc[i].band_lo << "-" << disc[i].band_hi << " Hz";

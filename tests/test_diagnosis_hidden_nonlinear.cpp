@@ -138,6 +138,8 @@ TEST_P(HiddenEffectNonlinearGenerator, TheEffectIsObservableAndTheNoiseIsAsPlant
 
 INSTANTIATE_TEST_SUITE_P(NonlinearBaseline, HiddenEffectNonlinearGenerator,
                          ::testing::Range<std::size_t>(0, gen::nonlinear_causes().size()),
-                         [](const ::testing::TestParamInfo<std::size_t>& i) { return gen::nonlinear_causes().at(i.param); });
+                         [](const ::testing::TestParamInfo<std::size_t>& i) {
+                           return gen::nonlinear_causes().at(i.param);
+                         });
 
 }  // namespace

@@ -140,8 +140,9 @@ TEST(SignatureAsymmetry, DoesNotFireWhenTheModelHasItNoiseAloneOrTheDriveIsAntis
   // the sample RMS scatters by ~1/√(2·2·201) ≈ 3.5 %; 15 % is four of those.
   std::mt19937 rng(11);
   solvers::MeasuredFile q;
-  q.tests = {frf_test("sym", {"left_main", "right_main"}, {0.0, 0.0}, 0.001, tips.f,
-                      {{"left_wingtip.acc_z", noisy(tips.h, sigma, rng)}, {"right_wingtip.acc_z", noisy(tips.h, sigma, rng)}})};
+  q.tests = {frf_test(
+      "sym", {"left_main", "right_main"}, {0.0, 0.0}, 0.001, tips.f,
+      {{"left_wingtip.acc_z", noisy(tips.h, sigma, rng)}, {"right_wingtip.acc_z", noisy(tips.h, sigma, rng)}})};
   s = validation::asymmetry_check(q, {noise_of(q.tests[0], sigma)}, {replay_of(q.tests[0], {tips.h, tips.h})});
   EXPECT_NEAR(s.score, 1.0 / 3.0, 0.15 / 3.0);
   EXPECT_FALSE(s.fired);
@@ -175,8 +176,8 @@ TEST(SignatureAmplitude, ScoreIsTheUnexplainedChangeBetweenLevelsOverThreeNoiseL
              frf_test("a2", {"nose_gear", "left_main", "right_main"}, {0, 0, 0}, 0.002, tips.f,
                       {{"cg.acc_z", tips.scaled(1.0 + delta)}})};
   const std::vector<TestNoise> n = {noise_of(m.tests[0], sigma), noise_of(m.tests[1], sigma)};
-  const auto s = validation::amplitude_dependence_check(
-      m, n, {replay_of(m.tests[0], {tips.h}), replay_of(m.tests[1], {tips.h})});
+  const auto s =
+      validation::amplitude_dependence_check(m, n, {replay_of(m.tests[0], {tips.h}), replay_of(m.tests[1], {tips.h})});
   const double expected = std::abs(delta) * rms(tips.h) / (3.0 * std::sqrt(2.0) * sigma);
   EXPECT_NEAR(s.score, expected, 1e-9 * expected);
   EXPECT_TRUE(s.fired);
@@ -198,7 +199,8 @@ TEST(SignatureAmplitude, DoesNotFireForALinearResponseOrAChangeTheModelHas) {
              frf_test("a2", {"left_main", "right_main"}, {0, 0}, 0.002, tips.f, {{"cg.acc_z", soft}})};
   const std::vector<TestNoise> n = {noise_of(m.tests[0], sigma), noise_of(m.tests[1], sigma)};
   // A nonlinear baseline with the same change: nothing unexplained.
-  auto s = validation::amplitude_dependence_check(m, n, {replay_of(m.tests[0], {tips.h}), replay_of(m.tests[1], {soft})});
+  auto s =
+      validation::amplitude_dependence_check(m, n, {replay_of(m.tests[0], {tips.h}), replay_of(m.tests[1], {soft})});
   EXPECT_EQ(s.score, 0.0);
   EXPECT_FALSE(s.fired);
   // A linear structure measured with noise: score ≈ 1/3 (scatter as in the asymmetry test).

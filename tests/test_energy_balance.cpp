@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "coulomb_static_state.hpp"
 #include "gear/gas_spring.hpp"
 #include "gear/linear_spring_damper.hpp"
 #include "gear/stops.hpp"
@@ -24,7 +25,6 @@
 #include "solvers/ground_input.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/time_response.hpp"
-#include "coulomb_static_state.hpp"
 #include "test_support.hpp"
 
 using namespace taxi;
@@ -74,8 +74,8 @@ TEST(EnergyBalance, Yf16OverARepairMatWithAndWithoutStickSlip) {
     // few rtol; 1e-6 (issue 4) leaves a margin of ~10 and catches any missing power term (the
     // smallest, the strut friction, is ~1 % of the ground work).
     const double err = balance_error(r);
-    std::printf("%s: balance error %.3g of max ground work %.6g J; dissipated %.6g J; stick %ld slip %ld\n",
-                friction, err, *std::max_element(energy(r, "ground_work").begin(), energy(r, "ground_work").end()),
+    std::printf("%s: balance error %.3g of max ground work %.6g J; dissipated %.6g J; stick %ld slip %ld\n", friction,
+                err, *std::max_element(energy(r, "ground_work").begin(), energy(r, "ground_work").end()),
                 energy(r, "dissipated").back(), r.stick_events, r.slip_events);
     EXPECT_LT(err, 1e-6) << friction;
     EXPECT_GT(energy(r, "ground_work").back(), 0.0);
@@ -118,7 +118,10 @@ TEST(EnergyBalance, ClosedFormPotentialsAreTheIntegralsOfTheElasticForces) {
     for (double k : kinks)
       if (k > std::min(0.0, x) && k < std::max(0.0, x)) at.push_back(k);
     at.push_back(x);
-    if (x < 0) std::sort(at.rbegin(), at.rend()); else std::sort(at.begin(), at.end());
+    if (x < 0)
+      std::sort(at.rbegin(), at.rend());
+    else
+      std::sort(at.begin(), at.end());
     double total = 0.0;
     for (size_t p = 0; p + 1 < at.size(); ++p) {
       const int n = 2000;
@@ -134,10 +137,12 @@ TEST(EnergyBalance, ClosedFormPotentialsAreTheIntegralsOfTheElasticForces) {
   const gear::StrutStops stops(0.2, 1e8, 1e4);
   const gear::LinearSpringDamper linear(500.0, 2e5, 10.0);
   ASSERT_LT(two_stage.stage2_stroke_m(1.3), 0.14);  // the second stage joins inside the range
-  for (const gear::StrutElement* e : std::initializer_list<const gear::StrutElement*>{&two_stage, &isothermal, &stops, &linear})
+  for (const gear::StrutElement* e :
+       std::initializer_list<const gear::StrutElement*>{&two_stage, &isothermal, &stops, &linear})
     for (double s : {-0.01, 0.05, 0.14, 0.21}) {
       if (e == &isothermal && s > 0.2) continue;
-      const double v = simpson([&](double x) { return e->elastic_force_N(x); }, s, {two_stage.stage2_stroke_m(1.3), 0.2});
+      const double v =
+          simpson([&](double x) { return e->elastic_force_N(x); }, s, {two_stage.stage2_stroke_m(1.3), 0.2});
       EXPECT_NEAR(e->potential_energy_J(s), v, 1e-7 * std::abs(v) + 1e-12) << e->describe() << " s=" << s;
     }
   const gear::PolynomialTyreSpring poly({100.0, 5e5, 3e6, -1e7}, 0.05);
@@ -180,14 +185,15 @@ TEST(EnergyBalance, StrutStopsBoundTheStrokeAndKeepTheBalance) {
   const double s_min = static_nose.stroke_m + *std::min_element(stroke.begin(), stroke.end());
   const double f_max = static_nose.strut_force_N + *std::max_element(force.begin(), force.end());
   const double bound_m = f_max / kStop_N_per_m;
-  std::printf("nose stroke %.5f .. %.5f m, max strut force %.0f N (bound %.2e m); without stops max %.4f m; balance %.2e\n",
-              s_min, s_max, f_max, bound_m,
-              static_nose_soft.stroke_m + *std::max_element(without.values[0].begin(), without.values[0].end()),
-              balance_error(with));
-  EXPECT_GT(s_max, kStrokeMax_m);                   // it reached the stop...
-  EXPECT_LT(s_max, kStrokeMax_m + bound_m);         // ...which held it
-  EXPECT_LT(s_min, 0.0);                            // and it topped out
-  EXPECT_GT(s_min, -1e-3);                          // (held by the extension stop)
+  std::printf(
+      "nose stroke %.5f .. %.5f m, max strut force %.0f N (bound %.2e m); without stops max %.4f m; balance %.2e\n",
+      s_min, s_max, f_max, bound_m,
+      static_nose_soft.stroke_m + *std::max_element(without.values[0].begin(), without.values[0].end()),
+      balance_error(with));
+  EXPECT_GT(s_max, kStrokeMax_m);            // it reached the stop...
+  EXPECT_LT(s_max, kStrokeMax_m + bound_m);  // ...which held it
+  EXPECT_LT(s_min, 0.0);                     // and it topped out
+  EXPECT_GT(s_min, -1e-3);                   // (held by the extension stop)
   const double s_max_soft =
       static_nose_soft.stroke_m + *std::max_element(without.values[0].begin(), without.values[0].end());
   EXPECT_GT(s_max_soft - kStrokeMax_m, 5.0 * (s_max - kStrokeMax_m));

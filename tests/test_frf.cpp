@@ -54,8 +54,7 @@ TEST(Frf, OneDofOscillatorEqualsClosedForm) {
   EXPECT_NEAR(c, 2.0 * zeta * std::sqrt(k * m), 1e-9 * c);
   EXPECT_EQ(b.aircraft.modal().generalized_mass()(0), m);
   const auto sys = solvers::assemble_linear_system(b.aircraft, b.gears, solvers::Configuration::locked);
-  const auto s = settings(solvers::Configuration::locked,
-                          {"wheel.disp_z", "wheel.acc_z", "wheel.tyre_force"},
+  const auto s = settings(solvers::Configuration::locked, {"wheel.disp_z", "wheel.acc_z", "wheel.tyre_force"},
                           solvers::frequency_grid(0.05, 5.0, 0.01));
   for (const auto& r : {solvers::frf_direct(b.aircraft, sys, s), solvers::frf_pole_residue(b.aircraft, sys, s)}) {
     for (size_t j = 0; j < s.freq_hz.size(); ++j) {
@@ -77,10 +76,10 @@ TEST(Frf, TwoDofQuarterCarEqualsClosedForm) {
   const double m_total = 250.0, m_u = 40.0, m_s = m_total - m_u;
   const double k_s = 1.6e4, c_s = 1.0e3, k_t = 1.6e5;
   const auto sys = solvers::assemble_linear_system(b.aircraft, b.gears, solvers::Configuration::unlocked);
-  const auto s = settings(solvers::Configuration::unlocked,
-                          {"wheel.acc_z", "wheel.axle_acc_z", "wheel.strut_stroke",
-                           "wheel.tyre_force", "wheel.strut_force"},
-                          solvers::frequency_grid(0.1, 30.0, 0.05));
+  const auto s =
+      settings(solvers::Configuration::unlocked,
+               {"wheel.acc_z", "wheel.axle_acc_z", "wheel.strut_stroke", "wheel.tyre_force", "wheel.strut_force"},
+               solvers::frequency_grid(0.1, 30.0, 0.05));
   for (const auto& r : {solvers::frf_direct(b.aircraft, sys, s), solvers::frf_pole_residue(b.aircraft, sys, s)}) {
     for (size_t j = 0; j < s.freq_hz.size(); ++j) {
       const double w = 2.0 * std::numbers::pi * s.freq_hz[j];
@@ -110,8 +109,7 @@ TEST(Frf, PoleResidueEqualsDirectOnYf16) {
     const auto p = solvers::frf_pole_residue(b.aircraft, sys, s);
     ASSERT_EQ(d.response.size(), p.response.size());
     for (size_t c = 0; c < d.response.size(); ++c) {
-      if (config == solvers::Configuration::locked &&
-          d.settings.channels[c].find("strut_stroke") != std::string::npos)
+      if (config == solvers::Configuration::locked && d.settings.channels[c].find("strut_stroke") != std::string::npos)
         continue;  // identically zero when locked
       // 1e-9 of the channel's peak: both are round-off-limited (condition of the eigenvector
       // basis ~1e4 times machine epsilon); a wrong residue or direct term is off by O(1).
@@ -124,11 +122,9 @@ TEST(Frf, StiffStrutConvergesToLocked) {
   auto b = build("yf16");
   const std::vector<std::string> channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.tyre_force",
                                              "left_main.strut_force", "cockpit.acc_z"};
-  const auto s_locked = settings(solvers::Configuration::locked, channels,
-                                 solvers::frequency_grid(0.5, 20.0, 0.05));
+  const auto s_locked = settings(solvers::Configuration::locked, channels, solvers::frequency_grid(0.5, 20.0, 0.05));
   const auto locked = solvers::frf_direct(
-      b.aircraft, solvers::assemble_linear_system(b.aircraft, b.gears, solvers::Configuration::locked),
-      s_locked);
+      b.aircraft, solvers::assemble_linear_system(b.aircraft, b.gears, solvers::Configuration::locked), s_locked);
   double previous = 1.0;
   for (double factor : {1e2, 1e4, 1e6}) {
     auto stiff = b.gears;
@@ -166,13 +162,12 @@ TEST(Frf, SymmetricGearsAndExcitationLeaveAntisymmetricChannelsAtRest) {
   auto c_undamped = c;
   c_undamped.modal = modal::ModalModel(undamped_data);
   const std::vector<std::string> channels = {"left_wingtip.acc_z", "right_wingtip.acc_z"};
-  const auto s = settings(solvers::Configuration::unlocked, channels,
-                          solvers::frequency_grid(0.5, 20.0, 0.02));
+  const auto s = settings(solvers::Configuration::unlocked, channels, solvers::frequency_grid(0.5, 20.0, 0.02));
   const auto antisymmetric_ratio = [&](const solvers::Aircraft& a, std::vector<gear::LinearGear> gears,
                                        double right_strut_factor) {
     gears[2].strut_stiffness_N_per_m *= right_strut_factor;
-    const auto r = solvers::frf_direct(
-        a, solvers::assemble_linear_system(a, gears, solvers::Configuration::unlocked), s);
+    const auto r =
+        solvers::frf_direct(a, solvers::assemble_linear_system(a, gears, solvers::Configuration::unlocked), s);
     double diff = 0.0, peak = 0.0;
     for (size_t j = 0; j < s.freq_hz.size(); ++j) {
       diff = std::max(diff, std::abs(r.response[0][j] - r.response[1][j]));

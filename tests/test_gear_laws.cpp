@@ -161,7 +161,7 @@ TEST(DanielsOrifice, CoefficientsMatchTheReportTable) {
   }
   // Strut force is what the upper mass feels: −C1 ṡ² in compression, −C3 ṡ² in extension.
   const double s = 0.383286 - 3.5 * kIn, v = 10 * kIn;
-  EXPECT_NEAR(o.force_N(s, v) / kLbf, 9.42 * 100, 0.01 * 942);   // ≈ 940 lbf at 10 in/s
+  EXPECT_NEAR(o.force_N(s, v) / kLbf, 9.42 * 100, 0.01 * 942);  // ≈ 940 lbf at 10 in/s
   EXPECT_NEAR(o.force_N(s, -v) / kLbf, -11.38 * 100, 0.01 * 1138);
 }
 
@@ -220,7 +220,8 @@ TEST(Friction, CoulombDescribingFunctionIsFourFOverPiOmegaX) {
   const double x = 0.003, w = 2 * kPi * 5.0;
   EXPECT_NEAR(f.describing_function(0.0, x, w, 0.0).damping_N_s_per_m, 4 * 1000.0 / (kPi * w * x), 1e-9);
   // Same from the generic numerical first harmonic of the sign law (h² error at the jumps).
-  const Tangent numeric = first_harmonic([&](double, double v) { return f.sliding_force_N(v, 0.0, 0.0); }, 0.0, x, w, 1 << 16);
+  const Tangent numeric =
+      first_harmonic([&](double, double v) { return f.sliding_force_N(v, 0.0, 0.0); }, 0.0, x, w, 1 << 16);
   EXPECT_NEAR(numeric.damping_N_s_per_m, 4 * 1000.0 / (kPi * w * x), 1e-4 * 4 * 1000.0 / (kPi * w * x));
   EXPECT_NEAR(numeric.stiffness_N_per_m, 0.0, 1e-6 * 4 * 1000.0 / x);
 }
@@ -228,8 +229,11 @@ TEST(Friction, CoulombDescribingFunctionIsFourFOverPiOmegaX) {
 TEST(Friction, OffsetWheelBearingLoadFollowsDaniels) {
   // Daniels' bearing model (eq. 2.24-2.26) with μ = 0.05, ma = 10.5 in, stp = 9.5 in: the
   // notes §2.7 quote 522 lbf at s = 0 and 234 lbf at s = 11.7 in for F_t = 9450 lbf.
-  const StrutFriction f({.breakaway_N = 0.0, .sliding_N = 0.0, .bearing_mu = 0.05,
-                         .moment_arm_m = 10.5 * kIn, .bearing_separation_m = 9.5 * kIn});
+  const StrutFriction f({.breakaway_N = 0.0,
+                         .sliding_N = 0.0,
+                         .bearing_mu = 0.05,
+                         .moment_arm_m = 10.5 * kIn,
+                         .bearing_separation_m = 9.5 * kIn});
   EXPECT_NEAR(f.bearing_N(0.0, 9450 * kLbf) / kLbf, 522.0, 1.0);
   EXPECT_NEAR(f.bearing_N(11.7 * kIn, 9450 * kLbf) / kLbf, 234.0, 1.0);
 }
@@ -237,17 +241,18 @@ TEST(Friction, OffsetWheelBearingLoadFollowsDaniels) {
 TEST(Friction, BreakAwayBelowSlidingIsRejected) {
   EXPECT_NE(message_of([] { StrutFriction({.breakaway_N = 500.0, .sliding_N = 1000.0}); }).find("friction.breakaway_n"),
             std::string::npos);
-  EXPECT_NE(message_of([] { StrutFriction({.breakaway_N = 1.0, .sliding_N = 1.0, .bearing_mu = 0.1}); }).find("moment_arm_m"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([] { StrutFriction({.breakaway_N = 1.0, .sliding_N = 1.0, .bearing_mu = 0.1}); }).find("moment_arm_m"),
+      std::string::npos);
 }
 
 // ---------------------------------------------------------------- stops
 TEST(Stops, PushBackOnlyBeyondTheEnds) {
   const StrutStops stops(0.12, 1e8, 1e4);
   EXPECT_EQ(stops.force_N(0.06, 1.0), 0.0);
-  EXPECT_NEAR(stops.force_N(-1e-3, 0.0), -1e5, 1e-6);       // top-out pulls the strut closed
-  EXPECT_NEAR(stops.force_N(0.121, 0.0), 1e5, 1e-3);        // bottoming pushes it open
-  EXPECT_EQ(stops.force_N(-1e-6, 1.0), 0.0);                // leaving the stop: never pulls apart
+  EXPECT_NEAR(stops.force_N(-1e-3, 0.0), -1e5, 1e-6);  // top-out pulls the strut closed
+  EXPECT_NEAR(stops.force_N(0.121, 0.0), 1e5, 1e-3);   // bottoming pushes it open
+  EXPECT_EQ(stops.force_N(-1e-6, 1.0), 0.0);           // leaving the stop: never pulls apart
   EXPECT_EQ(stops.force_N(0.12 + 1e-6, -1.0), 0.0);
 }
 
@@ -306,7 +311,9 @@ TEST(Tyre, PowerLawAndBadParameters) {
   const PowerLawTyreSpring p(5.797e5, 1.34);
   EXPECT_NEAR(p.force_N(0.05), 5.797e5 * std::pow(0.05, 1.34), 1e-9);
   EXPECT_NE(message_of([] { PowerLawTyreSpring(5e5, 0.5); }).find("exponent"), std::string::npos);
-  EXPECT_NE(message_of([] { PiecewiseLinearTyreSpring({{0.0, 1e5, 0.0}, {0.05, 2e5, -5e3}, {0.04, 3e5, 0.0}}); }).find("from_m"),
+  EXPECT_NE(message_of([] {
+              PiecewiseLinearTyreSpring({{0.0, 1e5, 0.0}, {0.05, 2e5, -5e3}, {0.04, 3e5, 0.0}});
+            }).find("from_m"),
             std::string::npos);
 }
 
@@ -342,7 +349,10 @@ TEST(Geometry, RatioTableIntegratesToTheStroke) {
   }
   // First segment, r = 2.4 + u: s = ln(r(u)/2.4).
   EXPECT_NEAR(g.stroke_m(0.05), std::log(2.45 / 2.4), 1e-15);
-  EXPECT_NE(message_of([] { GearGeometry({0.0, 0.2, 0.1}, {2.4, 2.5, 2.6}); }).find("wheel_travel_m"), std::string::npos);
+  EXPECT_NE(message_of([] {
+              GearGeometry({0.0, 0.2, 0.1}, {2.4, 2.5, 2.6});
+            }).find("wheel_travel_m"),
+            std::string::npos);
 }
 
 TEST(Geometry, WheelStiffnessIncludesTheChangingLever) {
@@ -358,9 +368,13 @@ TEST(Geometry, WheelStiffnessIncludesTheChangingLever) {
 
 // ---------------------------------------------------------------- bad parameters
 TEST(GearParameters, EachBadValueIsRejectedWithItsKey) {
-  EXPECT_NE(message_of([] { PolytropicGasSpring(-0.005, {4e6, 7e-4}, 1.1, 1.1, 0.12); }).find("gas.piston_area_m2"),
+  EXPECT_NE(message_of([] {
+              PolytropicGasSpring(-0.005, {4e6, 7e-4}, 1.1, 1.1, 0.12);
+            }).find("gas.piston_area_m2"),
             std::string::npos);
-  EXPECT_NE(message_of([] { PolytropicGasSpring(0.005, {4e6, 5e-4}, 1.1, 1.1, 0.12); }).find("gas.v0_m3"),
+  EXPECT_NE(message_of([] {
+              PolytropicGasSpring(0.005, {4e6, 5e-4}, 1.1, 1.1, 0.12);
+            }).find("gas.v0_m3"),
             std::string::npos);  // V0 = 5e-4 ≤ A s_max = 6e-4
   EXPECT_NE(message_of([] { OrificeDamper(870, 0.005, 0.8, -1e-5, 1e-5); }).find("orifice_area_compression_m2"),
             std::string::npos);

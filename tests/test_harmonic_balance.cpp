@@ -28,8 +28,8 @@ TEST(HarmonicBalance, LinearGearGivesTheLinearFrf) {
   s.channels = {"wheel.acc_z", "wheel.strut_stroke", "wheel.tyre_force", "wheel.strut_force"};
   solvers::HarmonicBalanceReport rep;
   const auto hb = solvers::frf_harmonic_balance(a, st, s, {}, &rep);
-  const auto lin = solvers::frf_direct(
-      a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  const auto lin =
+      solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
   EXPECT_EQ(rep.unconverged_frequencies, 0);
   for (size_t c = 0; c < s.channels.size(); ++c)
     EXPECT_LT(relative_error(hb.response[c], lin.response[c]), 1e-12) << s.channels[c];

@@ -32,24 +32,22 @@ using taxi::testing_support::CommandRun;
 CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi(args); }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("taxi_gvt_" + std::to_string(::getpid()) + "_" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path d = fs::temp_directory_path() / ("taxi_gvt_" + std::to_string(::getpid()) + "_" +
+                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
 
-void write(const fs::path& p, const std::string& s) {
-  std::ofstream(p) << s;
-}
+void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 // The map a GVT engineer writes for the YF-16 export: node k+1 is point k, +Z up.
 std::string yf16_map(const modal::ModalData& d) {
   std::string m = "# YF-16 GVT: UFF nodes to case points\n";
   for (size_t i = 0; i < d.points.size(); ++i)
     m += "[[point]]\nname = \"" + d.points[i].name + "\"\nnode = " + std::to_string(i + 1) +
-         "\ndirection = \"+Z\"\nrole = \"" + (d.points[i].role == modal::PointRole::gear ? "gear" : "response") + "\"\n";
+         "\ndirection = \"+Z\"\nrole = \"" + (d.points[i].role == modal::PointRole::gear ? "gear" : "response") +
+         "\"\n";
   for (size_t r = 0; r < d.modes.size(); ++r)
     m += "[[mode]]\nnumber = " + std::to_string(r + 1) + "\nname = \"" + d.modes[r].name + "\"\ndescription = \"" +
          d.modes[r].description + "\"\nsymmetry = \"" + d.modes[r].symmetry + "\"\n";
@@ -137,7 +135,8 @@ TEST(ImportGvt, UnitsOfDataset164ConvertToSi) {
   write(d / "map.toml", yf16_map(data));
   const auto map = cases::load_gvt_map(d / "map.toml");
   std::vector<std::string> notes;
-  const modal::ModalData back = modal::modal_data_from_uff(uff::parse(uff::format(f), "in.uff"), "in.uff", map.modal, notes);
+  const modal::ModalData back =
+      modal::modal_data_from_uff(uff::parse(uff::format(f), "in.uff"), "in.uff", map.modal, notes);
   ASSERT_EQ(back.modes.size(), data.modes.size());
   for (size_t r = 0; r < data.modes.size(); ++r)
     EXPECT_NEAR(back.modes[r].gen_mass_kg, data.modes[r].gen_mass_kg, 1e-5 * data.modes[r].gen_mass_kg);
@@ -151,7 +150,8 @@ TEST(ImportGvt, DampingConventionsAndDirections) {
   const std::string text =
       "    -1\n    55\nfirst bending\nNONE\nNONE\nNONE\nNONE\n"
       "         1         2         2         8         2         3\n         2         4         1         7\n"
-      "  5.00000E+00  0.00000E+00  0.00000E+00  4.00000E-02\n         3\n  1.00000E-01  2.00000E-01  3.00000E-01\n    -1\n";
+      "  5.00000E+00  0.00000E+00  0.00000E+00  4.00000E-02\n         3\n  1.00000E-01  2.00000E-01  3.00000E-01\n    "
+      "-1\n";
   const uff::File f = uff::parse(text, "m.uff");
   modal::GvtImportSpec spec;
   spec.points = {{"p", 3, -3, modal::PointRole::response, true, 1.0, 2.0, 0.0, "map:1: point[1]"}};
@@ -171,7 +171,8 @@ TEST(ImportGvt, DampingConventionsAndDirections) {
     (void)modal::modal_data_from_uff(f, "m.uff", spec, notes);
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("map:1: point[1]: p is node 4, which has no data in m.uff:1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("map:1: point[1]: p is node 4, which has no data in m.uff:1"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -188,16 +189,21 @@ TEST(ImportGvt, MapErrorsNameTheirLine) {
     return std::string("no error");
   };
   const std::string f = (d / "m.toml").string();
-  EXPECT_NE(error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = \"+Z\"\nrol = \"gear\"\n").find(f + ":5: point[1].rol: unknown key"),
+  EXPECT_NE(error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = \"+Z\"\nrol = \"gear\"\n")
+                .find(f + ":5: point[1].rol: unknown key"),
             std::string::npos);
-  EXPECT_NE(error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = \"up\"\n").find(f + ":4: point[1].direction: expected a direction"),
+  EXPECT_NE(error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = \"up\"\n")
+                .find(f + ":4: point[1].direction: expected a direction"),
             std::string::npos);
-  EXPECT_NE(error_of("[[point]]\nname = \"a\"\ndirection = \"+Z\"\n").find(f + ":1: point[1].node: missing required key"),
-            std::string::npos);
-  EXPECT_NE(error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = 3\n[suspension]\nstiffness_n_per_m = { b = 1.0 }\n")
-                .find("suspension.stiffness_n_per_m.b: no [[point]] named \"b\""),
-            std::string::npos);
-  EXPECT_NE(error_of("[[test]]\nid = \"t\"\ndriven_gears = [\"nose_gear\"]\n").find(f + ":1: test[1].shaker_amplitude_m: missing"),
+  EXPECT_NE(
+      error_of("[[point]]\nname = \"a\"\ndirection = \"+Z\"\n").find(f + ":1: point[1].node: missing required key"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("[[point]]\nname = \"a\"\nnode = 1\ndirection = 3\n[suspension]\nstiffness_n_per_m = { b = 1.0 }\n")
+          .find("suspension.stiffness_n_per_m.b: no [[point]] named \"b\""),
+      std::string::npos);
+  EXPECT_NE(error_of("[[test]]\nid = \"t\"\ndriven_gears = [\"nose_gear\"]\n")
+                .find(f + ":1: test[1].shaker_amplitude_m: missing"),
             std::string::npos);
   fs::remove_all(d);
 }
@@ -236,7 +242,8 @@ TEST(ImportFrf, Dataset58ToTaxiMeasured) {
         "[measured]\naircraft = \"yf16\"\n"
         "[[channel]]\nnode = 5\ndirection = \"+Z\"\nchannel = \"left_wingtip.acc_z\"\n"
         "[[channel]]\nnode = 6\ndirection = \"+Z\"\nchannel = \"right_wingtip.disp_z\"\n"
-        "[[test]]\nid = \"run1\"\nconfiguration = \"locked\"\ndriven_gears = [\"nose_gear\"]\nshaker_amplitude_m = 0.002\n"
+        "[[test]]\nid = \"run1\"\nconfiguration = \"locked\"\ndriven_gears = [\"nose_gear\"]\nshaker_amplitude_m = "
+        "0.002\n"
         "reference = { node = 1, direction = \"+Z\" }\n");
   const CommandRun r = run("import-frf --uff " + (d / "frf.uff").string() + " --map " + (d / "map.toml").string() +
                            " -o " + (d / "m.h5").string());

@@ -139,10 +139,11 @@ TEST(A6SweptSine, OneInchSweepResonatesAt1p5To1p6Hz) {
   for (const auto& c : run.cycles) peak_gain = std::max(peak_gain, c.stroke_half_range_m / kInch);
   const double low_gain = run.cycles[2].stroke_half_range_m / kInch;
   const double high_gain = run.cycles[run.cycles.size() - 3].stroke_half_range_m / kInch;
-  std::printf("A-6 1.0 in sweep: stroke peak %.3f Hz (gain %.2f in/in; %.2f at %.2f Hz, %.2f at %.2f Hz), "
-              "upper-mass peak %.3f Hz; %ld stick events; %.1f s\n",
-              f_stroke, peak_gain, low_gain, run.cycles[2].f_hz, high_gain, run.cycles[run.cycles.size() - 3].f_hz,
-              f_body, run.stick_events, run.seconds);
+  std::printf(
+      "A-6 1.0 in sweep: stroke peak %.3f Hz (gain %.2f in/in; %.2f at %.2f Hz, %.2f at %.2f Hz), "
+      "upper-mass peak %.3f Hz; %ld stick events; %.1f s\n",
+      f_stroke, peak_gain, low_gain, run.cycles[2].f_hz, high_gain, run.cycles[run.cycles.size() - 3].f_hz, f_body,
+      run.stick_events, run.seconds);
   EXPECT_GE(f_stroke, 1.45);
   EXPECT_LE(f_stroke, 1.65);
   EXPECT_GT(peak_gain, 1.0);
@@ -158,10 +159,10 @@ TEST(A6SweptSine, HalfInchSweepSticksNear1Hz) {
   // friction must carry the upper mass's inertia M_u ω² 1.17 A = 4140 · 39.5 · 1.17 · 0.0127 ≈
   // 2.4 kN < 5.98 kN: it holds. (At 1.0 in the same estimate gives 4.9 kN at 1 Hz and 7.5 kN at
   // 1.2 Hz: sticking only below ≈ 1.1–1.2 Hz, notes §6.)
-  // Criterion over the input cycles with 0.85 ≤ f ≤ 1.15 Hz (4 s of the sweep, 4 cycles): stroke half-range below 0.1 of the
-  // shaker amplitude (stuck, only the stick window's creep ≤ 0.0009 m/s · 1 s remains), and the
-  // integrator's stuck flag set for ≥ 90 % of those samples (simulate's Karnopp events,
-  // TimeSettings::friction = "karnopp", the default).
+  // Criterion over the input cycles with 0.85 ≤ f ≤ 1.15 Hz (4 s of the sweep, 4 cycles): stroke half-range below 0.1
+  // of the shaker amplitude (stuck, only the stick window's creep ≤ 0.0009 m/s · 1 s remains), and the integrator's
+  // stuck flag set for ≥ 90 % of those samples (simulate's Karnopp events, TimeSettings::friction = "karnopp", the
+  // default).
   const SweepRun half = a6_sweep(0.5 * kInch);
   double worst_gain = 0, least_stuck = 1;
   int n = 0;
@@ -173,9 +174,10 @@ TEST(A6SweptSine, HalfInchSweepSticksNear1Hz) {
       if (c.stuck_fraction < 0) reported = false;
       least_stuck = std::min(least_stuck, c.stuck_fraction);
     }
-  std::printf("A-6 0.5 in sweep, 0.85-1.15 Hz (%d cycles): stroke gain <= %.3f, stuck fraction >= %.2f, "
-              "%ld stick events; %.1f s\n",
-              n, worst_gain, reported ? least_stuck : -1.0, half.stick_events, half.seconds);
+  std::printf(
+      "A-6 0.5 in sweep, 0.85-1.15 Hz (%d cycles): stroke gain <= %.3f, stuck fraction >= %.2f, "
+      "%ld stick events; %.1f s\n",
+      n, worst_gain, reported ? least_stuck : -1.0, half.stick_events, half.seconds);
   ASSERT_GE(n, 3);
   // Karnopp events (every friction law, the A-6 tanh band included) report "<gear>.stuck".
   ASSERT_TRUE(reported) << "simulate did not report the strut's stuck state";
@@ -210,9 +212,9 @@ solvers::Aircraft batill(const std::string& file, double p0_pa = 0.0) {
 }
 
 struct Peaks {
-  double aircraft_g = 0, wheel_g = 0;        // max |z̈| / g of the sprung mass and the wheel
-  double stroke_range_m = 0;                 // max − min of the strut stroke
-  double min_tyre_force_N = 0;               // absolute (static + perturbation)
+  double aircraft_g = 0, wheel_g = 0;  // max |z̈| / g of the sprung mass and the wheel
+  double stroke_range_m = 0;           // max − min of the strut stroke
+  double min_tyre_force_N = 0;         // absolute (static + perturbation)
 };
 
 // Batill's runs (notes §1.7, §5): the simulation starts at the start of the disturbance, from
@@ -284,9 +286,10 @@ TEST(BatillTrends, HigherPreloadLowersTheTenHertzPeaks) {
   const Peaks p45 = one_minus_cos(batill("linear_tyre.toml"), 10.0, 0.30 * kFoot, 1.0);
   const Peaks p90 = one_minus_cos(batill("linear_tyre.toml", 620.5e3), 10.0, 0.30 * kFoot, 1.0);
   const double drop = 1.0 - p90.aircraft_g / p45.aircraft_g;
-  std::printf("Batill 10 Hz, 0.30 ft, linear tyre: aircraft %.2f g (45 psi) vs %.2f g (90 psi), %.0f %% lower; "
-              "wheel %.2f / %.2f g; %.1f s\n",
-              p45.aircraft_g, p90.aircraft_g, 100 * drop, p45.wheel_g, p90.wheel_g, seconds_since(t0));
+  std::printf(
+      "Batill 10 Hz, 0.30 ft, linear tyre: aircraft %.2f g (45 psi) vs %.2f g (90 psi), %.0f %% lower; "
+      "wheel %.2f / %.2f g; %.1f s\n",
+      p45.aircraft_g, p90.aircraft_g, 100 * drop, p45.wheel_g, p90.wheel_g, seconds_since(t0));
   EXPECT_GE(drop, 0.10);
   EXPECT_LE(drop, 0.35);
   EXPECT_GE(p45.aircraft_g, 1.5);
@@ -307,10 +310,10 @@ TEST(BatillTrends, SegmentedTyreGivesTheHighestPeaksOnBigBumps) {
               s1 = one_minus_cos(seg, 10.0, 0.1 * kFoot, 1.0);
   const Peaks l5 = one_minus_cos(lin, 10.0, 0.5 * kFoot, 1.0), p5 = one_minus_cos(pow, 10.0, 0.5 * kFoot, 1.0),
               s5 = one_minus_cos(seg, 10.0, 0.5 * kFoot, 1.0);
-  std::printf("Batill 10 Hz tyre models, aircraft g (linear/power/segmented): 0.1 ft %.2f/%.2f/%.2f, 0.5 ft "
-              "%.2f/%.2f/%.2f; %.1f s\n",
-              l1.aircraft_g, p1.aircraft_g, s1.aircraft_g, l5.aircraft_g, p5.aircraft_g, s5.aircraft_g,
-              seconds_since(t0));
+  std::printf(
+      "Batill 10 Hz tyre models, aircraft g (linear/power/segmented): 0.1 ft %.2f/%.2f/%.2f, 0.5 ft "
+      "%.2f/%.2f/%.2f; %.1f s\n",
+      l1.aircraft_g, p1.aircraft_g, s1.aircraft_g, l5.aircraft_g, p5.aircraft_g, s5.aircraft_g, seconds_since(t0));
   const double lo1 = std::min({l1.aircraft_g, p1.aircraft_g, s1.aircraft_g});
   const double hi1 = std::max({l1.aircraft_g, p1.aircraft_g, s1.aircraft_g});
   EXPECT_LT(hi1 / lo1, 1.25);
@@ -331,9 +334,10 @@ TEST(BatillTrends, FastPatchLinearTyreLowerAndTheGearFliesOff) {
   const Peaks seg = patch(batill("case.toml"), h, v, 1.0);
   const Peaks lin = patch(batill("linear_tyre.toml"), h, v, 1.0);
   const double drop = 1.0 - lin.aircraft_g / seg.aircraft_g;
-  std::printf("Batill patch 100 ft/s, 0.25 ft: aircraft %.2f g segmented vs %.2f g linear (%.0f %% lower); "
-              "min tyre load %.0f N; %.1f s\n",
-              seg.aircraft_g, lin.aircraft_g, 100 * drop, seg.min_tyre_force_N, seconds_since(t0));
+  std::printf(
+      "Batill patch 100 ft/s, 0.25 ft: aircraft %.2f g segmented vs %.2f g linear (%.0f %% lower); "
+      "min tyre load %.0f N; %.1f s\n",
+      seg.aircraft_g, lin.aircraft_g, 100 * drop, seg.min_tyre_force_N, seconds_since(t0));
   EXPECT_GE(drop, 0.08);
   EXPECT_LE(drop, 0.30);
   EXPECT_LE(seg.min_tyre_force_N, 1e-6);

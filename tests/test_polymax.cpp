@@ -148,9 +148,9 @@ TEST(Polymax, RecoversTheYf16GvtModesFromNoisyFrfs) {
     const double est_res = e.shape(imax) * e.shape(imax) / e.modal_mass;
     const double true_res = true_phi * true_phi / t.mass[r];
     EXPECT_NEAR(est_res, true_res, 0.05 * true_res);
-    std::printf("%8.4f Hz (%8.4f)  zeta %6.4f (%6.4f)  MAC %.5f  MPC %.5f  residue ratio %.4f\n", e.freq_hz,
-                t.f[r], e.damping, t.zeta[r], mac(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(r)),
-                e.mpc, est_res / true_res);
+    std::printf("%8.4f Hz (%8.4f)  zeta %6.4f (%6.4f)  MAC %.5f  MPC %.5f  residue ratio %.4f\n", e.freq_hz, t.f[r],
+                e.damping, t.zeta[r], mac(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(r)), e.mpc,
+                est_res / true_res);
   }
   EXPECT_EQ(required, 9);
 }

@@ -22,8 +22,8 @@ solvers::Aircraft load(const std::string& rel) {
 // Undamped natural frequencies (Hz, ascending) of the unlocked system about the static state.
 std::vector<double> undamped_frequencies(const solvers::Aircraft& a) {
   const auto st = solvers::solve_static_equilibrium(a);
-  const auto sys = solvers::assemble_linear_system(a, solvers::linearize_gears(a, st),
-                                                   solvers::Configuration::unlocked);
+  const auto sys =
+      solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), solvers::Configuration::unlocked);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(sys.stiffness, sys.mass);
   std::vector<double> f;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)

@@ -31,16 +31,14 @@ using namespace taxi::solvers;
 namespace {
 
 // The point names of the shared YF-16 case (data/yf16/points.csv).
-const std::vector<std::string> kYf16Points = {"nose_gear",   "left_main", "right_main",
-                                              "cg",          "cockpit",   "nose_tip",
-                                              "tail",        "left_wingtip", "right_wingtip"};
+const std::vector<std::string> kYf16Points = {"nose_gear", "left_main", "right_main",   "cg",           "cockpit",
+                                              "nose_tip",  "tail",      "left_wingtip", "right_wingtip"};
 
 class ResultsIo : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("taxi_results_io_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("taxi_results_io_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -70,9 +68,7 @@ std::vector<std::string> entries_starting_with(const fs::path& dir, const std::s
   return found;
 }
 
-bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 FrfResult sample_result() {
   FrfResult r;
@@ -84,8 +80,7 @@ FrfResult sample_result() {
   s.method = "direct";
   for (int k = 0; k < 37; ++k) s.freq_hz.push_back(0.5 + 0.25 * k + 1e-13 * k * k);
   // Deliberately not in alphabetical order: the file must keep the channel order.
-  s.channels = {"right_wingtip.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke",
-                "cg.disp_z"};
+  s.channels = {"right_wingtip.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "cg.disp_z"};
   r.channel_units = {"m/s^2/m", "m/s^2/m", "m/m", "m/m"};
   for (std::size_t c = 0; c < s.channels.size(); ++c) {
     std::vector<std::complex<double>> v;
@@ -131,9 +126,7 @@ void put_string_attr(hid_t obj, const char* name, const std::string& value, bool
   hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
   ASSERT_GE(attr, 0) << name;
   const char* text = value.c_str();
-  ASSERT_GE(H5Awrite(attr, type, fixed ? static_cast<const void*>(text)
-                                       : static_cast<const void*>(&text)),
-            0);
+  ASSERT_GE(H5Awrite(attr, type, fixed ? static_cast<const void*>(text) : static_cast<const void*>(&text)), 0);
   H5Aclose(attr);
   H5Sclose(space);
   H5Tclose(type);
@@ -160,8 +153,7 @@ void put_double_attr(hid_t obj, const char* name, hid_t file_type, double value)
 void put_dataset(hid_t loc, const std::string& name, const std::vector<double>& data,
                  const std::vector<hsize_t>& dims) {
   hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  hid_t dset = H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                          H5P_DEFAULT);
+  hid_t dset = H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   ASSERT_GE(dset, 0) << name;
   ASSERT_GE(H5Dwrite(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
   H5Dclose(dset);
@@ -272,8 +264,7 @@ TEST_F(ResultsIo, FrfResultRoundTripIsBitIdentical) {
   const std::vector<std::pair<std::string, std::string>> expected_settings = {
       {"solver_tolerance", "1e-10"}, {"harmonics", "1"}, {"a_key", "last but written in order"}};
   EXPECT_EQ(mb.settings, expected_settings);
-  EXPECT_TRUE(std::regex_match(stored.created_utc,
-                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+  EXPECT_TRUE(std::regex_match(stored.created_utc, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
       << stored.created_utc;
 
   // read_frf_result gives the same result.
@@ -286,8 +277,8 @@ TEST_F(ResultsIo, ResultFileFollowsTheDocumentedSchema) {
   write_frf_result(file, sample_result(), sample_metadata());
   hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
-  for (const char* name : {"format", "version", "kind", "taxi_version", "command_line",
-                           "case_path", "case_name", "configuration", "created_utc"}) {
+  for (const char* name : {"format", "version", "kind", "taxi_version", "command_line", "case_path", "case_name",
+                           "configuration", "created_utc"}) {
     EXPECT_GT(H5Aexists(f, name), 0) << name;
   }
   {  // format: scalar variable-length UTF-8 string
@@ -322,8 +313,8 @@ TEST_F(ResultsIo, ResultFileFollowsTheDocumentedSchema) {
   EXPECT_GT(H5Lexists(f, "settings", H5P_DEFAULT), 0);
   {
     hid_t g = H5Gopen2(f, "settings", H5P_DEFAULT);
-    for (const char* name : {"driven_gears", "shaker_phase_deg", "shaker_amplitude_m", "method",
-                             "solver_tolerance", "harmonics"}) {
+    for (const char* name :
+         {"driven_gears", "shaker_phase_deg", "shaker_amplitude_m", "method", "solver_tolerance", "harmonics"}) {
       EXPECT_GT(H5Aexists(g, name), 0) << name;
     }
     hid_t a = H5Aopen(g, "shaker_amplitude_m", H5P_DEFAULT);
@@ -650,7 +641,8 @@ std::vector<BadFile> bad_files() {
          put_int_attr(f, "version", H5T_STD_I64LE, 2);
        },
        {"version", "2"}},
-      {"missing_freq_hz", [](hid_t, hid_t t) { H5Ldelete(t, "freq_hz", H5P_DEFAULT); },
+      {"missing_freq_hz",
+       [](hid_t, hid_t t) { H5Ldelete(t, "freq_hz", H5P_DEFAULT); },
        {"test 't1'", "freq_hz", "missing"}},
       {"channel_wrong_rank",
        [](hid_t, hid_t t) {
@@ -667,7 +659,9 @@ std::vector<BadFile> bad_files() {
        },
        {"test 't1'", "channels/nose_gear.strut_stroke", "[3, 2]"}},
       {"non_increasing_freq_hz",
-       [](hid_t, hid_t t) { replace_dataset(t, "freq_hz", {1.0, 2.0, 2.0, 4.0}, {4}); },
+       [](hid_t, hid_t t) {
+         replace_dataset(t, "freq_hz", {1.0, 2.0, 2.0, 4.0}, {4});
+       },
        {"test 't1'", "freq_hz", "increasing"}},
       {"nan_value",
        [nan](hid_t, hid_t t) {
@@ -690,7 +684,8 @@ std::vector<BadFile> bad_files() {
          H5Gclose(ch);
        },
        {"test 't1'", "channels/right_foot.acc_z", "right_foot"}},
-      {"missing_amplitude", [](hid_t, hid_t t) { H5Adelete(t, "shaker_amplitude_m"); },
+      {"missing_amplitude",
+       [](hid_t, hid_t t) { H5Adelete(t, "shaker_amplitude_m"); },
        {"test 't1'", "shaker_amplitude_m", "missing"}},
       {"unknown_configuration",
        [](hid_t, hid_t t) {
@@ -733,11 +728,10 @@ TEST_F(ResultsIo, UnknownPointIsAcceptedWithoutAPointList) {
 }
 
 TEST(ChannelNames, SplitAndValidate) {
-  EXPECT_EQ(split_channel_name("left_wingtip.acc_z"),
-            (std::pair<std::string, std::string>{"left_wingtip", "acc_z"}));
+  EXPECT_EQ(split_channel_name("left_wingtip.acc_z"), (std::pair<std::string, std::string>{"left_wingtip", "acc_z"}));
   EXPECT_EQ(split_channel_name("nose_gear.strut_stroke").second, "strut_stroke");
-  for (const char* bad : {"left_wingtip", "left_wingtip.acc", ".acc_z", "a.b.acc_z",
-                          "left wingtip.acc_z", "left_wingtip.acc_z "}) {
+  for (const char* bad :
+       {"left_wingtip", "left_wingtip.acc", ".acc_z", "a.b.acc_z", "left wingtip.acc_z", "left_wingtip.acc_z "}) {
     EXPECT_THROW(split_channel_name(bad), std::invalid_argument) << bad;
   }
   EXPECT_EQ(quantity_unit("axle_acc_z"), "m/s^2");
@@ -762,15 +756,11 @@ FrfResult modal_frf_result(double frequency_scale) {
   s.phase_deg = {0.0, 0.0, 0.0};
   s.amplitude_m = 0.002;
   for (int k = 0; k < 240; ++k) s.freq_hz.push_back(0.5 + 0.1 * k);
-  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke",
-                "left_main.tyre_force"};
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.tyre_force"};
   r.channel_units = {"m/s^2/m", "m/s^2/m", "m/m", "N/m"};
   const double f_modes[] = {2.1, 3.4, 7.6, 11.2};
   const double zeta[] = {0.08, 0.06, 0.025, 0.02};
-  const double part[4][4] = {{1.0, 0.3, 0.05, 0.02},
-                             {0.9, 0.5, 1.4, 0.6},
-                             {0.4, 0.8, 0.1, 0.05},
-                             {0.6, 0.2, 0.3, 0.2}};
+  const double part[4][4] = {{1.0, 0.3, 0.05, 0.02}, {0.9, 0.5, 1.4, 0.6}, {0.4, 0.8, 0.1, 0.05}, {0.6, 0.2, 0.3, 0.2}};
   const double pi = 3.14159265358979323846;
   r.response.assign(4, {});
   for (double f : s.freq_hz) {
@@ -813,8 +803,7 @@ TEST_F(ResultsIo, PlotToolDrawsAResultAndAMeasuredOverlay) {
   EXPECT_TRUE(is_png(overlay));
 
   const fs::path measured_png = dir_ / "measured.png";
-  ASSERT_EQ(run(env + tool + "'" + measured.string() + "' -o '" + measured_png.string() + "'"),
-            0);
+  ASSERT_EQ(run(env + tool + "'" + measured.string() + "' -o '" + measured_png.string() + "'"), 0);
   EXPECT_TRUE(is_png(measured_png));
 }
 
@@ -822,8 +811,8 @@ TEST_F(ResultsIo, PlotToolFailsWithExitCode2OnAMissingFileOrUnknownFormat) {
   const std::string env = "MPLCONFIGDIR='" + (dir_ / "mpl").string() + "' ";
   const std::string tool = "/usr/bin/python3 '" TAXI_TOOLS_DIR "/taxi_plot.py' ";
   const fs::path err = dir_ / "stderr.txt";
-  EXPECT_EQ(run(env + tool + "'" + (dir_ / "missing.h5").string() + "' -o '" +
-                (dir_ / "x.png").string() + "' 2>'" + err.string() + "'"),
+  EXPECT_EQ(run(env + tool + "'" + (dir_ / "missing.h5").string() + "' -o '" + (dir_ / "x.png").string() + "' 2>'" +
+                err.string() + "'"),
             2);
   EXPECT_NE(read_bytes(err).find("missing.h5"), std::string::npos) << read_bytes(err);
 
@@ -831,9 +820,8 @@ TEST_F(ResultsIo, PlotToolFailsWithExitCode2OnAMissingFileOrUnknownFormat) {
   hid_t f = H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   put_string_attr(f, "format", "something-else", false);
   H5Fclose(f);
-  EXPECT_EQ(run(env + tool + "'" + other.string() + "' -o '" + (dir_ / "y.png").string() +
-                "' 2>'" + err.string() + "'"),
-            2);
+  EXPECT_EQ(
+      run(env + tool + "'" + other.string() + "' -o '" + (dir_ / "y.png").string() + "' 2>'" + err.string() + "'"), 2);
   EXPECT_NE(read_bytes(err).find("something-else"), std::string::npos) << read_bytes(err);
   EXPECT_FALSE(fs::exists(dir_ / "y.png"));
 }

@@ -45,12 +45,12 @@ TEST(RunwayProfile, AgardBumpRampsUpToAPlateau) {
   EXPECT_EQ(p.elevation_m(x0 - 1.0), 0.0);
   EXPECT_EQ(p.elevation_m(x0), 0.0);
   EXPECT_DOUBLE_EQ(p.elevation_m(x0 + 0.5 * l), 0.5 * h);
-  EXPECT_DOUBLE_EQ(p.elevation_m(x0 + l), h);   // plateau
-  EXPECT_DOUBLE_EQ(p.elevation_m(1e4), h);      // held for ever
+  EXPECT_DOUBLE_EQ(p.elevation_m(x0 + l), h);  // plateau
+  EXPECT_DOUBLE_EQ(p.elevation_m(1e4), h);     // held for ever
   EXPECT_EQ(p.slope(x0 - 1.0), 0.0);
-  EXPECT_DOUBLE_EQ(p.slope(x0), h / l);         // right-hand value at the foot
+  EXPECT_DOUBLE_EQ(p.slope(x0), h / l);  // right-hand value at the foot
   EXPECT_DOUBLE_EQ(p.slope(x0 + 1.0), h / l);
-  EXPECT_EQ(p.slope(x0 + l), 0.0);              // right-hand value at the top
+  EXPECT_EQ(p.slope(x0 + l), 0.0);  // right-hand value at the top
   // ∫ over [x0, x0 + 2l] = triangle h l / 2 + plateau h l.
   EXPECT_NEAR(p.integral_m2(x0 - 1.0, x0 + 2 * l), 1.5 * h * l, 1e-15);
   EXPECT_TRUE(mentions(message_of([] { (void)agard_bump(0.0, 0.0, 0.1); }), "ramp_length_m"));
@@ -99,8 +99,8 @@ TEST(RunwayProfile, OneMinusCosineTrainHasFullHeightPeaks) {
   const double x0 = 2.0, lambda = 6.0, h = 0.3 * 0.3048;  // h0 peak-to-valley (Batill)
   const auto p = one_minus_cosine(x0, lambda, h, 3);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(p.elevation_m(x0 + (k + 0.5) * lambda), h, 1e-15) << k;   // peak h at half wavelength
-    EXPECT_NEAR(p.elevation_m(x0 + k * lambda), 0.0, 1e-15) << k;         // valleys at 0
+    EXPECT_NEAR(p.elevation_m(x0 + (k + 0.5) * lambda), h, 1e-15) << k;  // peak h at half wavelength
+    EXPECT_NEAR(p.elevation_m(x0 + k * lambda), 0.0, 1e-15) << k;        // valleys at 0
     EXPECT_NEAR(p.elevation_m(x0 + (k + 0.25) * lambda), 0.5 * h, 1e-15) << k;
   }
   EXPECT_EQ(p.elevation_m(x0 - 0.1), 0.0);
@@ -140,7 +140,7 @@ TEST(RunwayProfile, MeasuredInterpolatesLinearlyAndHoldsTheEnds) {
   EXPECT_DOUBLE_EQ(p.slope(0.0), 0.02);
   EXPECT_DOUBLE_EQ(p.slope(1.0), -0.02);  // right-hand at the knot
   EXPECT_DOUBLE_EQ(p.slope(3.5), 0.01);
-  EXPECT_EQ(p.slope(4.0), 0.0);           // held beyond the last point
+  EXPECT_EQ(p.slope(4.0), 0.0);  // held beyond the last point
   // Trapezoids by hand: [−1,0] 0.01; [0,1] 0.02; [1,3] 0.02; [3,4] −0.005; [4,5] 0.
   EXPECT_NEAR(p.integral_m2(-1.0, 5.0), 0.01 + 0.02 + 0.02 - 0.005, 1e-16);
 
@@ -349,8 +349,7 @@ TEST(RunwayEncounter, ConstantAccelerationPositionsAndRates) {
   EXPECT_DOUBLE_EQ(m.position_m(-1.0), x0 - v0);
   EXPECT_NEAR(m.time_at_m(m.position_m(T) + 12.0), T + 2.0, 1e-12);
 
-  const auto profile = sum(repair_mats(100.0, 1.2, 20.0, 0.038, 40.0, 3),
-                           one_minus_cosine(60.0, 8.0, 0.02, 4));
+  const auto profile = sum(repair_mats(100.0, 1.2, 20.0, 0.038, 40.0, 3), one_minus_cosine(60.0, 8.0, 0.02, 4));
   const Encounter e(profile, m, 3.0, {{3.0, 0.0}, {15.0, 0.3}});
   for (double t : {2.0, 2.7, 4.1, 5.0, 6.3, 8.8}) {
     const double x1 = m.position_m(t) - 12.0;
@@ -362,8 +361,8 @@ TEST(RunwayEncounter, ConstantAccelerationPositionsAndRates) {
       EXPECT_NEAR(e.rate_m_per_s(g, t), numeric, 1e-6) << g << " " << t;
     }
   }
-  EXPECT_TRUE(mentions(message_of([] { (void)Motion::constant_acceleration(0.0, 10.0, -2.0, 6.0); }),
-                       "acceleration_m_per_s2"));
+  EXPECT_TRUE(
+      mentions(message_of([] { (void)Motion::constant_acceleration(0.0, 10.0, -2.0, 6.0); }), "acceleration_m_per_s2"));
   EXPECT_TRUE(mentions(message_of([] { (void)Motion::constant_speed(0.0, -1.0, 6.0); }), "initial_speed_m_per_s"));
   EXPECT_TRUE(mentions(message_of([] { (void)Motion::constant_speed(0.0, 1.0, 0.0); }), "duration_s"));
   EXPECT_TRUE(mentions(message_of([&] { (void)Encounter(profile, m, 0.0, {{1.0, -0.1}}); }), "contact_length_m"));

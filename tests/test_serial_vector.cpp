@@ -58,8 +58,8 @@ void expect_same(N_Vector lib, N_Vector ours, const char* what) {
 
 // The scalars N_VLinearSum treats as special cases, and generic ones.
 const std::vector<std::array<double, 2>> kScalarPairs = {
-    {1.0, 1.0}, {1.0, -1.0}, {-1.0, 1.0}, {-1.0, -1.0}, {1.0, 0.37}, {0.37, 1.0}, {-1.0, 0.37}, {0.37, -1.0},
-    {0.37, 0.37}, {0.37, -0.37}, {0.0, 0.0}, {0.0, 2.5}, {2.5, 0.0}, {1.7, -0.3}, {-3.1e-4, 2.2e5}};
+    {1.0, 1.0},   {1.0, -1.0},   {-1.0, 1.0}, {-1.0, -1.0}, {1.0, 0.37}, {0.37, 1.0}, {-1.0, 0.37},    {0.37, -1.0},
+    {0.37, 0.37}, {0.37, -0.37}, {0.0, 0.0},  {0.0, 2.5},   {2.5, 0.0},  {1.7, -0.3}, {-3.1e-4, 2.2e5}};
 
 }  // namespace
 
@@ -131,7 +131,8 @@ TEST(SerialVector, ReductionsEqualTheLibrarysExactly) {
   for (int trial = 0; trial < 20; ++trial) {
     Pair p(3, ctx, rng);
     // A mask with zeros and negatives, as N_VWrmsNormMask sees (only > 0 counts).
-    for (sunindextype j = 0; j < kLength; ++j) NV_Ith_S(p.lib[2], j) = NV_Ith_S(p.ours[2], j) = static_cast<double>(j % 3) - 1.0;
+    for (sunindextype j = 0; j < kLength; ++j)
+      NV_Ith_S(p.lib[2], j) = NV_Ith_S(p.ours[2], j) = static_cast<double>(j % 3) - 1.0;
     EXPECT_EQ(N_VWrmsNorm(p.lib[0], p.lib[1]), N_VWrmsNorm(p.ours[0], p.ours[1]));
     EXPECT_EQ(N_VWrmsNormMask(p.lib[0], p.lib[1], p.lib[2]), N_VWrmsNormMask(p.ours[0], p.ours[1], p.ours[2]));
     EXPECT_EQ(N_VWL2Norm(p.lib[0], p.lib[1]), N_VWL2Norm(p.ours[0], p.ours[1]));

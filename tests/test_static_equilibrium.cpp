@@ -92,7 +92,12 @@ TEST(StaticEquilibrium, ExtraModeWithLargeGearShapesConverges) {
   // on residuals scaled by the weight, i.e. ~1e-9 m on travels).
   auto doc = cases::CaseDocument::read(std::string(TAXI_CASES_DIR) + "/yf16/case.toml");
   // (Aggregate initialization: assigning the one-letter symmetry trips GCC 12's -Wrestrict.)
-  const cases::ExtraMode mode{"X1", "test mode with gear participation", "S", 9.0, 150.0, 2.0,
+  const cases::ExtraMode mode{"X1",
+                              "test mode with gear participation",
+                              "S",
+                              9.0,
+                              150.0,
+                              2.0,
                               {{"nose_gear", 0.2}, {"left_main", -0.05}, {"right_main", -0.05}, {"cg", 0.1}}};
   doc.add_extra_mode(mode);
   const solvers::Aircraft one_sided(doc.load());

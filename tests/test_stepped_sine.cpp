@@ -72,7 +72,8 @@ TEST(SteppedSine, LinearGearEqualsTheDirectFrf) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto ss = solvers::frf_stepped_sine(a, st, s, opt, &rep);
   const double seconds = seconds_since(t0);
-  const auto ref = solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  const auto ref =
+      solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
   EXPECT_EQ(ss.settings.method, "stepped-sine");
   EXPECT_EQ(ss.settings.channels, ref.settings.channels);
   EXPECT_EQ(ss.channel_units, ref.channel_units);
@@ -135,7 +136,8 @@ TEST(SteppedSine, CommandLineWritesTheUsualResultFile) {
   std::filesystem::remove(out);
   const auto run = testing_support::run_taxi("frf " + std::string(TAXI_CASES_DIR) +
                                              "/oscillator_2dof --method stepped-sine --fmin 1 --fmax 3 --df 1 "
-                                             "--amplitude 0.001 -o " + out.string());
+                                             "--amplitude 0.001 -o " +
+                                             out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("stepped sine"), std::string::npos) << run.output;
   const auto r = solvers::read_frf_result(out);
@@ -146,7 +148,8 @@ TEST(SteppedSine, CommandLineWritesTheUsualResultFile) {
   const auto st = solvers::solve_static_equilibrium(a);
   solvers::FrfSettings s = r.settings;
   s.method = "direct";
-  const auto ref = solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
+  const auto ref =
+      solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), s.configuration), s);
   for (size_t c = 0; c < r.response.size(); ++c)
     EXPECT_LT(testing_support::relative_error(r.response[c], ref.response[c]), 1e-2) << r.settings.channels[c];
   const auto bad = testing_support::run_taxi("frf " + std::string(TAXI_CASES_DIR) +
@@ -161,22 +164,25 @@ TEST(SteppedSine, Yf16AgreesWithHarmonicBalanceWhereNearlyHarmonic) {
   // polynomial tyres), all three shakers in phase, at a small (5 mm) and a moderate (10 mm)
   // amplitude. (At 2 mm the struts stick and slip: break-away 1500 N above sliding 1000 N, which
   // the Coulomb describing function does not hold, and the strokes differ by ~16 % at 2 Hz even
-  // where they look harmonic (D ≈ 0.06); that regime is the stepped sine's to answer.) Harmonic balance keeps only the first harmonic and holds the mean at the static
-  // state; the stepped sine keeps everything. A channel is compared at a frequency only where it
-  // is nearly harmonic in time: distortion D (RMS outside the first harmonic / RMS of it) ≤ 0.10,
-  // and steady. Tolerance 0.15 of the channel's peak over the grid: even for a harmonic stroke the
-  // orifice force ∝ ṡ|ṡ| carries a third harmonic 1/5 of its first and Coulomb friction a square
-  // wave (third harmonic 1/3), which harmonic balance drops and which feed back into the first
-  // harmonic, and the orifice asymmetry jacks the mean stroke by millimetres (printed), moving
-  // the gas springs' tangent stiffness, which harmonic balance ignores. At least a quarter of the
-  // (channel, frequency) pairs must qualify at each amplitude, else the comparison proves nothing.
+  // where they look harmonic (D ≈ 0.06); that regime is the stepped sine's to answer.) Harmonic balance keeps only the
+  // first harmonic and holds the mean at the static state; the stepped sine keeps everything. A channel is compared at
+  // a frequency only where it is nearly harmonic in time: distortion D (RMS outside the first harmonic / RMS of it) ≤
+  // 0.10, and steady. Tolerance 0.15 of the channel's peak over the grid: even for a harmonic stroke the orifice force
+  // ∝ ṡ|ṡ| carries a third harmonic 1/5 of its first and Coulomb friction a square wave (third harmonic 1/3), which
+  // harmonic balance drops and which feed back into the first harmonic, and the orifice asymmetry jacks the mean stroke
+  // by millimetres (printed), moving the gas springs' tangent stiffness, which harmonic balance ignores. At least a
+  // quarter of the (channel, frequency) pairs must qualify at each amplitude, else the comparison proves nothing.
   const solvers::Aircraft a(testing_support::load_shipped("yf16"));
   const auto st = solvers::solve_static_equilibrium(a);
   solvers::FrfSettings s;
   s.configuration = solvers::Configuration::unlocked;
   s.freq_hz = {2.0, 3.0, 4.0, 5.0, 6.0};  // coarse: ~14 s per amplitude on a loaded 2-core machine
-  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.strut_stroke",
-                "nose_gear.tyre_force", "left_main.tyre_force"};
+  s.channels = {"cg.acc_z",
+                "left_wingtip.acc_z",
+                "nose_gear.strut_stroke",
+                "left_main.strut_stroke",
+                "nose_gear.tyre_force",
+                "left_main.tyre_force"};
   solvers::SteppedSineOptions opt;
   opt.tolerance = 1e-3;
   opt.max_periods = 120;
@@ -194,8 +200,8 @@ TEST(SteppedSine, Yf16AgreesWithHarmonicBalanceWhereNearlyHarmonic) {
     double worst = 0.0, worst_d = 0.0;
     for (size_t k = 0; k < s.freq_hz.size(); ++k) {
       const auto& info = rep.frequencies[k];
-      std::printf("  A = %.3f m, %4.1f Hz: periods %3d%s, left_main stroke mean %+.2e m; D / diff:", amp,
-                  s.freq_hz[k], info.periods_to_steady, info.converged ? "" : " (not steady)", info.mean[3]);
+      std::printf("  A = %.3f m, %4.1f Hz: periods %3d%s, left_main stroke mean %+.2e m; D / diff:", amp, s.freq_hz[k],
+                  info.periods_to_steady, info.converged ? "" : " (not steady)", info.mean[3]);
       for (size_t c = 0; c < s.channels.size(); ++c) {
         ++pairs;
         const double d = info.distortion[c], diff = std::abs(ss.response[c][k] - hb.response[c][k]) / peak[c];
@@ -208,9 +214,10 @@ TEST(SteppedSine, Yf16AgreesWithHarmonicBalanceWhereNearlyHarmonic) {
       }
       std::printf("\n");
     }
-    std::printf("YF-16 A = %.3f m: %d of %d (channel, frequency) pairs nearly harmonic (D <= %.3f), worst "
-                "|SS - HB| / peak there %.3f; stepped sine %.1f s\n",
-                amp, compared, pairs, worst_d, worst, seconds);
+    std::printf(
+        "YF-16 A = %.3f m: %d of %d (channel, frequency) pairs nearly harmonic (D <= %.3f), worst "
+        "|SS - HB| / peak there %.3f; stepped sine %.1f s\n",
+        amp, compared, pairs, worst_d, worst, seconds);
     EXPECT_GE(4 * compared, pairs) << "amplitude " << amp;
   }
 }

@@ -1,12 +1,12 @@
 #pragma once
 // Helpers shared by the test suites: the shipped cases by name, running the taxi program, and
 // the error measure of two sampled responses.
+#include <sys/wait.h>
 #include <array>
 #include <complex>
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include "cases/case.hpp"
@@ -38,8 +38,7 @@ inline CommandRun run_taxi(const std::string& args) {
 }
 
 // Largest |a − b| over a sampled response relative to the peak |b|.
-inline double relative_error(const std::vector<std::complex<double>>& a,
-                             const std::vector<std::complex<double>>& b) {
+inline double relative_error(const std::vector<std::complex<double>>& a, const std::vector<std::complex<double>>& b) {
   double err = 0.0, peak = 0.0;
   for (size_t k = 0; k < a.size(); ++k) {
     err = std::max(err, std::abs(a[k] - b[k]));

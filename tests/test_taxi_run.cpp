@@ -197,8 +197,8 @@ TEST(TaxiRunCli, HelpDocumentsTheGrammarAndBadProfilesFailCleanly) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("unknown key 'hieght'"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(scratch("never.h5")));
-  const auto accel = run_taxi("run --accel -1 --duration 0.1 -o " + scratch("never.h5").string() +
-                              " --as-measured " + scratch("never_m.h5").string());
+  const auto accel = run_taxi("run --accel -1 --duration 0.1 -o " + scratch("never.h5").string() + " --as-measured " +
+                              scratch("never_m.h5").string());
   EXPECT_EQ(accel.status, 2);
   EXPECT_NE(accel.output.find("constant speed"), std::string::npos) << accel.output;
   EXPECT_FALSE(fs::exists(scratch("never.h5")));
@@ -267,8 +267,7 @@ TEST(TaxiRunDefault, WritesTheDocumentedLayout) {
       unsigned flags = 0;
       std::size_t nelem = 0;
       unsigned cd[4];
-      if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, 0, nullptr, nullptr) ==
-          H5Z_FILTER_DEFLATE)
+      if (H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &nelem, cd, 0, nullptr, nullptr) == H5Z_FILTER_DEFLATE)
         deflate = true;
     }
     EXPECT_TRUE(deflate) << name;
@@ -292,7 +291,9 @@ TEST(TaxiRunDefault, MainsMeetTheMatAWheelbaseAfterTheNose) {
   const auto& r = stored.result;
   const solvers::Aircraft aircraft(testing_support::load_shipped("yf16"));
   const auto& pts = aircraft.modal().points();
-  const auto x_of = [&](const std::string& p) { return pts[static_cast<std::size_t>(aircraft.modal().point_index(p))].x_m; };
+  const auto x_of = [&](const std::string& p) {
+    return pts[static_cast<std::size_t>(aircraft.modal().point_index(p))].x_m;
+  };
   const double wheelbase = x_of("left_main") - x_of("nose_gear");
   const double v = 25.0, mat_start = 5.0;
   const auto onset = [&](const std::string& gear) {

@@ -15,6 +15,7 @@
 #include <random>
 #include <utility>
 
+#include "coulomb_static_state.hpp"
 #include "runway/encounter.hpp"
 #include "runway/profile.hpp"
 #include "solvers/aircraft.hpp"
@@ -22,7 +23,6 @@
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/time_response.hpp"
 #include "solvers/time_system.hpp"
-#include "coulomb_static_state.hpp"
 #include "test_support.hpp"
 #include "yf16_mat_fixture.hpp"
 
@@ -230,9 +230,9 @@ TEST(TimeEvents, AnalyticJacobianAgreesWithAndSavesOnTheDifferenceQuotient) {
     const auto t0 = std::chrono::steady_clock::now();
     auto r = solvers::simulate(y.aircraft, y.st, y.ground, s);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%-20s steps %ld rhs %ld jac %ld roots %ld reinit %ld stick %ld slip %ld wall %.3f s\n", jac,
-                r.steps, r.rhs_evaluations, r.jacobian_evaluations, r.root_events, r.reinitializations,
-                r.stick_events, r.slip_events, wall);
+    std::printf("%-20s steps %ld rhs %ld jac %ld roots %ld reinit %ld stick %ld slip %ld wall %.3f s\n", jac, r.steps,
+                r.rhs_evaluations, r.jacobian_evaluations, r.root_events, r.reinitializations, r.stick_events,
+                r.slip_events, wall);
     return r;
   };
   const auto analytic = timed("analytic");

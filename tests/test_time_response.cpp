@@ -5,14 +5,14 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <numbers>
+#include <vector>
 
 #include "runway/encounter.hpp"
 #include "runway/profile.hpp"
 #include "solvers/aircraft.hpp"
-#include "solvers/ground_input.hpp"
 #include "solvers/frf.hpp"
+#include "solvers/ground_input.hpp"
 #include "solvers/linear_system.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/time_response.hpp"
@@ -162,7 +162,8 @@ TEST(TimeResponse, FlatRunwayKeepsTheAircraftAtRest) {
   solvers::TimeSettings s;
   s.t_end_s = 10.0;
   s.output_rate_hz = 10.0;
-  s.channels = {"cg.disp_z", "nose_tip.disp_z", "left_wingtip.disp_z", "left_main.strut_stroke", "nose_gear.strut_stroke"};
+  s.channels = {"cg.disp_z", "nose_tip.disp_z", "left_wingtip.disp_z", "left_main.strut_stroke",
+                "nose_gear.strut_stroke"};
   const auto r = solvers::simulate(a, st, ground, s);
   double worst = 0.0;
   for (const auto& ch : r.values)
@@ -189,7 +190,8 @@ TEST(TimeResponse, SteadySineThroughTheIntegratorEqualsTheFrf) {
   fs.configuration = solvers::Configuration::unlocked;
   fs.freq_hz = {f};
   fs.channels = s.channels;
-  const auto frf = solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), fs.configuration), fs);
+  const auto frf =
+      solvers::frf_direct(a, solvers::assemble_linear_system(a, solvers::linearize_gears(a, st), fs.configuration), fs);
   // First harmonic over the last 10 periods (an integer number: exact for a periodic signal).
   const double w = 2 * kPi * f, t0 = s.t_end_s - 10.0 / f;
   for (size_t c = 0; c < s.channels.size(); ++c) {
@@ -222,7 +224,9 @@ struct ShakenOscillator {
     s.channels = {"wheel.acc_z", "wheel.strut_stroke"};
     return s;
   }
-  [[nodiscard]] solvers::TimeResult run(const solvers::TimeSettings& s) const { return solvers::simulate(a, st, ground, s); }
+  [[nodiscard]] solvers::TimeResult run(const solvers::TimeSettings& s) const {
+    return solvers::simulate(a, st, ground, s);
+  }
 };
 
 TEST(TimeResponse, StopWhenEndsTheRunAtThatSampleWithTheSameSamples) {
@@ -289,7 +293,7 @@ TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
   // differ by round-off in x, so the responses agree to the integration tolerance (rtol 1e-8:
   // ~1e-6 of the peak; 1e-4 is far below the 3 cm bump's response and far above round-off).
   std::vector<double> xe, ze;
-  for (int k = 0; -1.0 + 0.05 * k <= 40.0 + 1e-9; ++k) {
+  for (int k = 0; - 1.0 + 0.05 * k <= 40.0 + 1e-9; ++k) {
     xe.push_back(-1.0 + 0.05 * k);
     ze.push_back(bump.elevation_m(xe.back()));
   }

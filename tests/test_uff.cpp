@@ -331,40 +331,49 @@ TEST(UffMalformed, EachClassIsRejectedWithItsLine) {
                "bad.uff:2: dataset 58: ", "binary dataset 58b is not supported");
   // 58: a bad integer in record 6, an unknown ordinate type, too few and too many values, a bad
   // number, a record missing.
-  expect_error("    -1\n    58\nid1\nid2\nid3\nid4\nid5\n    4         0    0         0 NONE              x5   3 NONE               1   3\n    -1\n",
-               "bad.uff:8: dataset 58: ", "record 6 field 6 (response node)");
-  expect_error(k58Head + "         3         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0\n    -1\n",
-               "bad.uff:9: dataset 58: ", "ordinate data type");
-  expect_error(k58Head + "         5         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
-               "bad.uff:15: dataset 58: ", "expected 4 values, the dataset closes after 3");
-  expect_error(k58Head + "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
-               "bad.uff:14: dataset 58: ", "expected 2 values, this line brings the count to 3");
-  expect_error(k58Head + "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 x.0\n    -1\n",
-               "bad.uff:14: dataset 58: ", "value 2: expected a finite number, got 'x.0'");
+  expect_error(
+      "    -1\n    58\nid1\nid2\nid3\nid4\nid5\n    4         0    0         0 NONE              x5   3 NONE           "
+      "    1   3\n    -1\n",
+      "bad.uff:8: dataset 58: ", "record 6 field 6 (response node)");
+  expect_error(
+      k58Head + "         3         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0\n    -1\n",
+      "bad.uff:9: dataset 58: ", "ordinate data type");
+  expect_error(
+      k58Head + "         5         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
+      "bad.uff:15: dataset 58: ", "expected 4 values, the dataset closes after 3");
+  expect_error(
+      k58Head + "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
+      "bad.uff:14: dataset 58: ", "expected 2 values, this line brings the count to 3");
+  expect_error(
+      k58Head + "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n" + k58Axes + "  1.0 x.0\n    -1\n",
+      "bad.uff:14: dataset 58: ", "value 2: expected a finite number, got 'x.0'");
   expect_error(k58Head + "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n    -1\n",
                "bad.uff:10: dataset 58: ", "record 8 (abscissa data characteristics) is missing");
-  expect_error(k58Head + "         2         2         0  0.0E+00  0.0E+00  0.0E+00\n" + k58Axes + " 2.0 1.0 1.0 1.0\n    -1\n",
-               "bad.uff:14: dataset 58: ", "the abscissa must increase");
+  expect_error(
+      k58Head + "         2         2         0  0.0E+00  0.0E+00  0.0E+00\n" + k58Axes + " 2.0 1.0 1.0 1.0\n    -1\n",
+      "bad.uff:14: dataset 58: ", "the abscissa must increase");
   // 55: wrong count of values at a node, a bad data type.
   const std::string h55 = "    -1\n    55\nNONE\nNONE\nNONE\nNONE\nNONE\n";
-  expect_error(h55 + "         1         2         2         8         2         3\n         2         4         1         1\n"
-                     "  1.0E+01  0.0E+00  0.0E+00  0.0E+00\n         1\n  1.0 2.0\n         2\n  1.0 2.0 3.0\n    -1\n",
-               "bad.uff:14: dataset 55: ", "record 9: expected 1 integers (node number), got 3 fields");
-  expect_error(h55 + "         1         2         2         8         3         3\n    -1\n", "bad.uff:8: dataset 55: ",
-               "record 6 field 5 (data type): expected 2 (real) or 5 (complex)");
+  expect_error(
+      h55 +
+          "         1         2         2         8         2         3\n         2         4         1         1\n"
+          "  1.0E+01  0.0E+00  0.0E+00  0.0E+00\n         1\n  1.0 2.0\n         2\n  1.0 2.0 3.0\n    -1\n",
+      "bad.uff:14: dataset 55: ", "record 9: expected 1 integers (node number), got 3 fields");
+  expect_error(h55 + "         1         2         2         8         3         3\n    -1\n",
+               "bad.uff:8: dataset 55: ", "record 6 field 5 (data type): expected 2 (real) or 5 (complex)");
   // 164: a non-positive factor; 15: a short node record; 2411: the coordinates missing.
-  expect_error("    -1\n   164\n         1SI                           2\n  1.0D+00  0.0D+00  1.0D+00\n  273.15\n    -1\n",
-               "bad.uff:4: dataset 164: ", "the force factor must be positive");
-  expect_error("    -1\n    15\n         1         0         0         1  1.0  2.0\n    -1\n", "bad.uff:3: dataset 15: ",
-               "expected 7 fields");
-  expect_error("    -1\n  2411\n         1         0         0        11\n    -1\n", "bad.uff:4: dataset 2411: ",
-               "record 2 (coordinates of node 1) is missing");
+  expect_error(
+      "    -1\n   164\n         1SI                           2\n  1.0D+00  0.0D+00  1.0D+00\n  273.15\n    -1\n",
+      "bad.uff:4: dataset 164: ", "the force factor must be positive");
+  expect_error("    -1\n    15\n         1         0         0         1  1.0  2.0\n    -1\n",
+               "bad.uff:3: dataset 15: ", "expected 7 fields");
+  expect_error("    -1\n  2411\n         1         0         0        11\n    -1\n",
+               "bad.uff:4: dataset 2411: ", "record 2 (coordinates of node 1) is missing");
   // 151: more than seven records.
-  expect_error("    -1\n   151\n1\n2\n3\n4\n5\n6\n7\n8\n    -1\n", "bad.uff:10: dataset 151: ", "unexpected line after record 7");
+  expect_error("    -1\n   151\n1\n2\n3\n4\n5\n6\n7\n8\n    -1\n",
+               "bad.uff:10: dataset 151: ", "unexpected line after record 7");
 }
 
-TEST(UffRead, MissingFile) {
-  EXPECT_THROW(uff::read("/nonexistent/file.uff"), uff::UffError);
-}
+TEST(UffRead, MissingFile) { EXPECT_THROW(uff::read("/nonexistent/file.uff"), uff::UffError); }
 
 }  // namespace

@@ -88,7 +88,8 @@ CandidateModel gas_spring_candidate(const CandidateInputs& in) {
         const auto k = [&](const std::string& rest) { return gear_key(p, rest); };
         if (gr.refit) {
           doc.set(k("strut.gas.polytropic_n"), n);
-          if (doc.has(k("strut.gas.polytropic_n_extension"))) doc.set(k("strut.gas.polytropic_n_extension"), gr.ext_ratio * n);
+          if (doc.has(k("strut.gas.polytropic_n_extension")))
+            doc.set(k("strut.gas.polytropic_n_extension"), gr.ext_ratio * n);
           continue;
         }
         const double vs = n * gr.area * gr.f0 / gr.k;

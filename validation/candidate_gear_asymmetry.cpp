@@ -34,8 +34,7 @@ CandidateModel gear_asymmetry_candidate(const CandidateInputs& in) {
   const solvers::GearStaticState s0 = detail::static_of(in, right);
   m.note = std::string(shared ? "right gear unshared from " + g.left : "right gear already its own: refitted") +
            "; strut stiffness, strut damping and tyre stiffness scaled; all GVT modes active";
-  if (in.doc->has(gear_key(right, "strut.table")) && !shared)
-    m.note += "; the strut table is not scaled";
+  if (in.doc->has(gear_key(right, "strut.table")) && !shared) m.note += "; the strut table is not scaled";
   m.parameters = {{right + ".strut_stiffness_scale", 1.0, 0.25, 4.0, true},
                   {right + ".strut_damping_scale", 1.0, 0.25, 4.0, true},
                   {right + ".tyre_stiffness_scale", 1.0, 0.25, 4.0, true}};

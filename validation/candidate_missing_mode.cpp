@@ -64,7 +64,7 @@ using cd = std::complex<double>;
 // The refined start of the header comment. idx_gear / idx_resp: parameter indices (2 + point)
 // of the gear points and of the other points; point_of_channel maps a channel to its point name.
 struct ShapeLayout {
-  std::vector<std::string> points;  // parameter i + 2 is the shape at points[i]
+  std::vector<std::string> points;      // parameter i + 2 is the shape at points[i]
   std::vector<std::size_t> gear, resp;  // indices into points
 };
 
@@ -134,7 +134,8 @@ StartRefinement refine_missing_mode(const ResponseProbe& probe, const std::vecto
       if (probe.tests[t].kind == "time" && probe.tests[t].abscissa.size() >= 3) frf.push_back(t);
   }
   if (frf.empty() || L.gear.empty() || L.resp.empty()) {
-    out.note = frf.empty() ? "no test to probe: the builder's start" : "no gear or no response point: the builder's start";
+    out.note =
+        frf.empty() ? "no test to probe: the builder's start" : "no gear or no response point: the builder's start";
     return out;
   }
   const std::size_t n_pts = L.points.size();
@@ -166,7 +167,7 @@ StartRefinement refine_missing_mode(const ResponseProbe& probe, const std::vecto
   v[0] = f0;
   v[1] = params[1].start;
   const auto s0 = probe.simulate(v);
-  constexpr double eps = 1e-3, rho = 0.1;  // first order: products 1e-4, the planted modes' order
+  constexpr double eps = 1e-3, rho = 0.1;                      // first order: products 1e-4, the planted modes' order
   std::vector<std::vector<std::vector<cd>>> E(L.gear.size());  // [gear][chan][line]
   for (std::size_t gi = 0; gi < L.gear.size(); ++gi) {
     std::vector<double> u = v;
@@ -219,7 +220,9 @@ StartRefinement refine_missing_mode(const ResponseProbe& probe, const std::vecto
   const auto resid = [&](std::size_t j, std::size_t k) {
     return probe.tests[chans[j].t].channels[chans[j].c].measured[k] - s0[chans[j].t][chans[j].c][k];
   };
-  const auto weight = [&](std::size_t j, std::size_t k) { return probe.tests[chans[j].t].channels[chans[j].c].weight[k]; };
+  const auto weight = [&](std::size_t j, std::size_t k) {
+    return probe.tests[chans[j].t].channels[chans[j].c].weight[k];
+  };
   // Unconstrained products: per response point r, min Σ w |R − Σ_g P_rg A_g|² (real P).
   const auto full_fit = [&](const std::vector<std::vector<std::vector<cd>>>& A, Eigen::MatrixXd* P) {
     double fall = 0.0;
@@ -391,11 +394,12 @@ StartRefinement refine_missing_mode(const ResponseProbe& probe, const std::vecto
     p[2 + i].upper = bound;
     p[2 + i].start = std::clamp(best_v[2 + i], -bound, bound);
   }
-  out.note = std::string(time_domain ? "scan of 1-" + fmt(f_hi, "%.0f") + " Hz on the time tests" : "scan of the FRF band") +
-             " for an added mode: " + fmt(f_start) + " Hz, " + fmt(z_start, "%.3g") +
-             " % damping (linearized error " + fmt(std::sqrt(base2), "%.3g") + " -> " + fmt(std::sqrt(best_cost), "%.3g") +
-             " on the response channels), response/gear shape ratio " + fmt(best_ratio, "%.0f") + ", error " +
-             fmt(best_e, "%.3g");
+  out.note =
+      std::string(time_domain ? "scan of 1-" + fmt(f_hi, "%.0f") + " Hz on the time tests" : "scan of the FRF band") +
+      " for an added mode: " + fmt(f_start) + " Hz, " + fmt(z_start, "%.3g") + " % damping (linearized error " +
+      fmt(std::sqrt(base2), "%.3g") + " -> " + fmt(std::sqrt(best_cost), "%.3g") +
+      " on the response channels), response/gear shape ratio " + fmt(best_ratio, "%.0f") + ", error " +
+      fmt(best_e, "%.3g");
   return out;
 }
 

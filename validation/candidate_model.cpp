@@ -34,10 +34,10 @@ GearGroups gear_groups(const cases::Case& c) {
 
 const std::vector<std::pair<std::string, CandidateBuilder>>& candidate_builders() {
   static const std::vector<std::pair<std::string, CandidateBuilder>> b = {
-      {"gear_asymmetry", &gear_asymmetry_candidate}, {"strut_friction", &strut_friction_candidate},
+      {"gear_asymmetry", &gear_asymmetry_candidate},   {"strut_friction", &strut_friction_candidate},
       {"orifice_damping", &orifice_damping_candidate}, {"gas_spring", &gas_spring_candidate},
-      {"tyre_liftoff", &tyre_liftoff_candidate},     {"tyre_stiffening", &tyre_stiffening_candidate},
-      {"missing_mode", &missing_mode_candidate},     {"tyre_footprint", &tyre_footprint_candidate},
+      {"tyre_liftoff", &tyre_liftoff_candidate},       {"tyre_stiffening", &tyre_stiffening_candidate},
+      {"missing_mode", &missing_mode_candidate},       {"tyre_footprint", &tyre_footprint_candidate},
   };
   return b;
 }
@@ -48,7 +48,8 @@ std::vector<double> start_values(const CandidateModel& m) {
   return v;
 }
 
-cases::CaseDocument applied(const cases::CaseDocument& doc, const CandidateModel& m, const std::vector<double>& values) {
+cases::CaseDocument applied(const cases::CaseDocument& doc, const CandidateModel& m,
+                            const std::vector<double>& values) {
   if (values.size() != m.parameters.size())
     throw std::invalid_argument("candidate " + m.cause + ": " + std::to_string(values.size()) + " values for " +
                                 std::to_string(m.parameters.size()) + " parameters");

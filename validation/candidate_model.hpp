@@ -38,13 +38,13 @@ struct FitParameter {
 // time: weight_k = Δ_k / (Σ Δ y² · channels · tests) (exact).
 struct ResponseProbe {
   struct Channel {
-    std::string name;                               // "<point>.<quantity>"
-    std::vector<std::complex<double>> measured;     // selected lines/samples (time: real part)
+    std::string name;                            // "<point>.<quantity>"
+    std::vector<std::complex<double>> measured;  // selected lines/samples (time: real part)
     std::vector<double> weight;
   };
   struct Test {
-    std::string id, kind;           // kind "frf" | "time"
-    std::vector<double> abscissa;   // freq_hz or t_s of the selected lines/samples
+    std::string id, kind;          // kind "frf" | "time"
+    std::vector<double> abscissa;  // freq_hz or t_s of the selected lines/samples
     std::vector<Channel> channels;
   };
   std::vector<Test> tests;
@@ -67,7 +67,7 @@ struct StartRefinement {
 struct CandidateModel {
   std::string cause;
   bool applicable = true;
-  std::string note;  // what is added or refitted (or why not applicable)
+  std::string note;                      // what is added or refitted (or why not applicable)
   std::vector<FitParameter> parameters;  // may be empty: the extension is only scored
   // Writes the extension with values[i] for parameters[i] into doc (a copy of the base case).
   std::function<void(cases::CaseDocument& doc, const std::vector<double>& values)> apply;

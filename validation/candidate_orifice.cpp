@@ -56,8 +56,9 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
       // 41 kN s/m at the mains), a damping of the right order for a gear of that load.
       if (!(c_lin > 0.0)) c_lin = std::abs(detail::static_of(in, p).strut_force_N) / 1.0;
       const double rho = 870.0, cd = 0.8;
-      const double a_h = detail::number_or(doc, gear_key(p, "strut.gas.piston_area_m2"),
-                                           detail::number_or(doc, gear_key(p, "strut.gas_daniels.piston_area_m2"), 4e-3));
+      const double a_h =
+          detail::number_or(doc, gear_key(p, "strut.gas.piston_area_m2"),
+                            detail::number_or(doc, gear_key(p, "strut.gas_daniels.piston_area_m2"), 4e-3));
       const double c2 = 3.0 * std::numbers::pi * c_lin / (8.0 * v_ref);
       const double a_o = std::sqrt(rho * a_h * a_h * a_h / (2.0 * cd * cd * c2));
       m.parameters.push_back({label + ".orifice_area_compression_m2", a_o, a_o / 10.0, a_o * 10.0, true});

@@ -97,7 +97,8 @@ CandidateModel strut_friction_candidate(const CandidateInputs& in) {
       out.parameters[i].start = best[i];
       vals += (i ? ", " : "") + params[i].name + " " + std::to_string(static_cast<long>(std::lround(best[i]))) + " N";
     }
-    out.note = "scan of the friction level: " + vals + ", error " + std::to_string(e0) + " -> " + std::to_string(best_e);
+    out.note =
+        "scan of the friction level: " + vals + ", error " + std::to_string(e0) + " -> " + std::to_string(best_e);
     return out;
   };
   // The strut sticks below the break-away force and slides above it: near the frequencies where

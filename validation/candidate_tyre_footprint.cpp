@@ -13,8 +13,9 @@ CandidateModel tyre_footprint_candidate(const CandidateInputs& in) {
   detail::check_inputs(in);
   CandidateModel m;
   m.cause = "tyre_footprint";
-  const bool runway = std::any_of(in.measured->tests.begin(), in.measured->tests.end(),
-                                  [](const solvers::MeasuredTest& t) { return t.kind == "time" && t.input == "runway"; });
+  const bool runway =
+      std::any_of(in.measured->tests.begin(), in.measured->tests.end(),
+                  [](const solvers::MeasuredTest& t) { return t.kind == "time" && t.input == "runway"; });
   if (!runway) {
     m.applicable = false;
     m.note = "the measured file has no runway (taxi) test: a footprint changes nothing it can score";
@@ -28,7 +29,8 @@ CandidateModel tyre_footprint_candidate(const CandidateInputs& in) {
     const double have = in.base->gears[detail::gear_index(*in.base, pts->front())].footprint_length_m;
     refit = refit || have > 0.0;
     const std::string label = detail::group_label(*pts, pts == &g.nose ? "nose" : "mains");
-    m.parameters.push_back({label + ".tyre_footprint_length_m", have > 0.0 ? std::clamp(have, 0.01, 1.0) : 0.2, 0.01, 1.0, true});
+    m.parameters.push_back(
+        {label + ".tyre_footprint_length_m", have > 0.0 ? std::clamp(have, 0.01, 1.0) : 0.2, 0.01, 1.0, true});
     groups.push_back(*pts);
   }
   m.note = refit ? "the case has a tyre footprint: lengths refitted per gear group"

@@ -37,9 +37,12 @@ std::vector<double> parse_tyre_polynomial(const std::string& text) {
   while (*s) {
     double sign = 1.0;
     if (!first) {
-      if (*s == '+') sign = 1.0;
-      else if (*s == '-') sign = -1.0;
-      else fail("expected + or - between terms");
+      if (*s == '+')
+        sign = 1.0;
+      else if (*s == '-')
+        sign = -1.0;
+      else
+        fail("expected + or - between terms");
       ++s;
       skip();
     }
@@ -80,11 +83,16 @@ std::string format_tyre_polynomial(const std::vector<double>& c) {
     // The linear term is always written: the case format requires a positive one.
     if (c[j] == 0.0 && j != 1) continue;
     const double a = std::abs(c[j]);
-    if (j == 0) std::snprintf(buf, sizeof buf, "%.17g", a);
-    else if (j == 1) std::snprintf(buf, sizeof buf, "%.17g*d", a);
-    else std::snprintf(buf, sizeof buf, "%.17g*d^%zu", a, j);
-    if (!out.empty()) out.append(c[j] < 0.0 ? " - " : " + ");
-    else if (c[j] < 0.0) out.push_back('-');
+    if (j == 0)
+      std::snprintf(buf, sizeof buf, "%.17g", a);
+    else if (j == 1)
+      std::snprintf(buf, sizeof buf, "%.17g*d", a);
+    else
+      std::snprintf(buf, sizeof buf, "%.17g*d^%zu", a, j);
+    if (!out.empty())
+      out.append(c[j] < 0.0 ? " - " : " + ");
+    else if (c[j] < 0.0)
+      out.push_back('-');
     out.append(buf);
   }
   return out;
@@ -130,7 +138,8 @@ CandidateModel tyre_stiffening_candidate(const CandidateInputs& in) {
       continue;
     }
     double tangent = 0.0;
-    for (std::size_t j = 1; j < c.size(); ++j) tangent += static_cast<double>(j) * c[j] * std::pow(d0, static_cast<double>(j) - 1.0);
+    for (std::size_t j = 1; j < c.size(); ++j)
+      tangent += static_cast<double>(j) * c[j] * std::pow(d0, static_cast<double>(j) - 1.0);
     const double hi = 0.45 * tangent / d0;
     const double start = c[2] > 0.0 ? std::min(c[2], hi) : 0.1 * tangent / d0;
     m.parameters.push_back({label + ".tyre_quadratic_n_per_m2", start, 0.0, hi, false});
@@ -150,7 +159,8 @@ CandidateModel tyre_stiffening_candidate(const CandidateInputs& in) {
       std::vector<double> c = gr.coefficients;
       c[2] = v[i];
       double rest = 0.0;
-      for (std::size_t j = 2; j < c.size(); ++j) rest += static_cast<double>(j) * c[j] * std::pow(gr.d0, static_cast<double>(j) - 1.0);
+      for (std::size_t j = 2; j < c.size(); ++j)
+        rest += static_cast<double>(j) * c[j] * std::pow(gr.d0, static_cast<double>(j) - 1.0);
       c[1] = gr.tangent - rest;
       const std::string law = detail::format_tyre_polynomial(c);
       for (const auto& p : gr.points) {

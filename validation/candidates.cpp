@@ -78,7 +78,8 @@ double residual_peak_hz(const DiagnosisContext& ctx) {
   }
   int kbest = -1;
   for (int k = 0; k < nf; ++k)
-    if (spectrum[static_cast<std::size_t>(k)] > 0.0 && (kbest < 0 || spectrum[static_cast<std::size_t>(k)] > spectrum[static_cast<std::size_t>(kbest)]))
+    if (spectrum[static_cast<std::size_t>(k)] > 0.0 &&
+        (kbest < 0 || spectrum[static_cast<std::size_t>(k)] > spectrum[static_cast<std::size_t>(kbest)]))
       kbest = k;
   return kbest < 0 ? 0.0 : f0 + kbest * df;
 }
@@ -128,7 +129,8 @@ CandidateResult run_candidate(const DiagnosisContext& ctx, const std::string& ca
   const std::vector<TestPart> parts =
       thin_parts(ctx.measured(), ctx.split().fit, s.max_lines_per_test, s.max_samples_per_test);
   const FitOutcome fit = fit_candidate(ctx, doc, model, parts, s);
-  for (std::size_t i = 0; i < model.parameters.size(); ++i) r.parameters.emplace_back(model.parameters[i].name, fit.values[i]);
+  for (std::size_t i = 0; i < model.parameters.size(); ++i)
+    r.parameters.emplace_back(model.parameters[i].name, fit.values[i]);
 
   const cases::CaseDocument ext = applied(doc, model, fit.values);
   r.extended_case = ctx.candidate_dir(cause) / ctx.case_path().filename();
@@ -157,7 +159,8 @@ std::vector<Candidate> candidates_with(const FitSettings& settings) {
   for (const auto& [cause, build] : candidate_builders()) {
     const std::string name = cause;
     const CandidateBuilder b = build;
-    out.push_back({name, [name, b, settings](const DiagnosisContext& ctx) { return run_candidate(ctx, name, b, settings); }});
+    out.push_back(
+        {name, [name, b, settings](const DiagnosisContext& ctx) { return run_candidate(ctx, name, b, settings); }});
   }
   return out;
 }

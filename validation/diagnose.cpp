@@ -86,7 +86,8 @@ fs::path DiagnosisContext::candidate_dir(const std::string& cause) const {
   return dir;
 }
 
-std::vector<TestError> DiagnosisContext::score_parts(const Replayer& replayer, const std::vector<TestPart>& parts) const {
+std::vector<TestError> DiagnosisContext::score_parts(const Replayer& replayer,
+                                                     const std::vector<TestPart>& parts) const {
   std::vector<TestError> out;
   for (const auto& [t, sel] : merge_parts(measured_, parts)) {
     const solvers::MeasuredTest& test = measured_.tests[t];
@@ -107,7 +108,8 @@ std::vector<double> DiagnosisContext::residuals(const Replayer& replayer, const 
 
 std::string choose_cause(std::vector<CandidateResult>& c, double floor, const std::vector<Signature>& signatures) {
   for (auto& x : c)
-    if (x.gain == 0.0) x.gain = x.error_after > 0.0 ? x.error_before / x.error_after : std::numeric_limits<double>::infinity();
+    if (x.gain == 0.0)
+      x.gain = x.error_after > 0.0 ? x.error_before / x.error_after : std::numeric_limits<double>::infinity();
   // Best first: lowest held-out error after the fit; a NaN error sorts last; an exact tie goes
   // to the stronger signature evidence (the held-out error is compared first, so evidence
   // never lifts a candidate above a lower error).
@@ -129,7 +131,8 @@ fs::path copy_case(const fs::path& case_path, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  if (fs::equivalent(folder, dir, ec)) throw std::runtime_error("copy_case: " + dir.string() + " is the case's own folder");
+  if (fs::equivalent(folder, dir, ec))
+    throw std::runtime_error("copy_case: " + dir.string() + " is the case's own folder");
   for (const auto& e : fs::directory_iterator(folder)) {
     if (!e.is_regular_file()) continue;
     fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing, ec);
@@ -296,8 +299,8 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
       const Replayer ext(cases::load_case(d.extended_case), o.replay);
       solvers::MeasuredFile sim;
       sim.aircraft = mf.aircraft.empty() ? case_name : mf.aircraft;
-      sim.description = "taxi diagnose: replay of " + measured_path.string() + " with the extended case " +
-                        d.extended_case.string();
+      sim.description =
+          "taxi diagnose: replay of " + measured_path.string() + " with the extended case " + d.extended_case.string();
       for (const auto& test : mf.tests) sim.tests.push_back(as_measured_test(test, ext.replay(test)));
       d.extended_replay_path = out_dir / "replay_extended.h5";
       solvers::write_measured(d.extended_replay_path, sim);
@@ -317,7 +320,8 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
       d.extended_case_note = std::string("the input case itself (") + e.what() + ")";
     }
   }
-  d.gain.ratio = d.gain.after > 0.0 ? d.gain.before / d.gain.after : (d.gain.before > 0.0 ? std::numeric_limits<double>::infinity() : 1.0);
+  d.gain.ratio = d.gain.after > 0.0 ? d.gain.before / d.gain.after
+                                    : (d.gain.before > 0.0 ? std::numeric_limits<double>::infinity() : 1.0);
   d.cause_sentence = cause_sentence(d);
 
   // 5. diagnosis.json, plots, report.

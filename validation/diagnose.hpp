@@ -7,8 +7,8 @@
 // Candidates plug in through Candidate / CandidateRunner: diagnose() builds a DiagnosisContext
 // (the case, the measured file, the split, the noise, the baseline replays and errors, scoring
 // helpers) and calls every runner with it, on concurrent worker threads
-// (DiagnoseOptions::candidate_threads): runners must only read the context. A runner fits its parameters on context.split().fit
-// (e.g. with Ceres on context.residuals()), writes its extended case under
+// (DiagnoseOptions::candidate_threads): runners must only read the context. A runner fits its parameters on
+// context.split().fit (e.g. with Ceres on context.residuals()), writes its extended case under
 // context.candidate_dir(cause), scores it on context.split().held_out and returns the result.
 //
 // Cause rule (spec §3): the candidate with the lowest held-out error, provided its fall
@@ -41,15 +41,15 @@ namespace taxi::validation {
 // What a candidate returns. error_* are RMS test errors (error_metric.hpp) on the held-out parts
 // (error_*) and on the fitted parts (fit_error_*), before = the case as given.
 struct CandidateResult {
-  std::string cause;  // from the spec's vocabulary, e.g. "gear_asymmetry"
+  std::string cause;       // from the spec's vocabulary, e.g. "gear_asymmetry"
   bool applicable = true;  // false: the case already contains this extension (not a candidate)
   // Fitted parameters, "<where>.<name>" -> value in SI units, in the candidate's order
   // (e.g. {"right_main.orifice_area_compression_m2", 1.5e-5}).
   std::vector<std::pair<std::string, double>> parameters;
   double error_before = 0.0, error_after = 0.0;
   double fit_error_before = 0.0, fit_error_after = 0.0;
-  double gain = 0.0;  // error_before / error_after; filled by diagnose() when left 0
-  std::string note;   // one line: what was fitted, iterations, anything odd
+  double gain = 0.0;                    // error_before / error_after; filled by diagnose() when left 0
+  std::string note;                     // one line: what was fitted, iterations, anything odd
   std::filesystem::path extended_case;  // the case file with the extension (loadable by load_case)
 };
 
@@ -152,8 +152,8 @@ struct Diagnosis {
   std::string error_metric;
   std::string aircraft;  // of the measured file
   Split split;
-  std::vector<ReplayResult> replays;    // every test, all lines/samples, the case as given
-  std::vector<TestError> test_errors;   // the same, scored
+  std::vector<ReplayResult> replays;   // every test, all lines/samples, the case as given
+  std::vector<TestError> test_errors;  // the same, scored
   std::vector<Discrepancy> discrepancies;
   std::vector<Signature> signatures;        // signature_checks() on the baseline replays
   std::vector<CandidateResult> candidates;  // applicable ones, best (lowest held-out error) first

@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 // The project's hand JSON writer (header-only, in solvers so that validation includes it from below).
-#include "solvers/json_writer.hpp"
 #include "solvers/atomic_file.hpp"
+#include "solvers/json_writer.hpp"
 
 namespace taxi::validation {
 

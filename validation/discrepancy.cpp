@@ -45,8 +45,7 @@ std::vector<std::size_t> find_peaks(const std::vector<double>& mag, const std::v
     double left = mag[k], right = mag[k];
     for (std::size_t j = (k > big ? k - big : 0); j < k; ++j) left = std::min(left, mag[j]);
     for (std::size_t j = k + 1; j <= std::min(n - 1, k + big); ++j) right = std::min(right, mag[j]);
-    if (left <= mag[k] * std::numbers::sqrt2 / 2.0 && right <= mag[k] * std::numbers::sqrt2 / 2.0)
-      peaks.push_back(k);
+    if (left <= mag[k] * std::numbers::sqrt2 / 2.0 && right <= mag[k] * std::numbers::sqrt2 / 2.0) peaks.push_back(k);
   }
   return peaks;
 }
@@ -118,8 +117,7 @@ std::string frf_notes(const solvers::MeasuredTest& m, const TestNoise& noise, co
       if (best == f.size() || std::abs(f[q] - f[p]) < std::abs(f[best] - f[p])) best = q;
     if (best == f.size() || !near(p, best)) {
       unexplained.push_back(f[p]);
-    } else if (best != p && std::abs(f[best] - f[p]) > 0.005 * f[p] &&
-               (best > p ? best - p : p - best) >= 1) {
+    } else if (best != p && std::abs(f[best] - f[p]) > 0.005 * f[p] && (best > p ? best - p : p - best) >= 1) {
       add(shifted, "measured peak at " + fmt(f[p]) + " Hz simulated at " + fmt(f[best]) + " Hz");
     }
   }
@@ -132,7 +130,8 @@ std::string frf_notes(const solvers::MeasuredTest& m, const TestNoise& noise, co
   if (!unexplained.empty())
     add(note, std::string("unexplained peak") + (unexplained.size() > 1 ? "s" : "") + " at " + list_hz(unexplained));
   if (!spurious.empty())
-    add(note, std::string("simulated peak") + (spurious.size() > 1 ? "s" : "") + " not measured at " + list_hz(spurious));
+    add(note,
+        std::string("simulated peak") + (spurious.size() > 1 ? "s" : "") + " not measured at " + list_hz(spurious));
   add(note, shifted);
   return note;
 }

@@ -207,9 +207,9 @@ TestError score(const solvers::MeasuredTest& m, const TestNoise& noise, const Re
   te.channel_names = m.channel_names;
   double e2 = 0.0, f2 = 0.0;
   for (std::size_t c = 0; c < m.channel_names.size(); ++c) {
-    ChannelError ce = m.kind == "frf"
-                          ? frf_channel_error(m.frf_channels[c], r.frf.at(c), noise.sigma[c], r.indices)
-                          : time_channel_error(m.t_s, m.time_channels[c], r.time.at(c), noise.sigma[c].at(0), r.indices);
+    ChannelError ce =
+        m.kind == "frf" ? frf_channel_error(m.frf_channels[c], r.frf.at(c), noise.sigma[c], r.indices)
+                        : time_channel_error(m.t_s, m.time_channels[c], r.time.at(c), noise.sigma[c].at(0), r.indices);
     e2 += ce.error * ce.error;
     f2 += ce.noise_floor * ce.noise_floor;
     te.channels.push_back(std::move(ce));
@@ -236,9 +236,8 @@ double rms_noise_floor(const std::vector<TestError>& tests) {
 
 void append_residuals(const std::vector<TestError>& tests, std::vector<double>& out) {
   for (const auto& t : tests) {
-    const double scale =
-        1.0 / std::sqrt(static_cast<double>(std::max<std::size_t>(1, t.channels.size())) *
-                        static_cast<double>(tests.size()));
+    const double scale = 1.0 / std::sqrt(static_cast<double>(std::max<std::size_t>(1, t.channels.size())) *
+                                         static_cast<double>(tests.size()));
     for (const auto& c : t.channels)
       for (const cd& r : c.residual) {
         out.push_back(scale * r.real());

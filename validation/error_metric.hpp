@@ -81,8 +81,8 @@ struct ChannelError {
   std::vector<double> weight;  // FRF w_k, time Δ_k, per selected line/sample
 };
 ChannelError frf_channel_error(const std::vector<std::complex<double>>& measured,
-                               const std::vector<std::complex<double>>& simulated,
-                               const std::vector<double>& sigma, const std::vector<std::size_t>& idx);
+                               const std::vector<std::complex<double>>& simulated, const std::vector<double>& sigma,
+                               const std::vector<std::size_t>& idx);
 ChannelError time_channel_error(const std::vector<double>& t_s, const std::vector<double>& measured,
                                 const std::vector<double>& simulated, double sigma,
                                 const std::vector<std::size_t>& idx);

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <memory>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -75,7 +75,7 @@ namespace {
 // Parts grouped by test: one merged selection per test (sorted, unique lines/samples), in order
 // of first appearance, as DiagnosisContext::score_parts replays them.
 std::vector<std::pair<std::size_t, std::vector<std::size_t>>> merged_indices(const solvers::MeasuredFile& file,
-                                                                              const std::vector<TestPart>& parts) {
+                                                                             const std::vector<TestPart>& parts) {
   std::vector<std::pair<std::size_t, std::vector<std::size_t>>> out;
   for (const auto& p : parts) {
     const auto& t = file.tests.at(p.test);
@@ -93,12 +93,8 @@ std::vector<std::pair<std::size_t, std::vector<std::size_t>>> merged_indices(con
 }
 
 // Scaled coordinate of a parameter and back.
-double to_u(const FitParameter& p, double v) {
-  return p.log_scale ? std::log(v) : (v - p.lower) / (p.upper - p.lower);
-}
-double from_u(const FitParameter& p, double u) {
-  return p.log_scale ? std::exp(u) : p.lower + u * (p.upper - p.lower);
-}
+double to_u(const FitParameter& p, double v) { return p.log_scale ? std::log(v) : (v - p.lower) / (p.upper - p.lower); }
+double from_u(const FitParameter& p, double u) { return p.log_scale ? std::exp(u) : p.lower + u * (p.upper - p.lower); }
 double u_lower(const FitParameter& p) { return p.log_scale ? std::log(p.lower) : 0.0; }
 double u_upper(const FitParameter& p) { return p.log_scale ? std::log(p.upper) : 1.0; }
 
@@ -396,8 +392,8 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
     for (const auto& p : ps)
       if (!(p.lower <= p.start && p.start <= p.upper) || (p.log_scale && !(p.lower > 0.0)))
         throw std::invalid_argument("candidate " + model.cause + ": parameter " + p.name + " start " +
-                                    std::to_string(p.start) + " outside its bounds [" + std::to_string(p.lower) +
-                                    ", " + std::to_string(p.upper) + "]");
+                                    std::to_string(p.start) + " outside its bounds [" + std::to_string(p.lower) + ", " +
+                                    std::to_string(p.upper) + "]");
   };
   check(model.parameters);
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -435,7 +431,8 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
   const cases::Case start_case = applied(base, model, start_values(model)).load();
   const bool linear = std::all_of(start_case.gears.begin(), start_case.gears.end(),
                                   [](const gear::Gear& g) { return g.is_linear() && g.tyre.tension(); });
-  const long budget = linear ? std::max(settings.max_evaluations, settings.max_evaluations_linear) : settings.max_evaluations;
+  const long budget =
+      linear ? std::max(settings.max_evaluations, settings.max_evaluations_linear) : settings.max_evaluations;
   long used = 0;
   if (model.refine_start) {
     const ResponseProbe probe = make_probe(ctx, base, model, first);
@@ -452,9 +449,8 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
   // A stage that replays time tests is held to the nonlinear cap even for a linear case: a linear
   // time test is an integration (~0.1 s for a yf16 taxi run), not a pole-residue evaluation.
   const auto stage_budget = [&](const std::vector<TestPart>& ps) {
-    const bool has_time = std::any_of(ps.begin(), ps.end(), [&](const TestPart& p) {
-      return ctx.measured().tests.at(p.test).kind == "time";
-    });
+    const bool has_time = std::any_of(
+        ps.begin(), ps.end(), [&](const TestPart& p) { return ctx.measured().tests.at(p.test).kind == "time"; });
     return has_time ? std::min(budget - used, settings.max_evaluations) : budget - used;
   };
   StageOutcome s1 = least_squares(ctx, base, fitted, first, settings, start_values(fitted), settings.max_iterations,
@@ -518,7 +514,8 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
     ++n_eval;
     const double e_first = e_best;
     bool capped = false;
-    for (double delta = settings.full_polish_step; delta >= settings.full_polish_step / 64.0 * (1.0 - 1e-9) && !capped;) {
+    for (double delta = settings.full_polish_step;
+         delta >= settings.full_polish_step / 64.0 * (1.0 - 1e-9) && !capped;) {
       bool improved = false;
       for (std::size_t i = 0; i < u.size() && !capped; ++i)
         for (double sign : {1.0, -1.0}) {
@@ -541,9 +538,11 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
       if (!improved) delta /= 2.0;
     }
     out.values = values_of(u);
-    term += "; pattern search on every line of the FRF fit tests: E " + std::to_string(e_first) + " -> " + std::to_string(e_best) +
-            " in " + std::to_string(n_eval) + " evaluations (" +
-            (capped ? "evaluation cap " + std::to_string(cap) + " reached" : "converged: step below 1/64 of the first") + ")";
+    term +=
+        "; pattern search on every line of the FRF fit tests: E " + std::to_string(e_first) + " -> " +
+        std::to_string(e_best) + " in " + std::to_string(n_eval) + " evaluations (" +
+        (capped ? "evaluation cap " + std::to_string(cap) + " reached" : "converged: step below 1/64 of the first") +
+        ")";
     // error_end stays on the thinned parts, as error_start.
     try {
       e_end = rms(candidate_residuals(ctx, base, fitted, out.values, parts));

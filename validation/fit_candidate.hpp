@@ -63,12 +63,12 @@ struct FitSettings {
 };
 
 struct FitOutcome {
-  std::vector<double> values;        // fitted, in the parameters' units
-  double error_start = 0.0;          // E on the thinned fit parts at the starting values
-  double error_end = 0.0;            // ... at the fitted values
+  std::vector<double> values;  // fitted, in the parameters' units
+  double error_start = 0.0;    // E on the thinned fit parts at the starting values
+  double error_end = 0.0;      // ... at the fitted values
   int iterations = 0;
-  long evaluations = 0;              // cases built and replayed (one per residual evaluation)
-  long simulations = 0;              // test replays (evaluations × fit tests)
+  long evaluations = 0;  // cases built and replayed (one per residual evaluation)
+  long simulations = 0;  // test replays (evaluations × fit tests)
   double seconds = 0.0;
   // One line: what stopped the fit, "converged (...)", "iteration cap N", "evaluation cap N"
   // (or "wall-time safety S s"), per stage, and the start refinement's note when there is one.

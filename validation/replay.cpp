@@ -97,7 +97,8 @@ double lead_gear_start_m(const solvers::Aircraft& aircraft, double nose_gear_sta
     const auto& q = aircraft.modal().point(aircraft.gear_points()[static_cast<std::size_t>(lead)]);
     if (p.x_m < q.x_m) lead = g;
     std::string name = aircraft.gears()[static_cast<std::size_t>(g)].point;
-    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (name.find("nose") != std::string::npos) {
       nose = g;
       ++nose_count;
@@ -206,7 +207,7 @@ std::vector<std::vector<cd>> in_measured_order(const MeasuredTest& t, const std:
 }  // namespace
 
 std::shared_ptr<const solvers::PoleResidueModel> Replayer::linear_model(const MeasuredTest& test,
-                                                                         const std::string& configuration) const {
+                                                                        const std::string& configuration) const {
   const std::string key = model_key(test);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -254,8 +255,8 @@ ReplayResult Replayer::replay_frf(const MeasuredTest& test, const std::vector<st
         }
       }
       if (!known) {
-        const solvers::LinearSystem sys = solvers::assemble_linear_system(
-            *aircraft_, solvers::linearize_gears(*aircraft_, static_), s.configuration);
+        const solvers::LinearSystem sys =
+            solvers::assemble_linear_system(*aircraft_, solvers::linearize_gears(*aircraft_, static_), s.configuration);
         lifts = solvers::linear_response_lifts_off(*aircraft_, static_, sys, settings_of(test, test.freq_hz));
         std::lock_guard<std::mutex> lock(mutex_);
         lifts_off_[key.str()] = lifts;
@@ -275,8 +276,8 @@ ReplayResult Replayer::replay_frf(const MeasuredTest& test, const std::vector<st
     const auto model = linear_model(test, test.configuration);
     r.frf = in_measured_order(test, model->channel_names(), model->evaluate(r.abscissa));
   } else if (method == "direct") {
-    const solvers::LinearSystem sys = solvers::assemble_linear_system(
-        *aircraft_, solvers::linearize_gears(*aircraft_, static_), s.configuration);
+    const solvers::LinearSystem sys =
+        solvers::assemble_linear_system(*aircraft_, solvers::linearize_gears(*aircraft_, static_), s.configuration);
     solvers::FrfResult fr = solvers::frf_direct(*aircraft_, sys, s);
     r.frf = in_measured_order(test, fr.settings.channels, std::move(fr.response));
   } else if (method == "harmonic-balance") {

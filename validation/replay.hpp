@@ -72,12 +72,12 @@ struct ReplayResult {
   // time tests how the outputs reached the measured times ("exact sample times, rate R Hz" or
   // "4-point Lagrange interpolation from R Hz").
   std::string method;
-  std::vector<std::size_t> indices;         // the selected lines/samples of the measured test
-  std::vector<double> abscissa;             // freq_hz or t_s at those indices
-  std::vector<std::string> channel_names;   // the measured test's channels, in its order
+  std::vector<std::size_t> indices;                    // the selected lines/samples of the measured test
+  std::vector<double> abscissa;                        // freq_hz or t_s at those indices
+  std::vector<std::string> channel_names;              // the measured test's channels, in its order
   std::vector<std::vector<std::complex<double>>> frf;  // [channel][selected line]   (frf)
   std::vector<std::vector<double>> time;               // [channel][selected sample] (time)
-  std::vector<std::string> notes;           // e.g. lead-gear offset applied, lift-off switch
+  std::vector<std::string> notes;                      // e.g. lead-gear offset applied, lift-off switch
 };
 
 // The simulated values of a replay as a MeasuredTest with the measured test's metadata (for
@@ -106,7 +106,7 @@ class Replayer {
   ReplayResult replay_frf(const solvers::MeasuredTest& test, const std::vector<std::size_t>& idx) const;
   ReplayResult replay_time(const solvers::MeasuredTest& test, const std::vector<std::size_t>& idx) const;
   std::shared_ptr<const solvers::PoleResidueModel> linear_model(const solvers::MeasuredTest& test,
-                                                                 const std::string& configuration) const;
+                                                                const std::string& configuration) const;
 
   std::shared_ptr<const solvers::Aircraft> aircraft_;
   ReplayOptions options_;

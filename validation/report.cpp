@@ -35,9 +35,9 @@ PlotOutcome make_plots(const std::string& python, const fs::path& script, const 
     o.status = "cannot create " + out_dir.string() + ": " + ec.message();
     return o;
   }
-  std::vector<std::string> args = {python,       script.string(), "--measured", measured.string(),
-                                   "--replay",   replay.string(), "--diagnosis", json.string(),
-                                   "--out-dir",  out_dir.string()};
+  std::vector<std::string> args = {python,      script.string(), "--measured",  measured.string(),
+                                   "--replay",  replay.string(), "--diagnosis", json.string(),
+                                   "--out-dir", out_dir.string()};
   if (!extended_replay.empty()) args.insert(args.end(), {"--extended", extended_replay.string()});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -165,7 +165,8 @@ std::string cause_sentence(const Diagnosis& d) {
   }
   s << "No cause is named (**none**): ";
   if (d.candidates.empty()) {
-    s << "no candidate extension " << (d.skipped.empty() ? "was tried (none registered, or --no-candidates)" : "applied to this case")
+    s << "no candidate extension "
+      << (d.skipped.empty() ? "was tried (none registered, or --no-candidates)" : "applied to this case")
       << ", so nothing was fitted";
   } else {
     const CandidateResult& b = d.candidates.front();
@@ -177,8 +178,8 @@ std::string cause_sentence(const Diagnosis& d) {
   for (const auto& x : d.discrepancies)
     if (!worst || x.error > worst->error) worst = &x;
   if (worst) {
-    s << ". The largest discrepancy is " << num(worst->error) << " (noise floor " << num(worst->noise_floor) << ") in test "
-      << worst->test << ", channel " << worst->channel;
+    s << ". The largest discrepancy is " << num(worst->error) << " (noise floor " << num(worst->noise_floor)
+      << ") in test " << worst->test << ", channel " << worst->channel;
     if (worst->band_hz) s << ", " << num(worst->band_hz->first) << "-" << num(worst->band_hz->second) << " Hz";
     if (worst->window_s) s << ", " << num(worst->window_s->first) << "-" << num(worst->window_s->second) << " s";
   }
@@ -195,7 +196,8 @@ std::string report_markdown(const Diagnosis& d) {
     << (d.aircraft.empty() ? "" : " (aircraft " + d.aircraft + ")") << "\n- cause: **" << d.cause << "**\n\n";
   r << (d.cause_sentence.empty() ? cause_sentence(d) : d.cause_sentence) << "\n\n";
 
-  r << "## Error figure\n\n" << d.error_metric
+  r << "## Error figure\n\n"
+    << d.error_metric
     << ".\n\nThe noise floor is the error a perfect model would show, from the scatter of each record "
        "about its neighbours (second differences, robust median). An error near its floor is "
        "explained by the measurement noise.\n\n";

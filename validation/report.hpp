@@ -13,7 +13,7 @@ namespace taxi::validation {
 
 struct PlotOutcome {
   std::vector<std::filesystem::path> plots;  // PNGs written
-  std::string status;                         // "" on success, else what went wrong
+  std::string status;                        // "" on success, else what went wrong
 };
 
 // Runs `python script --measured M --replay R [--extended E] --diagnosis J --out-dir D`, which

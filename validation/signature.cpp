@@ -80,7 +80,8 @@ double score_of(double u, double n) {
 }
 
 // Keeps the largest score seen so far in the signature.
-void keep(Signature& s, double score, const std::string& test, const std::string& channel, const std::string& sentence) {
+void keep(Signature& s, double score, const std::string& test, const std::string& channel,
+          const std::string& sentence) {
   if (!s.test.empty() && !(score > s.score)) return;
   s.score = score;
   s.test = test;
@@ -119,8 +120,7 @@ bool symmetric_excitation(const MeasuredTest& t) {
   }
   for (std::size_t g = 0; g < t.driven_gears.size(); ++g) {
     const std::string m = mirror_point(t.driven_gears[g]);
-    if (!m.empty() && std::find(t.driven_gears.begin(), t.driven_gears.end(), m) == t.driven_gears.end())
-      return false;
+    if (!m.empty() && std::find(t.driven_gears.begin(), t.driven_gears.end(), m) == t.driven_gears.end()) return false;
   }
   for (std::size_t g = 1; g < t.shaker_phase_deg.size(); ++g) {
     const double d = std::remainder(t.shaker_phase_deg[g] - t.shaker_phase_deg[0], 360.0);
@@ -138,8 +138,8 @@ double mean_norm(const std::vector<cd>& v) {
 }  // namespace
 
 std::string mirror_point(const std::string& point) {
-  static const std::pair<const char*, const char*> swaps[] = {
-      {"left", "right"}, {"right", "left"}, {"Left", "Right"}, {"Right", "Left"}, {"LEFT", "RIGHT"}, {"RIGHT", "LEFT"}};
+  static const std::pair<const char*, const char*> swaps[] = {{"left", "right"}, {"right", "left"}, {"Left", "Right"},
+                                                              {"Right", "Left"}, {"LEFT", "RIGHT"}, {"RIGHT", "LEFT"}};
   std::size_t best = std::string::npos;
   const std::pair<const char*, const char*>* which = nullptr;
   for (const auto& s : swaps) {

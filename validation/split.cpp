@@ -55,8 +55,8 @@ Split split_single(const solvers::MeasuredTest& t, int blocks) {
     (b % 2 == 0 ? s.fit : s.held_out).push_back(std::move(p));
   }
   s.description = "The file holds a single test ('" + t.id + "'), so it was split into " + std::to_string(blocks) +
-                  (frf ? " frequency bands" : " time windows") +
-                  " alternately fitted and held out: fitted on " + list(s.fit) + "; held out " + list(s.held_out) +
+                  (frf ? " frequency bands" : " time windows") + " alternately fitted and held out: fitted on " +
+                  list(s.fit) + "; held out " + list(s.held_out) +
                   (frf ? ". A resonance lying inside a held-out band is seen by the fit only through its flanks."
                        : ". The held-out windows are simulated from t = 0 like the rest of the record.");
   return s;

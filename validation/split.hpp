@@ -24,10 +24,10 @@
 namespace taxi::validation {
 
 struct TestPart {
-  std::size_t test = 0;   // index into MeasuredFile::tests
+  std::size_t test = 0;  // index into MeasuredFile::tests
   std::string test_id;
-  Selection selection;    // everything, or the block's lines/samples
-  std::string label;      // "id", or "id (2.0-4.9 Hz)" / "id (1.50-3.00 s)"
+  Selection selection;  // everything, or the block's lines/samples
+  std::string label;    // "id", or "id (2.0-4.9 Hz)" / "id (1.50-3.00 s)"
 };
 
 struct Split {
