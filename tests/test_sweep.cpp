@@ -7,8 +7,8 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -72,6 +72,30 @@ void expect_same(const SweepRecord& a, const SweepRecord& b) {
   EXPECT_EQ(a.stats, b.stats);
 }
 
+// Reruns the sweep on `part` (a resume) and checks that it completes with `done` cases taken
+// from before and the others run, every record equal to the uninterrupted run's.
+SweepSummary expect_resume_completes(const SweepSpec& spec, const fs::path& part, const SweepTable& clean,
+                                     std::int64_t done) {
+  SweepOptions again = quiet(2);
+  again.overwrite = false;
+  const SweepSummary s = run_sweep(spec, part, again);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.already_done, done);
+  EXPECT_EQ(s.run_now, static_cast<std::int64_t>(clean.records.size()) - done);
+  const SweepTable b = read_sweep_file(part);
+  EXPECT_EQ(b.records.size(), clean.records.size());
+  for (size_t i = 0; i < std::min(b.records.size(), clean.records.size()); ++i)
+    expect_same(clean.records[i], b.records[i]);
+  return s;
+}
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
 }  // namespace
 
 TEST(SweepSpec, ProductOrderSpeedFastestCaseParametersSlowest) {
@@ -103,7 +127,9 @@ TEST(SweepSpec, ErrorsNameTheKey) {
   };
   std::string spec = small_spec();
   const std::string typo = message(spec + "sped_m_per_s = 3\n");
-  EXPECT_NE(typo.find("run.sped_m_per_s: unknown key 'sped_m_per_s' (did you mean 'speed_m_per_s'?)"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("run.sped_m_per_s: unknown key 'sped_m_per_s' (did you mean 'speed_m_per_s'?)"),
+            std::string::npos)
+      << typo;
   std::string no_flat = spec;
   no_flat.replace(no_flat.find("flat_length_m = 1.0\n"), 20, "");
   EXPECT_NE(message(no_flat).find("profile.flat_length_m"), std::string::npos) << message(no_flat);
@@ -116,8 +142,8 @@ TEST(SweepSpec, ErrorsNameTheKey) {
 }
 
 TEST(CaseOverrides, ReplaceExistingKeysOnly) {
-  const cases::Case c = cases::load_case(kCase, {"mass.mass_kg = 1234.5", "modes.table[1].gen_mass_kg = 900",
-                                                 "gear[1].tyre.stiffness_n_per_m = 5.0e4"});
+  const cases::Case c = cases::load_case(
+      kCase, {"mass.mass_kg = 1234.5", "modes.table[1].gen_mass_kg = 900", "gear[1].tyre.stiffness_n_per_m = 5.0e4"});
   EXPECT_EQ(c.mass.mass_kg, 1234.5);
   EXPECT_EQ(c.modal.generalized_mass()(0), 900.0);
   const auto expect_error = [](const std::vector<std::string>& o, const std::string& part) {
@@ -143,7 +169,8 @@ TEST(CaseOverrides, ReplaceExistingKeysOnly) {
 // heave mode's generalized mass (Freymann's M already holds the wheel): m = 1000 kg, so
 // f0 = 1 Hz and ζ = 0.1 as the case file states (ω = √(k/m), ζ = c / (2√(k m))).
 TEST(SweepCase, PeakOfTheOscillatorStepResponseMatchesClosedForm) {
-  const std::string text = "[case]\nfile = \"" + kCase + "\"\n[profile]\nkind = \"step\"\nstart_m = 2.0\n"
+  const std::string text = "[case]\nfile = \"" + kCase +
+                           "\"\n[profile]\nkind = \"step\"\nstart_m = 2.0\n"
                            "height_m = 0.01\n[run]\nspeed_m_per_s = 10.0\nconfiguration = \"locked\"\n"
                            "duration_s = 2.0\noutput_rate_hz = 2000.0\nrelative_tolerance = 1e-9\n"
                            "absolute_tolerance = 1e-12\nchannels = [\"wheel.disp_z\"]\nhistories = true\n";
@@ -186,7 +213,8 @@ TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
     expect_same(a.records[i], b.records[i]);
   }
   // Higher bump, same speed and mass: larger peak tyre force (a sanity check of the mapping).
-  const auto tyre = static_cast<size_t>(std::find(a.channels.begin(), a.channels.end(), "wheel.tyre_force") - a.channels.begin());
+  const auto tyre =
+      static_cast<size_t>(std::find(a.channels.begin(), a.channels.end(), "wheel.tyre_force") - a.channels.begin());
   ASSERT_LT(tyre, a.channels.size());
   EXPECT_GT(std::abs(a.records[3].peak[tyre]), std::abs(a.records[0].peak[tyre]));
 
@@ -198,7 +226,9 @@ TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
   std::getline(in, header);
   std::vector<std::string> cols;
   for (std::stringstream hs(header); std::getline(hs, line, ',');) cols.push_back(line);
-  const auto col = [&](const std::string& n) { return static_cast<size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin()); };
+  const auto col = [&](const std::string& n) {
+    return static_cast<size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin());
+  };
   size_t row = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -230,15 +260,9 @@ TEST(SweepRun, ResumeAfterInterruptionEqualsCleanRunAndRefusesOtherSpec) {
   EXPECT_FALSE(s1.complete);
   EXPECT_EQ(s1.rows, 5);
   EXPECT_FALSE(read_sweep_file(part).complete);
+  (void)expect_resume_completes(spec, part, read_sweep_file(clean), 5);
   SweepOptions again = quiet(2);
   again.overwrite = false;
-  const SweepSummary s2 = run_sweep(spec, part, again);
-  EXPECT_TRUE(s2.complete);
-  EXPECT_EQ(s2.already_done, 5);
-  EXPECT_EQ(s2.run_now, 7);
-  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
-  ASSERT_EQ(b.records.size(), 12u);
-  for (size_t i = 0; i < 12; ++i) expect_same(a.records[i], b.records[i]);
 
   // Another spec (one more speed) must not resume this file.
   std::string other = small_spec();
@@ -250,13 +274,6 @@ TEST(SweepRun, ResumeAfterInterruptionEqualsCleanRunAndRefusesOtherSpec) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("refusing to resume"), std::string::npos) << e.what();
   }
-}
-
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 // A sweep killed (SIGKILL, in a child process) after two journaled batches: the old file at the
@@ -286,16 +303,8 @@ TEST(SweepJournal, AKilledSweepLosesNoJournaledCaseAndLeavesTheOldFileUntouched)
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
   EXPECT_EQ(file_bytes(part), old_bytes) << "the old file was touched";
   ASSERT_TRUE(fs::exists(sweep_journal_path(part)));
-  SweepOptions again = quiet(2);
-  again.overwrite = false;
-  const SweepSummary s = run_sweep(spec, part, again);
-  EXPECT_TRUE(s.complete);
-  EXPECT_EQ(s.already_done, 5);
-  EXPECT_EQ(s.run_now, 7);
+  (void)expect_resume_completes(spec, part, table, 5);
   EXPECT_FALSE(fs::exists(sweep_journal_path(part))) << "removed once complete";
-  const SweepTable b = read_sweep_file(part);
-  ASSERT_EQ(b.records.size(), 12u);
-  for (size_t i = 0; i < 12; ++i) expect_same(table.records[i], b.records[i]);
 }
 
 // The last journal record damaged in its payload (a double's bits: only the checksum can tell)
@@ -325,15 +334,7 @@ TEST(SweepJournal, ADamagedOrTornRecordEndsTheJournalAndItsCaseIsRerun) {
     f.write(reinterpret_cast<const char*>(&size), sizeof size);
     f << "torn";
   }
-  SweepOptions again = quiet(2);
-  again.overwrite = false;
-  const SweepSummary s = run_sweep(spec, part, again);
-  EXPECT_TRUE(s.complete);
-  EXPECT_EQ(s.already_done, 4);
-  EXPECT_EQ(s.run_now, 8);
-  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
-  ASSERT_EQ(b.records.size(), 12u);
-  for (size_t i = 0; i < 12; ++i) expect_same(a.records[i], b.records[i]);
+  (void)expect_resume_completes(spec, part, read_sweep_file(clean), 4);
 }
 
 // A partial sweep file without its journal (written by an earlier version, or the journal
@@ -347,16 +348,8 @@ TEST(SweepJournal, AFileWithoutJournalIsResumedFromItsRows) {
   first.stop_after = 5;
   (void)run_sweep(spec, part, first);
   fs::remove(sweep_journal_path(part));
-  SweepOptions again = quiet(2);
-  again.overwrite = false;
-  const SweepSummary s = run_sweep(spec, part, again);
-  EXPECT_TRUE(s.complete);
-  EXPECT_EQ(s.already_done, 5);
-  EXPECT_EQ(s.run_now, 7);
-  const SweepTable a = read_sweep_file(clean), b = read_sweep_file(part);
-  ASSERT_EQ(b.records.size(), 12u);
+  (void)expect_resume_completes(spec, part, read_sweep_file(clean), 5);
   for (size_t i = 0; i < 12; ++i) {
-    expect_same(a.records[i], b.records[i]);
     std::vector<double> ta, ha, tb, hb;
     read_sweep_history(clean, static_cast<std::int64_t>(i), ta, ha);
     read_sweep_history(part, static_cast<std::int64_t>(i), tb, hb);
@@ -435,9 +428,10 @@ TEST(SweepRun, FailingCaseIsRecordedAndTheSweepGoesOn) {
 // (everything per case is streamed to the file; the case list costs 8 bytes per case).
 TEST(SweepRun, MemoryDoesNotGrowWithTheNumberOfCases) {
   const auto spec_with = [&](int n_speeds) {
-    return "[case]\nfile = \"" + kCase + "\"\n[profile]\nkind = \"step\"\nstart_m = 0.5\n"
-           "height_m = 0.01\n[run]\nspeed_m_per_s = { from = 5.0, to = 50.0, count = " + std::to_string(n_speeds) +
-           " }\nconfiguration = \"locked\"\nduration_s = 0.05\noutput_rate_hz = 100.0\n";
+    return "[case]\nfile = \"" + kCase +
+           "\"\n[profile]\nkind = \"step\"\nstart_m = 0.5\n"
+           "height_m = 0.01\n[run]\nspeed_m_per_s = { from = 5.0, to = 50.0, count = " +
+           std::to_string(n_speeds) + " }\nconfiguration = \"locked\"\nduration_s = 0.05\noutput_rate_hz = 100.0\n";
   };
   const auto peak_rss_kb = [&](int n) {
     const fs::path spec = write_spec("mem" + std::to_string(n) + ".toml", spec_with(n));
