@@ -77,7 +77,7 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
     return solvers::sweep_stop_requested() ? 130 : 0;
   }
   if (!o.csv.empty()) {
-    solvers::write_sweep_csv(solvers::read_sweep_file(o.output), o.csv);
+    solvers::write_sweep_csv(o.output, o.csv);
     std::cerr << "sweep: wrote " << o.csv << "\n";
   }
   return 0;

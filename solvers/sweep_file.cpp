@@ -109,22 +109,40 @@ void append_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hs
         "cannot write the rows");
 }
 
-// Reads rows [0, rows) of a column into `out` (resized).
+// Reads rows of a column into `out` (resized): the rows at file positions *at, in that order, or
+// rows [0, rows) when at is null.
 template <class T>
-void read_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t rows, std::vector<T>& out,
-               const std::string& ctx) {
-  out.assign(static_cast<std::size_t>(rows * std::max<hsize_t>(cols, 1)), T{});
-  if (rows == 0) return;
+void read_rows(hid_t group, const char* name, hid_t mem_type, hsize_t cols, hsize_t rows,
+               const std::vector<hsize_t>* at, std::vector<T>& out, const std::string& ctx) {
+  const hsize_t n = at ? at->size() : rows, width = std::max<hsize_t>(cols, 1);
+  out.assign(static_cast<std::size_t>(n * width), T{});
+  if (n == 0) return;
   Handle ds = check(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, ctx, name, "cannot open the dataset");
   Handle fspace = check(H5Dget_space(ds.get()), H5Sclose, ctx, name, "H5Dget_space failed");
   hsize_t dims[2] = {0, 0};
   const int rank = H5Sget_simple_extent_dims(fspace.get(), dims, nullptr);
   if (rank < 1 || dims[0] < rows || (cols && (rank != 2 || dims[1] != cols)))
     h5::fail(ctx, name, "expected at least " + std::to_string(rows) + " rows of " + std::to_string(cols) + " columns");
-  const hsize_t start[2] = {0, 0}, count[2] = {rows, cols};
-  check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), ctx, name,
-        "hyperslab failed");
-  Handle mspace = check(H5Screate_simple(cols ? 2 : 1, count, nullptr), H5Sclose, ctx, name, "H5Screate failed");
+  if (at) {
+    // A point selection is read in the order its points are listed.
+    std::vector<hsize_t> coords;
+    coords.reserve(static_cast<std::size_t>(n * width * static_cast<hsize_t>(rank)));
+    for (hsize_t row : *at) {
+      if (row >= rows) throw std::logic_error("sweep file: row position beyond the committed rows");
+      for (hsize_t c = 0; c < width; ++c) {
+        coords.push_back(row);
+        if (cols) coords.push_back(c);
+      }
+    }
+    check(H5Sselect_elements(fspace.get(), H5S_SELECT_SET, static_cast<std::size_t>(n * width), coords.data()), ctx,
+          name, "point selection failed");
+  } else {
+    const hsize_t start[2] = {0, 0}, count[2] = {rows, cols};
+    check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), ctx, name,
+          "hyperslab failed");
+  }
+  const hsize_t mcount = n * width;
+  Handle mspace = check(H5Screate_simple(1, &mcount, nullptr), H5Sclose, ctx, name, "H5Screate failed");
   check(H5Dread(ds.get(), mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, out.data()), ctx, name,
         "cannot read the rows");
 }
@@ -150,6 +168,100 @@ struct Layout {
             {"duration_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0},
             {"solver_stats", H5T_STD_I64LE, H5T_NATIVE_INT64, kSweepStats},
             {"wall_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0}};
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// An open sweep file: its header (a SweepTable without records) and its rows on demand.
+struct SweepFileReader {
+  std::string ctx;
+  Handle f, g;
+  SweepTable header;
+  hsize_t rows = 0;
+
+  explicit SweepFileReader(const fs::path& path) : ctx(path.string() + ": ") {
+    f = h5::open_file_read(path, ctx);
+    const auto format = h5::read_optional_string_attribute(f.get(), "format", ctx, "format");
+    if (format.value_or("") != kFormat) h5::fail(ctx, "format", "not a taxi-sweep file");
+    SweepTable& t = header;
+    t.spec_hash = h5::read_string_attribute(f.get(), "spec_hash", ctx, "spec_hash");
+    t.spec_text = h5::read_string_dataset(f.get(), "spec", ctx, "spec");
+    t.case_count = h5::read_integer_attribute(f.get(), "case_count", ctx, "case_count");
+    t.complete = h5::read_integer_attribute(f.get(), "complete", ctx, "complete") != 0;
+    {
+      Handle axes = h5::open_group(f.get(), "axes", ctx);
+      for (const auto& nm : h5::member_names(axes.get(), ctx, "axes")) {
+        Handle ds = h5::open_dataset(axes.get(), nm, ctx);
+        t.parameter_names.push_back(h5::read_string_attribute(ds.get(), "name", ctx, "axes/" + nm + "/name"));
+        t.parameter_labels.push_back(
+            split_lines(h5::read_string_attribute(ds.get(), "labels", ctx, "axes/" + nm + "/labels")));
+      }
+    }
+    g = h5::open_group(f.get(), "cases", ctx);
+    t.channels = h5::split_list(h5::read_string_attribute(g.get(), "channels", ctx, "cases/channels"));
+    t.units = h5::split_list(h5::read_string_attribute(g.get(), "units", ctx, "cases/units"));
+    rows = static_cast<hsize_t>(h5::read_integer_attribute(g.get(), "rows", ctx, "cases/rows"));
+  }
+
+  // The case index of every row, in file order.
+  [[nodiscard]] std::vector<std::int64_t> indices() const {
+    std::vector<std::int64_t> index;
+    read_rows(g.get(), "index", H5T_NATIVE_INT64, 0, rows, nullptr, index, ctx + "cases/");
+    return index;
+  }
+
+  // The records at file positions *at (in that order), or of every row when at is null.
+  [[nodiscard]] std::vector<SweepRecord> read(const std::vector<hsize_t>* at) const {
+    const hsize_t np = header.parameter_names.size(), nc = header.channels.size();
+    const std::string cctx = ctx + "cases/";
+    const hid_t gg = g.get();
+    std::vector<std::int64_t> index, stats;
+    std::vector<std::int8_t> status, lifted;
+    std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
+    std::vector<char*> errors;
+    read_rows(gg, "index", H5T_NATIVE_INT64, 0, rows, at, index, cctx);
+    read_rows(gg, "parameters", H5T_NATIVE_DOUBLE, np, rows, at, params, cctx);
+    read_rows(gg, "status", H5T_NATIVE_INT8, 0, rows, at, status, cctx);
+    {
+      Handle st(vlen_string_type(), H5Tclose);
+      read_rows(gg, "error", st.get(), 0, rows, at, errors, cctx);
+    }
+    read_rows(gg, "peak", H5T_NATIVE_DOUBLE, nc, rows, at, peak, cctx);
+    read_rows(gg, "peak_time_s", H5T_NATIVE_DOUBLE, nc, rows, at, peak_t, cctx);
+    read_rows(gg, "peak_position_m", H5T_NATIVE_DOUBLE, nc, rows, at, peak_x, cctx);
+    read_rows(gg, "rms", H5T_NATIVE_DOUBLE, nc, rows, at, rms, cctx);
+    read_rows(gg, "tyre_left_ground", H5T_NATIVE_INT8, 0, rows, at, lifted, cctx);
+    read_rows(gg, "duration_s", H5T_NATIVE_DOUBLE, 0, rows, at, duration, cctx);
+    read_rows(gg, "solver_stats", H5T_NATIVE_INT64, kSweepStats, rows, at, stats, cctx);
+    read_rows(gg, "wall_time_s", H5T_NATIVE_DOUBLE, 0, rows, at, wall, cctx);
+    std::vector<SweepRecord> out(index.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      SweepRecord& r = out[i];
+      r.index = index[i];
+      r.parameters.assign(params.begin() + static_cast<std::ptrdiff_t>(i * np),
+                          params.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
+      r.status = static_cast<SweepStatus>(status[i]);
+      r.error = errors[i] ? errors[i] : "";
+      std::free(errors[i]);  // NOLINT: HDF5 allocated the variable-length strings with malloc
+      if (r.status == SweepStatus::ok) {
+        const auto slice = [&](const std::vector<double>& v) {
+          return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(i * nc),
+                                     v.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc));
+        };
+        r.peak = slice(peak);
+        r.peak_time_s = slice(peak_t);
+        r.peak_position_m = slice(peak_x);
+        r.rms = slice(rms);
+      }
+      r.tyre_left_ground = lifted[i];
+      r.duration_s = duration[i];
+      for (std::size_t k = 0; k < kSweepStats; ++k) r.stats[k] = stats[i * kSweepStats + k];
+      r.wall_time_s = wall[i];
+    }
+    return out;
   }
 };
 
@@ -282,24 +394,28 @@ void SweepFileWriter::Impl::write_rows(const std::vector<SweepRecord>& batch) {
 // cases, histories included, become the journal, which from then on holds the sweep.
 void SweepFileWriter::Impl::seed_journal_from_file() {
   Impl& m = *this;
-  const SweepTable table = read_sweep_file(m.path);
-  if (table.spec_hash != m.spec->hash)
+  SweepTable header;
+  {
+    const h5::QuietErrors quiet;
+    header = SweepFileReader(m.path).header;
+  }
+  if (header.spec_hash != m.spec->hash)
     h5::fail(m.ctx, "spec_hash",
-             "was written for another spec (hash " + table.spec_hash + ", this spec " + m.spec->hash +
+             "was written for another spec (hash " + header.spec_hash + ", this spec " + m.spec->hash +
                  "); refusing to resume. Remove it or pass --overwrite to start again");
-  if (table.channels != m.info.channels)
+  if (header.channels != m.info.channels)
     h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
   m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, SweepJournalHeader{m.spec->hash});
   std::vector<SweepRecord> batch;
-  for (const auto& r : table.records) {
-    batch.push_back(r);
-    read_sweep_history(m.path, r.index, batch.back().t_s, batch.back().history);
-    m.done.push_back(r.index);
+  (void)for_each_sweep_record(m.path, [&](SweepRecord&& r) {
+    batch.push_back(std::move(r));
+    read_sweep_history(m.path, batch.back().index, batch.back().t_s, batch.back().history);
+    m.done.push_back(batch.back().index);
     if (batch.size() >= kChunkRows) {
       m.journal->append(batch);
       batch.clear();
     }
-  }
+  });
   m.journal->append(batch);
 }
 
@@ -402,77 +518,35 @@ void SweepFileWriter::finish(bool complete) {
 }
 
 SweepTable read_sweep_file(const fs::path& path) {
-  const std::string ctx = path.string() + ": ";
   const h5::QuietErrors quiet;
-  Handle f = h5::open_file_read(path, ctx);
-  const auto format = h5::read_optional_string_attribute(f.get(), "format", ctx, "format");
-  if (format.value_or("") != kFormat) h5::fail(ctx, "format", "not a taxi-sweep file");
-  SweepTable t;
-  t.spec_hash = h5::read_string_attribute(f.get(), "spec_hash", ctx, "spec_hash");
-  t.spec_text = h5::read_string_dataset(f.get(), "spec", ctx, "spec");
-  t.case_count = h5::read_integer_attribute(f.get(), "case_count", ctx, "case_count");
-  t.complete = h5::read_integer_attribute(f.get(), "complete", ctx, "complete") != 0;
-  {
-    Handle axes = h5::open_group(f.get(), "axes", ctx);
-    for (const auto& nm : h5::member_names(axes.get(), ctx, "axes")) {
-      Handle ds = h5::open_dataset(axes.get(), nm, ctx);
-      t.parameter_names.push_back(h5::read_string_attribute(ds.get(), "name", ctx, "axes/" + nm + "/name"));
-      t.parameter_labels.push_back(
-          split_lines(h5::read_string_attribute(ds.get(), "labels", ctx, "axes/" + nm + "/labels")));
-    }
-  }
-  Handle g = h5::open_group(f.get(), "cases", ctx);
-  t.channels = h5::split_list(h5::read_string_attribute(g.get(), "channels", ctx, "cases/channels"));
-  t.units = h5::split_list(h5::read_string_attribute(g.get(), "units", ctx, "cases/units"));
-  const auto rows = static_cast<hsize_t>(h5::read_integer_attribute(g.get(), "rows", ctx, "cases/rows"));
-  const hsize_t np = t.parameter_names.size(), nc = t.channels.size();
-  const std::string cctx = ctx + "cases/";
-  std::vector<std::int64_t> index, stats;
-  std::vector<std::int8_t> status, lifted;
-  std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
-  std::vector<char*> errors;
-  read_rows(g.get(), "index", H5T_NATIVE_INT64, 0, rows, index, cctx);
-  read_rows(g.get(), "parameters", H5T_NATIVE_DOUBLE, np, rows, params, cctx);
-  read_rows(g.get(), "status", H5T_NATIVE_INT8, 0, rows, status, cctx);
-  {
-    Handle st(vlen_string_type(), H5Tclose);
-    read_rows(g.get(), "error", st.get(), 0, rows, errors, cctx);
-  }
-  read_rows(g.get(), "peak", H5T_NATIVE_DOUBLE, nc, rows, peak, cctx);
-  read_rows(g.get(), "peak_time_s", H5T_NATIVE_DOUBLE, nc, rows, peak_t, cctx);
-  read_rows(g.get(), "peak_position_m", H5T_NATIVE_DOUBLE, nc, rows, peak_x, cctx);
-  read_rows(g.get(), "rms", H5T_NATIVE_DOUBLE, nc, rows, rms, cctx);
-  read_rows(g.get(), "tyre_left_ground", H5T_NATIVE_INT8, 0, rows, lifted, cctx);
-  read_rows(g.get(), "duration_s", H5T_NATIVE_DOUBLE, 0, rows, duration, cctx);
-  read_rows(g.get(), "solver_stats", H5T_NATIVE_INT64, kSweepStats, rows, stats, cctx);
-  read_rows(g.get(), "wall_time_s", H5T_NATIVE_DOUBLE, 0, rows, wall, cctx);
-  t.records.resize(rows);
-  for (std::size_t i = 0; i < rows; ++i) {
-    SweepRecord& r = t.records[i];
-    r.index = index[i];
-    r.parameters.assign(params.begin() + static_cast<std::ptrdiff_t>(i * np),
-                        params.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
-    r.status = static_cast<SweepStatus>(status[i]);
-    r.error = errors[i] ? errors[i] : "";
-    std::free(errors[i]);  // NOLINT: HDF5 allocated the variable-length strings with malloc
-    if (r.status == SweepStatus::ok) {
-      const auto slice = [&](const std::vector<double>& v) {
-        return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(i * nc),
-                                   v.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc));
-      };
-      r.peak = slice(peak);
-      r.peak_time_s = slice(peak_t);
-      r.peak_position_m = slice(peak_x);
-      r.rms = slice(rms);
-    }
-    r.tyre_left_ground = lifted[i];
-    r.duration_s = duration[i];
-    for (std::size_t k = 0; k < kSweepStats; ++k) r.stats[k] = stats[i * kSweepStats + k];
-    r.wall_time_s = wall[i];
-  }
+  const SweepFileReader reader(path);
+  SweepTable t = reader.header;
+  t.records = reader.read(nullptr);
   std::sort(t.records.begin(), t.records.end(),
             [](const SweepRecord& a, const SweepRecord& b) { return a.index < b.index; });
   return t;
+}
+
+SweepTable for_each_sweep_record(const fs::path& path, const std::function<void(SweepRecord&&)>& each,
+                                 std::size_t block) {
+  const h5::QuietErrors quiet;
+  const SweepFileReader reader(path);
+  // File positions in case-index order (rows are in completion order): 16 bytes per row.
+  std::vector<hsize_t> order;
+  {
+    const std::vector<std::int64_t> index = reader.indices();
+    order.resize(index.size());
+    std::iota(order.begin(), order.end(), hsize_t{0});
+    std::sort(order.begin(), order.end(), [&](hsize_t a, hsize_t b) { return index[a] < index[b]; });
+  }
+  block = std::max<std::size_t>(block, 1);
+  std::vector<hsize_t> at;
+  for (std::size_t b = 0; b < order.size(); b += block) {
+    at.assign(order.begin() + static_cast<std::ptrdiff_t>(b),
+              order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), b + block)));
+    for (auto& r : reader.read(&at)) each(std::move(r));
+  }
+  return reader.header;
 }
 
 void read_sweep_history(const fs::path& path, std::int64_t index, std::vector<double>& t_s,
@@ -499,10 +573,16 @@ std::string csv_cell(const std::string& s) {
 }
 }  // namespace
 
-void write_sweep_csv(const SweepTable& t, const fs::path& csv_path) {
+void write_sweep_csv(const fs::path& sweep_file, const fs::path& csv_path, std::size_t block) {
   write_atomically(csv_path, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw std::runtime_error(csv_path.string() + ": cannot create the CSV file");
+    const auto num = [](double v) { return sweep_number_text(v); };
+    SweepTable t;
+    {
+      const h5::QuietErrors quiet;
+      t = SweepFileReader(sweep_file).header;
+    }
     out << "case_index";
     for (const auto& p : t.parameter_names) out << "," << csv_cell(p);
     out << ",status,error,tyre_left_ground,duration_s";
@@ -511,28 +591,30 @@ void write_sweep_csv(const SweepTable& t, const fs::path& csv_path) {
     for (const auto& c : t.channels)
       for (const char* q : {".peak", ".peak_time_s", ".peak_position_m", ".rms"}) out << "," << csv_cell(c + q);
     out << "\n";
-    const auto num = [](double v) { return sweep_number_text(v); };
-    for (const auto& r : t.records) {
-      out << r.index;
-      for (std::size_t a = 0; a < r.parameters.size(); ++a) {
-        const auto& labels = t.parameter_labels[a];
-        const auto li = static_cast<std::size_t>(r.parameters[a]);
-        out << "," << (labels.empty() || li >= labels.size() ? num(r.parameters[a]) : csv_cell(labels[li]));
-      }
-      out << "," << (r.status == SweepStatus::ok ? "ok" : "failed") << "," << csv_cell(r.error) << ","
-          << static_cast<int>(r.tyre_left_ground) << "," << num(r.duration_s);
-      for (auto s : r.stats) out << "," << s;
-      out << "," << num(r.wall_time_s);
-      for (std::size_t c = 0; c < t.channels.size(); ++c) {
-        if (r.status != SweepStatus::ok || r.peak.size() != t.channels.size()) {
-          out << ",,,,";
-          continue;
-        }
-        out << "," << num(r.peak[c]) << "," << num(r.peak_time_s[c]) << "," << num(r.peak_position_m[c]) << ","
-            << num(r.rms[c]);
-      }
-      out << "\n";
-    }
+    (void)for_each_sweep_record(
+        sweep_file,
+        [&](SweepRecord&& r) {
+          out << r.index;
+          for (std::size_t a = 0; a < r.parameters.size(); ++a) {
+            const auto& labels = t.parameter_labels[a];
+            const auto li = static_cast<std::size_t>(r.parameters[a]);
+            out << "," << (labels.empty() || li >= labels.size() ? num(r.parameters[a]) : csv_cell(labels[li]));
+          }
+          out << "," << (r.status == SweepStatus::ok ? "ok" : "failed") << "," << csv_cell(r.error) << ","
+              << static_cast<int>(r.tyre_left_ground) << "," << num(r.duration_s);
+          for (auto s : r.stats) out << "," << s;
+          out << "," << num(r.wall_time_s);
+          for (std::size_t c = 0; c < t.channels.size(); ++c) {
+            if (r.status != SweepStatus::ok || r.peak.size() != t.channels.size()) {
+              out << ",,,,";
+              continue;
+            }
+            out << "," << num(r.peak[c]) << "," << num(r.peak_time_s[c]) << "," << num(r.peak_position_m[c]) << ","
+                << num(r.rms[c]);
+          }
+          out << "\n";
+        },
+        block);
     out.close();
     if (!out) throw std::runtime_error(csv_path.string() + ": write error");
   });

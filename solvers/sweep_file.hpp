@@ -10,6 +10,7 @@
 // kill (SIGKILL, power loss) loses no journaled case and leaves the old file untouched.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,14 +64,21 @@ struct SweepTable {
   std::vector<SweepRecord> records;  // histories not loaded
 };
 SweepTable read_sweep_file(const std::filesystem::path& path);
+// Every row of a sweep file in case-index order, `block` rows read at a time (histories not
+// loaded): memory is 16 bytes per row plus the block, whatever the number of cases. Returns the
+// file's header (a SweepTable without records).
+SweepTable for_each_sweep_record(const std::filesystem::path& path, const std::function<void(SweepRecord&&)>& each,
+                                 std::size_t block = 4096);
 // Full history of one case (t_s, history [channel][sample] flattened); empty when not stored.
 void read_sweep_history(const std::filesystem::path& path, std::int64_t index, std::vector<double>& t_s,
                         std::vector<double>& history);
 
-// CSV: one row per case in index order: case_index, the parameters (labels as text), status,
-// error, tyre_left_ground, duration_s, solver statistics, wall_time_s, then per channel
-// <ch>.peak, <ch>.peak_time_s, <ch>.peak_position_m, <ch>.rms. Numbers in shortest round-trip
-// form (a failed case's channel cells are empty). Written atomically.
-void write_sweep_csv(const SweepTable& table, const std::filesystem::path& csv_path);
+// CSV of a sweep file: one row per case in index order: case_index, the parameters (labels as
+// text), status, error, tyre_left_ground, duration_s, solver statistics, wall_time_s, then per
+// channel <ch>.peak, <ch>.peak_time_s, <ch>.peak_position_m, <ch>.rms. Numbers in shortest
+// round-trip form (a failed case's channel cells are empty). Streamed (for_each_sweep_record,
+// `block` rows at a time); written atomically.
+void write_sweep_csv(const std::filesystem::path& sweep_file, const std::filesystem::path& csv_path,
+                     std::size_t block = 4096);
 
 }  // namespace taxi::solvers

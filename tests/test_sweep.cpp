@@ -220,7 +220,7 @@ TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
 
   // CSV: every number reads back to the HDF5 value (shortest round-trip text).
   const fs::path csv = temp_dir() / "one.csv";
-  write_sweep_csv(a, csv);
+  write_sweep_csv(one, csv, 5);  // 5 rows at a time: three blocks
   std::ifstream in(csv);
   std::string header, line;
   std::getline(in, header);
@@ -247,6 +247,20 @@ TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
     ++row;
   }
   EXPECT_EQ(row, 12u);
+
+  // The rows in another completion order (reversed, in two batches), read 5 at a time: the same
+  // CSV, byte for byte.
+  const fs::path reversed = temp_dir() / "reversed.h5", csv2 = temp_dir() / "reversed.csv";
+  {
+    const SweepChannels ch = sweep_channels(spec);
+    SweepFileWriter w(reversed, spec, SweepFileInfo{"test", "test", ch.names, ch.units}, true);
+    const std::vector<SweepRecord> rs(a.records.rbegin(), a.records.rend());
+    w.append({rs.begin(), rs.begin() + 7});
+    w.append({rs.begin() + 7, rs.end()});
+    w.finish(true);
+  }
+  write_sweep_csv(reversed, csv2, 5);
+  EXPECT_EQ(file_bytes(csv2), file_bytes(csv));
 }
 
 TEST(SweepRun, ResumeAfterInterruptionEqualsCleanRunAndRefusesOtherSpec) {
@@ -436,10 +450,11 @@ TEST(SweepRun, MemoryDoesNotGrowWithTheNumberOfCases) {
   const auto peak_rss_kb = [&](int n) {
     const fs::path spec = write_spec("mem" + std::to_string(n) + ".toml", spec_with(n));
     const fs::path out = temp_dir() / ("mem" + std::to_string(n) + ".h5");
+    const fs::path csv = temp_dir() / ("mem" + std::to_string(n) + ".csv");
     const pid_t pid = fork();
     if (pid == 0) {
       execl(TAXI_BINARY, TAXI_BINARY, "sweep", spec.c_str(), "-o", out.c_str(), "--overwrite", "-q", "--threads", "2",
-            static_cast<char*>(nullptr));
+            "--csv", csv.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
     int status = 0;
@@ -447,6 +462,9 @@ TEST(SweepRun, MemoryDoesNotGrowWithTheNumberOfCases) {
     wait4(pid, &status, 0, &ru);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     EXPECT_EQ(read_sweep_file(out).records.size(), static_cast<size_t>(n));
+    std::ifstream in(csv);
+    const auto lines = std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+    EXPECT_EQ(lines, n + 1) << "header + one row per case";
     return ru.ru_maxrss;
   };
   const long small = peak_rss_kb(1000), large = peak_rss_kb(5000);
