@@ -379,9 +379,6 @@ void SweepFileWriter::Impl::write_rows(const std::vector<SweepRecord>& batch) {
   for (const auto& r : batch) {
     if (r.t_s.empty()) continue;
     const std::string name = history_name(r.index);
-    // A group left by an interrupted batch (its row was not committed) is replaced.
-    if (H5Lexists(m.histories.get(), name.c_str(), H5P_DEFAULT) > 0)
-      check(H5Ldelete(m.histories.get(), name.c_str(), H5P_DEFAULT), m.ctx, "histories/" + name, "cannot replace");
     Handle hg = h5::create_group(m.histories.get(), name, m.ctx + "histories/");
     h5::write_double_dataset(hg.get(), "t_s", r.t_s.data(), {r.t_s.size()}, true, m.ctx);
     h5::write_double_dataset(hg.get(), "values", r.history.data(), {nc, r.t_s.size()}, true, m.ctx);
