@@ -37,13 +37,13 @@ void write_all(int fd, const char* data, std::size_t size, const fs::path& path)
   }
 }
 
-// Two processes appending to one journal would interleave their records: the
-// second is refused.
+// Two processes appending to one journal would interleave their records: the second is refused.
+// A file system without locks (some network ones: ENOLCK, EOPNOTSUPP) only loses this check.
 void lock(int fd, const fs::path& path) {
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
-    fail(path, errno == EWOULDBLOCK ? "another taxi sweep is running with this output (its "
-                                      "journal is locked)"
-                                    : std::string("cannot lock the sweep journal: ") + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return;
+  if (errno == EWOULDBLOCK) fail(path, "another taxi sweep is running with this output (its journal is locked)");
+  if (errno != ENOLCK && errno != EOPNOTSUPP && errno != EINVAL)
+    fail(path, std::string("cannot lock the sweep journal: ") + std::strerror(errno));
 }
 
 }  // namespace
