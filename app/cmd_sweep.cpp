@@ -15,7 +15,7 @@ namespace taxi::app {
 namespace {
 
 struct SweepCliOptions {
-  std::string spec, output, csv;
+  std::string spec, output, csv, snapshot;
   int threads = 1;
   long long stop_after = -1;
   bool overwrite = false, quiet = false;
@@ -49,6 +49,16 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
 #endif
   if (o.threads < 1) throw std::runtime_error("--threads: expected at least 1, got " + std::to_string(o.threads));
   const solvers::SweepSpec spec = solvers::load_sweep_spec(o.spec);
+  if (!o.snapshot.empty()) {
+    // Reads the journal only: safe beside the running sweep.
+    if (rank != 0) return 0;
+    const solvers::SweepChannels channels = solvers::sweep_channels(spec);
+    solvers::write_sweep_snapshot(o.output, o.snapshot, spec,
+                                  solvers::SweepFileInfo{command_line, TAXI_VERSION, channels.names, channels.units});
+    std::cerr << "sweep: wrote " << o.snapshot << " (" << solvers::read_sweep_file(o.snapshot).records.size() << " of "
+              << spec.case_count() << " cases, from " << o.output << ".journal)\n";
+    return 0;
+  }
   solvers::SweepOptions opt;
   opt.threads = o.threads;
   opt.stop_after = o.stop_after;
@@ -97,11 +107,14 @@ void add_sweep_command(CLI::App& app, Action& action, const std::string& command
   cmd->add_option("--csv", o->csv, "Also export the per-case table as CSV (when complete)");
   cmd->add_flag("--overwrite", o->overwrite, "Start again even if a journal or the output holds part of this sweep");
   cmd->add_option("--stop-after", o->stop_after, "Stop after this many new cases (as if interrupted)");
+  cmd->add_option("--snapshot", o->snapshot,
+                  "Run nothing: write the cases journaled so far to this file (beside a running sweep, to look at)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress bar");
   cmd->footer(
       "Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"
       "  mpirun -n 4 taxi sweep mats.toml -o mats.h5     (build with -DTAXI_MPI=ON)\n"
-      "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force");
+      "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force\n"
+      "  taxi sweep mats.toml -o mats.h5 --snapshot now.h5   (beside the running sweep: the cases so far)");
   cmd->callback(
       [&action, o, command_line] { action = [o, command_line] { return run_sweep_command(*o, command_line); }; });
 }

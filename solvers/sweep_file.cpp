@@ -267,10 +267,67 @@ struct SweepFileReader {
 
 }  // namespace
 
+namespace {
+
+// Writes a sweep file from scratch: its structure, then rows appended in batches.
+struct SweepFileBuilder {
+  std::string ctx;
+  Layout layout;
+  std::int64_t case_count = 0;
+  const SweepSpec* spec = nullptr;
+  SweepFileInfo info;
+  Handle file, cases, histories;
+  std::int64_t rows = 0;
+
+  SweepFileBuilder(const fs::path& target, const SweepSpec& sp, const SweepFileInfo& in)
+      : ctx(target.string() + ": "), case_count(sp.case_count()), spec(&sp), info(in) {
+    layout.params = sp.axes.size();
+    layout.channels = in.channels.size();
+  }
+  void create(const fs::path& at);
+  void write_rows(const std::vector<SweepRecord>& batch);
+};
+
+// The file at `target` from the journal's intact records (each case once, in journal order),
+// through a temporary renamed over it: `temp`, or a random name when empty.
+void write_from_journal(const fs::path& journal_path, const fs::path& target, const fs::path& temp,
+                        const SweepSpec& spec, const SweepFileInfo& info, bool complete) {
+  SweepFileBuilder m(target, spec, info);
+  const auto out = temp.empty() ? std::make_unique<AtomicFile>(target) : std::make_unique<AtomicFile>(target, temp);
+  m.create(out->temp_path());
+  std::vector<SweepRecord> batch;
+  std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
+  std::uint64_t bytes = 0;
+  std::int64_t records = 0;
+  const auto journal = read_sweep_journal(
+      journal_path,
+      [&](SweepRecord&& r) {
+        if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
+        have[static_cast<std::size_t>(r.index)] = true;
+        batch.push_back(std::move(r));
+        if (batch.size() >= kChunkRows) {
+          m.write_rows(batch);
+          batch.clear();
+        }
+      },
+      bytes, records);
+  if (!journal) h5::fail(journal_path.string() + ": ", "", "no sweep journal here");
+  if (journal->spec_hash != spec.hash)
+    h5::fail(journal_path.string() + ": ", "",
+             "is the journal of another spec (hash " + journal->spec_hash + ", this spec " + spec.hash + ")");
+  m.write_rows(batch);
+  set_int64_attribute(m.file.get(), "complete", complete ? 1 : 0, m.ctx);
+  m.histories.close();
+  m.cases.close();
+  h5::close_file(m.file, m.ctx);
+  out->commit();
+}
+
+}  // namespace
+
 struct SweepFileWriter::Impl {
   fs::path path, journal_path;
   std::string ctx;
-  Layout layout;
   std::int64_t case_count = 0;
   std::vector<std::int64_t> done;  // journaled cases, in journal order
   std::uint64_t journal_bytes = 0;
@@ -278,18 +335,13 @@ struct SweepFileWriter::Impl {
   std::unique_ptr<SweepJournalWriter> journal;
   SweepFileInfo info;
   const SweepSpec* spec = nullptr;
-  // The HDF5 file being written at finish.
-  Handle file, cases, histories;
-  std::int64_t rows = 0;
 
-  void create(const fs::path& at);
-  void write_rows(const std::vector<SweepRecord>& batch);
   void seed_journal_from_file();
 };
 
 // The file's structure, no rows yet.
-void SweepFileWriter::Impl::create(const fs::path& at) {
-  Impl& m = *this;
+void SweepFileBuilder::create(const fs::path& at) {
+  SweepFileBuilder& m = *this;
   const SweepSpec& sp = *m.spec;
   m.file = h5::create_file(at, m.ctx);
   const hid_t f = m.file.get();
@@ -328,9 +380,9 @@ void SweepFileWriter::Impl::create(const fs::path& at) {
 }
 
 // Appends rows (and their histories) to the file being written.
-void SweepFileWriter::Impl::write_rows(const std::vector<SweepRecord>& batch) {
+void SweepFileBuilder::write_rows(const std::vector<SweepRecord>& batch) {
   if (batch.empty()) return;
-  Impl& m = *this;
+  SweepFileBuilder& m = *this;
   const std::string cctx = m.ctx + "cases/";
   const auto n = static_cast<hsize_t>(batch.size());
   const auto at = static_cast<hsize_t>(m.rows);
@@ -422,8 +474,6 @@ SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, co
   m.path = path;
   m.journal_path = sweep_journal_path(path);
   m.ctx = path.string() + ": ";
-  m.layout.params = spec.axes.size();
-  m.layout.channels = info.channels.size();
   m.case_count = spec.case_count();
   m.info = info;
   m.spec = &spec;
@@ -479,39 +529,23 @@ void SweepFileWriter::append(const std::vector<SweepRecord>& batch) {
 }
 
 // The file from the journal, in journal (completion) order, through a temporary renamed over the
-// old file; then, when complete, the journal goes.
+// old file; then, when complete, the journal goes. (A temporary of a fixed name: one left by a
+// kill in the middle of this is replaced next time.)
 void SweepFileWriter::finish(bool complete) {
   Impl& m = *impl_;
   const h5::QuietErrors quiet;
-  // (A temporary of a fixed name: one left by a kill in the middle of this is replaced next time.)
-  AtomicFile out(m.path, fs::path(m.path.string() + ".tmp"));
-  {
-    const fs::path& tmp = out.temp_path();
-    m.create(tmp);
-    std::vector<SweepRecord> batch;
-    std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
-    std::uint64_t bytes = 0;
-    std::int64_t records = 0;
-    read_sweep_journal(
-        m.journal_path,
-        [&](SweepRecord&& r) {
-          if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
-          have[static_cast<std::size_t>(r.index)] = true;
-          batch.push_back(std::move(r));
-          if (batch.size() >= kChunkRows) {
-            m.write_rows(batch);
-            batch.clear();
-          }
-        },
-        bytes, records);
-    m.write_rows(batch);
-    set_int64_attribute(m.file.get(), "complete", complete ? 1 : 0, m.ctx);
-    m.histories.close();
-    m.cases.close();
-    h5::close_file(m.file, m.ctx);
-  }
-  out.commit();
+  write_from_journal(m.journal_path, m.path, fs::path(m.path.string() + ".tmp"), *m.spec, m.info, complete);
   if (complete) m.journal->remove();
+}
+
+void write_sweep_snapshot(const fs::path& sweep_file, const fs::path& snapshot, const SweepSpec& spec,
+                          const SweepFileInfo& info) {
+  const h5::QuietErrors quiet;
+  if (fs::absolute(snapshot).lexically_normal() == fs::absolute(sweep_file).lexically_normal())
+    throw std::runtime_error(snapshot.string() +
+                             ": the snapshot must not be the sweep's own output (the sweep writes it when it ends)");
+  // (A temporary of a random name: snapshots may be taken side by side.)
+  write_from_journal(sweep_journal_path(sweep_file), snapshot, fs::path(), spec, info, false);
 }
 
 SweepTable read_sweep_file(const fs::path& path) {

@@ -53,6 +53,13 @@ class SweepFileWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+// The cases a sweep has journaled so far (it may be running: the journal is only read), written
+// as a sweep file at `snapshot` ("complete" = 0) to look at. Throws std::runtime_error naming
+// the file when there is no journal of this spec beside `sweep_file`, or when `snapshot` is the
+// sweep's own output.
+void write_sweep_snapshot(const std::filesystem::path& sweep_file, const std::filesystem::path& snapshot,
+                          const SweepSpec& spec, const SweepFileInfo& info);
+
 // A whole sweep file in memory, rows sorted by case index (for tests, plotting and CSV).
 struct SweepTable {
   std::string spec_hash, spec_text;

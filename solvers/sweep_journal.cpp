@@ -127,11 +127,13 @@ void SweepJournalWriter::append(const std::vector<SweepRecord>& batch) {
   if (::fsync(fd_) != 0) fail(path_, std::string("cannot sync the sweep journal: ") + std::strerror(errno));
 }
 
+// Unlinked while still locked: a sweep started meanwhile finds either the locked journal (and is
+// refused) or none (and resumes from the complete file), never a journal about to vanish.
 void SweepJournalWriter::remove() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
   std::error_code ec;
   fs::remove(path_, ec);
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace taxi::solvers

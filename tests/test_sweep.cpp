@@ -373,6 +373,48 @@ TEST(SweepJournal, AFileWithoutJournalIsResumedFromItsRows) {
   }
 }
 
+// A snapshot beside a running sweep (one holding its journal, as a running sweep does): the
+// cases journaled so far, as a sweep file marked incomplete; the sweep itself is not disturbed.
+TEST(SweepJournal, ASnapshotBesideARunningSweepHoldsTheCasesSoFar) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal5.toml", small_spec()));
+  const fs::path clean = temp_dir() / "journal5_clean.h5", part = temp_dir() / "journal5_part.h5";
+  const fs::path snap = temp_dir() / "journal5_snap.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  const SweepTable table = read_sweep_file(clean);
+  const SweepChannels ch = sweep_channels(spec);
+  const SweepFileInfo info{"test", "test", ch.names, ch.units};
+  fs::remove(part);
+  fs::remove(sweep_journal_path(part));
+  {
+    SweepFileWriter running(part, spec, info, true);
+    running.append({table.records[3], table.records[1]});
+    running.append({table.records[10]});
+    write_sweep_snapshot(part, snap, spec, info);
+    const SweepTable s = read_sweep_file(snap);
+    EXPECT_FALSE(s.complete);
+    ASSERT_EQ(s.records.size(), 3u);
+    expect_same(s.records[0], table.records[1]);
+    expect_same(s.records[1], table.records[3]);
+    expect_same(s.records[2], table.records[10]);
+    EXPECT_FALSE(fs::exists(part)) << "the sweep's own file is written only when it ends";
+    try {
+      write_sweep_snapshot(part, part, spec, info);
+      ADD_FAILURE() << "snapshot over the sweep's own output";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("must not be the sweep's own output"), std::string::npos) << e.what();
+    }
+    running.append({table.records[0]});
+    running.finish(false);
+  }
+  EXPECT_EQ(read_sweep_file(part).records.size(), 4u);
+  try {
+    write_sweep_snapshot(temp_dir() / "no_such_sweep.h5", snap, spec, info);
+    ADD_FAILURE() << "snapshot without a journal";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no sweep journal"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SweepJournal, AJournalOfAnotherSpecOrInUseOrNotAJournalIsRefused) {
   const SweepSpec spec = load_sweep_spec(write_spec("journal3.toml", small_spec()));
   const fs::path part = temp_dir() / "journal3_part.h5", journal = sweep_journal_path(part);
