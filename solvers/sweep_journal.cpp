@@ -17,8 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kMagic = "taxi-sweep-journal 1";
-// A record larger than this is taken as damage, not allocated (a history of
-// 10^9 doubles).
+// A record larger than this is taken as damage, not allocated (a history of 10^9 doubles).
 constexpr std::uint64_t kMaxRecordBytes = 8ULL << 30;
 
 [[noreturn]] void fail(const fs::path& path, const std::string& what) {
@@ -64,9 +63,15 @@ std::optional<SweepJournalHeader> read_sweep_journal(const fs::path& path,
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, std::string("cannot open the sweep journal: ") + std::strerror(errno));
   std::string magic, hash;
-  if (!std::getline(in, magic) || magic != kMagic || !std::getline(in, hash))
+  const bool magic_line = static_cast<bool>(std::getline(in, magic)) && !in.eof();
+  if (!magic_line || magic != kMagic) {
+    // Empty, or its header cut short (a kill right after the journal was created): nothing was
+    // journaled yet.
+    if (!magic_line && std::string(kMagic).compare(0, magic.size(), magic) == 0) return std::nullopt;
     fail(path, "is not a taxi sweep journal (expected a first line \"" + std::string(kMagic) +
                    "\"); remove it or pass --overwrite");
+  }
+  if (!std::getline(in, hash) || in.eof()) return std::nullopt;  // the hash line cut short: likewise
   SweepJournalHeader h;
   h.spec_hash = hash;
   intact_bytes = static_cast<std::uint64_t>(in.tellg());

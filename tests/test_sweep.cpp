@@ -415,6 +415,23 @@ TEST(SweepJournal, ASnapshotBesideARunningSweepHoldsTheCasesSoFar) {
   }
 }
 
+// A journal cut short in its header (killed right after creating it) holds nothing: the sweep
+// starts (a mutation treating it as "not a journal" would refuse to run).
+TEST(SweepJournal, AJournalCutInItsHeaderIsTakenAsNone) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal6.toml", small_spec()));
+  const fs::path part = temp_dir() / "journal6_part.h5", journal = sweep_journal_path(part);
+  SweepOptions o = quiet(1);
+  o.overwrite = false;
+  for (const char* torn : {"", "taxi-sweep-jour", "taxi-sweep-journal 1\n12ab"}) {
+    fs::remove(part);
+    std::ofstream(journal, std::ios::binary) << torn;
+    const SweepSummary s = run_sweep(spec, part, o);
+    EXPECT_TRUE(s.complete) << "header '" << torn << "'";
+    EXPECT_EQ(s.already_done, 0);
+    EXPECT_EQ(s.run_now, 12);
+  }
+}
+
 TEST(SweepJournal, AJournalOfAnotherSpecOrInUseOrNotAJournalIsRefused) {
   const SweepSpec spec = load_sweep_spec(write_spec("journal3.toml", small_spec()));
   const fs::path part = temp_dir() / "journal3_part.h5", journal = sweep_journal_path(part);
