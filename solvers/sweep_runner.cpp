@@ -34,7 +34,7 @@ void reset_sweep_stop() noexcept { g_stop.store(false); }
 bool sweep_stop_requested() noexcept { return g_stop.load(); }
 
 SweepCoordinator::SweepCoordinator(const SweepSpec& spec, const std::filesystem::path& out, const SweepOptions& opt)
-    : spec_(spec), opt_(opt), channels_(sweep_channels(spec)) {
+    : spec_(spec), opt_(opt), channels_(sweep_channels(spec)), out_(out) {
   writer_ = std::make_unique<SweepFileWriter>(
       out, spec, SweepFileInfo{opt.command_line, opt.taxi_version, channels_.names, channels_.units}, opt.overwrite);
   const std::int64_t n = spec.case_count();
@@ -135,9 +135,14 @@ SweepSummary SweepCoordinator::finish() {
   summary_.rows = writer_->rows();
   summary_.complete = summary_.rows == summary_.case_count;
   summary_.interrupted = !summary_.complete;
+  if (opt_.progress) {
+    redraw(true);
+    // (Large with histories: one pass over the journal.)
+    std::fprintf(stderr, "sweep: writing %s from the journal (%lld cases)\n", out_.c_str(),
+                 static_cast<long long>(summary_.rows));
+  }
   writer_->finish(summary_.complete);
   summary_.wall_s = now_s() - started_s_;
-  if (opt_.progress) redraw(true);
   return summary_;
 }
 

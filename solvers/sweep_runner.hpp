@@ -74,6 +74,7 @@ class SweepCoordinator {
   const SweepSpec& spec_;
   SweepOptions opt_;
   SweepChannels channels_;
+  std::filesystem::path out_;
   std::unique_ptr<SweepFileWriter> writer_;
   std::vector<std::int64_t> pending_;
   std::atomic<std::size_t> next_{0};
