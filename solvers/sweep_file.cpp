@@ -206,6 +206,18 @@ struct SweepFileReader {
     rows = static_cast<hsize_t>(h5::read_integer_attribute(g.get(), "rows", ctx, "cases/rows"));
   }
 
+  // The full history of one case (empty when not stored).
+  void history(std::int64_t index, std::vector<double>& t_s, std::vector<double>& values) const {
+    t_s.clear();
+    values.clear();
+    Handle hs = h5::open_group(f.get(), "histories", ctx);
+    const std::string name = history_name(index);
+    if (h5::object_kind(hs.get(), name) != h5::ObjectKind::group) return;
+    Handle hg = h5::open_group(hs.get(), name, ctx);
+    t_s = h5::read_double_dataset(hg.get(), "t_s", ctx, "histories/" + name + "/t_s").values;
+    values = h5::read_double_dataset(hg.get(), "values", ctx, "histories/" + name + "/values").values;
+  }
+
   // The case index of every row, in file order.
   [[nodiscard]] std::vector<std::int64_t> indices() const {
     std::vector<std::int64_t> index;
@@ -288,6 +300,22 @@ struct SweepFileBuilder {
   void write_rows(const std::vector<SweepRecord>& batch);
 };
 
+// The journal's intact records, each case once (the first time it appears), in journal order.
+std::optional<SweepJournalHeader> read_journal_cases(const fs::path& journal_path, std::int64_t case_count,
+                                                     const std::function<void(SweepRecord&&)>& each,
+                                                     std::uint64_t& intact_bytes) {
+  std::vector<bool> have(static_cast<std::size_t>(case_count), false);
+  std::int64_t records = 0;
+  return read_sweep_journal(
+      journal_path,
+      [&](SweepRecord&& r) {
+        if (r.index < 0 || r.index >= case_count || have[static_cast<std::size_t>(r.index)]) return;
+        have[static_cast<std::size_t>(r.index)] = true;
+        each(std::move(r));
+      },
+      intact_bytes, records);
+}
+
 // The file at `target` from the journal's intact records (each case once, in journal order),
 // through a temporary renamed over it: `temp`, or a random name when empty.
 void write_from_journal(const fs::path& journal_path, const fs::path& target, const fs::path& temp,
@@ -296,21 +324,17 @@ void write_from_journal(const fs::path& journal_path, const fs::path& target, co
   const auto out = temp.empty() ? std::make_unique<AtomicFile>(target) : std::make_unique<AtomicFile>(target, temp);
   m.create(out->temp_path());
   std::vector<SweepRecord> batch;
-  std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
   std::uint64_t bytes = 0;
-  std::int64_t records = 0;
-  const auto journal = read_sweep_journal(
-      journal_path,
+  const auto journal = read_journal_cases(
+      journal_path, m.case_count,
       [&](SweepRecord&& r) {
-        if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
-        have[static_cast<std::size_t>(r.index)] = true;
         batch.push_back(std::move(r));
         if (batch.size() >= kChunkRows) {
           m.write_rows(batch);
           batch.clear();
         }
       },
-      bytes, records);
+      bytes);
   if (!journal) h5::fail(journal_path.string() + ": ", "", "no sweep journal here");
   if (journal->spec_hash != spec.hash)
     h5::fail(journal_path.string() + ": ", "",
@@ -456,15 +480,17 @@ void SweepFileWriter::Impl::seed_journal_from_file() {
     h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
   m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, SweepJournalHeader{m.spec->hash});
   std::vector<SweepRecord> batch;
-  (void)for_each_sweep_record(m.path, [&](SweepRecord&& r) {
-    batch.push_back(std::move(r));
-    read_sweep_history(m.path, batch.back().index, batch.back().t_s, batch.back().history);
-    m.done.push_back(batch.back().index);
-    if (batch.size() >= kChunkRows) {
-      m.journal->append(batch);
-      batch.clear();
-    }
-  });
+  (void)for_each_sweep_record(
+      m.path,
+      [&](SweepRecord&& r) {
+        m.done.push_back(r.index);
+        batch.push_back(std::move(r));
+        if (batch.size() >= kChunkRows) {
+          m.journal->append(batch);
+          batch.clear();
+        }
+      },
+      kChunkRows, true);
   m.journal->append(batch);
 }
 
@@ -481,16 +507,8 @@ SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, co
   std::error_code ec;
   // (--overwrite drops the journal only: an existing file is replaced when the new one is written.)
   if (overwrite) fs::remove(m.journal_path, ec);
-  std::int64_t journaled = 0;
-  std::vector<bool> have(static_cast<std::size_t>(m.case_count), false);
-  const auto journal = read_sweep_journal(
-      m.journal_path,
-      [&](SweepRecord&& r) {
-        if (r.index < 0 || r.index >= m.case_count || have[static_cast<std::size_t>(r.index)]) return;
-        have[static_cast<std::size_t>(r.index)] = true;
-        m.done.push_back(r.index);
-      },
-      m.journal_bytes, journaled);
+  const auto journal = read_journal_cases(
+      m.journal_path, m.case_count, [&](SweepRecord&& r) { m.done.push_back(r.index); }, m.journal_bytes);
   if (journal) {
     if (journal->spec_hash != spec.hash)
       h5::fail(m.journal_path.string() + ": ", "",
@@ -559,7 +577,7 @@ SweepTable read_sweep_file(const fs::path& path) {
 }
 
 SweepTable for_each_sweep_record(const fs::path& path, const std::function<void(SweepRecord&&)>& each,
-                                 std::size_t block) {
+                                 std::size_t block, bool histories) {
   const h5::QuietErrors quiet;
   const SweepFileReader reader(path);
   // File positions in case-index order (rows are in completion order): 16 bytes per row.
@@ -575,24 +593,18 @@ SweepTable for_each_sweep_record(const fs::path& path, const std::function<void(
   for (std::size_t b = 0; b < order.size(); b += block) {
     at.assign(order.begin() + static_cast<std::ptrdiff_t>(b),
               order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), b + block)));
-    for (auto& r : reader.read(&at)) each(std::move(r));
+    for (auto& r : reader.read(&at)) {
+      if (histories) reader.history(r.index, r.t_s, r.history);
+      each(std::move(r));
+    }
   }
   return reader.header;
 }
 
 void read_sweep_history(const fs::path& path, std::int64_t index, std::vector<double>& t_s,
                         std::vector<double>& history) {
-  const std::string ctx = path.string() + ": ";
   const h5::QuietErrors quiet;
-  Handle f = h5::open_file_read(path, ctx);
-  Handle hs = h5::open_group(f.get(), "histories", ctx);
-  t_s.clear();
-  history.clear();
-  const std::string name = history_name(index);
-  if (h5::object_kind(hs.get(), name) != h5::ObjectKind::group) return;
-  Handle g = h5::open_group(hs.get(), name, ctx);
-  t_s = h5::read_double_dataset(g.get(), "t_s", ctx, "histories/" + name + "/t_s").values;
-  history = h5::read_double_dataset(g.get(), "values", ctx, "histories/" + name + "/values").values;
+  SweepFileReader(path).history(index, t_s, history);
 }
 
 namespace {

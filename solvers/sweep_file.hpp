@@ -71,11 +71,11 @@ struct SweepTable {
   std::vector<SweepRecord> records;  // histories not loaded
 };
 SweepTable read_sweep_file(const std::filesystem::path& path);
-// Every row of a sweep file in case-index order, `block` rows read at a time (histories not
-// loaded): memory is 16 bytes per row plus the block, whatever the number of cases. Returns the
-// file's header (a SweepTable without records).
+// Every row of a sweep file in case-index order, `block` rows read at a time, with its history
+// when `histories` (else none loaded): memory is 16 bytes per row plus the block, whatever the
+// number of cases. Returns the file's header (a SweepTable without records).
 SweepTable for_each_sweep_record(const std::filesystem::path& path, const std::function<void(SweepRecord&&)>& each,
-                                 std::size_t block = 4096);
+                                 std::size_t block = 4096, bool histories = false);
 // Full history of one case (t_s, history [channel][sample] flattened); empty when not stored.
 void read_sweep_history(const std::filesystem::path& path, std::int64_t index, std::vector<double>& t_s,
                         std::vector<double>& history);
