@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "app/frf_options.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
@@ -81,7 +82,15 @@ void print_modes(const solvers::ModalComparison& modes) {
 int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
+  print_case_notes(aircraft);
   const solvers::ProfileSpec spec = solvers::parse_profile_spec(o.profile);
+  std::string out = o.output;
+  if (out.empty()) out = aircraft.source().name + "_compare_time.h5";
+  {
+    std::vector<NamedPath> inputs = case_inputs(aircraft.source().files);
+    for (const auto& f : spec.files) inputs.push_back({"the --profile measured file", f});
+    refuse_overwriting({{"-o", out}}, inputs);
+  }
   if (!(o.speed_mps > 0.0 && std::isfinite(o.speed_mps)))
     throw std::invalid_argument("--speed must be a positive speed in m/s");
   if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz)))
@@ -113,8 +122,6 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::TimeComparison c = solvers::compare_time(aircraft, ground, s, fmax_modes);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_compare_time.h5";
   solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
   char speed[64];
   std::snprintf(speed, sizeof speed, "%.17g", o.speed_mps);
@@ -131,15 +138,17 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   if (!o.profile.empty()) return run_compare_time(o, command_line);
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
+  print_case_notes(aircraft);
   // compare_frf sets the configuration of each run; unlocked is FrfSettings' default.
   const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::Configuration::unlocked);
+  std::string out = o.output;
+  if (out.empty()) out = aircraft.source().name + "_compare.h5";
+  refuse_overwriting({{"-o", out}}, case_inputs(aircraft.source().files));
 
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::FrfComparison c = solvers::compare_frf(aircraft, s, o.fmax_modes);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_compare.h5";
   solvers::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
   meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
                    {"mode_matching",

@@ -105,6 +105,7 @@ std::string to_json(const solvers::CriticalSpeedResult& r, const std::string& ca
 int run_critical(const CriticalOptions& o) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
+  print_case_notes(aircraft);
   solvers::CriticalSpeedSettings s;
   s.configuration = solvers::configuration_from_string(o.config);
   s.spacing_m = o.spacing;

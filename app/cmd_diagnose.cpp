@@ -23,6 +23,11 @@ int run_diagnose(const DiagnoseCliOptions& o) {
   const std::string case_path = resolve_case_path(o.case_arg);
   if (!std::filesystem::exists(case_path)) throw std::runtime_error("--case: no such file: " + case_path);
   if (!std::filesystem::exists(o.measured)) throw std::runtime_error("--measured: no such file: " + o.measured);
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec))
+      throw std::invalid_argument("--out " + o.out + ": is a file, expected the output folder (created if needed)");
+  }
   validation::DiagnoseOptions opt;
   opt.replay.frf_method = o.method;
   if (o.no_candidates) opt.candidates.clear();

@@ -2,14 +2,17 @@
 // (stabilization diagram, automatic pole selection) and LSFD; writes dataset 55, CSV tables and
 // a JSON file for `taxi plot` (stabilization diagram, measured against synthesized FRFs).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "modal/gvt_uff.hpp"
 #include "modal/lsfd.hpp"
 #include "modal/mac.hpp"
@@ -87,10 +90,25 @@ void write_text(const fs::path& p, const std::string& text) {
 }
 
 int run_fit(const FitOptions& o) {
+  // 0 is "the data's" for the band and "automatic" for the order.
+  if (!std::isfinite(o.fmin) || !std::isfinite(o.fmax) || o.fmin < 0.0 || o.fmax < 0.0)
+    throw std::invalid_argument("--fmin/--fmax: expected frequencies >= 0 Hz (0: the data's)");
+  if (o.fmin > 0.0 && o.fmax > 0.0 && !(o.fmin < o.fmax))
+    throw std::invalid_argument("--fmin " + g(o.fmin) + " Hz must be below --fmax " + g(o.fmax) + " Hz");
+  if (o.max_order < 0) throw std::invalid_argument("--max-order: expected an order >= 1 (0: automatic)");
   std::vector<std::string> notes;
   modal::FrfSet frfs;
   uff::File input_uff;
   std::string which;
+  {
+    // The outputs: the UFF, the two tables, the plot file (below).
+    const std::string base = fs::path(o.output).replace_extension("").string();
+    refuse_overwriting({{"-o", o.output},
+                        {"the modes table", base + "_modes.csv"},
+                        {"the shapes table", base + "_shapes.csv"},
+                        {"the plot file", base + ".fit.json"}},
+                       {{"the input", o.input}});
+  }
   if (is_hdf5(o.input)) {
     frfs = from_measured(o.input, o.test, which);
   } else {
@@ -299,6 +317,7 @@ std::pair<std::vector<std::pair<int, int>>, std::vector<std::vector<std::complex
     if (dofs.empty())
       for (const auto& [dof, x] : v) dofs.push_back(dof);
     std::vector<std::complex<double>> col;
+    col.reserve(dofs.size());
     for (const auto& dof : dofs) col.push_back(v.count(dof) ? v[dof] : 0.0);
     modes.push_back(std::move(col));
     labels.push_back(g(d->frequency_hz()) + " Hz");

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "cases/gvt_map.hpp"
 #include "modal/uff.hpp"
 #include "solvers/measured_data.hpp"
@@ -42,6 +43,7 @@ int order_of(int type) {
 }
 
 int run_import_frf(const ImportFrfOptions& o) {
+  refuse_overwriting({{"-o", o.output}}, {{"the --uff file", o.uff}, {"the --map file", o.map}});
   const cases::GvtMap map = cases::load_gvt_map(o.map);
   if (map.tests.empty()) throw std::runtime_error(o.map + ": no [[test]]: say which FRFs form which test");
   if (map.channels.empty()) throw std::runtime_error(o.map + ": no [[channel]]: map response DOFs to channels");

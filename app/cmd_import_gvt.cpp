@@ -4,8 +4,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "cases/case.hpp"
 #include "cases/gvt_map.hpp"
 #include "modal/gvt_tables.hpp"
@@ -17,9 +21,34 @@ namespace {
 struct ImportGvtOptions {
   std::vector<std::string> uff;
   std::string map, output;
+  bool overwrite = false;
 };
 
+// Tables already in the folder are replaced only when asked (--overwrite): they may be a case's
+// (an import into the wrong folder must not break it). A suspension.csv that the import does not
+// replace is kept, and said so: K needs the suspension of the GVT the modes come from.
+void check_folder(const ImportGvtOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.output);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw std::invalid_argument("-o " + o.output + ": is a file, expected a case folder");
+  std::vector<NamedPath> outputs;
+  std::string present;
+  for (const char* t : {"modes.csv", "points.csv", "mode_shapes.csv", "suspension.csv"}) {
+    outputs.push_back({std::string("the table ") + t + " of -o", dir / t});
+    if (fs::exists(dir / t, ec)) present += (present.empty() ? "" : ", ") + std::string(t);
+  }
+  std::vector<NamedPath> inputs = {{"the --map file", o.map}};
+  for (const auto& u : o.uff) inputs.push_back({"a --uff file", u});
+  refuse_overwriting(outputs, inputs);
+  if (!present.empty() && !o.overwrite)
+    throw std::invalid_argument("-o " + o.output + ": holds " + present +
+                                " already (an earlier import, or a case's tables); give --overwrite to replace them");
+}
+
 int run_import_gvt(const ImportGvtOptions& o) {
+  check_folder(o);
   const cases::GvtMap map = cases::load_gvt_map(o.map);
   // Several files: datasets in order, each file's own units (SI where it has no 164).
   modal::uff::File all;
@@ -35,6 +64,10 @@ int run_import_gvt(const ImportGvtOptions& o) {
   (void)modal::ModalModel(data);  // validates (positive masses, finite shapes, suspension points)
   const modal::GvtTableFiles files = modal::write_gvt_tables(data, o.output);
   for (const auto& n : notes) std::cerr << "note: " << n << "\n";
+  if (files.suspension.empty() && std::filesystem::exists(std::filesystem::path(o.output) / "suspension.csv"))
+    std::cerr << "note: " << (std::filesystem::path(o.output) / "suspension.csv").string()
+              << " kept as it was: the map gives no suspension (K = diag(w^2 M) - Phi_L^T c_S Phi_L needs the "
+                 "suspension of the GVT these modes come from; remove it for free-free modes)\n";
   std::fprintf(stderr, "taxi import-gvt: %zu modes at %zu points -> %s, %s, %s%s%s\n", data.modes.size(),
                data.points.size(), files.modes.string().c_str(), files.points.string().c_str(),
                files.mode_shapes.string().c_str(), files.suspension.empty() ? "" : ", ",
@@ -70,6 +103,7 @@ void add_import_gvt_command(CLI::App& app, Action& action) {
                   "Case folder to write modes.csv, points.csv, mode_shapes.csv, "
                   "suspension.csv into (created if needed)")
       ->required();
+  cmd->add_flag("--overwrite", o->overwrite, "Replace tables the folder already holds");
   cmd->footer(
       "Examples:\n  taxi import-gvt --uff gvt_modes.uff --map gvt_map.toml -o cases/my_aircraft\n"
       "  taxi import-gvt --uff nodes.uff --uff modes.uff --map gvt_map.toml -o my_case");

@@ -15,6 +15,7 @@ namespace {
 int run_info(const std::string& case_arg) {
   const std::string path = resolve_case_path(case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
+  print_case_notes(aircraft);
   const auto& c = aircraft.source();
   const auto& modal = aircraft.modal();
   std::printf("case %s (%s)\n  %s\n\n", c.name.c_str(), path.c_str(), c.description.c_str());

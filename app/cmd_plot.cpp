@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "solvers/compare_file.hpp"
 
 namespace taxi::app {
@@ -33,6 +34,7 @@ int run_plot(const PlotOptions& o) {
   if (!std::filesystem::exists(script))
     throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
   if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
+  refuse_overwriting({{"-o", o.output}}, {{"the input", o.input}, {"the --measured file", o.measured}});
   std::vector<std::string> args = {python, script.string(), o.input, "-o", o.output};
   if (modal_fit && (!o.measured.empty() || !o.test.empty()))
     throw std::runtime_error("--measured and --test do not apply to a modal fit (.fit.json)");
@@ -71,14 +73,15 @@ int plot_result_file(const std::string& input, const std::string& output) {
 
 void add_plot_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlotOptions>();
-  auto* cmd = app.add_subcommand("plot", "Bode plots of a result or measured file (PNG)");
+  auto* cmd = app.add_subcommand("plot", "Bode plots or time histories of a result or measured file (PNG)");
   cmd->add_option("input", o->input,
                   "taxi-result or taxi-measured HDF5 file, or a modal fit <stem>.fit.json of taxi fit-modes "
                   "(stabilization diagram and measured against synthesized FRFs)")
       ->required();
   cmd->add_option("--measured", o->measured, "Measured file to overlay (taxi-measured)");
   cmd->add_option("--test", o->test,
-                  "Test id in the measured file (default: every FRF test of the same configuration)");
+                  "Test id to draw (default: with --measured, every FRF test of the result's configuration; "
+                  "a taxi-measured input alone: every test)");
   cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
   cmd->footer(

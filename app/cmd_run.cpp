@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
@@ -84,6 +85,7 @@ int run(const RunOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
   const cases::Case& c = aircraft.source();
+  print_case_notes(aircraft);
   if (o.output.empty()) throw std::invalid_argument("-o/--output: give the result file (e.g. -o run.h5)");
   if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz)))
     throw std::invalid_argument("--rate must be a positive number of Hz");
@@ -190,6 +192,15 @@ int run(const RunOptions& o, const std::string& command_line) {
       while (*next <= t + 1e-12) *next += 0.1 * t_end;
     };
 
+  {
+    std::vector<NamedPath> inputs = case_inputs(c.files);
+    for (const auto& f : spec.files) inputs.push_back({"the --profile measured file", f});
+    refuse_overwriting({{"-o", o.output},
+                        {"--as-measured", o.as_measured},
+                        {"--plot's PNG", o.plot ? std::filesystem::path(o.output).replace_extension(".png") : std::filesystem::path()}},
+                       inputs);
+  }
+
   const solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::TimeResult r = solvers::simulate(aircraft, st, gi, s);
@@ -261,7 +272,7 @@ void add_run_command(CLI::App& app, Action& action, const std::string& command_l
   cmd->add_option("--speed", o->speed_mps, "Taxi speed at t = 0 [m/s]")->capture_default_str();
   cmd->add_option("--accel", o->accel_mps2, "Constant acceleration [m/s^2] (negative: braking)")->capture_default_str();
   cmd->add_option("--start", o->start_m, "Runway distance of the nose (lead) gear at t = 0 [m]")->capture_default_str();
-  cmd->add_option("--duration", o->duration_s,
+  CLI::Option* duration = cmd->add_option("--duration", o->duration_s,
                   "Simulated time [s] (default: until every gear is past the profile's last feature + 3 s; "
                   "5 s for an endless profile; shaker: signal + 2 s)");
   cmd->add_option("--config", o->config, "Gear configuration")
@@ -296,8 +307,11 @@ void add_run_command(CLI::App& app, Action& action, const std::string& command_l
               "  taxi run --profile 'one-minus-cosine:wavelength=20,height=0.05' --speed 20 --duration 4 -o cos.h5\n"
               "  taxi run --profile 'roughness:phi0=1e-6,seed=3' --speed 40 --accel -2 --duration 5 -o rough.h5\n"
               "  taxi run cases/a6 --shaker --duration 10 -o a6_sweep.h5 --as-measured a6_sweep_measured.h5");
-  cmd->callback([&action, o, command_line, profile] {
+  cmd->callback([&action, o, command_line, profile, duration] {
     o->profile_given = profile->count() > 0;
+    // NaN is the "not given" default: given, it is an error like any other non-time.
+    if (duration->count() > 0 && std::isnan(o->duration_s))
+      throw CLI::ValidationError("--duration", "expected a positive time in s, got nan");
     action = [o, command_line] { return run(*o, command_line); };
   });
 }

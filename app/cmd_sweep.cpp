@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
+#include "cases/case.hpp"
 #include "solvers/sweep_runner.hpp"
 
 #ifdef TAXI_HAVE_MPI
@@ -49,6 +51,16 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
 #endif
   if (o.threads < 1) throw std::runtime_error("--threads: expected at least 1, got " + std::to_string(o.threads));
   const solvers::SweepSpec spec = solvers::load_sweep_spec(o.spec);
+  {
+    std::vector<NamedPath> inputs = case_inputs(cases::load_case(spec.case_path).files);
+    inputs.insert(inputs.begin(), {"the sweep spec", spec.source});
+    const std::string out = o.output;
+    refuse_overwriting({{"-o", out},
+                        {"--csv", o.csv},
+                        {"--snapshot", o.snapshot},
+                        {"the sweep's journal", o.output.empty() ? std::string() : out + ".journal"}},
+                       inputs);
+  }
   if (!o.snapshot.empty()) {
     // Reads the journal only: safe beside the running sweep.
     if (rank != 0) return 0;
@@ -106,7 +118,9 @@ void add_sweep_command(CLI::App& app, Action& action, const std::string& command
   cmd->add_option("--threads", o->threads, "Worker threads (per MPI rank), default 1");
   cmd->add_option("--csv", o->csv, "Also export the per-case table as CSV (when complete)");
   cmd->add_flag("--overwrite", o->overwrite, "Start again even if a journal or the output holds part of this sweep");
-  cmd->add_option("--stop-after", o->stop_after, "Stop after this many new cases (as if interrupted)");
+  cmd->add_option("--stop-after", o->stop_after,
+                  "Stop after this many new cases: the file is left partial (complete = 0) and the exit status is 0")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--snapshot", o->snapshot,
                   "Run nothing: write the cases journaled so far to this file (beside a running sweep, to look at)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress bar");

@@ -6,6 +6,10 @@
 #include <functional>
 #include <string>
 
+namespace taxi::solvers {
+class Aircraft;
+}
+
 namespace taxi::app {
 
 using Action = std::function<int()>;
@@ -29,5 +33,7 @@ void add_compare_command(CLI::App& app, Action& action, const std::string& comma
 
 // The case file named on the command line, or the built-in YF-16 case when empty.
 std::string resolve_case_path(const std::string& given);
+// The case's inconsistencies that do not stop a run (solvers::mass_property_notes), on stderr.
+void print_case_notes(const solvers::Aircraft& aircraft);
 
 }  // namespace taxi::app

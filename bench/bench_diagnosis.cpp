@@ -79,7 +79,7 @@ fs::path orifice_file(const fs::path& truth_case, const fs::path& dir) {
       mf.tests.push_back(solvers::frf_result_as_measured_test(
           solvers::compute_frf(a, s), std::string(anti ? "anti" : "sym") + std::to_string(int(amp * 1000)), "yf16"));
     }
-  const fs::path p = dir / "orifice.h5";
+  fs::path p = dir / "orifice.h5";
   solvers::write_measured(p, mf);
   return p;
 }

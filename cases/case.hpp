@@ -41,6 +41,9 @@ struct Case {
   MassProperties mass;
   std::vector<std::string> output_channels;  // default channel list ("point.quantity"); may be empty
   std::optional<ShakerSpec> shaker;          // [shaker], optional
+  // Every file the loader read: the case file, then its CSV tables (so that a command can refuse
+  // an output that would overwrite one of them). Empty for a case built in memory.
+  std::vector<std::filesystem::path> files;
 };
 
 // Reads and validates a case file. Throws CaseError with file, key and (where known) line.

@@ -99,8 +99,10 @@ class CaseLoader {
     if (const toml::table* sh = r_.opt_table(root, "", "shaker")) shaker = read_shaker(*sh, gears);
 
     modal::ModalModel model = build_model();
+    std::vector<fs::path> files = {path_};
+    files.insert(files.end(), files_.begin(), files_.end());
     return Case{path_, std::move(name),     std::move(description), std::move(model), std::move(gears),
-                mass,  std::move(channels), std::move(shaker)};
+                mass,  std::move(channels), std::move(shaker),      std::move(files)};
   }
 
  private:
@@ -229,8 +231,9 @@ class CaseLoader {
     const std::string key = child(section, "file");
     const std::string rel = r_.string(t, section, "file");
     const Where w = r_.at(t.get("file"), key);
+    files_.push_back(resolve(rel));
     CsvTable csv =
-        read_csv(resolve(rel), "given by " + key + " at " + w.file + (w.line > 0 ? ":" + std::to_string(w.line) : ""));
+        read_csv(files_.back(), "given by " + key + " at " + w.file + (w.line > 0 ? ":" + std::to_string(w.line) : ""));
     if (csv.rows.empty())
       fail(Where{csv.file, static_cast<std::uint32_t>(csv.header_line), ""}, "no data rows after the header");
     return csv;
@@ -603,6 +606,7 @@ class CaseLoader {
     } else if (spec.kind == "time_file") {
       r_.allow_keys(t, "shaker", {"kind", "file", "driven_gears"});
       spec.file = (path_.parent_path() / r_.string(t, "shaker", "file")).string();
+      files_.push_back(spec.file);
       try {
         spec.history = read_shaker_history(spec.file);
       } catch (const CaseError& e) {
@@ -681,6 +685,7 @@ class CaseLoader {
   }
 
   fs::path path_;
+  std::vector<fs::path> files_;  // the CSV files read, in order (Case::files)
   TomlReader r_;
   std::vector<Sourced<modal::Mode>> modes_;
   std::vector<Sourced<modal::Point>> points_;

@@ -221,7 +221,7 @@ class GearReader {
       elements.push_back(read_stops(*t, child(sp, "stops"), strut_key, stroke_max));
     std::optional<gear::StrutFriction> friction;
     if (const toml::table* t = r_.opt_table(s, sp, "friction")) friction = read_friction(*t, child(sp, "friction"));
-    return build({strut_key}, [&] { return gear::StrutLaw(std::move(elements), stroke_max, std::move(friction)); });
+    return build({strut_key}, [&] { return gear::StrutLaw(std::move(elements), stroke_max, friction); });
   }
 
   Element read_gas(const toml::table& t, const std::string& p, const LibKey& strut_key, double stroke_max) const {

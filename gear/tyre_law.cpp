@@ -50,7 +50,8 @@ double TyreLaw::static_deflection_m(double force) const {
   while (spring_->force_N(hi) < force) {
     hi *= 2.0;
     if (hi > 1e3)
-      throw std::invalid_argument("tyre: no deflection carries the static load " + std::to_string(force) + " N");
+      throw std::invalid_argument("tyre: no deflection up to 1000 m carries the static load " + std::to_string(force) +
+                                  " N (a stiffness in N/m? a law that turns down?)");
   }
   if (spring_->force_N(1e-300) >= force)
     throw std::invalid_argument("tyre: the force at first contact already exceeds the static load");

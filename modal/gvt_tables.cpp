@@ -118,8 +118,6 @@ GvtTableFiles write_gvt_tables(const ModalData& data, const std::filesystem::pat
   if (!data.suspension_N_per_m.empty()) {
     f.suspension = dir / "suspension.csv";
     write_text(f.suspension, susp);
-  } else {
-    std::filesystem::remove(dir / "suspension.csv", ec);
   }
   return f;
 }

@@ -23,7 +23,7 @@ std::string mode_shapes_csv(const ModalData& data);
 std::string suspension_csv(const ModalData& data);
 
 // Writes the tables into `dir` (created if needed), each file replaced atomically (temporary +
-// rename). suspension.csv only when the data have a suspension; an old one is removed otherwise.
+// rename). suspension.csv only when the data have a suspension (an existing one is left alone).
 GvtTableFiles write_gvt_tables(const ModalData& data, const std::filesystem::path& dir);
 
 }  // namespace taxi::modal

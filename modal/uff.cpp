@@ -13,9 +13,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <system_error>
 
 namespace taxi::modal::uff {
 namespace {
@@ -736,12 +738,17 @@ bool File::has_units() const {
 File parse(std::string_view text, const std::string& file_name) { return Reader(text, file_name).read(); }
 
 File read(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw UffError(path.string() + ": is a directory, expected a UFF file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UffError(path.string() + ": cannot open the file for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw UffError(path.string() + ": read error");
   const std::string text = ss.str();
+  // Not even a delimiter line: nothing of a UFF file (a file of no datasets still has none).
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw UffError(path.string() + ": empty file, expected UFF datasets (lines of '    -1' around each)");
   return parse(text, path.string());
 }
 

@@ -68,7 +68,7 @@ double Motion::time_at_m(double x) const {
   return 2.0 * d / (v0 + std::sqrt(std::max(0.0, v0 * v0 + 2.0 * a * d)));
 }
 
-Encounter::Encounter(Profile profile, Motion motion, double x_nose_gear_m, std::vector<GearStation> gears)
+Encounter::Encounter(const Profile& profile, Motion motion, double x_nose_gear_m, std::vector<GearStation> gears)
     : motion_(motion) {
   motion_.validate();
   require_finite("x_nose_gear_m", x_nose_gear_m);

@@ -36,7 +36,7 @@ struct GearStation {
 class Encounter {
  public:
   // x_nose_gear_m: aircraft x of the nose (lead) gear; gears in any order, offsets of any sign.
-  Encounter(Profile profile, Motion motion, double x_nose_gear_m, std::vector<GearStation> gears);
+  Encounter(const Profile& profile, Motion motion, double x_nose_gear_m, std::vector<GearStation> gears);
 
   [[nodiscard]] std::size_t gear_count() const { return offset_.size(); }
   [[nodiscard]] double offset_m(std::size_t gear) const;  // d_i = x_i − x_nose (aft distance)

@@ -35,6 +35,12 @@ class Aircraft {
   // Mass implied by the modal model, aᵀ M a (kg), and its residual of rigid heave fit (m).
   [[nodiscard]] double modal_mass_kg() const { return modal_mass_kg_; }
   [[nodiscard]] double heave_fit_residual_m() const { return heave_fit_residual_m_; }
+  // Lowest eigenvalue of M^-1/2 K M^-1/2 (rad²/s²) and the magnitude below which an eigenvalue
+  // counts as a rigid-body zero: a value below minus the second is a slightly indefinite K
+  // (aircraft.cpp: tolerated up to a tenth of the suspension's stiffness, noted by
+  // mass_property_notes).
+  [[nodiscard]] double min_stiffness_eigenvalue_rad2_per_s2() const { return min_stiffness_eigenvalue_; }
+  [[nodiscard]] double rigid_tolerance_rad2_per_s2() const { return rigid_tolerance_; }
 
  private:
   cases::Case case_;
@@ -44,6 +50,8 @@ class Aircraft {
   int num_rigid_ = 0;
   double modal_mass_kg_ = 0.0;
   double heave_fit_residual_m_ = 0.0;
+  double min_stiffness_eigenvalue_ = 0.0;
+  double rigid_tolerance_ = 0.0;
 };
 
 }  // namespace taxi::solvers

@@ -10,7 +10,8 @@ namespace taxi::solvers {
 
 class AtomicFile {
  public:
-  // Chooses the temporary `target + ".tmp-<pid>-<random>"`; nothing is created yet.
+  // Chooses the temporary `target + ".tmp-<pid>-<random>"`; nothing is created yet. Removes the
+  // temporaries of this target whose writer process is gone (killed before it could clean up).
   explicit AtomicFile(std::filesystem::path target);
   // With a temporary of a fixed name (replaced when it exists): for a writer that may be killed
   // and rerun, so that its abandoned temporaries do not pile up.

@@ -124,6 +124,13 @@ void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
            "must be a positive finite amplitude, is " + h5::format_double(t.shaker_amplitude_m));
     }
     check_increasing(t.freq_hz, ctx, "freq_hz");
+    // Increasing: the first line is the lowest. 0 Hz (a static line, as `taxi frf --fmin 0` writes
+    // and FFT-based estimates hold) is accepted; a negative excitation frequency means nothing.
+    if (t.freq_hz.front() < 0.0) {
+      fail(ctx, "freq_hz",
+           "holds a negative frequency, freq_hz[0] = " + h5::format_double(t.freq_hz.front()) +
+               " (expected excitation frequencies >= 0 Hz)");
+    }
     if (t.frf_channels.size() != t.channel_names.size()) {
       fail(ctx, "channels",
            std::to_string(t.frf_channels.size()) + " FRF channels for " + std::to_string(t.channel_names.size()) +

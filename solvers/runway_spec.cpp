@@ -134,9 +134,13 @@ std::map<std::string, double> read_args(const Kind& kind, const std::string& ter
   return given;
 }
 
-int as_count(const std::string& term, const std::string& key, double v, int minimum) {
-  if (v != std::floor(v) || v < minimum || v > 1e9)
-    fail(term, "key '" + key + "': expected an integer >= " + std::to_string(minimum) + ", got " + std::to_string(v));
+// Counts have an upper limit so that a slip (count=1e9) is an error, not minutes of building a
+// profile that does not fit in memory: 10,000 mats or bumps are hundreds of km of runway;
+// 100,000 roughness components resolve any band a taxi run can see.
+int as_count(const std::string& term, const std::string& key, double v, int minimum, int maximum) {
+  if (v != std::floor(v) || v < minimum || v > maximum)
+    fail(term, "key '" + key + "': expected an integer from " + std::to_string(minimum) + " to " +
+                   std::to_string(maximum) + ", got " + std::to_string(v));
   return static_cast<int>(v);
 }
 
@@ -144,6 +148,7 @@ struct Term {
   runway::Profile profile;
   double spacing_m;
   double end_m;  // NaN: endless
+  std::string file = {};  // measured: the CSV read
 };
 
 Term measured_term(const std::string& term, const std::string& file) {
@@ -167,7 +172,7 @@ Term measured_term(const std::string& term, const std::string& file) {
     if (x.size() < 2) fail(term, t.file + ": needs at least two rows");
     // The samples themselves are the profile's kinks, so any spacing reproduces it.
     const double end = x.back();
-    return {runway::measured(std::move(x), std::move(z)), 0.05, end};
+    return {runway::measured(std::move(x), std::move(z)), 0.05, end, trim(file)};
   } catch (const cases::CaseError& e) {
     fail(term, e.what());
   }
@@ -187,7 +192,7 @@ Term make_term(const std::string& term) {
               a["start"] + 2 * a["ramp"] + a["flat"]};
     }
     if (name == "mats") {
-      const int n = as_count(term, "count", a["count"], 1);
+      const int n = as_count(term, "count", a["count"], 1, 10000);
       return {runway::repair_mats(a["start"], a["ramp"], a["flat"], a["height"], a["spacing"], n), 0.05,
               a["start"] + (n - 1) * a["spacing"] + 2 * a["ramp"] + a["flat"]};
     }
@@ -195,7 +200,7 @@ Term make_term(const std::string& term) {
       return {runway::agard_bump(a["start"], a["ramp"], a["height"]), 0.05, a["start"] + a["ramp"]};
     }
     if (name == "one-minus-cosine") {
-      const int n = as_count(term, "count", a["count"], 1);
+      const int n = as_count(term, "count", a["count"], 1, 10000);
       // Chord error of linear interpolation, h/2 (2π/λ)² Δx²/8, stays below 1e-5 h at λ/500.
       return {runway::one_minus_cosine(a["start"], a["wavelength"], a["height"], n), a["wavelength"] / 500.0,
               a["start"] + n * a["wavelength"]};
@@ -209,7 +214,7 @@ Term make_term(const std::string& term) {
     r.waviness = a["waviness"];
     r.omega_min_rad_per_m = a["omega_min"];
     r.omega_max_rad_per_m = a["omega_max"];
-    r.components = as_count(term, "components", a["components"], 1);
+    r.components = as_count(term, "components", a["components"], 1, 100000);
     const double seed = a["seed"];
     if (seed != std::floor(seed) || seed < 0 || seed > 9.0e15)
       fail(term, "key 'seed': expected an integer >= 0, got " + std::to_string(seed));
@@ -253,6 +258,7 @@ ProfileSpec parse_profile_spec(const std::string& text) {
     const Term t = make_term(term);
     out.profile = first ? t.profile : runway::sum(out.profile, t.profile);
     out.sample_spacing_m = first ? t.spacing_m : std::min(out.sample_spacing_m, t.spacing_m);
+    if (!t.file.empty()) out.files.push_back(t.file);
     out.end_m = first ? t.end_m : (std::isnan(t.end_m) || std::isnan(out.end_m) ? kNaN : std::max(out.end_m, t.end_m));
     first = false;
   }

@@ -10,6 +10,7 @@
 // stands at t = 0 unless `taxi run --start` moves it. Every key has a default except
 // roughness:phi0 (there is no typical runway worth assuming) and the measured file.
 #include <string>
+#include <vector>
 
 #include "runway/profile.hpp"
 
@@ -25,6 +26,7 @@ struct ProfileSpec {
   // Runway distance beyond which the profile no longer changes shape (the last kink of a finite
   // feature), or NaN when it goes on for ever (ramp, roughness).
   double end_m = 0.0;
+  std::vector<std::string> files;  // the CSV files of its measured terms, as given
 };
 
 // Parses a spec; throws std::invalid_argument whose message names the term, the key and what was

@@ -7,9 +7,11 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -82,6 +84,11 @@ void jacobian(const Problem& p, const double* x, Eigen::Ref<Eigen::MatrixXd> jac
 
 int kin_residual(N_Vector x, N_Vector f, void* user) {
   residual(*static_cast<Problem*>(user), N_VGetArrayPointer(x), N_VGetArrayPointer(f));
+  // A force that overflowed (an absurd stiffness, a start far outside every law's range) stops
+  // the solve: KINSOL's line search cannot leave a NaN and would not end.
+  const double* fs = N_VGetArrayPointer(f);
+  for (sunindextype i = 0; i < N_VGetLength(f); ++i)
+    if (!std::isfinite(fs[i])) return -1;
   return 0;
 }
 
@@ -129,6 +136,42 @@ std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft) {
   return {loads.data(), loads.data() + loads.size()};
 }
 
+std::vector<std::string> mass_property_notes(const Aircraft& aircraft) {
+  std::vector<std::string> notes;
+  const auto& c = aircraft.source();
+  const std::string where = c.source.empty() ? std::string("the case") : c.source.string();
+  char buf[400];
+  const double modal = aircraft.modal_mass_kg(), stated = c.mass.mass_kg;
+  // 2 %: the YF-16 data state 5644 kg for a modal model of 5644.15 kg (rounding); a stated mass
+  // off by more is another aircraft or a unit slip, and the loads would not be what it says.
+  if (std::abs(stated - modal) > 0.02 * modal) {
+    std::snprintf(buf, sizeof buf,
+                  "%s: [mass] mass_kg = %.6g kg, but the modal model's rigid-body modes carry %.6g kg; the gear "
+                  "loads follow the modal model (check mass_kg, or the generalized masses and shapes)",
+                  where.c_str(), stated, modal);
+    notes.emplace_back(buf);
+  }
+  const double w2_min = aircraft.min_stiffness_eigenvalue_rad2_per_s2();
+  if (w2_min < -aircraft.rigid_tolerance_rad2_per_s2()) {
+    std::snprintf(buf, sizeof buf,
+                  "%s: K = diag(w^2 M) - Phi_L^T c_S Phi_L has a small negative eigenvalue, %.3g rad^2/s^2 (the modes "
+                  "are not exact modes of the suspended aircraft); the gears hold it, but a run without a gear in "
+                  "contact would drift (growth rate %.3g 1/s)",
+                  where.c_str(), w2_min, std::sqrt(-w2_min));
+    notes.emplace_back(buf);
+  }
+  const auto loads = rigid_body_gear_loads(aircraft);
+  for (std::size_t i = 0; i < loads.size(); ++i)
+    if (loads[i] < 0.0) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: [mass] x_cg_m = %.6g m, y_cg_m = %.6g m lie outside the gears: the three-point balance "
+                    "puts %.6g N (a pull) on %s",
+                    where.c_str(), c.mass.x_cg_m, c.mass.y_cg_m, loads[i], c.gears[i].point.c_str());
+      notes.emplace_back(buf);
+    }
+  return notes;
+}
+
 StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   const int n = aircraft.num_modes(), m = aircraft.num_gears();
   if (m == 0) throw std::invalid_argument("static equilibrium: the case has no gear");
@@ -156,7 +199,14 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   bool one_sided = false;
   for (int i = 0; i < m; ++i) {
     const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
-    const double d = gi.tyre.static_deflection_m(start_load(i));
+    double d = 0.0;
+    try {
+      d = gi.tyre.static_deflection_m(start_load(i));
+    } catch (const std::invalid_argument& e) {
+      const auto& src = aircraft.source().source;
+      throw std::invalid_argument((src.empty() ? std::string() : src.string() + ": ") + "gear " + gi.point +
+                                  ": static equilibrium: " + e.what());
+    }
     // The secant stiffness to the starting load (never zero, unlike the tangent at contact of a
     // power-law tyre).
     problem.contact_stiffness[static_cast<size_t>(i)] = d > 0.0
@@ -164,7 +214,7 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
                                                             : gi.tyre.tangent(0.0, 0.0).stiffness_N_per_m;
     one_sided = one_sided || gi.tyre.lifts_off();
     const double u = travel_for_load(gi, start_load(i) - gi.unsprung_mass_kg * g);
-    x0[static_cast<size_t>(n + i)] = u;
+    x0[static_cast<size_t>(n) + static_cast<size_t>(i)] = u;
     target_structure_z(i) = -d - u;
   }
   // Rigid-body sink and attitude: q = N c with Φ_L q ≈ target in least squares, N the rigid-body
@@ -195,7 +245,7 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   }
 
   SundialsContext ctx;
-  const auto size = static_cast<sunindextype>(n + m);
+  const auto size = static_cast<sunindextype>(n) + static_cast<sunindextype>(m);
   N_Vector x = new_serial_vector(size, ctx);
   N_Vector scale = new_serial_vector(size, ctx);
   SUNMatrix jac = SUNDenseMatrix(size, size, ctx);
@@ -249,7 +299,7 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   std::vector<double> f(static_cast<size_t>(n + m));
   residual(problem, xs, f.data());
   double max_res = 0.0;
-  for (double v : f) max_res = std::max(max_res, std::abs(v));
+  for (double v : f) max_res = std::isfinite(v) ? std::max(max_res, std::abs(v)) : HUGE_VAL;
   st.q = Eigen::Map<const Eigen::VectorXd>(xs, n);
   st.newton_iterations = static_cast<int>(iterations);
   st.residual_N = max_res;
@@ -273,6 +323,12 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     std::ostringstream msg;
     msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual " << max_res << " N after "
         << iterations << " iterations)";
+    if (status == KIN_LSETUP_FAIL || status == KIN_LSOLVE_FAIL)
+      msg << ": the stiffness matrix is singular (a strut with no spring, or a gear point whose mode shapes are "
+             "all zero, carries no load)";
+    if (status == KIN_SYSFUNC_FAIL)
+      msg << ": the forces overflowed on the way (a stiffness or a load far out of range? check the gear laws "
+             "and the suspension stiffness in N/m)";
     throw std::runtime_error(msg.str());
   }
   for (int i = 0; i < m; ++i) {

@@ -9,6 +9,7 @@
 // line search, analytic Jacobian).
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 #include "solvers/aircraft.hpp"
@@ -37,5 +38,11 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft);
 // three gears not on one line; least-squares minimum-norm otherwise. Independent of the modal
 // model: used to check it.
 std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft);
+
+// What the stated [mass] says against the modal model (the static loads come from the modal
+// model; the stated mass only checks it and starts the solve): a mass more than 2 % off the
+// modal model's rigid-body mass, a CG that puts a negative three-point load on a gear. Empty when
+// consistent; each note names the case file. The commands print them as notes.
+std::vector<std::string> mass_property_notes(const Aircraft& aircraft);
 
 }  // namespace taxi::solvers

@@ -9,6 +9,7 @@
 #include "solvers/aircraft.hpp"
 #include "solvers/ground_input.hpp"
 #include "solvers/linear_system.hpp"
+#include "solvers/measured_data.hpp"
 #include "solvers/time_response.hpp"
 
 namespace taxi::solvers {
@@ -42,14 +43,44 @@ SweepChannels sweep_channels(const SweepSpec& spec) {
     out.names = c.output_channels;
   else
     out.names = default_channels(Aircraft(c));
-  // Checked here once, so an unknown channel stops the sweep before it starts.
+  // Checked here once, so that a spec every case would fail on stops the sweep before it starts
+  // (rather than a file of failed cases and exit status 0): the channels, the footprints, and a
+  // case parameter none of whose values loads (an unknown key, a 0-based index). A parameter
+  // with some values that fail is a sweep with failed cases (recorded, the others run).
   const Aircraft a(c);
   for (const auto& n : out.names) {
     const auto dot = n.find('.');
-    if (dot == std::string::npos || a.modal().point_index(n.substr(0, dot)) < 0)
+    bool known_quantity = true;
+    try {
+      (void)split_channel_name(n);
+    } catch (const std::invalid_argument&) {
+      known_quantity = false;
+    }
+    if (dot == std::string::npos || a.modal().point_index(n.substr(0, dot)) < 0 || !known_quantity)
       throw std::invalid_argument(spec.source.string() + ": run.channels: channel '" + n +
-                                  "': expected <point>.<quantity> with a point of the case");
+                                  "': expected <point>.<quantity> with a point of the case and a quantity of " +
+                                  "the vocabulary (acc_z, disp_z, axle_acc_z, strut_stroke, tyre_force, strut_force)");
     out.units.push_back(channel_unit(n));
+  }
+  if (spec.contact_length_m.size() > 1 && spec.contact_length_m.size() != static_cast<std::size_t>(a.num_gears()))
+    throw std::invalid_argument(spec.source.string() + ": run.contact_length_m: " +
+                                std::to_string(spec.contact_length_m.size()) + " lengths for the case's " +
+                                std::to_string(a.num_gears()) + " gears (give one per gear, or one number)");
+  for (const auto& ax : spec.axes) {
+    if (!ax.is_case_parameter()) continue;
+    std::string first_error;
+    std::size_t failed = 0;
+    for (const auto& value : ax.override_text) {
+      const std::string o = ax.name.substr(5) + " = " + value;
+      try {
+        (void)cases::load_case(spec.case_path, {o});
+      } catch (const std::exception& e) {
+        if (failed++ == 0) first_error = o + ": " + e.what();
+      }
+    }
+    if (failed > 0 && failed == ax.override_text.size())
+      throw std::invalid_argument(spec.source.string() + ": case.parameters: no value of \"" + ax.name.substr(5) +
+                                  "\" gives a valid case (" + first_error + ")");
   }
   return out;
 }

@@ -72,6 +72,29 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     throw std::invalid_argument("time integration: the gvt configuration has no ground input; use locked or unlocked");
   if (!(s.t_end_s > 0.0) || !(s.output_rate_hz > 0.0))
     throw std::invalid_argument("time integration: t_end_s and output_rate_hz must be positive");
+  // Samples at k / rate, k = 0 .. floor(t_end rate): a history needs two; the upper limit keeps a
+  // slip of units (a rate in Hz given in kHz, a duration in ms given in s) from exhausting memory
+  // (1e8 samples of the default 30-odd channels are ~25 GB).
+  const double n_samples = std::floor(s.t_end_s * s.output_rate_hz + 1e-9) + 1.0;
+  if (!(n_samples >= 2.0))
+    throw std::invalid_argument("time integration: an output rate of " + std::to_string(s.output_rate_hz) +
+                                " Hz over " + std::to_string(s.t_end_s) +
+                                " s gives a single sample (at t = 0); raise the rate or the duration");
+  if (!(n_samples <= 1e8))
+    throw std::invalid_argument("time integration: an output rate of " + std::to_string(s.output_rate_hz) +
+                                " Hz over " + std::to_string(s.t_end_s) + " s gives " + std::to_string(n_samples) +
+                                " samples (at most 1e8); lower the rate or the duration");
+  if (!(s.relative_tolerance > 0.0 && s.relative_tolerance < 0.1) || !(s.absolute_tolerance > 0.0) ||
+      !std::isfinite(s.absolute_tolerance))
+    throw std::invalid_argument("time integration: the relative tolerance must be in (0, 0.1) (is " +
+                                std::to_string(s.relative_tolerance) +
+                                ": 0.1 or more keeps no digit) and the absolute tolerance positive and finite (is " +
+                                std::to_string(s.absolute_tolerance) + ")");
+  // The result file holds each channel once: found here, not by the writer after the run.
+  for (std::size_t i = 0; i < s.channels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.channels[i] == s.channels[j])
+        throw std::invalid_argument("time integration: channel '" + s.channels[i] + "' given twice");
   if (s.friction != "karnopp" && s.friction != "smoothed")
     throw std::invalid_argument("time integration: friction = \"" + s.friction +
                                 "\", expected \"karnopp\" or \"smoothed\"");

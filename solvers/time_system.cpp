@@ -218,7 +218,7 @@ void TimeSystem::evaluate(double t, const double* y) {
 
 void TimeSystem::rhs(double t, const double* y, double* ydot) {
   evaluate(t, y);
-  std::copy(y + dof_, y + 2 * dof_, ydot);
+  std::copy(y + dof_, y + 2 * static_cast<std::ptrdiff_t>(dof_), ydot);
   std::copy(acc_.data(), acc_.data() + dof_, ydot + dof_);
   if (unlocked_)
     for (int g = 0; g < m_; ++g)
@@ -316,7 +316,7 @@ void TimeSystem::roots(double t, const double* y, double* out) {
   }
   for (int g = 0; g < m_; ++g) {
     const auto gs = static_cast<size_t>(g);
-    double* r = out + kRootsPerGear * g;
+    double* r = out + static_cast<std::ptrdiff_t>(kRootsPerGear) * g;
     r[0] = aircraft_->gears()[gs].tyre.lifts_off() ? deflection_(g) : 1.0;  // bilateral: no contact event
     r[1] = has_stops_[gs] ? stroke_(g) : 1.0;
     r[2] = has_stops_[gs] ? stroke_(g) - stop_max_[gs] : 1.0;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -97,4 +98,61 @@ TEST(Cli, PlotDrawsAPng) {
   char magic[8] = {};
   png.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+// An output that names an input of the same command is refused before anything is computed,
+// and the input is left byte for byte as it was (it used to be overwritten with exit status 0).
+TEST(Cli, AnOutputNamingAnInputIsRefusedAndTheInputKept) {
+  const fs::path d = temp_dir();
+  const fs::path c = d / "case";
+  fs::remove_all(c);
+  fs::copy(fs::path(taxi::testing_support::shipped_case_path("oscillator_1dof")).parent_path(), c,
+           fs::copy_options::recursive);
+  std::ofstream(d / "p.csv") << "x_m,z_m\n0,0\n10,0.01\n20,0\n";
+  std::ofstream(d / "sweep.toml") << "[case]\nfile = \"" << (c / "case.toml").string()
+                                  << "\"\n[profile]\nkind = \"step\"\nheight_m = 0.01\n"
+                                     "[run]\nspeed_m_per_s = 10.0\nconfiguration = \"locked\"\nduration_s = 1.0\n";
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  struct Probe {
+    std::string args;
+    fs::path input;        // must not change
+    std::string expected;  // in the message
+  };
+  const std::string cs = (c / "case.toml").string();
+  const fs::path y = d / "yf16";  // a case with CSV tables
+  fs::remove_all(y);
+  fs::copy(fs::path(taxi::testing_support::shipped_case_path("yf16")).parent_path(), y, fs::copy_options::recursive);
+  const std::string ys = (y / "case.toml").string();
+  for (const Probe& p : {
+           Probe{"run " + cs + " --config locked --profile step -o " + cs, c / "case.toml", "the case file"},
+           Probe{"run " + ys + " --profile step --duration 0.1 -o " + (y / "modes.csv").string(), y / "modes.csv",
+                 "a file of the case"},
+           Probe{"run " + cs + " --config locked --profile measured:" + (d / "p.csv").string() + " -o " +
+                     (d / "p.csv").string(),
+                 d / "p.csv", "--profile measured file"},
+           Probe{"frf " + cs + " --config locked -o " + cs, c / "case.toml", "the case file"},
+           Probe{"compare " + cs + " -o " + cs, c / "case.toml", "the case file"},
+           Probe{"sweep " + (d / "sweep.toml").string() + " -o " + (d / "s.h5").string() + " --csv " +
+                     (d / "sweep.toml").string(),
+                 d / "sweep.toml", "the sweep spec"},
+           Probe{"plot " + (d / "p.csv").string() + " -o " + (d / "p.csv").string(), d / "p.csv", "the input"},
+       }) {
+    const std::string before = bytes(p.input);
+    const CommandRun r = run(p.args);
+    EXPECT_EQ(r.status, 2) << p.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(p.expected), std::string::npos) << p.args << "\n" << r.output;
+    EXPECT_NE(r.output.find("would be overwritten"), std::string::npos) << p.args << "\n" << r.output;
+    EXPECT_TRUE(bytes(p.input) == before) << p.args << ": the input changed";
+  }
+  // Two outputs of one command naming one file: refused, nothing written.
+  const fs::path o = d / "same.h5";
+  const CommandRun r = run("run " + cs + " --config locked --profile step -o " + o.string() + " --as-measured " +
+                           (d / "." / "same.h5").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("name the same file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(o));
+  fs::remove_all(d);
 }

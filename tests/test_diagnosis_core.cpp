@@ -665,6 +665,30 @@ TEST(DiagnoseCommand, WritesDiagnosisJsonAndReport) {
   fs::remove_all(dir);
 }
 
+// A measured FRF with a line at 0 Hz (what `taxi frf --fmin 0` writes; the reader accepts it):
+// the diagnosis leaves the line out and says so. It used to crash in the missing_mode
+// candidate (its scan multiplied up from 0 Hz). And the extended case of a baseline whose tables
+// live in another folder (yf16_linear: ../yf16/*.csv) loads from DIR/extended_case/ even after
+// DIR is moved (it used to be a copy of the case.toml alone, with the relative paths broken).
+TEST(DiagnoseCommand, StaticLineIsLeftOutAndTheExtendedCaseLoadsFromAnywhere) {
+  const fs::path dir = temp_dir("static_line");
+  const fs::path m = dir / "m0.h5";
+  const auto frf = run_taxi("frf " + case_path("yf16") + " --fmin 0 --fmax 6 --df 0.2 --as-measured -o " + m.string());
+  ASSERT_EQ(frf.status, 0) << frf.output;
+  const fs::path out = dir / "out";
+  const auto run =
+      run_taxi("diagnose --case " + case_path("yf16_linear") + " --measured " + m.string() + " --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  std::ifstream rep(out / "report.md");
+  std::stringstream ss;
+  ss << rep.rdbuf();
+  EXPECT_NE(ss.str().find("the line at 0 Hz is left out"), std::string::npos) << ss.str();
+  const fs::path moved = dir / "moved";
+  fs::rename(out / "extended_case", moved);
+  EXPECT_NO_THROW((void)cases::load_case(moved / "case.toml"));
+  fs::remove_all(dir);
+}
+
 TEST(DiagnoseCommand, UnusableInputsFailClearly) {
   const fs::path dir = temp_dir("cli_bad");
   auto r = run_taxi("diagnose --case " + case_path("oscillator_2dof") + " --measured " + (dir / "nope.h5").string() +

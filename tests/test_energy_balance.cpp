@@ -113,7 +113,7 @@ TEST(EnergyBalance, ClosedFormPotentialsAreTheIntegralsOfTheElasticForces) {
   // V(x) = ∫₀^x F_e against composite Simpson (2000 panels per piece), split at the laws' kinks
   // (the second gas stage joining, the tyre fit's end, the stops) so that every piece is smooth:
   // Simpson's error is then ~1e-12 of V; 1e-7 relative leaves room for round-off.
-  const auto simpson = [](const auto& f, double x, std::vector<double> kinks) {
+  const auto simpson = [](const auto& f, double x, const std::vector<double>& kinks) {
     std::vector<double> at = {0.0};
     for (double k : kinks)
       if (k > std::min(0.0, x) && k < std::max(0.0, x)) at.push_back(k);

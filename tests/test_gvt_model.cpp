@@ -2,9 +2,17 @@
 // and the reconstructed stiffness K = diag(ω² M) − Φ_Lᵀ c_S Φ_L.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "solvers/aircraft.hpp"
 #include "solvers/linear_system.hpp"
@@ -78,7 +86,7 @@ TEST(GvtModel, ReconstructedStiffnessIsSymmetricPsdWithThreeRigidModes) {
   EXPECT_EQ((k - k.transpose()).cwiseAbs().maxCoeff(), 0.0);
   const Eigen::VectorXd s = c.modal.generalized_mass().cwiseSqrt().cwiseInverse();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s.asDiagonal() * k * s.asDiagonal());
-  const Eigen::VectorXd w2 = eig.eigenvalues();  // free-free ω² (rad²/s²), ascending
+  const Eigen::VectorXd& w2 = eig.eigenvalues();  // free-free ω² (rad²/s²), ascending
   const double w2_max = w2.maxCoeff();
   // Shapes carry 7 significant digits, so the rigid-body eigenvalues are that round-off of
   // the largest terms (~1e-6 of ω²_max), not zero; the first elastic one is far above.
@@ -105,4 +113,53 @@ TEST(GvtModel, SymmetricSubsetKeepsFreymannsModes) {
     for (int j = 0; j < 5; ++j)
       EXPECT_NEAR(sub.stiffness()(i, j), c.modal.stiffness()(idx[i], idx[j]),
                   1e-12 * c.modal.stiffness().cwiseAbs().maxCoeff());
+}
+
+// A suspension stiffer than the GVT frequencies allow makes K indefinite (Φ_Lᵀ c_S Φ_L beyond
+// diag(ω² M)): refused where the aircraft is built, naming the case file, instead of a static
+// solve that chased the unstable motion (with 1e15 N/m its forces overflowed and KINSOL's line
+// search never ended). 1e7 N/m under the nose (the case has 1.34e5) gives ω² ≈ −6e3 rad²/s²,
+// far beyond the 1e-4 round-off margin; the shipped stiffness passes (the tests above).
+TEST(GvtModel, SuspensionStifferThanTheGvtAllowsIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("taxi_test_gvt_stiff_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::copy(fs::path(testing_support::shipped_case_path("yf16")).parent_path(), dir, fs::copy_options::recursive);
+  // The shipped suspension: accepted, and K is semi-definite to round-off (no note).
+  {
+    const solvers::Aircraft aircraft(cases::load_case(dir / "case.toml"));
+    EXPECT_GE(aircraft.min_stiffness_eigenvalue_rad2_per_s2(), -aircraft.rigid_tolerance_rad2_per_s2());
+    for (const auto& note : solvers::mass_property_notes(aircraft))
+      EXPECT_EQ(note.find("negative eigenvalue"), std::string::npos) << note;
+  }
+  // 5 % too stiff everywhere (ε = 0.05, under the 10 % refused): K ≈ −ε ω_s² on the rigid modes,
+  // accepted, and the note says so.
+  {
+    std::ofstream(dir / "suspension.csv") << "point,stiffness_n_per_m\nnose_gear,140700\nleft_main,163800\n"
+                                             "right_main,157500\n";
+    const solvers::Aircraft aircraft(cases::load_case(dir / "case.toml"));
+    EXPECT_LT(aircraft.min_stiffness_eigenvalue_rad2_per_s2(), -aircraft.rigid_tolerance_rad2_per_s2());
+    bool noted = false;
+    for (const auto& note : solvers::mass_property_notes(aircraft))
+      noted = noted || note.find("small negative eigenvalue") != std::string::npos;
+    EXPECT_TRUE(noted);
+  }
+  // A unit slip at the nose (N/mm read as N/m and worse: the hang of a 1e15 suspension), and every
+  // stiffness doubled (ε = 1, ten times the 10 % the check allows; aircraft.cpp).
+  const std::vector<std::array<double, 3>> suspensions = {
+      {1e7, 156000.0, 150000.0}, {1e15, 156000.0, 150000.0}, {268000.0, 312000.0, 300000.0}};
+  for (const auto& k : suspensions) {
+    std::ofstream(dir / "suspension.csv") << "point,stiffness_n_per_m\nnose_gear," << k[0] << "\nleft_main,"
+                                          << k[1] << "\nright_main," << k[2] << "\n";
+    const auto c = cases::load_case(dir / "case.toml");
+    try {
+      const solvers::Aircraft aircraft(c);
+      ADD_FAILURE() << "accepted a suspension of " << k[0] << ", " << k[1] << ", " << k[2] << " N/m";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("negative eigenvalue"), std::string::npos) << what;
+      EXPECT_NE(what.find((dir / "case.toml").string()), std::string::npos) << what;
+    }
+  }
+  fs::remove_all(dir);
 }

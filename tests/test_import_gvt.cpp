@@ -103,6 +103,15 @@ void rebuild(bool wide, double shape_tol) {
   EXPECT_NE(r.output.find("loads with the new tables (10 modes)"), std::string::npos) << r.output;
   const auto rebuilt = cases::load_case(out / "case.toml");
   expect_same_modal_data(data, rebuilt.modal.data(), shape_tol);
+  // Again into the same folder: its tables are a case's now, replaced only with --overwrite.
+  const std::string again =
+      "import-gvt --uff " + (d / "yf16_gvt.uff").string() + " --map " + (d / "map.toml").string() + " -o " + out.string();
+  const CommandRun refused = run(again);
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--overwrite"), std::string::npos) << refused.output;
+  const CommandRun replaced = run(again + " --overwrite");
+  EXPECT_EQ(replaced.status, 0) << replaced.output;
+  expect_same_modal_data(data, cases::load_case(out / "case.toml").modal.data(), shape_tol);
   fs::remove_all(d);
 }
 

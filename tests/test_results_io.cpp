@@ -394,6 +394,28 @@ TEST_F(ResultsIo, AtomicFileRemovesTemporaryWhenTheWriterThrows) {
   EXPECT_TRUE(entries_starting_with(dir_, "out.bin.tmp-").empty());
 }
 
+// A writer killed while writing (SIGKILL, or a signal during the HDF5 write) leaves its
+// temporary; the next write of the same target removes it when its process is gone, and leaves
+// a live writer's temporary and files of other names alone.
+TEST_F(ResultsIo, AbandonedTemporariesOfTheTargetAreRemovedByTheNextWrite) {
+  const fs::path target = dir_ / "run.h5";
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // a pid whose process is gone
+  const fs::path dead = dir_ / ("run.h5.tmp-" + std::to_string(child) + "-0badf00d");
+  const fs::path live = dir_ / ("run.h5.tmp-" + std::to_string(::getpid()) + "-12345678");
+  const fs::path other = dir_ / "run.h5.tmp-notes.txt";
+  const fs::path other_target = dir_ / ("other.h5.tmp-" + std::to_string(child) + "-0badf00d");
+  for (const auto& p : {dead, live, other, other_target}) write_bytes(p, "x");
+  write_atomically(target, [](const fs::path& temp) { write_bytes(temp, "result"); });
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(other_target));
+  EXPECT_EQ(read_bytes(target), "result");
+}
+
 TEST_F(ResultsIo, AtomicCommitFailsCleanlyWhenTheWriterLeftNoFile) {
   const fs::path target = dir_ / "out.bin";
   EXPECT_THROW(write_atomically(target, [](const fs::path&) {}), std::runtime_error);
@@ -663,6 +685,9 @@ std::vector<BadFile> bad_files() {
          replace_dataset(t, "freq_hz", {1.0, 2.0, 2.0, 4.0}, {4});
        },
        {"test 't1'", "freq_hz", "increasing"}},
+      {"negative_freq_hz",  // a negative excitation frequency means nothing (0 Hz is accepted)
+       [](hid_t, hid_t t) { replace_dataset(t, "freq_hz", {-1.0, 2.0, 3.0, 4.0}, {4}); },
+       {"test 't1'", "freq_hz", "negative", ">= 0 Hz"}},
       {"nan_value",
        [nan](hid_t, hid_t t) {
          hid_t ch = H5Gopen2(t, "channels", H5P_DEFAULT);

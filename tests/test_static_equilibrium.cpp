@@ -112,3 +112,21 @@ TEST(StaticEquilibrium, ExtraModeWithLargeGearShapesConverges) {
     EXPECT_NEAR(st.gears[i].wheel_travel_m, sb.gears[i].wheel_travel_m, 1e-9) << i;
   EXPECT_LT((st.q - sb.q).cwiseAbs().maxCoeff(), 1e-9);
 }
+
+// The stated [mass] only checks the modal model (the loads follow the modal model): a stated mass
+// of another aircraft, or a CG outside the gears, is said (both used to pass without a word);
+// the shipped case, whose stated 5644 kg is its modal 5644.15 kg rounded, says nothing.
+TEST(StaticEquilibrium, StatedMassPropertiesThatContradictTheModalModelAreNoted) {
+  cases::Case c = testing_support::load_shipped("yf16");
+  EXPECT_TRUE(solvers::mass_property_notes(solvers::Aircraft(c)).empty());
+  c.mass.mass_kg = 99999.0;
+  auto notes = solvers::mass_property_notes(solvers::Aircraft(c));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("mass_kg = 99999"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find(c.source.string()), std::string::npos) << notes[0];
+  c = testing_support::load_shipped("yf16");
+  c.mass.x_cg_m = 50.0;  // far aft of the mains: the nose gear would have to pull
+  notes = solvers::mass_property_notes(solvers::Aircraft(c));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("nose_gear"), std::string::npos) << notes[0];
+}

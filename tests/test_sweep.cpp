@@ -531,3 +531,29 @@ TEST(SweepRun, MemoryDoesNotGrowWithTheNumberOfCases) {
   RecordProperty("rss_5000_kB", std::to_string(large));
   EXPECT_LT(large - small, 10 * 1024) << small << " kB -> " << large << " kB";
 }
+
+// A spec that every case would fail on is refused before the sweep starts (it used to give a
+// file of failed cases and exit status 0): an override key the case does not have, a 0-based
+// index, an unknown quantity, footprints for another number of gears. One bad value among good
+// ones stays a failed case (SweepRun.FailingCaseIsRecordedAndTheSweepGoesOn).
+TEST(SweepSpec, ASpecEveryCaseWouldFailOnIsRefusedBeforeItStarts) {
+  struct Bad {
+    std::string from, to, expected;
+  };
+  for (const Bad& b : {Bad{"\"modes.table[1].gen_mass_kg\"", "\"mass.mass_kgg\"", "mass.mass_kgg"},
+                       Bad{"\"modes.table[1].gen_mass_kg\"", "\"modes.table[0].gen_mass_kg\"", "table[0]"},
+                       Bad{"settle_s = 0.5", "settle_s = 0.5\nchannels = [\"wheel.bogus\"]", "wheel.bogus"},
+                       Bad{"settle_s = 0.5", "settle_s = 0.5\ncontact_length_m = [0.1, 0.2]", "2 lengths"}}) {
+    std::string text = small_spec();
+    text.replace(text.find(b.from), b.from.size(), b.to);
+    const SweepSpec spec = load_sweep_spec(write_spec("refused.toml", text));
+    const fs::path out = temp_dir() / "refused.h5";
+    try {
+      (void)run_sweep(spec, out, quiet(1));
+      ADD_FAILURE() << "ran: " << b.to;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(b.expected), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out)) << b.to;
+  }
+}

@@ -172,6 +172,11 @@ TEST(ProfileSpec, BadInputIsRejectedNamingTheKey) {
   EXPECT_NE(m.find("'phi0' is required"), std::string::npos) << m;
   m = invalid_message("mats:count=1.5");
   EXPECT_NE(m.find("key 'count'"), std::string::npos) << m;
+  // A slip of magnitude is refused at once (it used to build 1e9 mats until memory ran out).
+  m = invalid_message("mats:count=1e9,spacing=50");
+  EXPECT_NE(m.find("from 1 to 10000"), std::string::npos) << m;
+  m = invalid_message("roughness:phi0=1e-6,components=1e9");
+  EXPECT_NE(m.find("from 1 to 100000"), std::string::npos) << m;
   m = invalid_message("repair-mat:ramp=-1");  // the factory's own check, prefixed with the term
   EXPECT_NE(m.find("repair-mat:ramp=-1"), std::string::npos) << m;
   EXPECT_NE(m.find("ramp"), std::string::npos) << m;

@@ -302,3 +302,28 @@ TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
   ASSERT_EQ(re.t_s.size(), r.t_s.size());
   for (size_t k = 0; k < r.t_s.size(); ++k) ASSERT_NEAR(r.values[0][k], re.values[0][k], 1e-4 * peak) << r.t_s[k];
 }
+
+// Settings a run cannot honour are refused at the boundary with what was expected: a rate
+// giving the t = 0 sample only (the summary then said "max 0"), a sample count that would not fit
+// in memory (std::bad_alloc), a relative tolerance that keeps no digit.
+TEST(TimeResponse, SettingsThatCannotGiveAHistoryAreRefused) {
+  const ShakenOscillator o;
+  const auto message = [&](const solvers::TimeSettings& s) {
+    try {
+      (void)o.run(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  solvers::TimeSettings s = ShakenOscillator::settings(2.0);
+  s.output_rate_hz = 0.4;  // floor(2 s x 0.4 Hz) = 0 samples after t = 0
+  EXPECT_NE(message(s).find("single sample"), std::string::npos) << message(s);
+  s.output_rate_hz = 1e12;
+  EXPECT_NE(message(s).find("at most 1e8"), std::string::npos) << message(s);
+  s = ShakenOscillator::settings(2.0);
+  s.relative_tolerance = 0.5;
+  EXPECT_NE(message(s).find("relative tolerance"), std::string::npos) << message(s);
+  s.relative_tolerance = 0.09;  // loose but meaningful: runs
+  EXPECT_EQ(message(s), "accepted");
+}

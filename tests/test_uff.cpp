@@ -2,10 +2,13 @@
 // read from the files by eye), every supported dataset round-trips, each class of malformed file
 // is rejected with its line and dataset.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "modal/uff.hpp"
 
@@ -375,5 +378,21 @@ TEST(UffMalformed, EachClassIsRejectedWithItsLine) {
 }
 
 TEST(UffRead, MissingFile) { EXPECT_THROW(uff::read("/nonexistent/file.uff"), uff::UffError); }
+
+// A folder or an empty file is not a UFF file of no datasets (`taxi uff` printed "0 datasets").
+TEST(UffRead, DirectoryAndEmptyFileAreRejected) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("taxi_uff_empty_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  std::ofstream(d / "empty.uff") << "\n  \n";
+  for (const auto& [path, word] : {std::pair{d, "directory"}, std::pair{d / "empty.uff", "empty"}}) {
+    try {
+      (void)uff::read(path);
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const uff::UffError& e) {
+      EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(d);
+}
 
 }  // namespace

@@ -4,10 +4,13 @@
     taxi_plot.py RESULT.h5 [--measured MEASURED.h5 [--test ID]] [--channels a,b] -o FIG.png
 
 A `taxi-result` of kind "time" (taxi run) is drawn as time histories: the ground under each
-tyre, the strut strokes, the tyre forces and a few accelerations (--channels chooses them).
+tyre, the strut strokes, the tyre forces and a few accelerations (--channels chooses them, one
+panel per quantity).
 
 RESULT.h5 is a `taxi-result` file of kind "frf" (docs/results-format.md) or a `taxi-measured`
-file (its FRF tests are plotted). With --measured, the FRF tests of a taxi-measured file are drawn
+file: its FRF tests in one Bode grid and each time test as time histories (the runway under the
+nose gear or the shaker inputs, strokes and tyre forces from static, accelerations), all in the
+one figure; --test picks one test. With --measured, the FRF tests of a taxi-measured file are drawn
 over the simulation: the test named by --test, otherwise every FRF test of the result's
 configuration. One magnitude (log) / phase pair per channel; simulated solid, measured dashed with
 markers. Exit status 2 for a missing file, an unknown format or a bad option.
@@ -175,12 +178,19 @@ def grid_shape(n):
     return int(math.ceil(n / ncols)), ncols
 
 
-def make_figure(channels, series_list, title, subtitle, logx):
+def frf_figure_size(n_channels):
+    """(width, height) in inches of the Bode grid of n channels."""
+    nrows, ncols = grid_shape(n_channels)
+    return (8.6 if ncols == 1 else 6.0 * ncols), 4.3 * nrows + 1.15
+
+
+def make_figure(channels, series_list, title, subtitle, logx, fig=None):
+    """The Bode grid of the channels; in fig (a subfigure of frf_figure_size's height) if given."""
     nrows, ncols = grid_shape(len(channels))
-    width = 8.6 if ncols == 1 else 6.0 * ncols
+    width, height = frf_figure_size(len(channels))
     header = 1.15
-    height = 4.3 * nrows + header
-    fig = plt.figure(figsize=(width, height))
+    if fig is None:
+        fig = plt.figure(figsize=(width, height))
     outer = fig.add_gridspec(nrows, ncols, left=0.09 if ncols == 1 else 0.07, right=0.98,
                              bottom=0.45 / height + 0.03, top=1.0 - header / height,
                              hspace=0.30, wspace=0.26)
@@ -226,10 +236,35 @@ def describe_excitation(info):
     return "   ·   ".join(parts)
 
 
-# ---- time histories (taxi-result kind "time") ------------------------------------------------
+# ---- time histories (taxi-result kind "time", taxi-measured time tests) ---------------------
 
 # Points whose accelerations are drawn by default, in this order of preference.
 PREFERRED_ACC_POINTS = ("cg", "cockpit", "pilot", "nose_tip", "left_wingtip", "right_wingtip", "tail")
+
+# Panel (axis label) and scale from SI of each channel quantity; channels are minus static.
+TIME_QUANTITY_PANEL = {
+    "acc_z": ("acceleration [m/s²]", 1.0),
+    "axle_acc_z": ("acceleration [m/s²]", 1.0),
+    "disp_z": ("displacement from static [mm]", 1e3),
+    "strut_stroke": ("strut stroke from static [mm]", 1e3),
+    "tyre_force": ("tyre force from static [kN]", 1e-3),
+    "strut_force": ("strut force from static [kN]", 1e-3),
+}
+
+
+class TimeHistories:
+    """One run or time test, ready to draw: times, gear names (colours) and panels, each an axis
+    label and {curve name: values}."""
+
+    def __init__(self, t, gears, panels, title, subtitle):
+        self.t = t
+        self.gears = gears
+        self.panels = panels
+        self.title = title
+        self.subtitle = subtitle
+
+    def height(self):
+        return 2.35 * len(self.panels) + 1.0
 
 
 def read_group_series(h5, group, path, n):
@@ -252,10 +287,49 @@ def default_accelerations(channels):
     return chosen[:4]
 
 
-def time_figure(h5, path, channels_option, title):
+def parse_channels(option):
+    return [c.strip() for c in option.split(",") if c.strip()] if option else None
+
+
+def time_panels(gears, ground, ground_label, states, channels, units, chosen):
+    """The panels of a time history: the ground, the strut strokes (absolute gear states when
+    present, else the channels), the tyre forces, then the chosen channels (default: up to four
+    accelerations), one panel per quantity."""
+    panels = []
+    if ground:
+        panels.append((ground_label, {g: v * 1e3 for g, v in ground.items()}))
+    strokes = {g: states[f"{g}.stroke"] * 1e3 for g in gears if f"{g}.stroke" in states}
+    stroke_label = "strut stroke [mm]"
+    if not strokes:
+        strokes = {g: channels[f"{g}.strut_stroke"] * 1e3 for g in gears if f"{g}.strut_stroke" in channels}
+        stroke_label = "strut stroke from static [mm]"
+    if strokes:
+        panels.append((stroke_label, strokes))
+    forces = {g: channels[f"{g}.tyre_force"] * 1e-3 for g in gears if f"{g}.tyre_force" in channels}
+    if forces:
+        panels.append(("tyre force from static [kN]", forces))
+    grouped = {}  # label -> {channel: values}, in the order of the chosen channels
+    for c in (default_accelerations(channels) if chosen is None else [c for c in chosen if c in channels]):
+        quantity = c.rpartition(".")[2]
+        unit = pretty_unit(units.get(c, ""))
+        label, scale = TIME_QUANTITY_PANEL.get(quantity, (f"{quantity} [{unit}]" if unit else quantity, 1.0))
+        grouped.setdefault(label, {})[c] = channels[c] * scale
+    panels.extend(grouped.items())
+    return panels
+
+
+def check_channels(chosen, available, path):
+    missing = [c for c in chosen or [] if c not in available]
+    if missing:
+        fail(f"{path}: no channel {', '.join(missing)} (channels: {', '.join(available)})")
+
+
+def read_time_result(h5, path, chosen, title):
+    """A taxi-result of kind time as TimeHistories."""
     try:
         t = np.asarray(h5["t_s"][()], dtype=float)
         channels = read_group_series(h5, "channels", path, t.size)
+        units = {name: attr_text(dset, "unit", "") for name, dset in h5["channels"].items()}
         states = read_group_series(h5, "gear_states", path, t.size)
         ground = read_group_series(h5, "input/ground", path, t.size)
         inp = h5["input"]
@@ -265,37 +339,82 @@ def time_figure(h5, path, channels_option, title):
         accel = attr_number(inp, "acceleration_mps2")
     except KeyError as exc:
         fail(f"{path}: malformed taxi-result of kind time: {exc}")
+    check_channels(chosen, channels, path)
     gears = list(ground)
-    if channels_option:
-        acc = [c.strip() for c in channels_option.split(",") if c.strip()]
-        missing = [c for c in acc if c not in channels]
-        if missing:
-            fail(f"{path}: no channel {', '.join(missing)} (channels: {', '.join(channels)})")
+    panels = time_panels(gears, ground, "ground under each tyre [mm]", states, channels, units, chosen)
+    case = attr_text(h5, "case_name", "?")
+    configuration = attr_text(h5, "configuration", "?")
+    sub = description
+    if kind == "runway" and speed is not None:
+        sub += f"   ·   {speed:g} m/s" + (f", {accel:+g} m/s²" if accel else "")
+    return TimeHistories(t, gears, panels, title or f"{case} — {configuration} gear, {kind} input", sub)
+
+
+def read_measured_time_tests(h5, path):
+    """The time tests of a taxi-measured file: list of (id, raw test) with t, channels and the
+    ground (the shaker inputs, or the runway under the nose gear)."""
+    tests = []
+    for test_id, group in h5["tests"].items():
+        if not isinstance(group, h5py.Group) or attr_text(group, "kind") != "time":
+            continue
+        try:
+            t = np.asarray(group["t_s"][()], dtype=float)
+            channels = read_group_series(group, "channels", path, t.size)
+            kind = attr_text(group, "input", "?")
+            speed = attr_number(group, "speed_mps")
+            if kind == "runway":
+                x0 = attr_number(group, "nose_gear_start_m", 0.0)
+                x = np.asarray(group["profile/x_m"][()], dtype=float)
+                z = np.asarray(group["profile/z_m"][()], dtype=float)
+                # The nose gear is at x0 + V t (spec/measured-data.md); the other gears' offsets
+                # are in the case, not in the file.
+                ground = {"nose gear": np.interp(x0 + (speed or 0.0) * t, x, z)}
+                ground_label = "runway under the nose gear [mm]"
+            else:
+                ground = read_group_series(group, "inputs", path, t.size)
+                ground_label = "ground under each tyre [mm]"
+        except KeyError as exc:
+            fail(f"{path}: test '{test_id}': malformed: {exc}")
+        sub = attr_text(group, "description", "")
+        if kind == "runway" and speed is not None:
+            sub += f"   ·   {speed:g} m/s"
+        tests.append((test_id, {"t": t, "channels": channels, "ground": ground, "ground_label": ground_label,
+                                "configuration": attr_text(group, "configuration", "?"), "input": kind,
+                                "subtitle": sub}))
+    return tests
+
+
+def measured_time_histories(aircraft, test_id, test, chosen):
+    channels = test["channels"]
+    gears = [g for g in test["ground"] if g != "nose gear"]
+    for c in channels:
+        point, _, quantity = c.rpartition(".")
+        if quantity in ("strut_stroke", "tyre_force", "strut_force", "axle_acc_z") and point not in gears:
+            gears.append(point)
+    panels = time_panels(gears, test["ground"], test["ground_label"], {}, channels, {}, chosen)
+    title = f"{aircraft} — measured {test_id}: {test['configuration']} gear, {test['input']} input"
+    return TimeHistories(test["t"], gears, panels, title, test["subtitle"])
+
+
+def draw_time(fig, hist, width, standalone):
+    """Stacked time histories, one panel per quantity, sharing the time axis. standalone: fig is
+    the whole figure (tight layout); else a subfigure of width x hist.height() inches."""
+    height = hist.height()
+    n = len(hist.panels)
+    if n == 0:
+        fail(f"{hist.title}: nothing to plot")
+    if standalone:
+        axes = fig.subplots(n, 1, sharex=True, squeeze=False)
     else:
-        acc = default_accelerations(channels)
-
-    # Stroke: the absolute gear state when present, else the channel (from static).
-    strokes = {g: (states[f"{g}.stroke"] * 1e3, "strut stroke [mm]") for g in gears if f"{g}.stroke" in states}
-    if not strokes:
-        strokes = {g: (channels[f"{g}.strut_stroke"] * 1e3, "strut stroke from static [mm]")
-                   for g in gears if f"{g}.strut_stroke" in channels}
-    forces = {g: channels[f"{g}.tyre_force"] * 1e-3 for g in gears if f"{g}.tyre_force" in channels}
-
-    panels = [("ground under each tyre [mm]", {g: ground[g] * 1e3 for g in gears})]
-    if strokes:
-        panels.append((next(iter(strokes.values()))[1], {g: v[0] for g, v in strokes.items()}))
-    if forces:
-        panels.append(("tyre force from static [kN]", forces))
-    if acc:
-        panels.append(("acceleration [m/s²]", {c: channels[c] for c in acc}))
-
-    height = 2.35 * len(panels) + 1.0
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, height), sharex=True, squeeze=False)
+        axes = fig.subplots(n, 1, sharex=True, squeeze=False,
+                            gridspec_kw=dict(left=0.8 / width, right=1.0 - 0.25 / width, bottom=0.55 / height,
+                                             top=1.0 - 0.95 / height, hspace=0.15))
+    t = hist.t
     palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    gear_color = {g: palette[i % len(palette)] for i, g in enumerate(gears)}
-    for ax, (label, curves) in zip(axes[:, 0], panels):
+    gear_color = {g: palette[i % len(palette)] for i, g in enumerate(hist.gears)}
+    for ax, (label, curves) in zip(axes[:, 0], hist.panels):
         for i, (name, values) in enumerate(curves.items()):
-            color = gear_color.get(name, palette[(i + len(gears)) % len(palette)])
+            color = gear_color.get(name, palette[(i + len(hist.gears)) % len(palette)])
             # Styles alternate so that coincident curves (symmetric mains) stay visible.
             ax.plot(t, values, color=color, linewidth=1.3, label=name, linestyle=("-", "--", "-.", ":")[i % 4])
         ax.set_ylabel(label, fontsize=9)
@@ -304,14 +423,33 @@ def time_figure(h5, path, channels_option, title):
         ax.legend(fontsize=8, loc="upper right", frameon=False, ncol=min(4, len(curves)))
     axes[-1, 0].set_xlabel("time [s]", fontsize=9)
     axes[-1, 0].set_xlim(t[0], t[-1])
-    case = attr_text(h5, "case_name", "?")
-    configuration = attr_text(h5, "configuration", "?")
-    fig.suptitle(title or f"{case} — {configuration} gear, {kind} input", fontsize=12, fontweight="bold")
-    sub = description
-    if kind == "runway" and speed is not None:
-        sub += f"   ·   {speed:g} m/s" + (f", {accel:+g} m/s²" if accel else "")
-    fig.text(0.5, 1.0 - 0.62 / height, sub, ha="center", va="center", fontsize=8.5, color="0.3")
-    fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.75 / height))
+    if standalone:
+        fig.suptitle(hist.title, fontsize=12, fontweight="bold")
+    else:
+        fig.suptitle(hist.title, fontsize=12, fontweight="bold", y=1.0 - 0.3 / height)
+    fig.text(0.5, 1.0 - 0.62 / height, hist.subtitle, ha="center", va="center", fontsize=8.5, color="0.3")
+    if standalone:
+        fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.75 / height))
+
+
+def time_figure(hist):
+    fig = plt.figure(figsize=(9.0, hist.height()))
+    draw_time(fig, hist, 9.0, standalone=True)
+    return fig
+
+
+def sections_figure(sections):
+    """One figure of stacked sections, each ("frf", make_figure arguments) or ("time",
+    TimeHistories): the FRF tests and the time tests of one taxi-measured file."""
+    sizes = [frf_figure_size(len(a[0])) if kind == "frf" else (9.0, a.height()) for kind, a in sections]
+    width = max(w for w, _ in sizes)
+    fig = plt.figure(figsize=(width, sum(h for _, h in sizes)))
+    subfigs = fig.subfigures(len(sections), 1, height_ratios=[h for _, h in sizes], squeeze=False)[:, 0]
+    for sub, (kind, a) in zip(subfigs, sections):
+        if kind == "frf":
+            make_figure(*a, fig=sub)
+        else:
+            draw_time(sub, a, width, standalone=False)
     return fig
 
 
@@ -404,10 +542,10 @@ def sweep_figure(path, channels_option, title):
 def main(argv):
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("input", help="taxi-result (kind frf) or taxi-measured HDF5 file")
+    parser.add_argument("input", help="taxi-result (kind frf or time) or taxi-measured HDF5 file")
     parser.add_argument("--measured", help="taxi-measured file to draw over the simulation")
-    parser.add_argument("--test", help="measured test id (default: the FRF tests of the "
-                                       "result's configuration)")
+    parser.add_argument("--test", help="measured test id (default: with --measured, the FRF tests of "
+                                       "the result's configuration; a taxi-measured input: every test)")
     parser.add_argument("--channels", help="comma-separated channel names (default: all)")
     parser.add_argument("-o", "--output", required=True, help="output image (PNG, PDF, SVG)")
     parser.add_argument("--title", help="figure title (default: case name and configuration)")
@@ -419,14 +557,16 @@ def main(argv):
             fail("--measured and --test do not apply to a sweep")
         return save_figure(sweep_figure(args.input, args.channels, args.title), args.output, args.dpi)
 
+    chosen_channels = parse_channels(args.channels)
     with open_h5(args.input) as h5:
         if file_format(h5, args.input) == "taxi-result" and attr_text(h5, "kind") == "time":
             if args.measured or args.test:
                 fail("--measured and --test apply to FRF results only")
-            fig = time_figure(h5, args.input, args.channels, args.title)
+            fig = time_figure(read_time_result(h5, args.input, chosen_channels, args.title))
             return save_figure(fig, args.output, args.dpi)
 
     series_list = []
+    time_tests = []  # the time tests of a taxi-measured main input
     with open_h5(args.input) as h5:
         fmt = file_format(h5, args.input)
         if fmt == "taxi-result":
@@ -437,12 +577,15 @@ def main(argv):
             configuration = info["configuration"]
         else:
             tests = read_measured_tests(h5, args.input)
+            time_tests = read_measured_time_tests(h5, args.input)
             if args.test:
+                available = ", ".join([f"{t[0]} (frf)" for t in tests] + [f"{t[0]} (time)" for t in time_tests])
                 tests = [t for t in tests if t[0] == args.test]
-                if not tests:
-                    fail(f"{args.input}: no FRF test '{args.test}'")
-            if not tests:
-                fail(f"{args.input}: no FRF test to plot")
+                time_tests = [t for t in time_tests if t[0] == args.test]
+                if not tests and not time_tests:
+                    fail(f"{args.input}: no test '{args.test}' (tests: {available or 'none'})")
+            if not tests and not time_tests:
+                fail(f"{args.input}: no FRF or time test to plot")
             series_list.extend(t[2] for t in tests)
             aircraft = attr_text(h5, "aircraft", "?")
             configs = sorted({t[1] for t in tests})
@@ -477,18 +620,36 @@ def main(argv):
     all_channels = []
     for s in main_series:
         all_channels.extend(c for c in s.channels if c not in all_channels)
-    if args.channels:
-        channels = [c.strip() for c in args.channels.split(",") if c.strip()]
-        missing = [c for c in channels if c not in all_channels]
-        if missing:
-            fail(f"{args.input}: no channel {', '.join(missing)} "
-                 f"(channels: {', '.join(all_channels)})")
-    else:
-        channels = all_channels
-    if not channels:
+    frf_channels = list(all_channels)
+    for _, test in time_tests:
+        all_channels.extend(c for c in test["channels"] if c not in all_channels)
+    if chosen_channels:
+        check_channels(chosen_channels, all_channels, args.input)
+        frf_channels = [c for c in chosen_channels if c in frf_channels]
+    if not all_channels:
         fail(f"{args.input}: no channels to plot")
 
-    fig = make_figure(channels, series_list, args.title or title, subtitle, args.logx)
+    # A taxi-measured file: its FRF tests in one Bode grid, each time test as time histories,
+    # all in the one figure.
+    sections = []
+    if series_list and frf_channels:
+        sections.append(("frf", (frf_channels, series_list, title, subtitle, args.logx)))
+    for test_id, test in time_tests:
+        sections.append(("time", measured_time_histories(aircraft, test_id, test, chosen_channels)))
+    if not sections:
+        fail(f"{args.input}: no channels to plot")
+    if args.title:  # the title of the first section
+        kind, a = sections[0]
+        if kind == "frf":
+            sections[0] = (kind, (a[0], a[1], args.title) + a[3:])
+        else:
+            a.title = args.title
+    if len(sections) > 1:
+        fig = sections_figure(sections)
+    elif sections[0][0] == "frf":
+        fig = make_figure(*sections[0][1])
+    else:
+        fig = time_figure(sections[0][1])
     return save_figure(fig, args.output, args.dpi)
 
 

@@ -170,6 +170,10 @@ def main():
     for tid, m in meas.items():
         if tid not in sim:
             fail(f"{a.replay}: no replay of test '{tid}'")
+        if m["kind"] == "frf" and len(m["x"]) != len(sim[tid]["x"]):
+            # The diagnosis leaves out lines it cannot use (0 Hz): plot the lines it replayed.
+            keep = np.isin(m["x"], sim[tid]["x"])
+            m = {"kind": "frf", "x": m["x"][keep], "channels": {n: v[keep] for n, v in m["channels"].items()}}
         out = os.path.join(a.out_dir, f"{tid}.png")
         plot = plot_frf if m["kind"] == "frf" else plot_time
         plot(tid, m, sim[tid], ext.get(tid), disc.get(tid, {}), out)

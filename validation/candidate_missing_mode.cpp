@@ -318,8 +318,11 @@ StartRefinement refine_missing_mode(const ResponseProbe& probe, const std::vecto
   // Time domain: each trial is a re-solve of every forcing history, so a coarser grid (1 %, 8 ζ).
   const int nz = time_domain ? 8 : 16;
   const double df = time_domain ? 1.01 : 1.005;
-  for (double f = f_lo; f <= f_hi * (1.0 + 1e-9); f *= df)
+  // Geometric steps f_lo df^i up to f_hi (an integer count: a float counter would drift).
+  const int nf = static_cast<int>(std::floor(std::log(f_hi * (1.0 + 1e-9) / f_lo) / std::log(df))) + 1;
+  for (int i_f = 0; i_f < nf; ++i_f)
     for (int iz = 0; iz < nz; ++iz) {
+      const double f = f_lo * std::pow(df, i_f);
       const double z = 0.003 * std::pow(0.10 / 0.003, static_cast<double>(iz) / (nz - 1));
       trials.push_back({f, z, full_fit(design(f, z), nullptr)});
     }

@@ -84,7 +84,8 @@ CandidateModel strut_friction_candidate(const CandidateInputs& in) {
     }
     if (params.size() > 1)
       for (std::size_t i = 0; i < params.size(); ++i) {
-        const std::vector<double> centre = best;
+        // A copy: try_point moves best.
+        const std::vector<double> centre = best;  // NOLINT(performance-unnecessary-copy-initialization)
         for (int k = -4; k <= 4; ++k) {
           if (k == 0) continue;
           std::vector<double> v = centre;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cases/case_document.hpp"
 #include "validation/diagnosis_json.hpp"
 #include "validation/report.hpp"
 
@@ -125,27 +126,32 @@ std::string choose_cause(std::vector<CandidateResult>& c, double floor, const st
   return "none";
 }
 
-fs::path copy_case(const fs::path& case_path, const fs::path& dir) {
-  const fs::path src = fs::absolute(case_path);
-  const fs::path folder = src.parent_path();
+// DIR/extended_case/<case file> among others (diagnose.hpp).
+fs::path copy_case(const fs::path& source, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  if (fs::equivalent(folder, dir, ec))
-    throw std::runtime_error("copy_case: " + dir.string() + " is the case's own folder");
-  for (const auto& e : fs::directory_iterator(folder)) {
-    if (!e.is_regular_file()) continue;
-    fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing, ec);
-    if (ec) throw std::runtime_error("cannot copy " + e.path().string() + " to " + dir.string() + ": " + ec.message());
+  const fs::path target = dir / source.filename();
+  cases::CaseDocument::read(source).write(target);
+  (void)cases::load_case(target);
+  return target;
+}
+
+// A line at 0 Hz (the reader accepts it: `taxi frf --fmin 0` writes one) is no excitation: the
+// error figure and the noise estimate work in log frequency and log magnitude, and an
+// acceleration is zero there. The diagnosis leaves it out and says so.
+void drop_static_lines(solvers::MeasuredFile& mf, const fs::path& path, std::vector<std::string>& notes) {
+  for (auto& t : mf.tests) {
+    if (t.kind != "frf") continue;
+    std::size_t k = 0;
+    while (k < t.freq_hz.size() && !(t.freq_hz[k] > 0.0)) ++k;  // increasing and >= 0 (reader)
+    if (k == 0) continue;
+    if (k == t.freq_hz.size())
+      throw std::runtime_error(path.string() + ": test '" + t.id + "': freq_hz: no line above 0 Hz to compare");
+    t.freq_hz.erase(t.freq_hz.begin(), t.freq_hz.begin() + static_cast<std::ptrdiff_t>(k));
+    for (auto& ch : t.frf_channels) ch.erase(ch.begin(), ch.begin() + static_cast<std::ptrdiff_t>(k));
+    notes.push_back("test " + t.id + ": the line at 0 Hz is left out (no excitation)");
   }
-  const fs::path copy = dir / src.filename();
-  try {
-    (void)cases::load_case(copy);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("the copied case " + copy.string() + " does not load (" + e.what() +
-                             "): it refers to files outside its folder");
-  }
-  return copy;
 }
 
 Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, const fs::path& out_dir,
@@ -176,6 +182,7 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
   if (!fs::exists(measured_path)) throw std::runtime_error("measured file not found: " + measured_path.string());
   solvers::MeasuredFile mf = solvers::read_measured(measured_path, points);
   if (mf.tests.empty()) throw std::runtime_error(measured_path.string() + ": the file holds no test");
+  drop_static_lines(mf, measured_path, d.notes);
   d.aircraft = mf.aircraft;
   if (!mf.aircraft.empty() && mf.aircraft != c.name)
     d.notes.push_back("the measured file is of aircraft '" + mf.aircraft + "', the case is '" + c.name + "'");
@@ -291,8 +298,15 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
   const CandidateResult* chosen = nullptr;
   for (const auto& x : d.candidates)
     if (x.cause == d.cause) chosen = &x;
+  // DIR/extended_case/ holds the extended case either way: the chosen candidate's (also in
+  // DIR/candidates/<cause>/), or the input case when no extension was worth adding.
   if (chosen) {
-    d.extended_case = chosen->extended_case;
+    try {
+      d.extended_case = copy_case(chosen->extended_case, out_dir / "extended_case");
+    } catch (const std::exception& e) {
+      d.extended_case = chosen->extended_case;
+      d.notes.push_back(std::string("the extended case stays in its candidate folder (") + e.what() + ")");
+    }
     d.gain.after = chosen->error_after;
     try {
       say("replaying the extended case " + d.extended_case.string());
@@ -310,11 +324,9 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     }
   } else {
     d.gain.after = d.gain.before;
-    // No extension: the extended case is the input case, copied (a CaseDocument editor for case
-    // files is not in this build; the candidates write their own extended cases).
     try {
       d.extended_case = copy_case(case_path, out_dir / "extended_case");
-      d.extended_case_note = "a copy of the input case: no extension was found worth adding";
+      d.extended_case_note = "the input case, unchanged: no extension was found worth adding";
     } catch (const std::exception& e) {
       d.extended_case = case_path;
       d.extended_case_note = std::string("the input case itself (") + e.what() + ")";

@@ -184,9 +184,9 @@ Diagnosis diagnose(const std::filesystem::path& case_path, const std::filesystem
 std::string choose_cause(std::vector<CandidateResult>& candidates, double held_out_noise_floor,
                          const std::vector<Signature>& signatures = {});
 
-// Copies a case for editing or as the extended case: the case file and every regular file beside
-// it into dir (created), then loads the copy to check it. Returns the copied case file path;
-// throws std::runtime_error naming what failed.
+// Writes a case file into dir (created) through cases::CaseDocument, its CSV paths made absolute
+// (the tables are not copied: the copy loads from anywhere), then loads the copy to check it.
+// Returns the written case file path; throws naming what failed.
 std::filesystem::path copy_case(const std::filesystem::path& case_path, const std::filesystem::path& dir);
 
 }  // namespace taxi::validation

@@ -347,10 +347,10 @@ ResponseProbe make_probe(const DiagnosisContext& ctx, const cases::CaseDocument&
   }
   auto count = std::make_shared<std::atomic<long>>(0);
   // The probe copies what it needs except ctx and base, which outlive the fit.
-  const CandidateModel m = model;
   std::vector<std::pair<std::size_t, Selection>> sels;
+  sels.reserve(merged.size());
   for (const auto& [t, idx] : merged) sels.emplace_back(t, Selection::of(idx));
-  probe.simulate = [&ctx, &base, m, sels, count](const std::vector<double>& values) {
+  probe.simulate = [&ctx, &base, m = model, sels, count](const std::vector<double>& values) {
     ++*count;
     const cases::Case c = applied(base, m, values).load();
     const Replayer replayer(c, replay_options_for(c, ctx.replay_options()));
@@ -366,8 +366,7 @@ ResponseProbe make_probe(const DiagnosisContext& ctx, const cases::CaseDocument&
     }
     return out;
   };
-  const std::vector<TestPart> parts_copy = parts;
-  probe.error = [&ctx, &base, m, parts_copy, count](const std::vector<double>& values) {
+  probe.error = [&ctx, &base, m = model, parts_copy = parts, count](const std::vector<double>& values) {
     ++*count;
     try {
       const double e = rms(candidate_residuals(ctx, base, m, values, parts_copy));

@@ -1,0 +1,49 @@
+#include "app/output_guard.hpp"
+
+#include <stdexcept>
+#include <system_error>
+
+namespace taxi::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Same file: an existing output is compared with an existing input by identity; two outputs
+// (that may not exist yet) by their normalized absolute paths.
+bool same_existing_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec) && !ec;
+}
+
+fs::path normalized(const fs::path& p) {
+  std::error_code ec;
+  const fs::path w = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? p.lexically_normal() : w;
+}
+
+}  // namespace
+
+void refuse_overwriting(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const NamedPath& out = outputs[i];
+    if (out.path.empty()) continue;
+    for (const NamedPath& in : inputs)
+      if (!in.path.empty() && same_existing_file(out.path, in.path))
+        throw std::invalid_argument(out.role + " " + out.path.string() + " is " + in.role + " (" + in.path.string() +
+                                    "): it would be overwritten; choose another output file");
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].path.empty() &&
+          (normalized(outputs[j].path) == normalized(out.path) || same_existing_file(outputs[j].path, out.path)))
+        throw std::invalid_argument(outputs[j].role + " and " + out.role + " name the same file (" + out.path.string() +
+                                    "): one would overwrite the other");
+  }
+}
+
+std::vector<NamedPath> case_inputs(const std::vector<fs::path>& files) {
+  std::vector<NamedPath> in;
+  for (std::size_t i = 0; i < files.size(); ++i) in.push_back({i == 0 ? "the case file" : "a file of the case", files[i]});
+  return in;
+}
+
+}  // namespace taxi::app
