@@ -3,8 +3,11 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
 #include "app/frf_options.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
@@ -19,6 +22,27 @@
 namespace taxi::app {
 namespace {
 
+// "4.7-5.05, 6.2 Hz": the runs of flagged lines of the grid.
+std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vector<bool>& flagged) {
+  std::string out;
+  char buf[64];
+  for (std::size_t k = 0; k < freq_hz.size();) {
+    if (!flagged[k]) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e + 1 < freq_hz.size() && flagged[e + 1]) ++e;
+    if (e == k)
+      std::snprintf(buf, sizeof buf, "%.4g", freq_hz[k]);
+    else
+      std::snprintf(buf, sizeof buf, "%.4g-%.4g", freq_hz[k], freq_hz[e]);
+    out += (out.empty() ? "" : ", ") + std::string(buf);
+    k = e + 1;
+  }
+  return out.empty() ? out : out + " Hz";
+}
+
 struct FrfCommandOptions {
   std::string case_arg;
   std::string config = "unlocked";
@@ -31,7 +55,11 @@ struct FrfCommandOptions {
 int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
   const solvers::Aircraft aircraft(cases::load_case(path));
+  print_case_notes(aircraft);
   const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::configuration_from_string(o.config));
+  std::string out = o.output;
+  if (out.empty()) out = aircraft.source().name + "_" + o.config + "_frf.h5";
+  refuse_overwriting({{"-o", out}}, case_inputs(aircraft.source().files));
 
   const std::string method = solvers::resolve_method(aircraft, s);
   if (method != "harmonic-balance" && method != "stepped-sine" &&
@@ -42,14 +70,28 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                  "default 'auto') makes it amplitude-dependent.\n";
   const auto t0 = std::chrono::steady_clock::now();
   solvers::SteppedSineReport stepped;
+  solvers::HarmonicBalanceReport hb;
   const solvers::FrfResult r =
       method == "stepped-sine"
           ? solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s, o.stepped, &stepped)
-          : solvers::compute_frf(aircraft, s);
+          : solvers::compute_frf(aircraft, s, &hb);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Where the first harmonic is not to be trusted, said on stderr and in the file's settings.
+  std::string hb_unconverged, hb_contact_lost, hb_lost_gears;
+  if (r.settings.method == "harmonic-balance" && hb.frequencies.size() == s.freq_hz.size()) {
+    std::vector<bool> unconverged, lost;
+    std::vector<bool> gear_lost(aircraft.gears().size(), false);
+    for (const auto& fq : hb.frequencies) {
+      unconverged.push_back(!fq.converged);
+      lost.push_back(!fq.contact_lost.empty());
+      for (int g : fq.contact_lost) gear_lost[static_cast<std::size_t>(g)] = true;
+    }
+    for (std::size_t g = 0; g < gear_lost.size(); ++g)
+      if (gear_lost[g]) hb_lost_gears += (hb_lost_gears.empty() ? "" : ", ") + aircraft.gears()[g].point;
+    hb_unconverged = frequency_ranges(s.freq_hz, unconverged);
+    hb_contact_lost = frequency_ranges(s.freq_hz, lost);
+  }
 
-  std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_" + o.config + "_frf.h5";
   if (o.as_measured) {
     if (s.configuration == solvers::Configuration::gvt)
       throw std::invalid_argument("--as-measured: the taxi-measured format holds locked or unlocked tests only");
@@ -67,6 +109,12 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                                           "harmonic, mean held at the static state)"
                                         : "linearized about the static state: tangent stiffness, "
                                           "rate laws as equivalent dampers at the reference stroke rate"}};
+    if (!hb_unconverged.empty())
+      meta.settings.emplace_back("harmonic_balance_unconverged", hb_unconverged + " (last iterate written)");
+    if (!hb_contact_lost.empty())
+      meta.settings.emplace_back("harmonic_balance_contact_lost",
+                                 hb_contact_lost + " (" + hb_lost_gears + ": tyre deflection amplitude above the static "
+                                 "deflection; the motion is not harmonic there)");
     if (r.settings.method == "stepped-sine") {
       meta.settings.back().second =
           "nonlinear gears integrated in time (CVODE), first harmonic over whole periods at steady state";
@@ -90,6 +138,18 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     std::fprintf(stderr, "stepped sine: at most %d periods per frequency; worst harmonic distortion %.3g\n",
                  stepped.max_periods_used, stepped.worst_distortion);
   }
+  if (!hb_unconverged.empty())
+    std::fprintf(stderr,
+                 "warning: harmonic balance did not converge at %s: no first-harmonic solution was found there (the "
+                 "last iterate is written). Near a strut friction break-away or a tyre lift-off the motion is far "
+                 "from harmonic, or not periodic: check those lines with --method stepped-sine\n",
+                 hb_unconverged.c_str());
+  if (!hb_contact_lost.empty())
+    std::fprintf(stderr,
+                 "note: at %s a tyre (%s) leaves the ground over part of the cycle: harmonic balance keeps the first "
+                 "harmonic with the mean at the static state, so the response there is approximate (--method "
+                 "stepped-sine integrates it in time; a smaller --amplitude keeps the tyres on the ground)\n",
+                 hb_contact_lost.c_str(), hb_lost_gears.c_str());
   std::fprintf(stderr, "taxi frf: %s configuration, %zu channels x %zu frequencies (%s, %.3f s) -> %s\n",
                o.config.c_str(), r.settings.channels.size(), s.freq_hz.size(), r.settings.method.c_str(), seconds,
                out.c_str());

@@ -115,7 +115,7 @@ PoleResidueModel::PoleResidueModel(const Aircraft& aircraft, const LinearSystem&
   Eigen::EigenSolver<Eigen::MatrixXd> es(a);
   if (es.info() != Eigen::Success) throw std::runtime_error("pole-residue FRF: eigendecomposition failed");
   const Eigen::MatrixXcd v = es.eigenvectors();
-  const Eigen::VectorXcd lambda = es.eigenvalues();
+  const Eigen::VectorXcd& lambda = es.eigenvalues();
   const auto v_lu = v.partialPivLu();
   // w_k (B₀ + λ_k B₁) ξ̂: rows of V⁻¹ applied to the two input vectors.
   const Eigen::VectorXcd w_b0 = v_lu.solve(b0.cast<cd>() * xi);
@@ -201,7 +201,7 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
   return false;
 }
 
-FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
+FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report) {
   const StaticState st = solve_static_equilibrium(aircraft);
   std::string method = resolve_method(aircraft, s);
   // A linear gear is still unilateral: where the linear tyre-force amplitude would exceed the
@@ -211,7 +211,7 @@ FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s) {
                                 assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration), s))
     method = "harmonic-balance";
   if (method == "harmonic-balance") {
-    FrfResult r = frf_harmonic_balance(aircraft, st, s);
+    FrfResult r = frf_harmonic_balance(aircraft, st, s, {}, hb_report);
     r.settings.method = method;
     return r;
   }

@@ -56,6 +56,9 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
 // the whole job. The result's settings.method is the method actually used. "stepped-sine"
 // (never chosen by "auto") integrates the nonlinear gears in time at every frequency with the
 // default SteppedSineOptions (solvers/stepped_sine.hpp).
-FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s);
+// With hb_report, a harmonic balance's per-frequency convergence and contact loss go there
+// (left empty by the other methods).
+struct HarmonicBalanceReport;
+FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report = nullptr);
 
 }  // namespace taxi::solvers

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "solvers/frf.hpp"
 #include "solvers/linear_system.hpp"
@@ -96,26 +97,41 @@ FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, 
     Eigen::VectorXcd x;
     double change = 0.0;
     int it = 0;
-    for (; it < opt.max_iterations; ++it) {
-      for (auto* v : {&amp.stroke, &amp.tyre})
-        for (double& a : *v) a = std::max(a, floor_m);
-      sys = assemble_linear_system(aircraft, describing_gears(aircraft, st, amp, w), s.configuration);
-      x = solve_at(sys, w, drive);
-      const Amplitudes next = amplitudes_of(aircraft, sys, x, drive);
-      change = 0.0;
-      for (size_t g = 0; g < amp.stroke.size(); ++g) {
-        for (auto [cur, nxt] : {std::pair{&amp.stroke[g], next.stroke[g]}, std::pair{&amp.tyre[g], next.tyre[g]}}) {
-          const double target = std::max(nxt, floor_m);
-          change = std::max(change, std::abs(target - *cur) / std::max(target, floor_m));
-          // Geometric relaxation: amplitudes span decades between stuck and sliding.
-          *cur = std::pow(*cur, 1.0 - opt.relaxation) * std::pow(target, opt.relaxation);
+    HarmonicBalanceFrequency fq;
+    const Amplitudes start = amp;
+    for (double relaxation = opt.relaxation;; relaxation *= 0.5) {
+      for (it = 0; it < opt.max_iterations; ++it) {
+        for (auto* v : {&amp.stroke, &amp.tyre})
+          for (double& a : *v) a = std::max(a, floor_m);
+        sys = assemble_linear_system(aircraft, describing_gears(aircraft, st, amp, w), s.configuration);
+        x = solve_at(sys, w, drive);
+        const Amplitudes next = amplitudes_of(aircraft, sys, x, drive);
+        change = 0.0;
+        for (size_t g = 0; g < amp.stroke.size(); ++g) {
+          for (auto [cur, nxt] : {std::pair{&amp.stroke[g], next.stroke[g]}, std::pair{&amp.tyre[g], next.tyre[g]}}) {
+            const double target = std::max(nxt, floor_m);
+            change = std::max(change, std::abs(target - *cur) / std::max(target, floor_m));
+            // Geometric relaxation: amplitudes span decades between stuck and sliding.
+            *cur = std::pow(*cur, 1.0 - relaxation) * std::pow(target, relaxation);
+          }
         }
+        if (change <= opt.relative_tolerance) break;
       }
-      if (change <= opt.relative_tolerance) break;
+      if (change <= opt.relative_tolerance || fq.relaxation_halvings >= opt.max_relaxation_halvings) break;
+      ++fq.relaxation_halvings;
+      amp = start;
     }
+    fq.converged = change <= opt.relative_tolerance;
+    fq.relative_change = change;
+    for (int g = 0; g < m; ++g)
+      if (aircraft.gears()[static_cast<size_t>(g)].tyre.lifts_off() &&
+          amp.tyre[static_cast<size_t>(g)] > st.gears[static_cast<size_t>(g)].tyre_deflection_m)
+        fq.contact_lost.push_back(g);
     rep.max_iterations_used = std::max(rep.max_iterations_used, it + 1);
     rep.worst_relative_change = std::max(rep.worst_relative_change, change);
-    if (change > opt.relative_tolerance) ++rep.unconverged_frequencies;
+    if (!fq.converged) ++rep.unconverged_frequencies;
+    if (!fq.contact_lost.empty()) ++rep.contact_lost_frequencies;
+    rep.frequencies.push_back(std::move(fq));
     // Outputs with the converged describing-function gear: its first harmonic of every force.
     const OutputMap out = build_output_map(aircraft, sys, channels);
     if (k == 0) {

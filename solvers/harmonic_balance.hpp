@@ -7,6 +7,8 @@
 // previous frequency. The mean state is held at the static equilibrium (no jacking, no mean
 // shift from lift-off), and a response with several coexisting solutions yields the one reached
 // by continuation from low frequency.
+#include <vector>
+
 #include "solvers/frf_result.hpp"
 #include "solvers/static_equilibrium.hpp"
 
@@ -16,12 +18,28 @@ struct HarmonicBalanceOptions {
   double relative_tolerance = 1e-8;  // on every amplitude between two iterations
   int max_iterations = 300;
   double relaxation = 0.6;  // geometric relaxation of the amplitudes, (0, 1]
+  // A frequency that does not converge is retried from its start with the relaxation halved, up
+  // to this many times (a fixed-point iteration that oscillates between two amplitudes converges
+  // when it is damped enough; one that still does not has no stable first-harmonic solution).
+  int max_relaxation_halvings = 3;
+};
+
+// Per frequency: whether the fixed point converged, and whether a tyre's deflection amplitude
+// exceeds its static deflection (contact lost over part of the cycle: the response is far from
+// harmonic, and the mean held at the static state is no longer the mean of the motion).
+struct HarmonicBalanceFrequency {
+  bool converged = true;
+  double relative_change = 0.0;  // at the last iteration
+  int relaxation_halvings = 0;   // retries with a smaller relaxation before converging or giving up
+  std::vector<int> contact_lost;  // gear indices
 };
 
 struct HarmonicBalanceReport {
   int max_iterations_used = 0;
   int unconverged_frequencies = 0;
+  int contact_lost_frequencies = 0;
   double worst_relative_change = 0.0;  // at the last iteration, over all frequencies
+  std::vector<HarmonicBalanceFrequency> frequencies;  // one per settings.freq_hz
 };
 
 // settings.amplitude_m is the shaker displacement amplitude; the result is per metre of it.

@@ -55,6 +55,27 @@ TEST(Cli, FrfWritesAResultWithTheRequestedGrid) {
   EXPECT_EQ(res.settings.configuration, taxi::solvers::Configuration::locked);
 }
 
+// Harmonic balance where the tyres leave the ground (10 mm shakers at the 4.6 Hz bounce, locked):
+// said on stderr and recorded in the file's settings; at 0.1 mm neither.
+TEST(Cli, FrfSaysWhereHarmonicBalanceLosesTyreContact) {
+  const fs::path out = temp_dir() / "hb.h5";
+  const std::string grid = "frf --config locked --fmin 4 --fmax 6 --df 0.1 --channels cg.acc_z -o " + out.string();
+  CommandRun r = run(grid + " --amplitude 0.01");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("leaves the ground over part of the cycle"), std::string::npos) << r.output;
+  const auto stored = taxi::solvers::read_frf_result_file(out);
+  bool recorded = false;
+  for (const auto& [key, value] : stored.metadata.settings)
+    recorded = recorded || (key == "harmonic_balance_contact_lost" && value.find(" Hz (") != std::string::npos);
+  EXPECT_TRUE(recorded);
+  r = run(grid + " --amplitude 0.0001");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("leaves the ground"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("did not converge"), std::string::npos) << r.output;
+  for (const auto& [key, value] : taxi::solvers::read_frf_result_file(out).metadata.settings)
+    EXPECT_EQ(key.find("harmonic_balance_"), std::string::npos) << key << " = " << value;
+}
+
 TEST(Cli, AsMeasuredWritesTheMeasuredLayout) {
   const fs::path out = temp_dir() / "sim.h5";
   const CommandRun r =

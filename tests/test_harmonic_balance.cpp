@@ -1,6 +1,7 @@
 // Harmonic balance: its linear limit, and the amplitude dependence a friction strut must show.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gear/friction.hpp"
@@ -118,4 +119,50 @@ TEST(HarmonicBalance, AutoSwitchesToHarmonicBalanceWhenALinearTyreLiftsOff) {
     return p;
   };
   EXPECT_LT(peak(r.response[0]), 0.95 * peak(lin.response[0]));
+}
+
+// The report flags, per line, a tyre that leaves the ground over part of the cycle. Oracle, from
+// the written result and not from the solver's amplitudes: locked, the axle moves with the
+// airframe, so the tyre deflection amplitude is A |1 − H_disp(gear point)| (H per metre of shaker
+// displacement, every shaker in phase), and contact is lost where it exceeds the static
+// deflection. 10 mm over 4-6 Hz crosses lift-off around the 4.6 Hz bounce (YF-16, locked); at
+// 0.1 mm no tyre leaves the ground and every line converges.
+TEST(HarmonicBalance, ReportFlagsTheLinesWhereATyreLeavesTheGround) {
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::locked;
+  s.freq_hz = solvers::frequency_grid(4.0, 6.0, 0.05);
+  s.channels = {"nose_gear.disp_z", "left_main.disp_z", "right_main.disp_z"};
+  for (const double amplitude_m : {1e-4, 1e-2}) {
+    s.amplitude_m = amplitude_m;
+    solvers::HarmonicBalanceReport rep;
+    const auto r = solvers::frf_harmonic_balance(a, st, s, {}, &rep);
+    ASSERT_EQ(rep.frequencies.size(), s.freq_hz.size());
+    int lost_lines = 0, unconverged = 0, disagreements = 0;
+    for (size_t k = 0; k < s.freq_hz.size(); ++k) {
+      const auto& fq = rep.frequencies[k];
+      lost_lines += fq.contact_lost.empty() ? 0 : 1;
+      unconverged += fq.converged ? 0 : 1;
+      if (!fq.converged) continue;  // the last iterate of a fixed point that was not found
+      EXPECT_LE(fq.relative_change, 1e-8);
+      for (int g = 0; g < 3; ++g) {
+        const double deflection_m = amplitude_m * std::abs(1.0 - r.response[static_cast<size_t>(g)][k]);
+        const double static_m = st.gears[static_cast<size_t>(g)].tyre_deflection_m;
+        const bool lost = std::find(fq.contact_lost.begin(), fq.contact_lost.end(), g) != fq.contact_lost.end();
+        // A converged line's amplitudes are its response's to 1e-8 (the fixed-point tolerance);
+        // 1e-6 relative keeps a line exactly at the threshold from deciding the test.
+        if (std::abs(deflection_m - static_m) > 1e-6 * static_m && lost != (deflection_m > static_m)) ++disagreements;
+      }
+    }
+    EXPECT_EQ(disagreements, 0) << "A = " << amplitude_m;
+    EXPECT_EQ(rep.contact_lost_frequencies, lost_lines);
+    EXPECT_EQ(rep.unconverged_frequencies, unconverged);
+    if (amplitude_m < 1e-3) {
+      EXPECT_EQ(lost_lines, 0);
+      EXPECT_EQ(unconverged, 0);
+    } else {
+      EXPECT_GT(lost_lines, 0);
+    }
+  }
 }
