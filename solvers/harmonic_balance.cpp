@@ -98,28 +98,22 @@ FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, 
     double change = 0.0;
     int it = 0;
     HarmonicBalanceFrequency fq;
-    const Amplitudes start = amp;
-    for (double relaxation = opt.relaxation;; relaxation *= 0.5) {
-      for (it = 0; it < opt.max_iterations; ++it) {
-        for (auto* v : {&amp.stroke, &amp.tyre})
-          for (double& a : *v) a = std::max(a, floor_m);
-        sys = assemble_linear_system(aircraft, describing_gears(aircraft, st, amp, w), s.configuration);
-        x = solve_at(sys, w, drive);
-        const Amplitudes next = amplitudes_of(aircraft, sys, x, drive);
-        change = 0.0;
-        for (size_t g = 0; g < amp.stroke.size(); ++g) {
-          for (auto [cur, nxt] : {std::pair{&amp.stroke[g], next.stroke[g]}, std::pair{&amp.tyre[g], next.tyre[g]}}) {
-            const double target = std::max(nxt, floor_m);
-            change = std::max(change, std::abs(target - *cur) / std::max(target, floor_m));
-            // Geometric relaxation: amplitudes span decades between stuck and sliding.
-            *cur = std::pow(*cur, 1.0 - relaxation) * std::pow(target, relaxation);
-          }
+    for (; it < opt.max_iterations; ++it) {
+      for (auto* v : {&amp.stroke, &amp.tyre})
+        for (double& a : *v) a = std::max(a, floor_m);
+      sys = assemble_linear_system(aircraft, describing_gears(aircraft, st, amp, w), s.configuration);
+      x = solve_at(sys, w, drive);
+      const Amplitudes next = amplitudes_of(aircraft, sys, x, drive);
+      change = 0.0;
+      for (size_t g = 0; g < amp.stroke.size(); ++g) {
+        for (auto [cur, nxt] : {std::pair{&amp.stroke[g], next.stroke[g]}, std::pair{&amp.tyre[g], next.tyre[g]}}) {
+          const double target = std::max(nxt, floor_m);
+          change = std::max(change, std::abs(target - *cur) / std::max(target, floor_m));
+          // Geometric relaxation: amplitudes span decades between stuck and sliding.
+          *cur = std::pow(*cur, 1.0 - opt.relaxation) * std::pow(target, opt.relaxation);
         }
-        if (change <= opt.relative_tolerance) break;
       }
-      if (change <= opt.relative_tolerance || fq.relaxation_halvings >= opt.max_relaxation_halvings) break;
-      ++fq.relaxation_halvings;
-      amp = start;
+      if (change <= opt.relative_tolerance) break;
     }
     fq.converged = change <= opt.relative_tolerance;
     fq.relative_change = change;

@@ -18,10 +18,6 @@ struct HarmonicBalanceOptions {
   double relative_tolerance = 1e-8;  // on every amplitude between two iterations
   int max_iterations = 300;
   double relaxation = 0.6;  // geometric relaxation of the amplitudes, (0, 1]
-  // A frequency that does not converge is retried from its start with the relaxation halved, up
-  // to this many times (a fixed-point iteration that oscillates between two amplitudes converges
-  // when it is damped enough; one that still does not has no stable first-harmonic solution).
-  int max_relaxation_halvings = 3;
 };
 
 // Per frequency: whether the fixed point converged, and whether a tyre's deflection amplitude
@@ -30,7 +26,6 @@ struct HarmonicBalanceOptions {
 struct HarmonicBalanceFrequency {
   bool converged = true;
   double relative_change = 0.0;  // at the last iteration
-  int relaxation_halvings = 0;   // retries with a smaller relaxation before converging or giving up
   std::vector<int> contact_lost;  // gear indices
 };
 
