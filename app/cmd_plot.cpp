@@ -44,6 +44,7 @@ int run_plot(const PlotOptions& o) {
   if (!o.test.empty()) args.insert(args.end(), {"--test", o.test});
   if (!o.channels.empty()) args.insert(args.end(), {"--channels", o.channels});
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const pid_t pid = fork();

@@ -141,7 +141,7 @@ class CaseLoader {
   void apply_override(toml::table& root, const std::string& text) {
     const auto eq = text.find('=');
     if (eq == std::string::npos) override_fail(text, "expected \"key = value\"");
-    const auto trim = [](std::string s) {
+    const auto trim = [](const std::string& s) {
       const auto b = s.find_first_not_of(" \t");
       const auto e = s.find_last_not_of(" \t");
       return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
@@ -617,7 +617,8 @@ class CaseLoader {
     }
     if (const toml::node* n = t.get("driven_gears")) {
       for (const auto& [g, node] : r_.string_list(*n, "shaker.driven_gears")) {
-        const bool known = std::any_of(gears.begin(), gears.end(), [&](const gear::Gear& x) { return x.point == g; });
+        const bool known =
+            std::any_of(gears.begin(), gears.end(), [&point = g](const gear::Gear& x) { return x.point == point; });
         if (!known) r_.fail_at(node, "shaker.driven_gears", "\"" + g + "\" is not a gear of the case");
         spec.driven_gears.push_back(g);
       }
@@ -786,7 +787,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
 
 std::filesystem::path builtin_case_path(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path p = fs::path(TAXI_CASES_DIR) / name / "case.toml";
+  fs::path p = fs::path(TAXI_CASES_DIR) / name / "case.toml";
   std::error_code ec;
   if (name.empty() || name.find('/') != std::string::npos || !fs::is_regular_file(p, ec)) {
     std::vector<std::string> available;

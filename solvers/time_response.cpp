@@ -300,7 +300,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
   const auto friction_events = [&](double t) {
     CVodeGetRootInfo(mem.get(), found.data());
     for (int g = 0; g < m; ++g) {
-      const size_t k = static_cast<size_t>(TimeSystem::kRootsPerGear * g);
+      const size_t k = static_cast<size_t>(TimeSystem::kRootsPerGear) * static_cast<size_t>(g);
       if (found[k + 3] == 0 && found[k + 4] == 0) continue;
       if (sys.mode(g) == FrictionMode::stuck) {
         sys.evaluate(t, yy);

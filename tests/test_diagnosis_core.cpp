@@ -36,7 +36,7 @@ using taxi::testing_support::run_taxi;
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("taxi_diag_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = fs::temp_directory_path() / ("taxi_diag_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -163,6 +163,7 @@ TEST(DiagnosisNoise, FrfNoiseLevelIsRecovered) {
   }
   const auto est = validation::frf_noise_sigma(f, noisy);
   std::vector<double> ratio;
+  ratio.reserve(est.size());
   for (double s : est) ratio.push_back(s / sigma);
   EXPECT_NEAR(quantile(ratio, 0.5), 1.0, 0.10);
   EXPECT_GT(quantile(ratio, 0.05), 0.5);
@@ -339,7 +340,8 @@ solvers::MeasuredTest runway_test(const solvers::Aircraft& a, const std::vector<
   m.input = "runway";
   m.speed_mps = 10.0;
   m.nose_gear_start_m = 0.0;
-  for (double x = -1.0; x <= 40.0; x += 0.05) {
+  for (int i = 0; i <= 820; ++i) {  // -1 to 40 m by 5 cm
+    const double x = -1.0 + 0.05 * i;
     m.profile_x_m.push_back(x);
     m.profile_z_m.push_back(bump.elevation_m(x));
   }
@@ -607,7 +609,7 @@ fs::path write_noisy_frf(const fs::path& dir, int tests) {
       for (auto& h : ch) h *= cd(1.0 + 0.01 * n01(rng), 0.01 * n01(rng));
     mf.tests.push_back(solvers::frf_result_as_measured_test(fr, "frf" + std::to_string(t + 1), "noisy"));
   }
-  const fs::path p = dir / "measured.h5";
+  fs::path p = dir / "measured.h5";
   solvers::write_measured(p, mf);
   return p;
 }

@@ -32,7 +32,7 @@ using taxi::testing_support::CommandRun;
 CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi(args); }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("taxi_gvt_" + std::to_string(::getpid()) + "_" +
+  fs::path d = fs::temp_directory_path() / ("taxi_gvt_" + std::to_string(::getpid()) + "_" +
                                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   fs::create_directories(d);

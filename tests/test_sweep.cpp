@@ -26,13 +26,13 @@ using namespace taxi::solvers;
 namespace {
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("taxi_test_sweep_" + std::to_string(::getpid()));
+  fs::path d = fs::temp_directory_path() / ("taxi_test_sweep_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
 
 fs::path write_spec(const std::string& name, const std::string& text) {
-  const fs::path p = temp_dir() / name;
+  fs::path p = temp_dir() / name;
   std::ofstream(p) << text;
   return p;
 }

@@ -273,7 +273,8 @@ TEST(TimeResponse, BreakpointWithinRoundOffOfTheStart) {
   const auto st = solvers::solve_static_equilibrium(a);
   const runway::Profile bump = runway::one_minus_cosine(5.0, 6.0, 0.03);
   std::vector<double> x, z;
-  for (double xi = -1.0; xi <= 40.0; xi += 0.05) {
+  for (int i = 0; i <= 820; ++i) {  // -1 to 40 m by 5 cm
+    const double xi = -1.0 + 0.05 * i;
     x.push_back(xi);
     z.push_back(bump.elevation_m(xi));
   }

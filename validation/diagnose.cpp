@@ -50,14 +50,17 @@ ReplayResult restrict_replay(const ReplayResult& full, const Selection& sel) {
   const std::vector<std::size_t> idx = sel.resolve(full.abscissa.size());
   r.indices = idx;
   r.abscissa.clear();
+  r.abscissa.reserve(idx.size());
   for (std::size_t i : idx) r.abscissa.push_back(full.abscissa[i]);
   for (auto& ch : r.frf) {
     std::vector<std::complex<double>> v;
+    v.reserve(idx.size());
     for (std::size_t i : idx) v.push_back(ch[i]);
     ch = std::move(v);
   }
   for (auto& ch : r.time) {
     std::vector<double> v;
+    v.reserve(idx.size());
     for (std::size_t i : idx) v.push_back(ch[i]);
     ch = std::move(v);
   }
@@ -82,7 +85,7 @@ DiagnosisContext::DiagnosisContext(fs::path case_path, cases::Case base_case, fs
 }
 
 fs::path DiagnosisContext::candidate_dir(const std::string& cause) const {
-  const fs::path dir = out_dir_ / "candidates" / cause;
+  fs::path dir = out_dir_ / "candidates" / cause;
   fs::create_directories(dir);
   return dir;
 }
@@ -131,7 +134,7 @@ fs::path copy_case(const fs::path& source, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  const fs::path target = dir / source.filename();
+  fs::path target = dir / source.filename();
   cases::CaseDocument::read(source).write(target);
   (void)cases::load_case(target);
   return target;
