@@ -68,6 +68,11 @@ TEST(Cli, FrfSaysWhereHarmonicBalanceLosesTyreContact) {
   for (const auto& [key, value] : stored.metadata.settings)
     recorded = recorded || (key == "harmonic_balance_contact_lost" && value.find(" Hz (") != std::string::npos);
   EXPECT_TRUE(recorded);
+  // The plot shades those bands (tools/taxi_plot.py reads the settings back).
+  const fs::path png = out.parent_path() / "hb.png";
+  const CommandRun plot = run("plot " + out.string() + " -o " + png.string());
+  EXPECT_EQ(plot.status, 0) << plot.output;
+  EXPECT_TRUE(fs::exists(png));
   r = run(grid + " --amplitude 0.0001");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output.find("leaves the ground"), std::string::npos) << r.output;

@@ -13,7 +13,8 @@ nose gear or the shaker inputs, strokes and tyre forces from static, acceleratio
 one figure; --test picks one test. With --measured, the FRF tests of a taxi-measured file are drawn
 over the simulation: the test named by --test, otherwise every FRF test of the result's
 configuration. One magnitude (log) / phase pair per channel; simulated solid, measured dashed with
-markers. Exit status 2 for a missing file, an unknown format or a bad option.
+markers. The bands a harmonic balance recorded in its settings are shaded: where a tyre leaves the
+ground over part of the cycle (orange) and where the fixed point did not converge (red). Exit status 2 for a missing file, an unknown format or a bad option.
 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib).
 """
@@ -26,6 +27,7 @@ import sys
 import taxi_plot_common as common
 from taxi_plot_common import as_text, attr_number, attr_text, np, plt, pretty_unit
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 PROG = "taxi_plot.py"
 fail = functools.partial(common.fail, prog=PROG)
@@ -61,6 +63,31 @@ class Series:
         self.measured = measured
         self.channels = {}  # name -> complex array, in file order
         self.units = {}     # name -> unit text
+        self.shaded = []    # (label, color, [(f_lo, f_hi), ...]): frequency bands to shade
+
+
+# The bands `taxi frf` records for a harmonic balance (docs/results-format.md): where a tyre
+# leaves the ground (the first harmonic is approximate) and where the fixed point did not converge.
+HB_BANDS = (("harmonic_balance_contact_lost", "tyre off the ground over part of the cycle", "tab:orange"),
+            ("harmonic_balance_unconverged", "harmonic balance not converged", "tab:red"))
+
+
+def parse_bands(text):
+    """'4-4.3, 4.7-5.55 Hz (...)' -> [(4.0, 4.3), (4.7, 5.55)]; [] for anything else."""
+    head = text.split(" Hz", 1)[0]
+    bands = []
+    for part in head.split(","):
+        bounds = part.strip().split("-")
+        try:
+            values = [float(b) for b in bounds]
+        except ValueError:
+            return []
+        if len(values) == 1:
+            values = values * 2
+        if len(values) != 2:
+            return []
+        bands.append((values[0], values[1]))
+    return bands
 
 
 def open_h5(path):
@@ -108,6 +135,10 @@ def read_result(h5, path):
         info["driven_gears"] = attr_text(settings, "driven_gears")
         info["phases"] = attr_text(settings, "shaker_phase_deg")
         info["amplitude_m"] = attr_number(settings, "shaker_amplitude_m")
+        for key, label, color in HB_BANDS:
+            bands = parse_bands(attr_text(settings, key, ""))
+            if bands:
+                series.shaded.append((label, color, bands))
     return series, info
 
 
@@ -198,9 +229,16 @@ def make_figure(channels, series_list, title, subtitle, logx, fig=None):
     colors = {id(s): palette[i % len(palette)] for i, s in enumerate(series_list)}
     fmin = min(float(np.nanmin(s.freq)) for s in series_list if s.freq.size)
     fmax = max(float(np.nanmax(s.freq)) for s in series_list if s.freq.size)
+    shaded = [band for s in series_list for band in s.shaded]
+    # Half a line either side, so that a single flagged line shows as a band.
+    half_line = min((float(np.min(np.diff(s.freq))) for s in series_list if s.freq.size > 1), default=0.0) / 2
     for i, name in enumerate(channels):
         ax_mag, ax_phase = common.bode_axes(fig, outer[i // ncols, i % ncols])
         draw_channel(ax_mag, ax_phase, name, series_list, colors, logx)
+        for _, color, bands in shaded:
+            for f_lo, f_hi in bands:
+                for ax in (ax_mag, ax_phase):
+                    ax.axvspan(f_lo - half_line, f_hi + half_line, color=color, alpha=0.13, linewidth=0)
         if fmax > fmin:
             ax_mag.set_xlim(fmin, fmax)
 
@@ -215,6 +253,8 @@ def make_figure(channels, series_list, title, subtitle, logx, fig=None):
                                   markersize=4, markerfacecolor="white", label=s.label))
         else:
             handles.append(Line2D([], [], color=colors[id(s)], linewidth=1.8, label=s.label))
+    for label, color, _ in shaded:
+        handles.append(Patch(facecolor=color, alpha=0.25, edgecolor="none", label=label))
     fig.legend(handles=handles, loc="center", ncol=min(len(handles), 4), fontsize=9,
                frameon=False, bbox_to_anchor=(0.5, 1.0 - 0.82 / height))
     return fig
