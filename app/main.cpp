@@ -7,6 +7,8 @@
 
 #include "app/commands.hpp"
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only the set-up of the commands can throw past the
+// handlers below (CLI11 ConstructionError, bad_alloc): a programming error that should abort loudly.
 int main(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

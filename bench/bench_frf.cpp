@@ -38,7 +38,7 @@ Fixture& fixture() {
 
 void BM_FrfDirect(benchmark::State& state) {
   auto& f = fixture();
-  for (auto _ : state)  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop
+  for (auto _ : state)
     benchmark::DoNotOptimize(solvers::frf_direct(f.aircraft, f.sys, f.settings));
   state.counters["per_frequency"] =
       benchmark::Counter(static_cast<double>(f.settings.freq_hz.size()),
@@ -48,7 +48,7 @@ void BM_FrfDirect(benchmark::State& state) {
 
 void BM_FrfPoleResidue(benchmark::State& state) {
   auto& f = fixture();
-  for (auto _ : state)  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop
+  for (auto _ : state)
     benchmark::DoNotOptimize(solvers::frf_pole_residue(f.aircraft, f.sys, f.settings));
   state.counters["per_frequency"] =
       benchmark::Counter(static_cast<double>(f.settings.freq_hz.size()),
@@ -59,7 +59,7 @@ void BM_FrfPoleResidue(benchmark::State& state) {
 // The one-off part of the pole-residue path: eigendecomposition and residues.
 void BM_PoleResidueSetup(benchmark::State& state) {
   auto& f = fixture();
-  for (auto _ : state)  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop
+  for (auto _ : state)
     benchmark::DoNotOptimize(solvers::PoleResidueModel(f.aircraft, f.sys, f.settings));
 }
 

@@ -33,9 +33,9 @@ taxi::modal::FrfSet make_set(int outputs, int inputs, int lines, int modes) {
     name += std::to_string(o);
     s.outputs.push_back({name, o + 1, 3});
   }
-  for (int i = 0; i < inputs; ++i) s.inputs.push_back(s.outputs[static_cast<size_t>(i * 10)]);
+  for (int i = 0; i < inputs; ++i) s.inputs.push_back(s.outputs[static_cast<size_t>(i) * 10]);
   s.output_derivative.assign(static_cast<size_t>(outputs), 0);
-  s.h.resize(lines, outputs * inputs);
+  s.h.resize(lines, static_cast<Eigen::Index>(outputs) * inputs);
   for (int k = 0; k < lines; ++k) {
     const double w = 2.0 * std::numbers::pi * s.freq_hz[static_cast<size_t>(k)];
     for (int o = 0; o < outputs; ++o)
@@ -45,7 +45,7 @@ taxi::modal::FrfSet make_set(int outputs, int inputs, int lines, int modes) {
           const double wr = 2.0 * std::numbers::pi * f[static_cast<size_t>(r)];
           h += phi(o, r) * phi(i * 10, r) / cd(wr * wr - w * w, 2.0 * z[static_cast<size_t>(r)] * wr * w);
         }
-        s.h(k, o * inputs + i) = h + 0.01 * std::abs(h) * cd(normal(gen), normal(gen)) / std::sqrt(2.0);
+        s.h(k, static_cast<Eigen::Index>(o) * inputs + i) = h + 0.01 * std::abs(h) * cd(normal(gen), normal(gen)) / std::sqrt(2.0);
       }
   }
   return s;

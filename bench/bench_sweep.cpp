@@ -21,7 +21,7 @@ using namespace taxi::solvers;
 namespace {
 
 fs::path bench_dir() {
-  const fs::path d = fs::temp_directory_path() / ("taxi_bench_sweep_" + std::to_string(::getpid()));
+  fs::path d = fs::temp_directory_path() / ("taxi_bench_sweep_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -33,7 +33,7 @@ int axis_values() {
 
 fs::path yf16_spec() {
   const int n = axis_values();
-  const fs::path p = bench_dir() / "yf16_mats.toml";
+  fs::path p = bench_dir() / "yf16_mats.toml";
   std::ofstream(p)
       << "[case]\nbuiltin = \"yf16\"\n"
       << "[profile]\nkind = \"repair_mats\"\nstart_m = 2.0\nflat_length_m = 1.2\nspacing_m = 20.0\ncount = 2\n"
@@ -45,7 +45,7 @@ fs::path yf16_spec() {
 }
 
 fs::path oscillator_spec(int cases) {
-  const fs::path p = bench_dir() / ("osc_" + std::to_string(cases) + ".toml");
+  fs::path p = bench_dir() / ("osc_" + std::to_string(cases) + ".toml");
   std::ofstream(p) << "[case]\nbuiltin = \"oscillator_1dof\"\n"
                    << "[profile]\nkind = \"step\"\nstart_m = 0.5\nheight_m = 0.01\n"
                    << "[run]\nspeed_m_per_s = { from = 5.0, to = 50.0, count = " << cases << " }\n"

@@ -328,6 +328,17 @@ TEST(DiagnosisReplay, NonlinearFrfReplaysWithHarmonicBalance) {
   const auto r = rp.replay(m);
   EXPECT_EQ(r.method, fr.settings.method);
   EXPECT_LT(validation::score(m, validation::estimate_noise(m), r).error, 1e-6);
+  // At 2 mm the tyres stay on the ground (one line, at the struts' friction break-away, does not
+  // converge: noted too). At 10 mm locked over the 4.6 Hz bounce they leave it
+  // (tests/test_harmonic_balance.cpp checks where), and the replay says so.
+  for (const auto& n : r.notes) EXPECT_EQ(n.find("leaves the ground"), std::string::npos) << n;
+  s.configuration = solvers::Configuration::locked;
+  s.amplitude_m = 0.01;
+  s.freq_hz = solvers::frequency_grid(4.0, 6.0, 0.1);
+  const auto big = rp.replay(solvers::frf_result_as_measured_test(solvers::compute_frf(a, s), "hb10", "sim"));
+  bool noted = false;
+  for (const auto& n : big.notes) noted = noted || n.find("leaves the ground") != std::string::npos;
+  EXPECT_TRUE(noted);
 }
 
 solvers::MeasuredTest runway_test(const solvers::Aircraft& a, const std::vector<double>& t_s) {

@@ -281,7 +281,15 @@ ReplayResult Replayer::replay_frf(const MeasuredTest& test, const std::vector<st
     solvers::FrfResult fr = solvers::frf_direct(*aircraft_, sys, s);
     r.frf = in_measured_order(test, fr.settings.channels, std::move(fr.response));
   } else if (method == "harmonic-balance") {
-    solvers::FrfResult fr = solvers::frf_harmonic_balance(*aircraft_, static_, s);
+    solvers::HarmonicBalanceReport report;
+    solvers::FrfResult fr = solvers::frf_harmonic_balance(*aircraft_, static_, s, {}, &report);
+    if (report.unconverged_frequencies > 0)
+      r.notes.push_back("harmonic balance: " + std::to_string(report.unconverged_frequencies) + " of " +
+                        std::to_string(s.freq_hz.size()) + " lines not converged (their last iterate is compared)");
+    if (report.contact_lost_frequencies > 0)
+      r.notes.push_back("harmonic balance: a tyre leaves the ground over part of the cycle at " +
+                        std::to_string(report.contact_lost_frequencies) + " of " + std::to_string(s.freq_hz.size()) +
+                        " lines (first harmonic approximate there)");
     r.frf = in_measured_order(test, fr.settings.channels, std::move(fr.response));
   } else {  // stepped-sine: the nonlinear equations in time, to steady state per line
     solvers::SteppedSineOptions so;
