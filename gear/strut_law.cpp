@@ -7,7 +7,7 @@ namespace taxi::gear {
 
 StrutLaw::StrutLaw(std::vector<std::shared_ptr<const StrutElement>> elements, double stroke_max_m,
                    std::optional<StrutFriction> friction)
-    : elements_(std::move(elements)), stroke_max_m_(stroke_max_m), friction_(std::move(friction)) {
+    : elements_(std::move(elements)), stroke_max_m_(stroke_max_m), friction_(friction) {
   detail::require(!elements_.empty(), "strut", "needs at least one force element (gas, orifice, linear, table)");
   detail::require_positive(stroke_max_m, "strut.stroke_max_m");
 }

@@ -141,7 +141,7 @@ std::vector<double> parse_tyre_polynomial(const std::string& text) {
     if (power < 0 || power > 9)
       throw std::invalid_argument("tyre polynomial: term '" + shown +
                                   "' is not of the form c, c*d or c*d^k with 0 <= k <= 9");
-    if (coeffs.size() < static_cast<size_t>(power + 1)) coeffs.resize(static_cast<size_t>(power + 1), 0.0);
+    if (coeffs.size() < static_cast<size_t>(power) + 1) coeffs.resize(static_cast<size_t>(power) + 1, 0.0);
     coeffs[static_cast<size_t>(power)] += sign * coefficient;
     pos = end;
   }

@@ -103,7 +103,7 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
   int P = s.max_order > 0 ? s.max_order : std::clamp((96 + m - 1) / m, 8, 64);
   const int p_min = std::max(1, s.min_order);
   if (p_min > P) throw std::invalid_argument("pLSCF: min_order is above max_order");
-  if (n_lines < 2 * (P + 1))
+  if (n_lines < 2 * (static_cast<Eigen::Index>(P) + 1))
     throw std::invalid_argument("pLSCF: " + std::to_string(n_lines) + " lines in the band are too few for order " +
                                 std::to_string(P));
   const double dt = 1.0 / (2.0 * band.f_max);
@@ -300,6 +300,7 @@ std::vector<Pole> select_poles(const StabilizationDiagram& diagram, const Polyma
     };
     const double fm = median(f), zm = median(z);
     std::vector<int> orders;
+    orders.reserve(members.size());
     for (const auto* p : members) orders.push_back(p->order);
     std::sort(orders.begin(), orders.end());
     const size_t distinct = static_cast<size_t>(std::unique(orders.begin(), orders.end()) - orders.begin());

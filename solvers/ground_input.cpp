@@ -14,6 +14,7 @@ std::vector<runway::GearStation> stations(const Aircraft& a, const std::vector<d
     throw std::invalid_argument("runway ground: " + std::to_string(contact.size()) + " contact lengths for " +
                                 std::to_string(a.num_gears()) + " gears");
   std::vector<runway::GearStation> s;
+  s.reserve(static_cast<size_t>(a.num_gears()));
   for (int g = 0; g < a.num_gears(); ++g)
     s.push_back({a.modal().point(a.gear_points()[static_cast<size_t>(g)]).x_m,
                  contact.empty() ? 0.0 : contact[static_cast<size_t>(g)]});
@@ -40,9 +41,9 @@ std::vector<double> gear_contact_lengths_m(const Aircraft& aircraft) {
   return lengths;
 }
 
-RunwayGround::RunwayGround(const Aircraft& aircraft, runway::Profile profile, runway::Motion motion,
-                           std::vector<double> contact_length_m)
-    : encounter_(std::move(profile), motion, lead_x(aircraft), stations(aircraft, contact_length_m)),
+RunwayGround::RunwayGround(const Aircraft& aircraft, const runway::Profile& profile, runway::Motion motion,
+                           const std::vector<double>& contact_length_m)
+    : encounter_(profile, motion, lead_x(aircraft), stations(aircraft, contact_length_m)),
       lead_x_m_(lead_x(aircraft)) {}
 
 void RunwayGround::at(double t_s, double* elevation_m, double* rate_m_per_s) const {
@@ -74,7 +75,7 @@ ShakerSignal ShakerSignal::swept_sine(const runway::SweptSine& sweep) {
 
 ShakerSignal ShakerSignal::history(const runway::ShakerHistory& history) {
   // Linear interpolation: the rate jumps at every sample, so each one is a breakpoint.
-  std::vector<double> bp = history.times_s();
+  const std::vector<double>& bp = history.times_s();
   return {[history](double t) { return history.elevation_m(t); },
           [history](double t) { return history.rate_m_per_s(t); }, bp};
 }

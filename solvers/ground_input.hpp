@@ -19,8 +19,8 @@ namespace taxi::solvers {
 class RunwayGround final : public GroundInput {
  public:
   // contact_length_m: per gear, tyre footprint length (empty: point contact everywhere).
-  RunwayGround(const Aircraft& aircraft, runway::Profile profile, runway::Motion motion,
-               std::vector<double> contact_length_m = {});
+  RunwayGround(const Aircraft& aircraft, const runway::Profile& profile, runway::Motion motion,
+               const std::vector<double>& contact_length_m = {});
   void at(double t_s, double* elevation_m, double* rate_m_per_s) const override;
   [[nodiscard]] std::vector<double> breakpoints_s() const override;
   [[nodiscard]] const runway::Encounter& encounter() const { return encounter_; }

@@ -644,7 +644,7 @@ void write_extra_settings(hid_t settings, const std::vector<std::pair<std::strin
   std::vector<std::string> written;
   for (const auto& [key, value] : pairs) {
     if (key.empty()) fail(context, "", "a settings key is empty");
-    if (std::any_of(skipped.begin(), skipped.end(), [&](const char* r) { return key == r; })) {
+    if (std::any_of(skipped.begin(), skipped.end(), [&k = key](const char* r) { return k == r; })) {
       continue;
     }
     if (std::find(written.begin(), written.end(), key) != written.end()) {

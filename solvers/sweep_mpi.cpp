@@ -54,6 +54,7 @@ SweepSummary run_root(const SweepSpec& spec, const std::filesystem::path& out, c
   std::exception_ptr worker_error;
   std::mutex error_mutex;
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<size_t>(n_local));
   for (int t = 0; t < n_local; ++t)
     threads.emplace_back([&] {
       try {

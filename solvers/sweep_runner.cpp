@@ -21,7 +21,7 @@ double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock:
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
-  const auto t = static_cast<long long>(s + 0.5);
+  const long long t = std::llround(s);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
   return buf;
@@ -153,6 +153,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const std::filesystem::path& out, 
   std::exception_ptr worker_error;
   std::mutex error_mutex;
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<size_t>(n_threads));
   for (int t = 0; t < n_threads; ++t)
     threads.emplace_back([&] {
       try {

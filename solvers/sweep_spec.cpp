@@ -196,7 +196,8 @@ class SpecReader {
       if (!n) {
         const std::string name(p.name);
         if (name == "start_m" || name == "count") {
-          profile_axes.push_back(SweepAxis{key, {name == "start_m" ? 1.0 : 1.0}, {}, {}});
+          // The defaults of docs/sweep.md: the first feature at 1 m, one mat (both 1).
+          profile_axes.push_back(SweepAxis{key, {1.0}, {}, {}});
           continue;
         }
         for (auto k : kinds) {

@@ -49,21 +49,9 @@ ReplayResult restrict_replay(const ReplayResult& full, const Selection& sel) {
   ReplayResult r = full;
   const std::vector<std::size_t> idx = sel.resolve(full.abscissa.size());
   r.indices = idx;
-  r.abscissa.clear();
-  r.abscissa.reserve(idx.size());
-  for (std::size_t i : idx) r.abscissa.push_back(full.abscissa[i]);
-  for (auto& ch : r.frf) {
-    std::vector<std::complex<double>> v;
-    v.reserve(idx.size());
-    for (std::size_t i : idx) v.push_back(ch[i]);
-    ch = std::move(v);
-  }
-  for (auto& ch : r.time) {
-    std::vector<double> v;
-    v.reserve(idx.size());
-    for (std::size_t i : idx) v.push_back(ch[i]);
-    ch = std::move(v);
-  }
+  r.abscissa = picked(full.abscissa, idx);
+  for (auto& ch : r.frf) ch = picked(ch, idx);
+  for (auto& ch : r.time) ch = picked(ch, idx);
   return r;
 }
 

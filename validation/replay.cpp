@@ -51,27 +51,13 @@ MeasuredTest select(const MeasuredTest& test, const Selection& selection) {
   const bool frf = test.kind == "frf";
   const std::vector<double>& x = frf ? test.freq_hz : test.t_s;
   const std::vector<std::size_t> idx = selection.resolve(x.size());
-  std::vector<double> xs;
-  for (std::size_t i : idx) xs.push_back(x[i]);
   if (frf) {
-    out.freq_hz = xs;
-    for (auto& ch : out.frf_channels) {
-      std::vector<cd> v;
-      for (std::size_t i : idx) v.push_back(ch[i]);
-      ch = std::move(v);
-    }
+    out.freq_hz = picked(x, idx);
+    for (auto& ch : out.frf_channels) ch = picked(ch, idx);
   } else {
-    out.t_s = xs;
-    for (auto& ch : out.time_channels) {
-      std::vector<double> v;
-      for (std::size_t i : idx) v.push_back(ch[i]);
-      ch = std::move(v);
-    }
-    for (auto& [point, z] : out.shaker_inputs) {
-      std::vector<double> v;
-      for (std::size_t i : idx) v.push_back(z[i]);
-      z = std::move(v);
-    }
+    out.t_s = picked(x, idx);
+    for (auto& ch : out.time_channels) ch = picked(ch, idx);
+    for (auto& [point, z] : out.shaker_inputs) z = picked(z, idx);
   }
   return out;
 }

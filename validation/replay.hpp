@@ -44,6 +44,15 @@ struct Selection {
   [[nodiscard]] std::vector<std::size_t> resolve(std::size_t n) const;
 };
 
+// v[idx[0]], v[idx[1]], ...: the entries of a resolved selection.
+template <class T>
+std::vector<T> picked(const std::vector<T>& v, const std::vector<std::size_t>& idx) {
+  std::vector<T> out;
+  out.reserve(idx.size());
+  for (std::size_t i : idx) out.push_back(v[i]);
+  return out;
+}
+
 // The lines or samples of a test (abscissa and channels) on a selection; other fields copied.
 solvers::MeasuredTest select(const solvers::MeasuredTest& test, const Selection& selection);
 

@@ -40,6 +40,7 @@ PlotOutcome make_plots(const std::string& python, const fs::path& script, const 
                                    "--out-dir", out_dir.string()};
   if (!extended_replay.empty()) args.insert(args.end(), {"--extended", extended_replay.string()});
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const fs::path log = out_dir / "plot.log";
@@ -103,7 +104,7 @@ std::string adds(const std::string& cause) {
   return it == m.end() ? "the " + cause + " extension" : it->second;
 }
 
-std::string cell(std::string s) {
+std::string cell(const std::string& s) {
   // Markdown table cell: no raw pipes or newlines.
   std::string out;
   for (char c : s) {
