@@ -28,6 +28,15 @@ using solvers::Json;  // solvers/json_writer.hpp
 namespace {
 
 namespace fs = std::filesystem;
+
+// The files written next to -o, named once for the output guard and the writers.
+struct FitOutputs {
+  std::string modes_csv, shapes_csv, fit_json;
+};
+FitOutputs fit_outputs(const std::string& output) {
+  const std::string base = fs::path(output).replace_extension("").string();
+  return {base + "_modes.csv", base + "_shapes.csv", base + ".fit.json"};
+}
 namespace uff = modal::uff;
 
 struct FitOptions {
@@ -100,15 +109,12 @@ int run_fit(const FitOptions& o) {
   modal::FrfSet frfs;
   uff::File input_uff;
   std::string which;
-  {
-    // The outputs: the UFF, the two tables, the plot file (below).
-    const std::string base = fs::path(o.output).replace_extension("").string();
-    refuse_overwriting({{"-o", o.output},
-                        {"the modes table", base + "_modes.csv"},
-                        {"the shapes table", base + "_shapes.csv"},
-                        {"the plot file", base + ".fit.json"}},
-                       {{"the input", o.input}});
-  }
+  const FitOutputs files = fit_outputs(o.output);
+  refuse_overwriting({{"-o", o.output},
+                      {"the modes table", files.modes_csv},
+                      {"the shapes table", files.shapes_csv},
+                      {"the plot file", files.fit_json}},
+                     {{"the input", o.input}});
   if (is_hdf5(o.input)) {
     frfs = from_measured(o.input, o.test, which);
   } else {
@@ -183,13 +189,12 @@ int run_fit(const FitOptions& o) {
   uff::write(o.output, out);
 
   // Tables.
-  const fs::path base = fs::path(o.output).replace_extension("");
   std::string modes = "mode,freq_hz,damping_pct_crit,modal_mass_kg,mpc,driving_points,stable_orders\n";
   for (size_t r = 0; r < est.size(); ++r)
     modes += "mode" + std::to_string(r + 1) + "," + g(est[r].freq_hz) + "," + g(100.0 * est[r].damping) + "," +
              g(est[r].modal_mass) + "," + g(est[r].mpc) + "," + std::to_string(est[r].driving_points) + "," +
              std::to_string(pm.cluster_sizes[r]) + "\n";
-  write_text(base.string() + "_modes.csv", modes);
+  write_text(files.modes_csv, modes);
   std::string shapes = "dof,node,direction";
   for (size_t r = 0; r < est.size(); ++r) shapes += ",mode" + std::to_string(r + 1);
   shapes += "\n";
@@ -199,7 +204,7 @@ int run_fit(const FitOptions& o) {
     for (const auto& e : est) shapes += "," + g(e.shape(static_cast<Eigen::Index>(k)));
     shapes += "\n";
   }
-  write_text(base.string() + "_shapes.csv", shapes);
+  write_text(files.shapes_csv, shapes);
 
   // Plot data: diagram, selection, summed and selected FRFs (measured and synthesized).
   Json j;
@@ -283,8 +288,7 @@ int run_fit(const FitOptions& o) {
   }
   j.end_array().end_object();
   j.newline();
-  const std::string json_path = base.string() + ".fit.json";
-  write_text(json_path, j.str());
+  write_text(files.fit_json, j.str());
 
   std::printf("%s (%s): %zu modes in %.6g-%.6g Hz, orders %d-%d\n", o.input.c_str(), which.c_str(), est.size(),
               pm.diagram.f_min_hz, pm.diagram.f_max_hz, pm.diagram.orders.front(), pm.diagram.orders.back());
@@ -292,8 +296,8 @@ int run_fit(const FitOptions& o) {
   for (size_t r = 0; r < est.size(); ++r)
     std::printf("%5zu %12.6g %10.4g %14.6g %8.4f %7d\n", r + 1, est[r].freq_hz, 100.0 * est[r].damping,
                 est[r].modal_mass, est[r].mpc, pm.cluster_sizes[r]);
-  std::fprintf(stderr, "taxi fit-modes: -> %s, %s_modes.csv, %s_shapes.csv, %s\n", o.output.c_str(),
-               base.string().c_str(), base.string().c_str(), json_path.c_str());
+  std::fprintf(stderr, "taxi fit-modes: -> %s, %s, %s, %s\n", o.output.c_str(), files.modes_csv.c_str(),
+               files.shapes_csv.c_str(), files.fit_json.c_str());
   return 0;
 }
 
