@@ -86,11 +86,7 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   const solvers::ProfileSpec spec = solvers::parse_profile_spec(o.profile);
   std::string out = o.output;
   if (out.empty()) out = aircraft.source().name + "_compare_time.h5";
-  {
-    std::vector<NamedPath> inputs = case_inputs(aircraft.source().files);
-    for (const auto& f : spec.files) inputs.push_back({"the --profile measured file", f});
-    refuse_overwriting({{"-o", out}}, inputs);
-  }
+  refuse_overwriting({{"-o", out}}, case_and_profile_inputs(aircraft.source().files, spec.files));
   if (!(o.speed_mps > 0.0 && std::isfinite(o.speed_mps)))
     throw std::invalid_argument("--speed must be a positive speed in m/s");
   if (!(o.rate_hz > 0.0 && std::isfinite(o.rate_hz)))

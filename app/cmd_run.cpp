@@ -192,14 +192,11 @@ int run(const RunOptions& o, const std::string& command_line) {
       while (*next <= t + 1e-12) *next += 0.1 * t_end;
     };
 
-  {
-    std::vector<NamedPath> inputs = case_inputs(c.files);
-    for (const auto& f : spec.files) inputs.push_back({"the --profile measured file", f});
-    refuse_overwriting({{"-o", o.output},
-                        {"--as-measured", o.as_measured},
-                        {"--plot's PNG", o.plot ? std::filesystem::path(o.output).replace_extension(".png") : std::filesystem::path()}},
-                       inputs);
-  }
+  // --plot draws <output>.png.
+  const std::filesystem::path png = std::filesystem::path(o.output).replace_extension(".png");
+  refuse_overwriting(
+      {{"-o", o.output}, {"--as-measured", o.as_measured}, {"--plot's PNG", o.plot ? png : std::filesystem::path()}},
+      case_and_profile_inputs(c.files, spec.files));
 
   const solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
   const auto t0 = std::chrono::steady_clock::now();
@@ -252,8 +249,6 @@ int run(const RunOptions& o, const std::string& command_line) {
   if (!o.as_measured.empty())
     std::fprintf(stderr, "  as measured (test sim_%s) -> %s\n", input.kind.c_str(), o.as_measured.c_str());
   if (o.plot) {
-    std::filesystem::path png(o.output);
-    png.replace_extension(".png");
     const int status = plot_result_file(o.output, png.string());
     if (status != 0) return status;
     std::fprintf(stderr, "  plot -> %s\n", png.string().c_str());

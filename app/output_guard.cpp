@@ -46,4 +46,11 @@ std::vector<NamedPath> case_inputs(const std::vector<fs::path>& files) {
   return in;
 }
 
+std::vector<NamedPath> case_and_profile_inputs(const std::vector<fs::path>& case_files,
+                                               const std::vector<std::string>& profile_files) {
+  std::vector<NamedPath> in = case_inputs(case_files);
+  for (const auto& f : profile_files) in.push_back({"the --profile measured file", f});
+  return in;
+}
+
 }  // namespace taxi::app

@@ -19,5 +19,8 @@ void refuse_overwriting(const std::vector<NamedPath>& outputs, const std::vector
 
 // The case's files (Case::files) as inputs: "case file X" and "case table X".
 std::vector<NamedPath> case_inputs(const std::vector<std::filesystem::path>& files);
+// The same, followed by the measured profile CSVs of a --profile SPEC (ProfileSpec::files).
+std::vector<NamedPath> case_and_profile_inputs(const std::vector<std::filesystem::path>& case_files,
+                                               const std::vector<std::string>& profile_files);
 
 }  // namespace taxi::app
