@@ -505,8 +505,14 @@ SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, co
   m.spec = &spec;
   const h5::QuietErrors quiet;
   std::error_code ec;
-  // (--overwrite drops the journal only: an existing file is replaced when the new one is written.)
-  if (overwrite) fs::remove(m.journal_path, ec);
+  // --overwrite starts a fresh journal (an existing file is replaced when the new one is written).
+  // The journal is locked before it is cut: removing it first would let this sweep truncate the
+  // records of one still running with the same output, which then wrote an incomplete file as
+  // complete; now the running sweep's lock refuses this one.
+  if (overwrite) {
+    m.journal = std::make_unique<SweepJournalWriter>(m.journal_path, SweepJournalHeader{spec.hash});
+    return;
+  }
   const auto journal = read_journal_cases(
       m.journal_path, m.case_count, [&](SweepRecord&& r) { m.done.push_back(r.index); }, m.journal_bytes);
   if (journal) {

@@ -49,28 +49,19 @@ SweepSummary run_root(const SweepSpec& spec, const std::filesystem::path& out, c
     serve_stop_to_all(size);
     throw;
   }
-  const int n_local = std::max(0, opt.threads);
-  std::atomic<int> running{n_local};
-  std::exception_ptr worker_error;
-  std::mutex error_mutex;
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<size_t>(n_local));
-  for (int t = 0; t < n_local; ++t)
-    threads.emplace_back([&] {
-      try {
-        SweepWorker worker(spec, coord->channels().names);
-        while (auto i = coord->next_case()) coord->submit(worker.run(*i));
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!worker_error) worker_error = std::current_exception();
-        coord->abort();
-      }
-      running.fetch_sub(1);
-    });
+  std::optional<SweepWorkerThreads> local;
+  try {
+    local.emplace(spec, *coord, std::max(0, opt.threads));
+  } catch (...) {
+    coord->abort();
+    serve_stop_to_all(size);
+    throw;
+  }
+  SweepWorkerThreads& workers = *local;
   int active = size - 1;
   std::vector<char> buf;
   try {
-    while (active > 0 || running.load() > 0) {
+    while (active > 0 || workers.running()) {
       int flag = 0;
       MPI_Status st;
       MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
@@ -96,12 +87,12 @@ SweepSummary run_root(const SweepSpec& spec, const std::filesystem::path& out, c
     }
   } catch (...) {
     coord->abort();
-    for (auto& th : threads) th.join();
+    workers.join();
     throw;
   }
-  for (auto& th : threads) th.join();
+  workers.join();
   const SweepSummary s = coord->finish();
-  if (worker_error) std::rethrow_exception(worker_error);
+  workers.rethrow_worker_error();
   return s;
 }
 

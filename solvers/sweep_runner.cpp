@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 
 namespace taxi::solvers {
@@ -146,37 +148,63 @@ SweepSummary SweepCoordinator::finish() {
   return summary_;
 }
 
+SweepWorkerThreads::SweepWorkerThreads(const SweepSpec& spec, SweepCoordinator& coordinator, int requested) {
+  threads_.reserve(static_cast<std::size_t>(std::max(0, requested)));
+  std::string refused;
+  for (int t = 0; t < requested; ++t) {
+    running_.fetch_add(1);
+    try {
+      threads_.emplace_back([this, &spec, &coordinator] {
+        try {
+          SweepWorker worker(spec, coordinator.channels().names);
+          while (auto i = coordinator.next_case()) coordinator.submit(worker.run(*i));
+        } catch (...) {
+          // SweepWorker::run records case failures itself; this is out of memory and the like.
+          const std::lock_guard<std::mutex> lock(error_mutex_);
+          if (!error_) error_ = std::current_exception();
+          coordinator.abort();
+        }
+        running_.fetch_sub(1);
+      });
+    } catch (const std::system_error& e) {
+      running_.fetch_sub(1);
+      refused = e.what();
+      break;
+    }
+  }
+  if (!refused.empty()) {
+    if (threads_.empty())
+      throw std::runtime_error("--threads " + std::to_string(requested) +
+                               ": the system refused to start a worker thread (" + refused + ")");
+    std::fprintf(stderr, "sweep: --threads %d: the system refused more than %zu threads (%s); running on %zu\n",
+                 requested, threads_.size(), refused.c_str(), threads_.size());
+  }
+}
+
+SweepWorkerThreads::~SweepWorkerThreads() { join(); }
+
+void SweepWorkerThreads::join() noexcept {
+  for (auto& th : threads_)
+    if (th.joinable()) th.join();
+}
+
+void SweepWorkerThreads::rethrow_worker_error() {
+  if (error_) std::rethrow_exception(error_);
+}
+
 SweepSummary run_sweep(const SweepSpec& spec, const std::filesystem::path& out, const SweepOptions& opt) {
   SweepCoordinator coord(spec, out, opt);
-  const int n_threads = std::max(1, opt.threads);
-  std::atomic<int> running{n_threads};
-  std::exception_ptr worker_error;
-  std::mutex error_mutex;
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<size_t>(n_threads));
-  for (int t = 0; t < n_threads; ++t)
-    threads.emplace_back([&] {
-      try {
-        SweepWorker worker(spec, coord.channels().names);
-        while (auto i = coord.next_case()) coord.submit(worker.run(*i));
-      } catch (...) {
-        // SweepWorker::run records case failures itself; this is out of memory and the like.
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!worker_error) worker_error = std::current_exception();
-        coord.abort();
-      }
-      running.fetch_sub(1);
-    });
+  SweepWorkerThreads workers(spec, coord, std::max(1, opt.threads));
   try {
-    while (running.load() > 0) coord.service(0.05);
+    while (workers.running()) coord.service(0.05);
   } catch (...) {
     coord.abort();
-    for (auto& th : threads) th.join();
+    workers.join();
     throw;
   }
-  for (auto& th : threads) th.join();
+  workers.join();
   const SweepSummary s = coord.finish();
-  if (worker_error) std::rethrow_exception(worker_error);
+  workers.rethrow_worker_error();
   return s;
 }
 

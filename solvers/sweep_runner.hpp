@@ -9,11 +9,13 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "solvers/sweep_case.hpp"
@@ -87,6 +89,29 @@ class SweepCoordinator {
   SweepSummary summary_;
   double started_s_ = 0.0, last_write_s_ = 0.0, last_draw_s_ = -1e9;
   bool tty_ = false;
+};
+
+// The local worker threads of a sweep (threaded and MPI runs): each runs cases from the
+// coordinator in its own SweepWorker until none is left. The system may refuse a thread (a
+// process or memory limit): the sweep then runs on those started, said on stderr; none started
+// is an error. A worker's own failure (out of memory) aborts the coordinator and is rethrown by
+// rethrow_worker_error(). The destructor joins, so no exit path leaves a joinable thread.
+class SweepWorkerThreads {
+ public:
+  SweepWorkerThreads(const SweepSpec& spec, SweepCoordinator& coordinator, int requested);
+  ~SweepWorkerThreads();
+  SweepWorkerThreads(const SweepWorkerThreads&) = delete;
+  SweepWorkerThreads& operator=(const SweepWorkerThreads&) = delete;
+  [[nodiscard]] bool running() const noexcept { return running_.load() > 0; }
+  [[nodiscard]] int started() const noexcept { return static_cast<int>(threads_.size()); }
+  void join() noexcept;
+  void rethrow_worker_error();
+
+ private:
+  std::atomic<int> running_{0};
+  std::exception_ptr error_;
+  std::mutex error_mutex_;
+  std::vector<std::thread> threads_;
 };
 
 // The threaded run (opt.threads workers; the calling thread writes).

@@ -7,11 +7,13 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "cases/case.hpp"
@@ -475,6 +477,70 @@ TEST(SweepJournal, AJournalOfAnotherSpecOrInUseOrNotAJournalIsRefused) {
   const SweepSummary s = run_sweep(spec, part, quiet(1));
   EXPECT_TRUE(s.complete);
   EXPECT_EQ(s.run_now, 12);
+}
+
+// `taxi sweep --overwrite` started beside a running sweep on the same output must be refused
+// before it touches the running sweep's journal (it used to unlink the journal first: the running
+// sweep then wrote a "complete" file with part of its rows).
+TEST(SweepJournal, OverwriteBesideARunningSweepIsRefusedAndLeavesItsJournalAlone) {
+  const SweepSpec spec = load_sweep_spec(write_spec("journal7.toml", small_spec()));
+  const fs::path part = temp_dir() / "journal7_part.h5", journal = sweep_journal_path(part);
+  const fs::path clean = temp_dir() / "journal7_clean.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  const SweepTable table = read_sweep_file(clean);
+  const SweepChannels ch = sweep_channels(spec);
+  fs::remove(part);
+  fs::remove(journal);
+  SweepFileWriter running(part, spec, SweepFileInfo{"test", "test", ch.names, ch.units}, true);
+  running.append({table.records[2], table.records[5], table.records[7]});
+  try {
+    (void)run_sweep(spec, part, quiet(1));  // quiet() sets overwrite
+    ADD_FAILURE() << "--overwrite ran beside another sweep on the same output";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another taxi sweep is running"), std::string::npos) << e.what();
+  }
+  ASSERT_TRUE(fs::exists(journal)) << "the running sweep's journal was removed";
+  std::uint64_t intact = 0;
+  std::int64_t records = 0;
+  (void)read_sweep_journal(journal, {}, intact, records);
+  EXPECT_EQ(records, 3) << "the running sweep's journal lost records";
+  running.append({table.records[0]});
+  running.finish(false);
+  EXPECT_EQ(read_sweep_file(part).records.size(), 4u);
+}
+
+// Property: whatever the thread count and wherever a sweep is interrupted and resumed (each
+// part with its own thread count), the file holds every case once with the values of a clean
+// one-thread run, bit for bit. Draws from a fixed seed: reproducible, and different splits.
+TEST(SweepRun, ResultIsIndependentOfThreadsAndInterruptions) {
+  const SweepSpec spec = load_sweep_spec(write_spec("property.toml", small_spec()));
+  const fs::path clean = temp_dir() / "property_clean.h5";
+  (void)run_sweep(spec, clean, quiet(1));
+  const SweepTable reference = read_sweep_file(clean);
+  ASSERT_EQ(reference.records.size(), 12u);
+  std::mt19937 rng(20261220);
+  for (int draw = 0; draw < 4; ++draw) {
+    const fs::path part = temp_dir() / ("property_" + std::to_string(draw) + ".h5");
+    fs::remove(part);
+    fs::remove(sweep_journal_path(part));
+    std::int64_t done = 0;
+    bool first = true;
+    while (done < 12) {
+      SweepOptions o = quiet(1 + static_cast<int>(rng() % 4));
+      o.overwrite = first;
+      o.stop_after = 1 + static_cast<std::int64_t>(rng() % 6);
+      const SweepSummary s = run_sweep(spec, part, o);
+      EXPECT_EQ(s.already_done, done) << "draw " << draw;
+      done = s.rows;
+      first = false;
+    }
+    const SweepTable t = read_sweep_file(part);
+    EXPECT_TRUE(t.complete);
+    ASSERT_EQ(t.records.size(), 12u) << "draw " << draw;
+    std::vector<SweepRecord> by_index = t.records;
+    std::sort(by_index.begin(), by_index.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+    for (size_t i = 0; i < 12; ++i) expect_same(reference.records[i], by_index[i]);
+  }
 }
 
 TEST(SweepRun, FailingCaseIsRecordedAndTheSweepGoesOn) {
