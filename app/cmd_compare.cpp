@@ -85,7 +85,7 @@ int run_compare_time(const CompareOptions& o, const std::string& command_line) {
   print_case_notes(aircraft);
   const solvers::ProfileSpec spec = solvers::parse_profile_spec(o.profile);
   std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_compare_time.h5";
+  if (out.empty()) out = default_output_name(aircraft.source().name, "_compare_time.h5");
   refuse_overwriting({{"-o", out}}, case_and_profile_inputs(aircraft.source().files, spec.files));
   if (!(o.speed_mps > 0.0 && std::isfinite(o.speed_mps)))
     throw std::invalid_argument("--speed must be a positive speed in m/s");
@@ -138,7 +138,7 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   // compare_frf sets the configuration of each run; unlocked is FrfSettings' default.
   const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::Configuration::unlocked);
   std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_compare.h5";
+  if (out.empty()) out = default_output_name(aircraft.source().name, "_compare.h5");
   refuse_overwriting({{"-o", out}}, case_inputs(aircraft.source().files));
 
   const auto t0 = std::chrono::steady_clock::now();

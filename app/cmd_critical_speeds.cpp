@@ -155,12 +155,7 @@ int run_critical(const CriticalOptions& o) {
   }
   if (!o.json.empty()) {
     const std::string text = to_json(r, aircraft.source().name);
-    solvers::write_atomically(o.json, [&](const std::filesystem::path& temp) {
-      std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      out << text;
-      out.close();
-      if (!out) throw std::runtime_error(o.json + ": write error");
-    });
+    solvers::write_text_atomically(o.json, text);
   }
   return 0;
 }

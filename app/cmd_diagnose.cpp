@@ -1,5 +1,5 @@
 // taxi diagnose: what the model gets wrong against measured data, why, and what fixing it gains
-// (/work/shared/spec/diagnosis.md, docs/diagnosis.md).
+// (../shared/spec/diagnosis.md, docs/diagnosis.md).
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/output_guard.hpp"
+#include "cases/case.hpp"
 #include "validation/diagnose.hpp"
 
 namespace taxi::app {
@@ -27,6 +29,21 @@ int run_diagnose(const DiagnoseCliOptions& o) {
     std::error_code ec;
     if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec))
       throw std::invalid_argument("--out " + o.out + ": is a file, expected the output folder (created if needed)");
+  }
+  {
+    // What diagnose writes under --out (validation/diagnose.hpp): files, and folders it fills.
+    const std::filesystem::path dir = o.out;
+    std::vector<NamedPath> inputs = case_inputs(cases::load_case(case_path).files);
+    inputs.push_back({"--measured", o.measured});
+    refuse_overwriting({{"the diagnosis' replay", dir / "replay.h5"},
+                        {"the extended case's replay", dir / "replay_extended.h5"},
+                        {"the diagnosis", dir / "diagnosis.json"},
+                        {"the report", dir / "report.md"}},
+                       inputs);
+    refuse_inputs_inside({{"the folder", dir / "extended_case"},
+                          {"the folder", dir / "candidates"},
+                          {"the folder", dir / "plots"}},
+                         inputs);
   }
   validation::DiagnoseOptions opt;
   opt.replay.frf_method = o.method;

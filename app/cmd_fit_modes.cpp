@@ -18,6 +18,7 @@
 #include "modal/mac.hpp"
 #include "modal/polymax.hpp"
 #include "modal/uff.hpp"
+#include "solvers/atomic_file.hpp"
 #include "solvers/json_writer.hpp"
 #include "solvers/measured_data.hpp"
 
@@ -91,12 +92,7 @@ std::string g(double v) {
   return buf;
 }
 
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(p.string() + ": write error");
-}
+void write_text(const fs::path& p, const std::string& text) { solvers::write_text_atomically(p, text); }
 
 int run_fit(const FitOptions& o) {
   // 0 is "the data's" for the band and "automatic" for the order.

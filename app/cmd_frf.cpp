@@ -58,7 +58,7 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
   print_case_notes(aircraft);
   const solvers::FrfSettings s = frf_settings(o.frf, aircraft, solvers::configuration_from_string(o.config));
   std::string out = o.output;
-  if (out.empty()) out = aircraft.source().name + "_" + o.config + "_frf.h5";
+  if (out.empty()) out = default_output_name(aircraft.source().name, "_" + o.config + "_frf.h5");
   refuse_overwriting({{"-o", out}}, case_inputs(aircraft.source().files));
 
   const std::string method = solvers::resolve_method(aircraft, s);

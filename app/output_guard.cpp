@@ -1,5 +1,6 @@
 #include "app/output_guard.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <system_error>
 
@@ -28,6 +29,12 @@ void refuse_overwriting(const std::vector<NamedPath>& outputs, const std::vector
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const NamedPath& out = outputs[i];
     if (out.path.empty()) continue;
+    std::error_code ec;
+    const fs::file_type type = fs::status(out.path, ec).type();
+    if (!ec && type != fs::file_type::not_found && type != fs::file_type::regular)
+      throw std::invalid_argument(out.role + " " + out.path.string() +
+                                  ": exists and is not a regular file (a device, folder, pipe or socket); choose a "
+                                  "file name for the output");
     for (const NamedPath& in : inputs)
       if (!in.path.empty() && same_existing_file(out.path, in.path))
         throw std::invalid_argument(out.role + " " + out.path.string() + " is " + in.role + " (" + in.path.string() +
@@ -38,6 +45,35 @@ void refuse_overwriting(const std::vector<NamedPath>& outputs, const std::vector
         throw std::invalid_argument(outputs[j].role + " and " + out.role + " name the same file (" + out.path.string() +
                                     "): one would overwrite the other");
   }
+}
+
+void refuse_inputs_inside(const std::vector<NamedPath>& written_folders, const std::vector<NamedPath>& inputs) {
+  for (const NamedPath& folder : written_folders) {
+    if (folder.path.empty()) continue;
+    const fs::path f = normalized(folder.path);
+    for (const NamedPath& in : inputs) {
+      if (in.path.empty()) continue;
+      const fs::path p = normalized(in.path);
+      // p inside f: f is a prefix of p, element by element.
+      const auto [fi, pi] = std::mismatch(f.begin(), f.end(), p.begin(), p.end());
+      if (fi == f.end() && pi != p.end())
+        throw std::invalid_argument(in.role + " " + in.path.string() + " lies inside " + folder.role + " " +
+                                    folder.path.string() +
+                                    ", which this command writes: it would be overwritten; copy it elsewhere or "
+                                    "choose another output folder");
+    }
+  }
+}
+
+std::string default_output_name(const std::string& case_name, const std::string& suffix) {
+  std::string stem;
+  for (const char c : case_name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                       c == '_' || (c == '.' && !stem.empty());
+    stem += plain ? c : '_';
+  }
+  if (stem.find_first_not_of('_') == std::string::npos) stem = "case";
+  return stem + suffix;
 }
 
 std::vector<NamedPath> case_inputs(const std::vector<fs::path>& files) {

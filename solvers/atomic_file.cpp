@@ -4,9 +4,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -57,18 +62,86 @@ void remove_abandoned_temporaries(const std::filesystem::path& target) {
   }
 }
 
+// The temporaries being written now, for a SIGINT/SIGTERM/SIGHUP that ends the process in the
+// middle of a write (the destructor never runs then). Fixed slots of fixed size: the handler may
+// only read memory and call unlink(). A slot is 0 free, 1 being filled, 2 a live temporary.
+constexpr std::size_t kSlots = 64, kPathBytes = 4096;
+std::array<std::atomic<int>, kSlots> g_slot_state{};
+std::array<std::array<char, kPathBytes>, kSlots> g_slot_path{};
+static_assert(std::atomic<int>::is_always_lock_free, "read from a signal handler");
+
+extern "C" void remove_temporaries_and_die(int sig) {
+  for (std::size_t i = 0; i < kSlots; ++i)
+    if (g_slot_state[i].load() == 2) (void)::unlink(g_slot_path[i].data());
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+// Installed once, and only over the default action: a command with its own handler (taxi sweep
+// stops taking cases on the first SIGINT) keeps it; the sweep's temporary has a fixed name,
+// replaced by the next run.
+void install_cleanup_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO)) continue;
+      struct sigaction sa {};
+      sa.sa_handler = remove_temporaries_and_die;
+      sigemptyset(&sa.sa_mask);
+      (void)::sigaction(sig, &sa, nullptr);
+    }
+  });
+}
+
+// The slot of a temporary, or -1 when all are taken (more than 64 writes at once: that
+// temporary is then only cleaned by the next write of its target).
+int register_temporary(const std::filesystem::path& temp) {
+  const std::string& text = temp.native();
+  if (text.size() >= kPathBytes) return -1;
+  install_cleanup_handlers();
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (!g_slot_state[i].compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(g_slot_path[i].data(), text.c_str(), text.size() + 1);
+    g_slot_state[i].store(2);
+    return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void release_slot(int slot) {
+  if (slot >= 0) g_slot_state[static_cast<std::size_t>(slot)].store(0);
+}
+
+// A device node, folder or pipe at the target would be replaced by a regular file (as root,
+// `-o /dev/null` would replace the system's): only a regular file or nothing may be there.
+void require_regular_or_absent(const std::filesystem::path& target) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(target, ec);
+  if (ec || st.type() == std::filesystem::file_type::not_found || st.type() == std::filesystem::file_type::regular)
+    return;
+  throw std::runtime_error("cannot write '" + target.string() +
+                           "': it exists and is not a regular file (a device, folder, pipe or socket); choose a file "
+                           "name for the output");
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+  require_regular_or_absent(target_);
   remove_abandoned_temporaries(target_);
   temp_ = target_;
   temp_ += ".tmp-" + std::to_string(::getpid()) + "-" + random_suffix();
+  slot_ = register_temporary(temp_);
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target, std::filesystem::path temp)
     : target_(std::move(target)), temp_(std::move(temp)) {
+  require_regular_or_absent(target_);
   std::error_code ec;
   std::filesystem::remove(temp_, ec);
+  slot_ = register_temporary(temp_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -76,6 +149,7 @@ AtomicFile::~AtomicFile() {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
+  release_slot(slot_);
 }
 
 void AtomicFile::commit() {
@@ -96,8 +170,20 @@ void AtomicFile::commit() {
     throw std::runtime_error(where + "cannot rename the temporary file over it: " + ec.message());
   }
   committed_ = true;
+  release_slot(slot_);
+  slot_ = -1;
   const auto dir = target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
   (void)sync_path(dir, true);
+}
+
+void write_text_atomically(const std::filesystem::path& target, const std::string& text) {
+  write_atomically(target, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + target.string() + "': " + std::strerror(errno));
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + target.string() + "': write error (disk full?)");
+  });
 }
 
 }  // namespace taxi::solvers

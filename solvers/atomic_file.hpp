@@ -2,8 +2,12 @@
 // Atomic replacement of an output file: write to a temporary next to the target, then rename it
 // over the target only once the writer has closed it successfully. Readers therefore see either
 // the old file or the complete new one, never a partial file; a failed write leaves an existing
-// target untouched and no temporary behind.
+// target untouched and no temporary behind, and so does a SIGINT, SIGTERM or SIGHUP during the
+// write (the temporary is removed before the process ends by the signal; installed only where
+// the signal has its default action). A target that exists and is not a regular file (a device
+// node, folder, pipe) is refused.
 #include <filesystem>
+#include <string>
 #include <utility>
 
 namespace taxi::solvers {
@@ -33,6 +37,7 @@ class AtomicFile {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  int slot_ = -1;  // in the table of temporaries removed when a signal ends the process
 };
 
 // Calls write(temp_path); write must create the file there and close it before it returns.
@@ -43,5 +48,9 @@ void write_atomically(const std::filesystem::path& target, Write&& write) {
   std::forward<Write>(write)(file.temp_path());
   file.commit();
 }
+
+// A text file written atomically (write_atomically); throws naming the target on a write error
+// (a full disk).
+void write_text_atomically(const std::filesystem::path& target, const std::string& text);
 
 }  // namespace taxi::solvers
