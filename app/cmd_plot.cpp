@@ -60,7 +60,11 @@ int run_plot(const PlotOptions& o) {
     throw std::runtime_error(python +
                              " could not be run (install python3-matplotlib python3-h5py, "
                              "or set TAXI_PYTHON)");
-  return WEXITSTATUS(status);
+  // The script prints its own error; the exit status follows the program's scheme (2).
+  if (WEXITSTATUS(status) != 0)
+    throw std::runtime_error("the plot script " + script.string() + " failed (status " +
+                             std::to_string(WEXITSTATUS(status)) + "), see its message above");
+  return 0;
 }
 
 }  // namespace

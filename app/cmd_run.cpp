@@ -62,7 +62,14 @@ std::string number(double v) {
 void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m, std::vector<double>& x,
                     std::vector<double>& z) {
   const double dx = spec.sample_spacing_m;
-  const auto n = static_cast<std::size_t>(std::ceil((to_m - from_m) / dx));
+  // Bounded before the grid is allocated (--duration 1e9 s at 25 m/s is 2.5e10 m of runway).
+  constexpr double kMaxSamples = 5e7;
+  const double count = std::ceil((to_m - from_m) / dx);
+  if (!(count <= kMaxSamples))
+    throw std::invalid_argument("the run covers " + number(to_m - from_m) + " m of runway (--speed, --accel, --duration)" +
+                                ", " + number(count) + " profile samples at " + number(dx) + " m (at most " +
+                                number(kMaxSamples) + "); shorten the run");
+  const auto n = static_cast<std::size_t>(count);
   std::vector<double> xs;
   xs.reserve(n + 1);
   for (std::size_t k = 0; k <= n; ++k)
@@ -130,6 +137,9 @@ int run(const RunOptions& o, const std::string& command_line) {
     for (const auto& g : sh.driven_gears) driven += (driven.empty() ? "" : ",") + g;
     input.description += ", driven: " + (driven.empty() ? std::string("every gear") : driven);
     s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + kShakerTail_s : o.duration_s;
+    solvers::check_result_size(aircraft, s,
+                               std::isnan(o.duration_s) ? "--rate over the shaker signal's duration (give --duration)"
+                                                        : "--rate over --duration");
     ground =
         std::make_unique<solvers::ShakerGround>(solvers::ShakerGround::same_signal(aircraft, sh.driven_gears, signal));
     input.kind = "shaker";
@@ -162,6 +172,11 @@ int run(const RunOptions& o, const std::string& command_line) {
     } else {
       s.t_end_s = o.duration_s;
     }
+    solvers::check_result_size(aircraft, s,
+                               std::isnan(o.duration_s)
+                                   ? "--rate over the run's duration (from --speed " + number(o.speed_mps) +
+                                         " m/s over the profile; give --duration)"
+                                   : std::string("--rate over --duration"));
     const runway::Motion motion =
         runway::Motion::constant_acceleration(o.start_m, o.speed_mps, o.accel_mps2, s.t_end_s);
     motion.validate();

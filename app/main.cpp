@@ -2,14 +2,22 @@
 // separate gear degrees of freedom, Freymann's formulation).
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "app/commands.hpp"
+#include "solvers/hdf5_exit.hpp"
+
+namespace {
+constexpr int kExitError = 2;
+}  // namespace
 
 // NOLINTNEXTLINE(bugprone-exception-escape): only the set-up of the commands can throw past the
 // handlers below (CLI11 ConstructionError, bad_alloc): a programming error that should abort loudly.
 int main(int argc, char** argv) {
+  taxi::solvers::skip_hdf5_exit_cleanup();
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
 
@@ -26,7 +34,9 @@ int main(int argc, char** argv) {
       "  taxi uff gvt.uff                   datasets of a UFF file\n"
       "  taxi import-gvt --uff gvt.uff --map map.toml -o my_case   modal part of a case from a GVT\n"
       "  taxi fit-modes frfs.uff -o modes.uff                     modes from measured FRFs (PolyMAX)\n"
-      "Run 'taxi COMMAND --help' for the options of a command.");
+      "Run 'taxi COMMAND --help' for the options of a command.\n"
+      "Exit status: 0 done; 2 error (command line, input, computation or output; message on stderr);\n"
+      "130 a sweep interrupted by SIGINT/SIGTERM (rerun to resume).");
   taxi::app::Action action;
   taxi::app::add_info_command(app, action);
   taxi::app::add_frf_command(app, action, command_line);
@@ -40,15 +50,33 @@ int main(int argc, char** argv) {
   taxi::app::add_sweep_command(app, action, command_line);
   taxi::app::add_critical_speeds_command(app, action);
   taxi::app::add_compare_command(app, action, command_line);
+  // Exit status, one scheme for every command (README "Exit status"): 0 done; 2 error: a wrong
+  // command line, bad input, a failed computation or an output that could not be written, with
+  // a message on stderr; 130 a sweep stopped by SIGINT/SIGTERM, resumable.
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are "errors" of status 0 to CLI11; its own codes (104-114) are not
+    // documented to users: every command-line error is 2.
+    return app.exit(e) == 0 ? 0 : kExitError;
   }
+  int status = kExitError;
   try {
-    return action();
+    status = action();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "taxi: error: out of memory (the problem is too large for this machine: fewer samples, "
+                 "frequencies, cases or threads)\n";
+    return kExitError;
   } catch (const std::exception& e) {
     std::cerr << "taxi: error: " << e.what() << "\n";
-    return 2;
+    return kExitError;
   }
+  // Results printed to standard output (taxi uff --json > out.json) must not be lost silently
+  // on a full disk or a closed pipe.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "taxi: error: cannot write to standard output (disk full or closed pipe?)\n";
+    return kExitError;
+  }
+  return status;
 }

@@ -201,7 +201,9 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
   return false;
 }
 
-FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report) {
+namespace {
+
+FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report) {
   const StaticState st = solve_static_equilibrium(aircraft);
   std::string method = resolve_method(aircraft, s);
   // A linear gear is still unilateral: where the linear tyre-force amplitude would exceed the
@@ -228,6 +230,29 @@ FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBa
                                 "': expected auto, direct, pole-residue, harmonic-balance or stepped-sine");
   }
   r.settings.method = method;
+  return r;
+}
+
+// A NaN or infinite line is an answer no one can use and must not reach a file with exit 0 (a
+// tyre damping of 1e200 N s/m made every line NaN): the first such line and channel are named.
+void require_finite(const FrfResult& r) {
+  for (std::size_t c = 0; c < r.response.size(); ++c)
+    for (std::size_t k = 0; k < r.response[c].size(); ++k)
+      if (!std::isfinite(r.response[c][k].real()) || !std::isfinite(r.response[c][k].imag())) {
+        const std::string channel = c < r.settings.channels.size() ? r.settings.channels[c] : std::to_string(c);
+        const double f = k < r.settings.freq_hz.size() ? r.settings.freq_hz[k] : std::nan("");
+        throw std::runtime_error("FRF (" + r.settings.method + "): the response of " + channel + " at " +
+                                 std::to_string(f) +
+                                 " Hz is not a finite number; the system is numerically singular there (check the "
+                                 "case's gear parameters for values far outside any physical gear)");
+      }
+}
+
+}  // namespace
+
+FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report) {
+  FrfResult r = compute_frf_by_method(aircraft, s, hb_report);
+  require_finite(r);
   return r;
 }
 

@@ -18,12 +18,39 @@ std::vector<gear::LinearGear> linearize_gears(const Aircraft& aircraft, const St
   return out;
 }
 
+namespace {
+
+// The linear algebra forms sums of squares of the coefficients (norms, balancing, pivot
+// choice): above sqrt(DBL_MAX) ≈ 1.3e154 they overflow and every mode and FRF line turns NaN.
+// Such a coefficient (a tyre damping of 1e200 N s/m, an orifice area of 1e-100 m²) is a slip in
+// the case, named here instead; 1e150 leaves room for sums over thousands of terms.
+void require_representable(const Aircraft& aircraft, const std::vector<gear::LinearGear>& gears) {
+  constexpr double kLimit = 1e150;
+  for (std::size_t i = 0; i < gears.size(); ++i) {
+    const gear::LinearGear& g = gears[i];
+    const std::pair<const char*, double> terms[] = {{"strut stiffness [N/m] at the wheel", g.strut_stiffness_N_per_m},
+                                                    {"strut damping [N s/m] at the wheel", g.strut_damping_N_s_per_m},
+                                                    {"tyre stiffness [N/m]", g.tyre_stiffness_N_per_m},
+                                                    {"tyre damping [N s/m]", g.tyre_damping_N_s_per_m},
+                                                    {"lever ratio", g.ratio}};
+    for (const auto& [what, v] : terms)
+      if (!(std::abs(v) < kLimit))
+        throw std::invalid_argument("gear '" + aircraft.gears()[i].point + "': its " + what +
+                                    " linearized about the static state is " + std::to_string(v) +
+                                    ", beyond what the linear algebra can represent (|value| < 1e150); check the "
+                                    "case's parameters of this gear");
+  }
+}
+
+}  // namespace
+
 LinearSystem assemble_linear_system(const Aircraft& aircraft, const std::vector<gear::LinearGear>& gears,
                                     Configuration configuration) {
   const auto& modal = aircraft.modal();
   const int n = modal.num_modes(), m = aircraft.num_gears();
   if (static_cast<int>(gears.size()) != m)
     throw std::invalid_argument("assemble_linear_system: one linear law per gear is needed");
+  require_representable(aircraft, gears);
   const Eigen::MatrixXd& phi = aircraft.gear_shapes();  // Φ_L [m x n]
   Eigen::VectorXd c_t(m), d_t(m), c_l(m), d_l(m), m_l(m);
   for (int i = 0; i < m; ++i) {
@@ -180,6 +207,10 @@ std::vector<SystemMode> system_modes(const LinearSystem& sys) {
   for (Eigen::Index k = 0; k < 2 * n; ++k) {
     const std::complex<double> lambda = es.eigenvalues()(k);
     if (lambda.imag() <= 0.0) continue;  // one of each conjugate pair; overdamped roots skipped
+    if (!std::isfinite(lambda.real()) || !std::isfinite(lambda.imag()))
+      throw std::runtime_error(
+          "the eigenvalues of the linear system are not finite numbers (its matrices are numerically singular); check "
+          "the case's modal and gear parameters for values far outside any physical aircraft");
     SystemMode sm;
     sm.freq_hz = std::abs(lambda) / (2.0 * std::numbers::pi);
     sm.damping_ratio = -lambda.real() / std::abs(lambda);

@@ -323,6 +323,22 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     std::ostringstream msg;
     msg << "static equilibrium did not converge (KINSOL flag " << status << ", residual " << max_res << " N after "
         << iterations << " iterations)";
+    // Which balance is left out of equilibrium: a gear's wheel (tyre against strut), or a mode's
+    // generalized force; and where every gear ended.
+    std::size_t worst = 0;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (!std::isfinite(f[k]) || (std::isfinite(f[worst]) && std::abs(f[k]) > std::abs(f[worst]))) worst = k;
+    if (static_cast<int>(worst) >= n)
+      msg << "; the largest residual is the wheel balance of gear " << aircraft.gears()[worst - n].point;
+    else
+      msg << "; the largest residual is the generalized force of mode " << aircraft.modal().modes()[worst].name;
+    msg << "; where the gears ended:";
+    for (int i = 0; i < m; ++i) {
+      const auto& gs = st.gears[static_cast<size_t>(i)];
+      msg << " " << aircraft.gears()[static_cast<size_t>(i)].point << " stroke " << gs.stroke_m << " m, tyre "
+          << gs.tyre_deflection_m << " m, tyre force " << gs.tyre_force_N << " N, strut force " << gs.strut_force_N
+          << " N" << (i + 1 < m ? ";" : "");
+    }
     if (status == KIN_LSETUP_FAIL || status == KIN_LSOLVE_FAIL)
       msg << ": the stiffness matrix is singular (a strut with no spring, or a gear point whose mode shapes are "
              "all zero, carries no load)";

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <string>
 #include <stdexcept>
 
 #include "solvers/linear_system.hpp"
@@ -67,6 +69,24 @@ int sign_of(double v) { return v > 0.0 ? 1 : -1; }
 
 }  // namespace
 
+void check_result_size(const Aircraft& aircraft, const TimeSettings& s, const std::string& set_by) {
+  // 2^28 doubles: a result far beyond any plot or post-processing, still in a 24 GB machine's
+  // memory with the solver's own; a slip of units (0.001 m/s over a repair mat: 8 h of taxiing at
+  // 1 kHz) must be an error, not minutes of swapping and std::bad_alloc.
+  constexpr double kMaxValues = 268435456.0;
+  const double samples = std::floor(s.t_end_s * s.output_rate_hz + 1e-9) + 2.0;
+  const double channels = static_cast<double>(s.channels.empty() ? default_channels(aircraft).size() : s.channels.size());
+  const double series = 1.0 + channels + (s.gear_states ? 6.0 * aircraft.num_gears() : 0.0) + (s.energy ? 4.0 : 0.0);
+  if (!(samples * series <= kMaxValues)) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "%s: %.4g s at %.4g Hz is %.4g output samples of %.0f series (time, channels, gear states, energy): "
+                  "%.3g GB, more than the 2 GB a result may hold; lower the output rate or the duration",
+                  set_by.c_str(), s.t_end_s, s.output_rate_hz, samples, series, samples * series * 8e-9);
+    throw std::invalid_argument(text);
+  }
+}
+
 TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground, const TimeSettings& s) {
   if (s.configuration == Configuration::gvt)
     throw std::invalid_argument("time integration: the gvt configuration has no ground input; use locked or unlocked");
@@ -84,6 +104,7 @@ TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const Groun
     throw std::invalid_argument("time integration: an output rate of " + std::to_string(s.output_rate_hz) +
                                 " Hz over " + std::to_string(s.t_end_s) + " s gives " + std::to_string(n_samples) +
                                 " samples (at most 1e8); lower the rate or the duration");
+  check_result_size(aircraft, s, "time integration");
   if (!(s.relative_tolerance > 0.0 && s.relative_tolerance < 0.1) || !(s.absolute_tolerance > 0.0) ||
       !std::isfinite(s.absolute_tolerance))
     throw std::invalid_argument("time integration: the relative tolerance must be in (0, 0.1) (is " +

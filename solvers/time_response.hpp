@@ -106,4 +106,10 @@ struct TimeResult {
 TimeResult simulate(const Aircraft& aircraft, const StaticState& st, const GroundInput& ground,
                     const TimeSettings& settings);
 
+// The values a result of `settings` will hold, bounded before anything is allocated: throws
+// std::invalid_argument when the output samples times the series (time, channels, gear states,
+// energy) exceed 2^28 doubles (2 GiB). `set_by` names what chose the samples in the message
+// ("--rate and --duration"). simulate() checks it too.
+void check_result_size(const Aircraft& aircraft, const TimeSettings& settings, const std::string& set_by);
+
 }  // namespace taxi::solvers
