@@ -13,6 +13,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libsundials
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev libceres-dev
           python3-matplotlib python3-h5py python3-numpy python3-scipy
           openmpi-bin libopenmpi-dev)  # OpenMPI: the optional MPI sweep (-DTAXI_MPI=ON, .ci/run)
+# The tests' extra: clang's libFuzzer for the fuzz targets (fuzz/run.sh, run by .ci/run).
+[ "$mode" = test ] && packages+=(clang-14 libfuzzer-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -30,11 +32,13 @@ jobs="${JOBS:-$(nproc)}"
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAXI_WERROR="$werror" >/dev/null
-cmake --build "$build" -j "$jobs"
 
 if [ "$mode" = test ]; then
+  cmake --build "$build" -j "$jobs"
   ctest --test-dir "$build" --output-on-failure -j "$jobs"
 else
+  # The main job needs the program only; the tests and benchmarks are built by `./setup.sh test`.
+  cmake --build "$build" -j "$jobs" --target taxi
   mkdir -p out
   "$build/app/taxi" info
   # Main job: 25 m/s over the AM-2-like repair mat (1.5 in, 4 ft ramps, 70 ft flat), 4.31 s.
