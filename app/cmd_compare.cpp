@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/output_guard.hpp"
 #include "app/frf_options.hpp"
+#include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"

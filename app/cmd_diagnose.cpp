@@ -40,10 +40,9 @@ int run_diagnose(const DiagnoseCliOptions& o) {
                         {"the diagnosis", dir / "diagnosis.json"},
                         {"the report", dir / "report.md"}},
                        inputs);
-    refuse_inputs_inside({{"the folder", dir / "extended_case"},
-                          {"the folder", dir / "candidates"},
-                          {"the folder", dir / "plots"}},
-                         inputs);
+    refuse_inputs_inside(
+        {{"the folder", dir / "extended_case"}, {"the folder", dir / "candidates"}, {"the folder", dir / "plots"}},
+        inputs);
   }
   validation::DiagnoseOptions opt;
   opt.replay.frf_method = o.method;

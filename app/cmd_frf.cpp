@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/output_guard.hpp"
 #include "app/frf_options.hpp"
+#include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
 #include "solvers/aircraft.hpp"
@@ -112,9 +112,9 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     if (!hb_unconverged.empty())
       meta.settings.emplace_back("harmonic_balance_unconverged", hb_unconverged + " (last iterate written)");
     if (!hb_contact_lost.empty())
-      meta.settings.emplace_back("harmonic_balance_contact_lost",
-                                 hb_contact_lost + " (" + hb_lost_gears + ": tyre deflection amplitude above the static "
-                                 "deflection; the motion is not harmonic there)");
+      meta.settings.emplace_back("harmonic_balance_contact_lost", hb_contact_lost + " (" + hb_lost_gears +
+                                                                      ": tyre deflection amplitude above the static "
+                                                                      "deflection; the motion is not harmonic there)");
     if (r.settings.method == "stepped-sine") {
       meta.settings.back().second =
           "nonlinear gears integrated in time (CVODE), first harmonic over whole periods at steady state";

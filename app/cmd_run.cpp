@@ -66,9 +66,10 @@ void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m
   constexpr double kMaxSamples = 5e7;
   const double count = std::ceil((to_m - from_m) / dx);
   if (!(count <= kMaxSamples))
-    throw std::invalid_argument("the run covers " + number(to_m - from_m) + " m of runway (--speed, --accel, --duration)" +
-                                ", " + number(count) + " profile samples at " + number(dx) + " m (at most " +
-                                number(kMaxSamples) + "); shorten the run");
+    throw std::invalid_argument("the run covers " + number(to_m - from_m) +
+                                " m of runway (--speed, --accel, --duration)" + ", " + number(count) +
+                                " profile samples at " + number(dx) + " m (at most " + number(kMaxSamples) +
+                                "); shorten the run");
   const auto n = static_cast<std::size_t>(count);
   std::vector<double> xs;
   xs.reserve(n + 1);
@@ -282,9 +283,10 @@ void add_run_command(CLI::App& app, Action& action, const std::string& command_l
   cmd->add_option("--speed", o->speed_mps, "Taxi speed at t = 0 [m/s]")->capture_default_str();
   cmd->add_option("--accel", o->accel_mps2, "Constant acceleration [m/s^2] (negative: braking)")->capture_default_str();
   cmd->add_option("--start", o->start_m, "Runway distance of the nose (lead) gear at t = 0 [m]")->capture_default_str();
-  CLI::Option* duration = cmd->add_option("--duration", o->duration_s,
-                  "Simulated time [s] (default: until every gear is past the profile's last feature + 3 s; "
-                  "5 s for an endless profile; shaker: signal + 2 s)");
+  CLI::Option* duration =
+      cmd->add_option("--duration", o->duration_s,
+                      "Simulated time [s] (default: until every gear is past the profile's last feature + 3 s; "
+                      "5 s for an endless profile; shaker: signal + 2 s)");
   cmd->add_option("--config", o->config, "Gear configuration")
       ->check(CLI::IsMember({"locked", "unlocked"}))
       ->capture_default_str();

@@ -78,7 +78,8 @@ std::string default_output_name(const std::string& case_name, const std::string&
 
 std::vector<NamedPath> case_inputs(const std::vector<fs::path>& files) {
   std::vector<NamedPath> in;
-  for (std::size_t i = 0; i < files.size(); ++i) in.push_back({i == 0 ? "the case file" : "a file of the case", files[i]});
+  for (std::size_t i = 0; i < files.size(); ++i)
+    in.push_back({i == 0 ? "the case file" : "a file of the case", files[i]});
   return in;
 }
 

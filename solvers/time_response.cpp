@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "solvers/linear_system.hpp"
 #include "solvers/second_order_newton.hpp"
@@ -75,7 +75,8 @@ void check_result_size(const Aircraft& aircraft, const TimeSettings& s, const st
   // 1 kHz) must be an error, not minutes of swapping and std::bad_alloc.
   constexpr double kMaxValues = 268435456.0;
   const double samples = std::floor(s.t_end_s * s.output_rate_hz + 1e-9) + 2.0;
-  const double channels = static_cast<double>(s.channels.empty() ? default_channels(aircraft).size() : s.channels.size());
+  const double channels =
+      static_cast<double>(s.channels.empty() ? default_channels(aircraft).size() : s.channels.size());
   const double series = 1.0 + channels + (s.gear_states ? 6.0 * aircraft.num_gears() : 0.0) + (s.energy ? 4.0 : 0.0);
   if (!(samples * series <= kMaxValues)) {
     char text[320];

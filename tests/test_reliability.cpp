@@ -55,8 +55,8 @@ std::string bytes(const fs::path& p) {
 }
 
 // A shipped case copied to `to` (a folder), with its case.toml text edited by `edit`.
-fs::path copy_case(const std::string& name, const fs::path& to,
-                   const std::function<void(std::string&)>& edit = [](std::string&) {}) {
+fs::path copy_case(
+    const std::string& name, const fs::path& to, const std::function<void(std::string&)>& edit = [](std::string&) {}) {
   fs::remove_all(to);
   fs::create_directories(to.parent_path());
   fs::copy(fs::path(taxi::testing_support::shipped_case_path(name)).parent_path(), to, fs::copy_options::recursive);
@@ -82,8 +82,8 @@ int temporaries_in(const fs::path& dir) {
 
 // A small measured FRF test of the 1-DOF oscillator (its own simulation, as-measured).
 void write_measured(const fs::path& case_toml, const fs::path& out) {
-  const CommandRun r = run("frf " + case_toml.string() + " --config locked --fmin 0.2 --fmax 3 --df 0.1 --as-measured -o " +
-                           out.string());
+  const CommandRun r = run("frf " + case_toml.string() +
+                           " --config locked --fmin 0.2 --fmax 3 --df 0.1 --as-measured -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
 }
 
@@ -105,12 +105,12 @@ TEST(Reliability, DiagnoseRefusesAMeasuredFileItWouldOverwrite) {
 // Item 3: diagnosing DIR/extended_case/case.toml again with --out DIR rewrote the user's case.
 TEST(Reliability, DiagnoseRefusesACaseInsideAFolderItWrites) {
   const fs::path d = temp_dir();
-  const fs::path c = copy_case("oscillator_1dof", d / "extended_case",
-                               [](std::string& t) { t = "# my notes on this case\n" + t; });
+  const fs::path c =
+      copy_case("oscillator_1dof", d / "extended_case", [](std::string& t) { t = "# my notes on this case\n" + t; });
   write_measured(c, d / "measured.h5");
   const std::string before = bytes(c);
-  const CommandRun r = run("diagnose --case " + c.string() + " --measured " + (d / "measured.h5").string() +
-                           " --out " + d.string() + " --no-candidates --no-plots");
+  const CommandRun r = run("diagnose --case " + c.string() + " --measured " + (d / "measured.h5").string() + " --out " +
+                           d.string() + " --no-candidates --no-plots");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("lies inside"), std::string::npos) << r.output;
   EXPECT_TRUE(bytes(c) == before) << "the case file was rewritten";
@@ -216,8 +216,8 @@ TEST(Reliability, TheDefaultOutputNameIsAFileNameInTheCurrentFolder) {
   const fs::path c = copy_case("oscillator_1dof", d / "case", [](std::string& t) {
     replace_once(t, "name = \"oscillator_1dof\"", "name = \"../../escaped\"");
   });
-  const CommandRun r = shell("cd " + work.string() + " && exec " + kTaxi + " frf " + c.string() +
-                             " --config locked --df 0.5");
+  const CommandRun r =
+      shell("cd " + work.string() + " && exec " + kTaxi + " frf " + c.string() + " --config locked --df 0.5");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(fs::exists(d / "escaped_locked_frf.h5")) << "the case name decided the folder";
   int written = 0;
