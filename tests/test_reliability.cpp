@@ -162,7 +162,7 @@ TEST(Reliability, AWriteThatFailsForLackOfSpaceIsAnErrorNotACrash) {
 }
 
 // Item 6: --threads beyond what the system allows aborted ("terminate called without an active
-// exception"). Under a 4 GB address-space limit a thousand 8 MB stacks cannot all be made: the
+// exception"). Under a 4 GB address-space limit a thousand 8 MB stacks (set, not assumed) cannot all be made: the
 // sweep runs on those it got and completes.
 TEST(Reliability, ASweepWithMoreThreadsThanTheSystemAllowsRunsOnThoseItGets) {
   const fs::path d = temp_dir();
@@ -170,8 +170,8 @@ TEST(Reliability, ASweepWithMoreThreadsThanTheSystemAllowsRunsOnThoseItGets) {
                                  << "\"\n[profile]\nkind = \"repair_mat\"\nheight_m = 0.02\nramp_length_m = 0.5\n"
                                     "flat_length_m = 1.0\n[run]\nspeed_m_per_s = { from = 5.0, to = 15.0, count = 6 }\n"
                                     "configuration = \"locked\"\nsettle_s = 0.5\noutput_rate_hz = 200.0\n";
-  const CommandRun r = shell("ulimit -v 4000000; exec " + kTaxi + " sweep " + (d / "spec.toml").string() + " -o " +
-                             (d / "s.h5").string() + " --threads 1000 -q");
+  const CommandRun r = shell("ulimit -s 8192; ulimit -v 4000000; exec " + kTaxi + " sweep " +
+                             (d / "spec.toml").string() + " -o " + (d / "s.h5").string() + " --threads 1000 -q");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("refused"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("6 cases"), std::string::npos) << r.output;
