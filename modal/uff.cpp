@@ -128,7 +128,8 @@ class Reader {
       }
       if (trim(lines_[i]) != "-1") fail_outside(i, "expected the dataset delimiter '-1', got " + shown(lines_[i]));
       const size_t open = i++;
-      while (i < n && trim(lines_[i]).empty()) ++i;
+      // The dataset number is the record right after '-1' (pyuff reads it there too): a blank
+      // line is not skipped, or the dataset's first record would be taken for its number.
       if (i >= n) fail_outside(open, "'-1' at the end of the file opens no dataset");
       const std::string_view head = trim(lines_[i]);
       const auto head_fields = fields(head);
@@ -140,8 +141,11 @@ class Reader {
         num.remove_suffix(1);
       }
       int type = 0;
-      if (!parse_int(num, type) || type <= 0)
-        fail_outside(i, "expected a dataset number after '-1', got " + shown(lines_[i]));
+      // An ASCII dataset's number stands alone on its line; more fields mean a record of the
+      // dataset (the number line missing), which must not be read as a dataset of that number.
+      if (!parse_int(num, type) || type <= 0 || (!binary && head_fields.size() > 1))
+        fail_outside(i, "expected the dataset number alone on the line after '-1' (line " + std::to_string(open + 1) +
+                            "), got " + (head.empty() ? std::string("a blank line") : shown(lines_[i])));
       type_ = type;
       if (binary)
         fail(i, "binary dataset " + std::to_string(type) +

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "modal/uff.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -113,6 +114,47 @@ TEST(UffSamples, HeatEngineMillimetreUnitsAndNodes2411) {
   EXPECT_DOUBLE_EQ(n.nodes[0].x, -1.711755676269531e+02);
   EXPECT_DOUBLE_EQ(uff::si_factor(f.units_for(2), 1, 0, 0), 1e-3);
   EXPECT_DOUBLE_EQ(uff::si_factor(f.units_for(2), -1, 1, 0), 1.0);  // mN s²/mm = kg
+}
+
+// A dataset opens with '-1' and the dataset number on the very next line. With that line of the
+// units (164) blanked, the reader skipped the blank and took 164's record 1 ("    5 ... 2") as a
+// dataset 5, so the file loaded without its units and the nodes read 1000x too large.
+TEST(UffMalformed, BlankOrMissingDatasetNumberLineOfARealFileIsRefused) {
+  std::ifstream in(kSamples / "heat_engine_housing.uff");
+  std::vector<std::string> lines;
+  for (std::string s; std::getline(in, s);) lines.push_back(s);
+  ASSERT_GT(lines.size(), 12u);
+  ASSERT_EQ(lines[10], "    -1");  // line 11 opens the units dataset, line 12 holds its number
+  ASSERT_EQ(lines[11], "   164");
+  const fs::path dir = fs::temp_directory_path() / ("taxi_uff_number_line_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto mutated = [&](const std::string& name, bool erase) {
+    std::vector<std::string> m = lines;
+    if (erase)
+      m.erase(m.begin() + 11);
+    else
+      m[11] = "";
+    const fs::path p = dir / name;
+    std::ofstream out(p);
+    for (const auto& s : m) out << s << '\n';
+    return p;
+  };
+  for (const bool erase : {false, true}) {
+    const fs::path p = mutated(erase ? "missing.uff" : "blank.uff", erase);
+    SCOPED_TRACE(p.string());
+    try {
+      (void)uff::read(p);
+      ADD_FAILURE() << "accepted " << p;
+    } catch (const uff::UffError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(p.string() + ":12: "), std::string::npos) << msg;
+      EXPECT_NE(msg.find("expected the dataset number"), std::string::npos) << msg;
+    }
+    const auto run = taxi::testing_support::run_taxi("uff '" + p.string() + "'");
+    EXPECT_NE(run.status, 0) << run.output;
+    EXPECT_NE(run.output.find(p.string() + ":12: "), std::string::npos) << run.output;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(UffSamples, EverySampleRoundTrips) {
@@ -328,7 +370,7 @@ const std::string k58Axes =
 
 TEST(UffMalformed, EachClassIsRejectedWithItsLine) {
   expect_error("garbage\n", "bad.uff:1: ", "expected the dataset delimiter '-1'");
-  expect_error("    -1\n   abc\n    -1\n", "bad.uff:2: ", "expected a dataset number");
+  expect_error("    -1\n   abc\n    -1\n", "bad.uff:2: ", "expected the dataset number alone");
   expect_error("    -1\n    58\nid\n", "bad.uff:1: dataset 58: ", "no closing '-1'");
   expect_error("    -1\n    58b     1     2        11        48     0     0           0           0\n",
                "bad.uff:2: dataset 58: ", "binary dataset 58b is not supported");
