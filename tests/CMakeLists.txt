@@ -9,7 +9,7 @@ foreach(src IN LISTS TAXI_TEST_SOURCES)
   target_include_directories(${name} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES})
   target_compile_definitions(${name} PRIVATE TAXI_CASES_DIR="${TAXI_CASES_DIR}"
-    TAXI_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" TAXI_BINARY="$<TARGET_FILE:taxi>"
+    TAXI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" TAXI_BINARY="$<TARGET_FILE:taxi>"
     TAXI_TOOLS_DIR="${TAXI_TOOLS_DIR}")
   add_dependencies(${name} taxi)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

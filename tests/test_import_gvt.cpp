@@ -340,7 +340,7 @@ TEST(FitModes, CommandLineEndToEnd) {
 }
 
 TEST(FitModes, UffListingOfTheSamples) {
-  const fs::path s = fs::path(TAXI_SHARED_DIR) / "data" / "uff-samples";
+  const fs::path s = fs::path(TAXI_TEST_DATA_DIR) / "uff";
   const CommandRun r = run("uff \"" + (s / "TestLab 161 164 18 15 82.uff").string() + "\"");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("7 datasets"), std::string::npos);

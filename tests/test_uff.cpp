@@ -1,4 +1,4 @@
-// UFF reader and writer: real files written by other tools load (../shared/data/uff-samples, values
+// UFF reader and writer: real files written by other tools load (tests/data/uff, values
 // read from the files by eye), every supported dataset round-trips, each class of malformed file
 // is rejected with its line and dataset.
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@ namespace {
 namespace uff = taxi::modal::uff;
 namespace fs = std::filesystem;
 
-const fs::path kSamples = fs::path(TAXI_SHARED_DIR) / "data" / "uff-samples";
+const fs::path kSamples = fs::path(TAXI_TEST_DATA_DIR) / "uff";  // pyuff's test files, tests/data/uff/README.md
 
 template <class T>
 const T& get(const uff::File& f, size_t i) {
