@@ -1,5 +1,5 @@
 // taxi diagnose: what the model gets wrong against measured data, why, and what fixing it gains
-// (/work/shared/spec/diagnosis.md, docs/diagnosis.md).
+// (../shared/spec/diagnosis.md, docs/diagnosis.md).
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>

@@ -1,5 +1,5 @@
 #pragma once
-// Measured data in the `taxi-measured` v1 HDF5 layout (/work/shared/spec/measured-data.md):
+// Measured data in the `taxi-measured` v1 HDF5 layout (../shared/spec/measured-data.md):
 // shaker frequency responses and shaker or runway time histories, SI units throughout.
 #include <complex>
 #include <filesystem>

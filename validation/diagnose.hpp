@@ -1,5 +1,5 @@
 #pragma once
-// The diagnosis of /work/shared/spec/diagnosis.md: replay every measured test with the case, show
+// The diagnosis of ../shared/spec/diagnosis.md: replay every measured test with the case, show
 // where simulation and measurement disagree, name the cause from candidate extensions fitted on
 // some tests and scored on held-out ones, write the extended case, the gain, diagnosis.json and
 // a Markdown report with plots.

@@ -1,5 +1,5 @@
 #pragma once
-// diagnosis.json, format "taxi-diagnosis" version 1 (/work/shared/spec/diagnosis.md): every key
+// diagnosis.json, format "taxi-diagnosis" version 1 (../shared/spec/diagnosis.md): every key
 // of the spec in its order, plus three additive keys readers may ignore:
 //   discrepancies[].noise_floor  the noise floor of that test and channel (error_metric.hpp)
 //   candidates[].note            the candidate's one-line note

@@ -8,7 +8,7 @@ starting MAT_START_M ahead of the nose gear), 10 s simulated, output at 1 kHz.
 
 Nothing here calls or reads the C++ code: the case is parsed with tomllib/csv, the equations are
 implemented from the physics (cases/README.md gives the meaning of every key; Freymann's
-formulation, /work/shared/notes/seed_003_freymann_olsen.md):
+formulation, ../shared/notes/seed_003_freymann_olsen.md):
 
   modal model   M = diag(m_r), D = diag(2 zeta_r w_r m_r),
                 K = diag(w_r^2 m_r) - Phi_S^T diag(c_S) Phi_S      (GVT suspension removed)
