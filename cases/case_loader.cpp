@@ -23,6 +23,7 @@
 #include "cases/gear_section.hpp"
 #include "cases/shaker_history_csv.hpp"
 #include "cases/toml_reader.hpp"
+#include "modal/point_name.hpp"
 
 namespace taxi::cases {
 namespace {
@@ -378,6 +379,9 @@ class CaseLoader {
 
   void add_point(modal::Point p, const std::string& role, const Where& where, const Where& role_where) {
     if (p.name.empty()) fail(where, "expected a point name, got an empty one");
+    if (!modal::is_valid_point_name(p.name))
+      fail(where, "expected " + std::string(modal::kPointNameRule) + ", got \"" + p.name +
+                      "\" (channels are \"<point>.<quantity>\", gear keys \"gear.<point>.<key>\")");
     if (role == "gear") {
       p.role = modal::PointRole::gear;
     } else if (role == "response") {

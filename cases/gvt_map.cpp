@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "cases/case.hpp"
+#include "modal/point_name.hpp"
 
 namespace taxi::cases {
 namespace {
@@ -151,8 +152,9 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
       r.allow(t, p, {"name", "node", "direction", "role", "x_m", "y_m", "z_m"});
       modal::GvtPointMap pm;
       pm.point = r.string(t, p, "name", true);
-      if (pm.point.empty() || pm.point.find_first_of(",.") != std::string::npos)
-        r.fail(t.get("name"), p + ".name", "expected a point name without ',' or '.', got \"" + pm.point + "\"");
+      if (!modal::is_valid_point_name(pm.point))
+        r.fail(t.get("name"), p + ".name",
+               "expected " + std::string(modal::kPointNameRule) + ", got \"" + pm.point + "\"");
       pm.node = r.integer(t, p, "node", true, 0);
       pm.direction = r.direction(t, p, "direction");
       const std::string role = r.string(t, p, "role", false);

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "modal/point_name.hpp"
 #include "solvers/atomic_file.hpp"
 #include "solvers/hdf5_util.hpp"
 
@@ -16,10 +17,6 @@ constexpr const char* kFormat = "taxi-measured";
 constexpr long long kVersion = 1;
 
 using h5::fail;
-
-bool is_point_char(char c) {
-  return c != '.' && c != '/' && c != ',' && static_cast<unsigned char>(c) > ' ' && c != 0x7f;
-}
 
 std::string test_context(const std::string& file_context, const std::string& id) {
   return file_context + "test '" + id + "': ";
@@ -81,8 +78,8 @@ void check_channel_name(const std::string& name, const std::vector<std::string>&
 
 void check_point_name(const std::string& point, const std::vector<std::string>& known, const std::string& ctx,
                       const std::string& field) {
-  if (point.empty() || !std::all_of(point.begin(), point.end(), is_point_char)) {
-    fail(ctx, field, "'" + point + "' is not a valid point name");
+  if (!modal::is_valid_point_name(point)) {
+    fail(ctx, field, "'" + point + "' is not a valid point name (expected " + std::string(modal::kPointNameRule) + ")");
   }
   check_known_point(point, known, ctx, field);
 }
@@ -360,7 +357,7 @@ std::pair<std::string, std::string> split_channel_name(const std::string& channe
   }
   std::string point = channel.substr(0, dot);
   std::string quantity = channel.substr(dot + 1);
-  if (point.empty() || !std::all_of(point.begin(), point.end(), is_point_char)) {
+  if (!modal::is_valid_point_name(point)) {
     throw std::invalid_argument("channel name '" + channel + "' has no valid point name");
   }
   const auto& known = channel_quantities();

@@ -856,6 +856,28 @@ TEST_F(BrokenCase, DuplicateNames) {
               HasSubstr((dir_.path() / "suspension.csv").string() + ":4: column point: point 'right' given twice"));
 }
 
+// A point named "wing.tip" loaded, and its channel "wing.tip.acc_z" too (the loader split it at
+// the last dot), but the solvers split at the first and found no point "wing"; '/' would split
+// HDF5 paths and ',' the driven_gears list. Such names are refused where the point is defined.
+TEST_F(BrokenCase, PointNamesThatChannelsPathsOrListsWouldSplit) {
+  for (const std::string bad : {"wing.tip", "wing/tip", "wing,tip", "wing tip"}) {
+    SCOPED_TRACE(bad);
+    use(kAllCsv);
+    replace("tip,2.0,0.0,0.5,response", bad + ",2.0,0.0,0.5,response", "points.csv");
+    replace("tip,0.0,1.0,-2.0", bad + ",0.0,1.0,-2.0", "mode_shapes.csv");
+    replace("tip.acc_z", bad + ".acc_z");
+    EXPECT_THAT(
+        error(),
+        HasSubstr(at_csv("points.csv", bad, "point") +
+                  ": expected a point name without '.', '/', ',', blanks or control characters, got \"" + bad + "\""));
+    reset();
+    replace("name = \"tip\"", "name = \"" + bad + "\"");
+    replace("tip = [1.0, -2.0, 0.0]", "\"" + bad + "\" = [1.0, -2.0, 0.0]");
+    replace("tip.acc_z", bad + ".acc_z");
+    EXPECT_THAT(error(), HasSubstr(at(bad, "points.table[3].name") + ": expected a point name without '.'"));
+  }
+}
+
 TEST_F(BrokenCase, GearPointProblems) {
   check_edits(*this, {
                          {"point = \"right\"", "point = \"centre\"", "point = \"centre\"", "gear[2].point",
