@@ -102,6 +102,10 @@ void validate_test(const MeasuredTest& t, const std::vector<std::string>& known,
   if (t.configuration != "locked" && t.configuration != "unlocked") {
     fail(ctx, "configuration", "'" + t.configuration + "' is not one of locked, unlocked");
   }
+  // A test without channels has nothing to compare: scored, it would show a perfect error 0.
+  if (t.channel_names.empty()) {
+    fail(ctx, "channels", "holds no channel (expected at least one <point>.<quantity> dataset)");
+  }
   check_unique(t.channel_names, ctx, "channels");
   for (const std::string& name : t.channel_names) {
     check_channel_name(name, known, ctx, "channels/" + name);

@@ -579,6 +579,23 @@ TEST_F(ResultsIo, MeasuredWriterRejectsAnInvalidTestAndKeepsTheTarget) {
   EXPECT_TRUE(entries_starting_with(dir_, "measured.h5.tmp-").empty());
 }
 
+// The writer refuses what the reader would: a time test without channels.
+TEST_F(ResultsIo, MeasuredWriterRejectsATestWithoutChannels) {
+  const fs::path file = dir_ / "measured.h5";
+  MeasuredFile f = sample_measured();
+  f.tests[1].channel_names.clear();
+  f.tests[1].time_channels.clear();
+  try {
+    write_measured(file, f);
+    FAIL() << "wrote a test without channels";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("measured.h5"), std::string::npos) << what;
+    EXPECT_NE(what.find("test '" + f.tests[1].id + "': channels: holds no channel"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST_F(ResultsIo, SimulatedFrfStandsInForAMeasurement) {
   FrfResult r = sample_result();
   const MeasuredTest t = frf_result_as_measured_test(r, "sim_locked", "simulated");
@@ -709,6 +726,14 @@ std::vector<BadFile> bad_files() {
          H5Gclose(ch);
        },
        {"test 't1'", "channels/right_foot.acc_z", "right_foot"}},
+      {"no_channels",  // nothing to compare: it was read, replayed and scored a perfect error 0
+       [](hid_t, hid_t t) {
+         hid_t ch = H5Gopen2(t, "channels", H5P_DEFAULT);
+         H5Ldelete(ch, "left_wingtip.acc_z", H5P_DEFAULT);
+         H5Ldelete(ch, "nose_gear.strut_stroke", H5P_DEFAULT);
+         H5Gclose(ch);
+       },
+       {"test 't1'", "channels: holds no channel"}},
       {"missing_amplitude",
        [](hid_t, hid_t t) { H5Adelete(t, "shaker_amplitude_m"); },
        {"test 't1'", "shaker_amplitude_m", "missing"}},

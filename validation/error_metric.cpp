@@ -197,6 +197,9 @@ ChannelError time_channel_error(const std::vector<double>& t, const std::vector<
 }
 
 TestError score(const solvers::MeasuredTest& m, const TestNoise& noise, const ReplayResult& r) {
+  // The mean over no channels would be a perfect 0 (the reader refuses such tests; this guards
+  // tests built in memory).
+  if (m.channel_names.empty()) throw std::invalid_argument("score of test '" + m.id + "': no channel to compare");
   if (r.channel_names != m.channel_names)
     throw std::invalid_argument("score of test '" + m.id + "': replay channels differ from the measured ones");
   if (noise.sigma.size() != m.channel_names.size())
