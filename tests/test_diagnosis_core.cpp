@@ -599,8 +599,8 @@ TEST(DiagnosisCause, FallMustBeatTheNoiseFloor) {
 
 // ---- the command ----------------------------------------------------------------------------
 
-// A small measured file of the oscillator: one FRF test with 1 % noise.
-fs::path write_noisy_frf(const fs::path& dir, int tests) {
+// A small measured file of the oscillator: FRF tests with 1 % noise, lines df_hz apart.
+fs::path write_noisy_frf(const fs::path& dir, int tests, double df_hz = 0.1) {
   const cases::Case c = cases::load_case(case_path("oscillator_2dof"));
   const solvers::Aircraft a(c);
   solvers::MeasuredFile mf;
@@ -613,7 +613,7 @@ fs::path write_noisy_frf(const fs::path& dir, int tests) {
     s.driven_gears = {"wheel"};
     s.phase_deg = {0.0};
     s.amplitude_m = 0.001 * (t + 1);
-    s.freq_hz = solvers::frequency_grid(0.5, 25.0, 0.1);
+    s.freq_hz = solvers::frequency_grid(0.5, 25.0, df_hz);
     s.channels = {"wheel.acc_z", "wheel.tyre_force"};
     auto fr = solvers::compute_frf(a, s);
     for (auto& ch : fr.response)
@@ -648,7 +648,7 @@ TEST(DiagnoseCommand, WritesDiagnosisJsonAndReport) {
       "  assert x['window_s'] is None and len(x['band_hz'])==2\n"
       "for k in ['before','after','ratio','held_out_tests']: assert k in d['gain'], k\n"
       "assert d['gain']['held_out_tests']==['frf1']\n"
-      "assert d['split']['kind']=='frequency_bands'\n"
+      "assert d['split']['kind']=='none'\n"  // nothing fitted, nothing held out of a fit
       "assert len(d['discrepancies'])==2\n"
       "e=[x['error'] for x in d['discrepancies']]\n"
       "f=[x['noise_floor'] for x in d['discrepancies']]\n"
@@ -669,12 +669,66 @@ TEST(DiagnoseCommand, WritesDiagnosisJsonAndReport) {
   ss << rep.rdbuf();
   const std::string report = ss.str();
   EXPECT_NE(report.find("## Discrepancies"), std::string::npos);
-  EXPECT_NE(report.find("single test"), std::string::npos) << report;
+  EXPECT_NE(report.find("not split"), std::string::npos) << report;
   EXPECT_NE(report.find("No cause is named"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "plots" / "frf1.png")) << report;
   EXPECT_NE(report.find("plots/frf1.png"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "extended_case" / "case.toml"));
   EXPECT_NO_THROW((void)cases::load_case(out / "extended_case" / "case.toml"));
+  fs::remove_all(dir);
+}
+
+// --no-candidates fits nothing, so it needs no fit/held-out split: a single FRF test of fewer
+// lines than the 8 bands x 2 lines of the single-test split (it was refused: "too few to split")
+// is scored whole. The baseline error and noise floor it reports are checked against the
+// library's replay and score of the whole test.
+TEST(DiagnoseCommand, NoCandidatesScoresAShortSingleTestWholeWithoutASplit) {
+  const fs::path dir = temp_dir("no_candidates_short");
+  const fs::path m = write_noisy_frf(dir, 1, 2.5);
+  const cases::Case c = cases::load_case(case_path("oscillator_2dof"));
+  const solvers::MeasuredTest t = solvers::read_measured(m).tests.at(0);
+  ASSERT_LT(t.freq_hz.size(), 16u);
+  const fs::path out = dir / "out";
+  const auto run = run_taxi("diagnose --case " + case_path("oscillator_2dof") + " --measured " + m.string() +
+                            " --out " + out.string() + " --no-candidates --no-plots");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("cause: none"), std::string::npos) << run.output;
+
+  const std::string py =
+      "import json,sys\n"
+      "d=json.load(open(sys.argv[1]))\n"
+      "assert d['cause']=='none' and d['candidates']==[]\n"
+      "assert d['split']['kind']=='none' and d['split']['fit']==[], d['split']\n"
+      "assert d['gain']['held_out_tests']==['frf1'], d['gain']\n"
+      "print(repr(d['gain']['before']), repr(d['gain']['after']), repr(d['tests'][0]['error']),"
+      " repr(d['tests'][0]['noise_floor']))\n";
+  std::ofstream(dir / "check.py") << py;
+  const std::string cmd =
+      "/usr/bin/python3 " + (dir / "check.py").string() + " " + (out / "diagnosis.json").string() + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe.get())) text += buf;
+  ASSERT_EQ(WEXITSTATUS(pclose(pipe.release())), 0) << text;
+  std::istringstream values(text);
+  double before = 0.0, after = 0.0, test_error = 0.0, test_floor = 0.0;
+  ASSERT_TRUE(values >> before >> after >> test_error >> test_floor) << text;
+
+  const validation::Replayer replayer(c, validation::ReplayOptions{});
+  const validation::TestError e = validation::score(t, validation::estimate_noise(t), replayer.replay(t));
+  ASSERT_GT(e.error, 0.0);
+  ASSERT_GT(e.noise_floor, 0.0);
+  // diagnosis.json prints 10 significant digits: a relative rounding of at most 5e-10.
+  const double tol = 1e-9;
+  EXPECT_NEAR(before, e.error, tol * e.error);
+  EXPECT_NEAR(after, e.error, tol * e.error);  // nothing fitted: the error stays
+  EXPECT_NEAR(test_error, e.error, tol * e.error);
+  EXPECT_NEAR(test_floor, e.noise_floor, tol * e.noise_floor);
+
+  std::ifstream rep(out / "report.md");
+  std::stringstream ss;
+  ss << rep.rdbuf();
+  EXPECT_NE(ss.str().find("not split"), std::string::npos) << ss.str();
   fs::remove_all(dir);
 }
 

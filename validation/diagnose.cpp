@@ -179,9 +179,11 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     d.notes.push_back("the measured file is of aircraft '" + mf.aircraft + "', the case is '" + c.name + "'");
   fs::create_directories(out_dir);
 
-  Split split = choose_split(mf, o.split_blocks);
+  // Without candidates nothing is fitted, so nothing is held out of a fit: every test is scored
+  // whole (a single test too short for the frequency bands or time windows is fine then).
+  Split split = o.candidates.empty() ? no_split(mf) : choose_split(mf, o.split_blocks);
   d.split = split;
-  if (split.kind != "tests") d.notes.push_back(split.description);
+  if (split.kind == "frequency_bands" || split.kind == "time_windows") d.notes.push_back(split.description);
   const std::string case_name = c.name;
   DiagnosisContext ctx(case_path, std::move(c), measured_path, mf, out_dir, split, o.replay, locked_progress);
 

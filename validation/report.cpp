@@ -243,8 +243,11 @@ std::string report_markdown(const Diagnosis& d) {
   }
 
   r << "\n## Fitted and held-out data\n\n" << d.split.description << "\n\n";
-  r << "Baseline error: fitted parts " << num(d.fit_error_before) << ", held-out parts " << num(d.gain.before)
-    << " (noise floor " << num(d.held_out_noise_floor) << ").\n\n";
+  if (d.split.fit.empty())
+    r << "Baseline error: " << num(d.gain.before) << " (noise floor " << num(d.held_out_noise_floor) << ").\n\n";
+  else
+    r << "Baseline error: fitted parts " << num(d.fit_error_before) << ", held-out parts " << num(d.gain.before)
+      << " (noise floor " << num(d.held_out_noise_floor) << ").\n\n";
 
   r << "## Candidates\n\n";
   if (d.candidates.empty()) {

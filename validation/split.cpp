@@ -131,4 +131,23 @@ Split choose_split(const solvers::MeasuredFile& file, int blocks) {
   return s;
 }
 
+Split no_split(const solvers::MeasuredFile& file) {
+  if (file.tests.empty()) throw std::invalid_argument("split: the measured file holds no test");
+  Split s;
+  s.kind = "none";
+  s.rule = "nothing fitted";
+  for (std::size_t i = 0; i < file.tests.size(); ++i) {
+    TestPart p;
+    p.test = i;
+    p.test_id = file.tests[i].id;
+    p.label = p.test_id;
+    s.held_out.push_back(std::move(p));
+  }
+  s.description =
+      "No candidate extension was fitted, so the data was not split: the baseline error and noise floor "
+      "are those of every test (" +
+      list(s.held_out) + ").";
+  return s;
+}
+
 }  // namespace taxi::validation
