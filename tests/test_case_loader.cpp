@@ -862,14 +862,16 @@ TEST_F(BrokenCase, DuplicateNames) {
 TEST_F(BrokenCase, PointNamesThatChannelsPathsOrListsWouldSplit) {
   for (const std::string bad : {"wing.tip", "wing/tip", "wing,tip", "wing tip"}) {
     SCOPED_TRACE(bad);
-    use(kAllCsv);
-    replace("tip,2.0,0.0,0.5,response", bad + ",2.0,0.0,0.5,response", "points.csv");
-    replace("tip,0.0,1.0,-2.0", bad + ",0.0,1.0,-2.0", "mode_shapes.csv");
-    replace("tip.acc_z", bad + ".acc_z");
-    EXPECT_THAT(
-        error(),
-        HasSubstr(at_csv("points.csv", bad, "point") +
-                  ": expected a point name without '.', '/', ',', blanks or control characters, got \"" + bad + "\""));
+    if (bad.find(',') == std::string::npos) {  // in a CSV a ',' separates columns (refused as such)
+      use(kAllCsv);
+      replace("tip,2.0,0.0,0.5,response", bad + ",2.0,0.0,0.5,response", "points.csv");
+      replace("tip,0.0,1.0,-2.0", bad + ",0.0,1.0,-2.0", "mode_shapes.csv");
+      replace("tip.acc_z", bad + ".acc_z");
+      EXPECT_THAT(error(), HasSubstr(at_csv("points.csv", bad, "point") +
+                                     ": expected a point name without '.', '/', ',', blanks or control characters, "
+                                     "got \"" +
+                                     bad + "\""));
+    }
     reset();
     replace("name = \"tip\"", "name = \"" + bad + "\"");
     replace("tip = [1.0, -2.0, 0.0]", "\"" + bad + "\" = [1.0, -2.0, 0.0]");
