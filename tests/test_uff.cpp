@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <utility>
 
@@ -314,6 +315,252 @@ TEST(UffRoundTrip, FileOnDisk) {
   fs::remove(p);
 }
 
+// ---- property: pseudo-random datasets survive a write and a read ------------------------------
+//
+// Tolerances follow the field widths the writer uses: E13.5 keeps 6 significant digits, so a
+// value comes back within half a unit of the 5th decimal of its mantissa (in [1, 10)): a relative
+// error <= 5e-6; E20.12 keeps 13 digits: <= 5e-13; E25.16/D25.16 and D25.17 keep 17 or more,
+// which is enough for any double to come back exactly. Integers and text come back exactly (text
+// right-trimmed, labels and entity names trimmed and cut to their 20 and 10 columns: the
+// generator makes them fit).
+
+class RandomUff {
+ public:
+  explicit RandomUff(unsigned seed) : rng_(seed) {}
+
+  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+  bool coin() { return integer(0, 1) == 1; }
+  // Values of either sign over 60 decades, and some zeros.
+  double value() {
+    if (integer(0, 19) == 0) return 0.0;
+    const double v = std::pow(10.0, std::uniform_real_distribution<double>(-30.0, 30.0)(rng_));
+    return coin() ? -v : v;
+  }
+  double positive() { return std::pow(10.0, std::uniform_real_distribution<double>(-6.0, 6.0)(rng_)); }
+  // Printable text of 1..max_len characters that starts with a letter (no line can read as the
+  // '-1' delimiter) and ends with a non-blank, blanks inside.
+  std::string text(size_t max_len) {
+    static const std::string letters = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz";
+    static const std::string chars = letters + "0123456789 _-+*/()^.,:;=[]#%&'\"";
+    const auto n = static_cast<size_t>(integer(1, static_cast<int>(max_len)));
+    std::string t(1, letters[static_cast<size_t>(integer(0, static_cast<int>(letters.size()) - 1))]);
+    while (t.size() < n) t += chars[static_cast<size_t>(integer(0, static_cast<int>(chars.size()) - 1))];
+    while (t.back() == ' ') t.back() = 'x';
+    return t;
+  }
+  std::array<std::string, 5> ids() { return {text(80), text(80), text(80), text(80), text(80)}; }
+  uff::AxisUnits axis() { return {integer(0, 23), integer(-3, 3), integer(-3, 3), integer(-2, 2), text(20), text(20)}; }
+
+  uff::Dataset dataset() {
+    switch (integer(0, 5)) {
+      case 0: {
+        uff::Header151 h;
+        for (int k = integer(1, 7); k > 0; --k) h.records.push_back(text(80));
+        return {151, 0, h};
+      }
+      case 1: {
+        uff::Units164 u;
+        u.code = integer(1, 10);
+        u.description = text(20);
+        u.temperature_mode = integer(0, 2);
+        u.length = positive();
+        u.force = positive();
+        u.temperature = positive();
+        u.temperature_offset = value();
+        return {164, 0, u};
+      }
+      case 2:
+      case 3: {
+        uff::Nodes n;
+        n.type = integer(0, 1) == 0 ? 15 : 2411;
+        for (int k = integer(1, 30); k > 0; --k)
+          n.nodes.push_back(
+              {integer(1, 99999999), integer(0, 999), integer(0, 999), integer(0, 15), value(), value(), value()});
+        return {n.type, 0, n};
+      }
+      case 4: {
+        uff::NodalData55 d;
+        d.id = ids();
+        d.analysis_type = coin() ? 2 : 3;
+        d.data_type = coin() ? 2 : 5;
+        d.data_characteristic = coin() ? 2 : 3;
+        d.values_per_node = d.data_characteristic == 2 ? 3 : 6;
+        d.specific_data_type = integer(0, 23);
+        for (int k = integer(0, 10); k > 0; --k) d.int_params.push_back(integer(-99999999, 99999999));
+        for (int k = integer(0, 12); k > 0; --k) d.real_params.push_back(value());
+        d.wide_values = coin();
+        for (int k = integer(1, 12); k > 0; --k) {
+          d.nodes.push_back(integer(1, 99999999));
+          for (int j = 0; j < d.values_per_node; ++j) d.values.emplace_back(value(), d.data_type == 5 ? value() : 0.0);
+        }
+        return {55, 0, d};
+      }
+      default: {
+        uff::Function58 f;
+        f.id = ids();
+        f.function_type = integer(0, 27);
+        f.function_id = integer(0, 99999);
+        f.version = integer(0, 9999);
+        f.load_case = integer(0, 99999);
+        f.response_entity = text(10);
+        f.response_node = integer(1, 99999999);
+        f.response_direction = integer(-6, 6);
+        f.reference_entity = text(10);
+        f.reference_node = integer(1, 99999999);
+        f.reference_direction = integer(-6, 6);
+        f.ordinate_data_type = std::array{2, 4, 5, 6}[static_cast<size_t>(integer(0, 3))];
+        f.even = coin();
+        f.abscissa_min = value();
+        f.abscissa_increment = positive();
+        f.z_axis_value = value();
+        f.abscissa = axis();
+        f.ordinate = axis();
+        f.denominator = axis();
+        f.z_axis = axis();
+        // Uneven abscissae grow by 0.1 % to 100 % a step, far more than E13.5's rounding, so
+        // they still increase when read.
+        double x = value();
+        for (int k = integer(1, 40); k > 0; --k) {
+          f.x.push_back(f.even ? f.abscissa_min + static_cast<double>(f.x.size()) * f.abscissa_increment : x);
+          x += (std::abs(x) > 0.0 ? std::abs(x) : 1.0) * std::uniform_real_distribution<double>(1e-3, 1.0)(rng_);
+          f.y.emplace_back(value(), f.is_complex() ? value() : 0.0);
+        }
+        return {58, 0, f};
+      }
+    }
+  }
+
+ private:
+  std::mt19937 rng_;
+};
+
+// |read - written| within `rel` of |written| (0 for a lossless field: equal).
+void expect_close(double read, double written, double rel, const std::string& what) {
+  if (rel == 0.0)
+    EXPECT_EQ(read, written) << what;
+  else
+    EXPECT_LE(std::abs(read - written), rel * std::abs(written)) << what << ": read " << read << ", wrote " << written;
+}
+
+void expect_same_axis(const uff::AxisUnits& a, const uff::AxisUnits& b) {
+  EXPECT_EQ(a.specific_data_type, b.specific_data_type);
+  EXPECT_EQ(a.length_exp, b.length_exp);
+  EXPECT_EQ(a.force_exp, b.force_exp);
+  EXPECT_EQ(a.temperature_exp, b.temperature_exp);
+  EXPECT_EQ(a.label, b.label);
+  EXPECT_EQ(a.units_label, b.units_label);
+}
+
+void expect_same_dataset(const uff::Dataset& r, const uff::Dataset& w) {
+  constexpr double kE13 = 5e-6, kE20 = 5e-13, kExact = 0.0;
+  ASSERT_EQ(r.type, w.type);
+  ASSERT_EQ(r.content.index(), w.content.index());
+  if (const auto* h = std::get_if<uff::Header151>(&w.content)) {
+    EXPECT_EQ(std::get<uff::Header151>(r.content).records, h->records);
+  } else if (const auto* u = std::get_if<uff::Units164>(&w.content)) {
+    const auto& b = std::get<uff::Units164>(r.content);
+    EXPECT_EQ(b.code, u->code);
+    EXPECT_EQ(b.description, u->description);
+    EXPECT_EQ(b.temperature_mode, u->temperature_mode);
+    expect_close(b.length, u->length, kExact, "164 length");  // D25.17
+    expect_close(b.force, u->force, kExact, "164 force");
+    expect_close(b.temperature, u->temperature, kExact, "164 temperature");
+    expect_close(b.temperature_offset, u->temperature_offset, kExact, "164 offset");
+  } else if (const auto* n = std::get_if<uff::Nodes>(&w.content)) {
+    const auto& b = std::get<uff::Nodes>(r.content);
+    EXPECT_EQ(b.type, n->type);
+    ASSERT_EQ(b.nodes.size(), n->nodes.size());
+    const double rel = n->type == 15 ? kE13 : kExact;  // 3E13.5 or 3D25.16
+    for (size_t i = 0; i < n->nodes.size(); ++i) {
+      const auto &x = b.nodes[i], &y = n->nodes[i];
+      EXPECT_EQ(x.label, y.label);
+      EXPECT_EQ(x.definition_cs, y.definition_cs);
+      EXPECT_EQ(x.displacement_cs, y.displacement_cs);
+      EXPECT_EQ(x.color, y.color);
+      expect_close(x.x, y.x, rel, "node x");
+      expect_close(x.y, y.y, rel, "node y");
+      expect_close(x.z, y.z, rel, "node z");
+    }
+  } else if (const auto* d = std::get_if<uff::NodalData55>(&w.content)) {
+    const auto& b = std::get<uff::NodalData55>(r.content);
+    EXPECT_EQ(b.id, d->id);
+    EXPECT_EQ(b.model_type, d->model_type);
+    EXPECT_EQ(b.analysis_type, d->analysis_type);
+    EXPECT_EQ(b.data_characteristic, d->data_characteristic);
+    EXPECT_EQ(b.specific_data_type, d->specific_data_type);
+    EXPECT_EQ(b.data_type, d->data_type);
+    EXPECT_EQ(b.values_per_node, d->values_per_node);
+    EXPECT_EQ(b.int_params, d->int_params);
+    ASSERT_EQ(b.real_params.size(), d->real_params.size());
+    for (size_t i = 0; i < d->real_params.size(); ++i)
+      expect_close(b.real_params[i], d->real_params[i], kE13, "55 record 8");  // 6E13.5
+    EXPECT_EQ(b.nodes, d->nodes);
+    EXPECT_EQ(b.wide_values, d->wide_values);
+    ASSERT_EQ(b.values.size(), d->values.size());
+    const double rel = d->wide_values ? kExact : kE13;  // 3E25.16 or 6E13.5
+    for (size_t i = 0; i < d->values.size(); ++i) {
+      expect_close(b.values[i].real(), d->values[i].real(), rel, "55 value re");
+      expect_close(b.values[i].imag(), d->values[i].imag(), rel, "55 value im");
+    }
+  } else if (const auto* f = std::get_if<uff::Function58>(&w.content)) {
+    const auto& b = std::get<uff::Function58>(r.content);
+    EXPECT_EQ(b.id, f->id);
+    EXPECT_EQ(b.function_type, f->function_type);
+    EXPECT_EQ(b.function_id, f->function_id);
+    EXPECT_EQ(b.version, f->version);
+    EXPECT_EQ(b.load_case, f->load_case);
+    EXPECT_EQ(b.response_entity, f->response_entity);
+    EXPECT_EQ(b.response_node, f->response_node);
+    EXPECT_EQ(b.response_direction, f->response_direction);
+    EXPECT_EQ(b.reference_entity, f->reference_entity);
+    EXPECT_EQ(b.reference_node, f->reference_node);
+    EXPECT_EQ(b.reference_direction, f->reference_direction);
+    EXPECT_EQ(b.ordinate_data_type, f->ordinate_data_type);
+    EXPECT_EQ(b.even, f->even);
+    expect_close(b.z_axis_value, f->z_axis_value, kE13, "58 z-axis value");  // record 7: 3E13.5
+    expect_same_axis(b.abscissa, f->abscissa);
+    expect_same_axis(b.ordinate, f->ordinate);
+    expect_same_axis(b.denominator, f->denominator);
+    expect_same_axis(b.z_axis, f->z_axis);
+    ASSERT_EQ(b.y.size(), f->y.size());
+    ASSERT_EQ(b.x.size(), f->x.size());
+    const double rel = f->is_double() ? kE20 : kE13;
+    for (size_t k = 0; k < f->y.size(); ++k) {
+      if (f->even) {
+        // x_k = min + k inc from record 7's E13.5 minimum and increment: each off by kE13 of
+        // itself, plus the rounding of the product and sum on both sides (a few 1e-16 of
+        // |min| + k inc, which bounds |x_k|).
+        const double kd = static_cast<double>(k);
+        const double bound = (kE13 + 1e-15) * (std::abs(f->abscissa_min) + kd * f->abscissa_increment);
+        EXPECT_LE(std::abs(b.x[k] - f->x[k]), bound) << "58 even abscissa " << k;
+      } else {
+        expect_close(b.x[k], f->x[k], kE13, "58 uneven abscissa");  // E13.5 in every layout
+      }
+      expect_close(b.y[k].real(), f->y[k].real(), rel, "58 ordinate re");
+      expect_close(b.y[k].imag(), f->y[k].imag(), rel, "58 ordinate im");
+    }
+  }
+}
+
+TEST(UffRoundTrip, PseudoRandomFilesReadBackToTheFieldPrecision) {
+  for (unsigned seed = 1; seed <= 300; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    RandomUff gen(seed);
+    uff::File a;
+    for (int k = gen.integer(1, 8); k > 0; --k) a.datasets.push_back(gen.dataset());
+    const std::string text = uff::format(a);
+    uff::File b;
+    ASSERT_NO_THROW(b = uff::parse(text, "random.uff")) << text;
+    ASSERT_EQ(b.datasets.size(), a.datasets.size());
+    for (size_t i = 0; i < a.datasets.size(); ++i) {
+      SCOPED_TRACE("dataset " + std::to_string(i) + " (" + std::to_string(a.datasets[i].type) + ")");
+      expect_same_dataset(b.datasets[i], a.datasets[i]);
+    }
+    EXPECT_EQ(uff::format(b), text);         // and what was read is written back the same
+    if (testing::Test::HasFailure()) break;  // one seed's report is enough
+  }
+}
+
 TEST(UffUnits, OrdinateFactorsAndExponents) {
   uff::Units164 in;
   in.length = 39.37007874015748;
@@ -423,7 +670,8 @@ TEST(UffRead, MissingFile) { EXPECT_THROW(uff::read("/nonexistent/file.uff"), uf
 
 // A folder or an empty file is not a UFF file of no datasets (`taxi uff` printed "0 datasets").
 TEST(UffRead, DirectoryAndEmptyFileAreRejected) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("taxi_uff_empty_" + std::to_string(::getpid()));
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("taxi_uff_empty_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   std::ofstream(d / "empty.uff") << "\n  \n";
   for (const auto& [path, word] : {std::pair{d, "directory"}, std::pair{d / "empty.uff", "empty"}}) {
