@@ -33,7 +33,7 @@ CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi
 
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("taxi_gvt_" + std::to_string(::getpid()) + "_" +
-                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -104,8 +104,8 @@ void rebuild(bool wide, double shape_tol) {
   const auto rebuilt = cases::load_case(out / "case.toml");
   expect_same_modal_data(data, rebuilt.modal.data(), shape_tol);
   // Again into the same folder: its tables are a case's now, replaced only with --overwrite.
-  const std::string again =
-      "import-gvt --uff " + (d / "yf16_gvt.uff").string() + " --map " + (d / "map.toml").string() + " -o " + out.string();
+  const std::string again = "import-gvt --uff " + (d / "yf16_gvt.uff").string() + " --map " +
+                            (d / "map.toml").string() + " -o " + out.string();
   const CommandRun refused = run(again);
   EXPECT_EQ(refused.status, 2) << refused.output;
   EXPECT_NE(refused.output.find("--overwrite"), std::string::npos) << refused.output;
@@ -120,6 +120,93 @@ TEST(ImportGvt, Yf16RebuiltFromUffEqualsTheShippedCase) { rebuild(true, 1e-15); 
 TEST(ImportGvt, Yf16RebuiltFromStandardPrecisionUff) {
   // 6E13.5 keeps 6 significant digits; the shipped shapes have 7.
   rebuild(false, 5e-6);
+}
+
+// Property: pseudo-random modal models (fixed seeds; 1-12 modes, 1-20 points, values of either
+// sign over many decades) written by modal_data_to_uff and the UFF writer, read back by the UFF
+// reader and modal_data_from_uff with the map of the export, are the same model. Tolerances from
+// the field widths: dataset 55 record 8 (frequency, modal mass, damping) is 6E13.5, 6
+// significant digits, so within 5e-6 of the value (plus 2^-53 for the double nearest the
+// decimal); the shapes too in 6E13.5, exactly in 3E25.16 (wide values, 17 digits); node
+// coordinates in 3D25.16, exactly.
+TEST(ImportGvt, PseudoRandomModalModelsRoundTripThroughUff) {
+  constexpr double kE13 = 5e-6 + 2.3e-16;
+  for (unsigned seed = 1; seed <= 100; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937 rng(seed);
+    auto integer = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+    auto decades = [&](double lo, double hi) {
+      return std::pow(10.0, std::uniform_real_distribution<double>(lo, hi)(rng));
+    };
+    auto signed_value = [&](double lo, double hi) {
+      if (integer(0, 9) == 0) return 0.0;
+      const double v = decades(lo, hi);
+      return integer(0, 1) ? -v : v;
+    };
+    modal::ModalData data;
+    const int n_modes = integer(1, 12), n_points = integer(1, 20);
+    for (int r = 0; r < n_modes; ++r)
+      data.modes.push_back({"m" + std::to_string(r + 1) + "_" + std::to_string(integer(0, 999)),
+                            "mode " + std::to_string(integer(0, 99999)), std::array{"S", "A", ""}[integer(0, 2)],
+                            decades(-1.0, 3.0), decades(-2.0, 5.0), integer(0, 3) == 0 ? 0.0 : decades(-4.0, -1.0)});
+    for (int i = 0; i < n_points; ++i)
+      data.points.push_back({"p" + std::to_string(i + 1) + "_" + std::to_string(integer(0, 999)),
+                             signed_value(-3.0, 3.0), signed_value(-3.0, 3.0), signed_value(-3.0, 3.0),
+                             integer(0, 1) ? modal::PointRole::gear : modal::PointRole::response});
+    data.shapes.resize(n_points, n_modes);
+    for (int i = 0; i < n_points; ++i)
+      for (int r = 0; r < n_modes; ++r) data.shapes(i, r) = signed_value(-8.0, 2.0);
+    modal::GvtImportSpec spec;
+    for (int i = 0; i < n_points; ++i) {
+      modal::GvtPointMap pm;
+      pm.point = data.points[static_cast<size_t>(i)].name;
+      pm.node = i + 1;
+      pm.direction = 3;
+      pm.role = data.points[static_cast<size_t>(i)].role;
+      spec.points.push_back(pm);
+    }
+    for (int r = 0; r < n_modes; ++r) {
+      const auto& m = data.modes[static_cast<size_t>(r)];
+      spec.modes.push_back({r + 1, m.name, m.description, m.symmetry, ""});
+    }
+    for (const bool wide : {false, true}) {
+      SCOPED_TRACE(wide ? "3E25.16 shapes" : "6E13.5 shapes");
+      modal::GvtExportOptions eo;
+      eo.wide_values = wide;
+      const uff::File back = uff::parse(uff::format(modal::modal_data_to_uff(data, eo)), "random.uff");
+      std::vector<std::string> notes;
+      const modal::ModalData b = modal::modal_data_from_uff(back, "random.uff", spec, notes);
+      ASSERT_EQ(b.modes.size(), data.modes.size());
+      for (size_t r = 0; r < data.modes.size(); ++r) {
+        const auto &x = data.modes[r], &y = b.modes[r];
+        EXPECT_EQ(y.name, x.name);
+        EXPECT_EQ(y.description, x.description);
+        EXPECT_EQ(y.symmetry, x.symmetry);
+        EXPECT_LE(std::abs(y.freq_hz - x.freq_hz), kE13 * x.freq_hz);
+        EXPECT_LE(std::abs(y.gen_mass_kg - x.gen_mass_kg), kE13 * x.gen_mass_kg);
+        EXPECT_LE(std::abs(y.damping_ratio - x.damping_ratio), kE13 * x.damping_ratio);
+      }
+      ASSERT_EQ(b.points.size(), data.points.size());
+      for (size_t i = 0; i < data.points.size(); ++i) {
+        EXPECT_EQ(b.points[i].name, data.points[i].name);
+        EXPECT_EQ(b.points[i].role, data.points[i].role);
+        EXPECT_EQ(b.points[i].x_m, data.points[i].x_m);
+        EXPECT_EQ(b.points[i].y_m, data.points[i].y_m);
+        EXPECT_EQ(b.points[i].z_m, data.points[i].z_m);
+      }
+      ASSERT_EQ(b.shapes.rows(), data.shapes.rows());
+      ASSERT_EQ(b.shapes.cols(), data.shapes.cols());
+      for (Eigen::Index i = 0; i < data.shapes.rows(); ++i)
+        for (Eigen::Index r = 0; r < data.shapes.cols(); ++r) {
+          const double x = data.shapes(i, r), y = b.shapes(i, r);
+          if (wide)
+            EXPECT_EQ(y, x) << i << ", " << r;
+          else
+            EXPECT_LE(std::abs(y - x), kE13 * std::abs(x)) << i << ", " << r;
+        }
+      if (testing::Test::HasFailure()) return;  // one seed's report is enough
+    }
+  }
 }
 
 TEST(ImportGvt, UnitsOfDataset164ConvertToSi) {
