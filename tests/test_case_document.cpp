@@ -120,7 +120,16 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(ma.gen_mass_kg, mb.gen_mass_kg);
     EXPECT_EQ(ma.damping_ratio, mb.damping_ratio);
   }
-  for (int p = 0; p < a.modal.num_points(); ++p) EXPECT_EQ(a.modal.point(p).name, b.modal.point(p).name);
+  for (int i = 0; i < a.modal.num_modes(); ++i)
+    EXPECT_EQ(a.modal.modes()[static_cast<size_t>(i)].description, b.modal.modes()[static_cast<size_t>(i)].description);
+  for (int p = 0; p < a.modal.num_points(); ++p) {
+    const auto &pa = a.modal.point(p), &pb = b.modal.point(p);
+    EXPECT_EQ(pa.name, pb.name);
+    EXPECT_EQ(pa.x_m, pb.x_m);
+    EXPECT_EQ(pa.y_m, pb.y_m);
+    EXPECT_EQ(pa.z_m, pb.z_m);
+    EXPECT_EQ(pa.role, pb.role);
+  }
   // Bit-identical inputs give bit-identical derived matrices.
   EXPECT_EQ(a.modal.data().shapes, b.modal.data().shapes);
   EXPECT_EQ(a.modal.suspension_at_points(), b.modal.suspension_at_points());
@@ -132,6 +141,21 @@ void expect_same_case(const Case& a, const Case& b) {
   EXPECT_EQ(a.output_channels, b.output_channels);
   ASSERT_EQ(a.gears.size(), b.gears.size());
   for (size_t g = 0; g < a.gears.size(); ++g) expect_same_gear(a.gears[g], b.gears[g]);
+  ASSERT_EQ(a.shaker.has_value(), b.shaker.has_value());
+  if (a.shaker) {
+    EXPECT_EQ(a.shaker->kind, b.shaker->kind);
+    EXPECT_EQ(a.shaker->driven_gears, b.shaker->driven_gears);
+    EXPECT_EQ(a.shaker->sweep.amplitude_m, b.shaker->sweep.amplitude_m);
+    EXPECT_EQ(a.shaker->sweep.f_start_hz, b.shaker->sweep.f_start_hz);
+    EXPECT_EQ(a.shaker->sweep.f_end_hz, b.shaker->sweep.f_end_hz);
+    EXPECT_EQ(a.shaker->sweep.duration_s, b.shaker->sweep.duration_s);
+    ASSERT_EQ(a.shaker->history.has_value(), b.shaker->history.has_value());
+    if (a.shaker->history) {
+      EXPECT_EQ(a.shaker->history->times_s(), b.shaker->history->times_s());
+      for (double t : a.shaker->history->times_s())
+        EXPECT_EQ(a.shaker->history->elevation_m(t), b.shaker->history->elevation_m(t));
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -169,6 +193,41 @@ TEST(CaseDocument, RoundTripOfYf16IsTheSameCase) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out.parent_path())) ++files;
   EXPECT_EQ(files, 1);
+}
+
+// Property: every shipped case file (cases/*/*.toml), read, written elsewhere with its CSV paths
+// absolute or relative, and loaded again, is the same case: modes, points, shapes, suspension,
+// mass properties and channels bit for bit (floats are written in their shortest round-trip
+// form, so nothing is lost), gears equal in force and tangent over their range, the shaker test
+// alike. And the written file, read and written once more, is the same text (a fixed point)
+// but for its header comment.
+TEST(CaseDocument, EveryShippedCaseWrittenAndLoadedAgainIsTheSameCase) {
+  TempDir dir;
+  std::vector<fs::path> files;
+  for (const auto& folder : fs::directory_iterator(TAXI_CASES_DIR))
+    if (folder.is_directory())
+      for (const auto& f : fs::directory_iterator(folder.path()))
+        if (f.path().extension() == ".toml") files.push_back(f.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 10u);  // 8 case folders, batill with two variants
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.string());
+    const Case original = load_case(file);
+    const auto doc = CaseDocument::read(file);
+    for (const CsvPaths paths : {CsvPaths::absolute, CsvPaths::relative}) {
+      const bool absolute = paths == CsvPaths::absolute;
+      SCOPED_TRACE(absolute ? "absolute CSV paths" : "relative CSV paths");
+      const fs::path out = dir.path() / (absolute ? "abs" : "rel") / file.parent_path().filename() / file.filename();
+      fs::create_directories(out.parent_path());
+      doc.write(out, paths);
+      expect_same_case(original, load_case(out));
+      const fs::path again = out.parent_path() / ("again_" + file.filename().string());
+      CaseDocument::read(out).write(again, paths);
+      // The same text after the header comment (which names the file each was written from).
+      const auto body = [](const std::string& t) { return t.substr(std::min(t.find("\n\n"), t.size())); };
+      EXPECT_EQ(body(read_text(again)), body(read_text(out)));
+    }
+  }
 }
 
 TEST(CaseDocument, RelativePathsResolveFromTheNewFolder) {
