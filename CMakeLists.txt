@@ -14,6 +14,7 @@ option(TAXI_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(TAXI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TAXI_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TAXI_MPI "Build taxi sweep with MPI distribution over ranks (OpenMPI)" OFF)
+option(TAXI_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; every target instrumented)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
@@ -38,6 +39,19 @@ add_library(taxi_warnings INTERFACE)
 target_compile_options(taxi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${TAXI_WERROR}>:-Werror>)
 
+# Fuzzing instruments the whole build, not just the fuzz targets: libFuzzer needs coverage of
+# the readers (fuzzer-no-link) and the sanitizers must see the library code where bugs live.
+# UBSan must abort (not print and go on) so that libFuzzer records the input.
+if(TAXI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TAXI_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the shipped cases live, so the built-in YF-16 case works from any directory.
 set(TAXI_CASES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/cases")
 set(TAXI_TOOLS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools")
@@ -57,4 +71,7 @@ if(TAXI_BUILD_TESTS)
 endif()
 if(TAXI_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(TAXI_FUZZ)
+  add_subdirectory(fuzz)
 endif()
