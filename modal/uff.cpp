@@ -243,7 +243,9 @@ class Reader {
   template <class T>
   std::vector<T> values(const std::string& record, size_t count) {
     std::vector<T> out;
-    out.reserve(count);
+    // count comes from the file: reserve no more than the dataset's remaining lines hold as the
+    // format writes them (at most 6 per line), so a wrong count is the error below, not gigabytes.
+    out.reserve(std::min(count, (end_ > pos_ ? end_ - pos_ : 0) * 6));
     while (out.size() < count) {
       if (pos_ >= end_)
         fail(end_, record + ": expected " + std::to_string(count) + " values, the dataset closes after " +

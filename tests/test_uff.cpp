@@ -377,11 +377,20 @@ TEST(UffMalformed, EachClassIsRejectedWithItsLine) {
                "bad.uff:10: dataset 151: ", "unexpected line after record 7");
 }
 
+// Found by fuzz/fuzz_uff: a count from the file was reserved as it stood (2^31 complex values with
+// their abscissa: 51 GB) before the values were read.
+TEST(UffMalformed, HugeValueCountIsAnErrorNotAnAllocation) {
+  expect_error(
+      k58Head + "         6 2147483647         0  0.0E+00  0.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
+      "bad.uff:15: dataset 58: ", "expected 6442450941 values, the dataset closes after 3");
+}
+
 TEST(UffRead, MissingFile) { EXPECT_THROW(uff::read("/nonexistent/file.uff"), uff::UffError); }
 
 // A folder or an empty file is not a UFF file of no datasets (`taxi uff` printed "0 datasets").
 TEST(UffRead, DirectoryAndEmptyFileAreRejected) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("taxi_uff_empty_" + std::to_string(::getpid()));
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("taxi_uff_empty_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   std::ofstream(d / "empty.uff") << "\n  \n";
   for (const auto& [path, word] : {std::pair{d, "directory"}, std::pair{d / "empty.uff", "empty"}}) {
