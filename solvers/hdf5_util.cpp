@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -455,8 +456,25 @@ DoubleArray read_double_dataset(hid_t loc, const std::string& name, const std::s
   if (rank < 0) fail_hdf5(context, field, "cannot query the dataset rank");
   out.dims.resize(static_cast<std::size_t>(rank));
   if (rank > 0) H5Sget_simple_extent_dims(space.get(), out.dims.data(), nullptr);
+  // The shape comes from the file, and a dataset that was never written (chunked, allocated
+  // late) stores nothing whatever its shape: HDF5 would read fill values. Refusing one (and a
+  // shape whose size overflows) keeps a size field alone from making this allocate.
   hsize_t count = 1;
-  for (hsize_t d : out.dims) count *= d;
+  bool overflow = false;
+  for (hsize_t d : out.dims) {
+    if (d != 0 && count > std::numeric_limits<hsize_t>::max() / d) overflow = true;
+    count *= d;
+  }
+  if (overflow || (count > 0 && H5Dget_storage_size(dset.get()) == 0)) {
+    std::string shape;
+    for (hsize_t d : out.dims) {
+      if (!shape.empty()) shape += ", ";
+      shape += std::to_string(d);
+    }
+    fail(context, field,
+         "shape [" + shape + "]: " + (overflow ? "more values than can be counted" : "its values were never written") +
+             ", expected data");
+  }
   out.values.resize(count);
   if (count > 0) {
     check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()), context, field,

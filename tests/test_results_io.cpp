@@ -741,6 +741,33 @@ TEST_F(ResultsIo, MeasuredReaderRejectsEachBadFileNamingFileTestAndField) {
   }
 }
 
+// Found while writing fuzz/fuzz_measured, whose generator writes such datasets: a chunked dataset
+// never written stores nothing whatever its shape, and the reader allocated the shape (here 2^40
+// values, 8 TiB) before reading it.
+TEST_F(ResultsIo, MeasuredReaderRefusesAnUnwrittenDatasetOfAnyShape) {
+  const fs::path file = dir_ / "unwritten.h5";
+  build_raw_measured(file, {}, [](hid_t, hid_t t) {
+    H5Ldelete(t, "freq_hz", H5P_DEFAULT);
+    const hsize_t dims = hsize_t{1} << 40, maxdims = H5S_UNLIMITED, chunk = 16;
+    hid_t space = H5Screate_simple(1, &dims, &maxdims);
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    hid_t dset = H5Dcreate2(t, "freq_hz", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    ASSERT_GE(dset, 0);
+    H5Dclose(dset);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+  });
+  try {
+    (void)read_measured(file, kYf16Points);
+    ADD_FAILURE() << "accepted an unwritten freq_hz";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test 't1': freq_hz"), std::string::npos) << what;
+    EXPECT_NE(what.find("[1099511627776]: its values were never written"), std::string::npos) << what;
+  }
+}
+
 TEST_F(ResultsIo, UnknownPointIsAcceptedWithoutAPointList) {
   const fs::path file = dir_ / "foreign.h5";
   build_raw_measured(file, {}, [](hid_t, hid_t t) {
