@@ -36,16 +36,18 @@ class Generator {
   unsigned pick(unsigned n) { return fdp_.ConsumeIntegralInRange<unsigned>(0, n - 1); }
   bool rarely() { return pick(8) == 7; }
 
+  // Each spoiling choice is rare, so that random bytes still reach the deep parts of the layout
+  // (the reader stops at the first error).
   std::string text(const std::string& valid) {
-    switch (pick(4)) {
-      case 0:
-        return valid;
-      case 1:
+    switch (pick(16)) {
+      case 13:
         return fdp_.ConsumeRandomLengthString(24);
-      case 2:
+      case 14:
         return valid + fdp_.ConsumeRandomLengthString(4);
-      default:
+      case 15:
         return std::string();
+      default:
+        return valid;
     }
   }
 
@@ -56,7 +58,7 @@ class Generator {
   }
 
   double number(double valid) {
-    switch (pick(8)) {
+    switch (pick(16)) {
       case 1:
         return fdp_.ConsumeFloatingPoint<double>();
       case 2:
@@ -76,8 +78,11 @@ class Generator {
 
   // A string attribute in one of the encodings the spec allows, or in a wrong type or shape.
   void string_attribute(hid_t obj, const char* name, const std::string& value) {
-    const unsigned how = pick(8);
-    if (how == 7) return;  // missing
+    // 0 variable-length UTF-8, 1 and 3 fixed-length null-padded, 2 space-padded; then the wrong
+    // ones: 4 two strings, 5 a number, 6 a null dataspace, 7 missing.
+    const unsigned choice = pick(16);
+    const unsigned how = choice < 12 ? choice % 4 : choice - 8;
+    if (how == 7) return;
     if (how == 5) {
       number_attribute(obj, name, 1.0);
       return;
@@ -111,16 +116,16 @@ class Generator {
 
   // A numeric attribute of any integer or float width, or a wrong type or shape.
   void number_attribute(hid_t obj, const char* name, double valid) {
-    const unsigned how = pick(8);
-    if (how == 7) return;  // missing
-    if (how == 6) {
+    const unsigned how = pick(16);
+    if (how == 15) return;  // missing
+    if (how == 14) {
       string_attribute_plain(obj, name, "1");
       return;
     }
     const double v = number(valid);
     const hid_t types[] = {H5T_IEEE_F64LE, H5T_STD_I32LE, H5T_IEEE_F32BE, H5T_STD_U8LE, H5T_STD_I64BE, H5T_STD_U64LE};
-    const hid_t ftype = types[how % 6];
-    const hsize_t n = 1 + pick(3);
+    const hid_t ftype = types[how < 8 ? 0 : how % 6];  // mostly float64: 0.001 as an integer is 0
+    const hsize_t n = rarely() ? 2 : 1;
     hid_t space = n == 1 && pick(4) != 3 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr);
     hid_t attr = H5Acreate2(obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
     if (attr >= 0) {
@@ -166,8 +171,8 @@ class Generator {
   // A dataset of the nominal shape dims (or another), in a numeric type (or not), holding vals
   // (row-major, as many as the nominal shape has). May be missing or a group instead.
   void dataset(hid_t loc, const std::string& name, std::vector<hsize_t> dims, const std::vector<double>& vals) {
-    const unsigned how = pick(16);
-    if (how == 15) return;  // missing
+    const unsigned how = pick(32);  // 0-8: valid, 9-15: each a wrong kind of dataset
+    if (how == 15) return;          // missing
     if (how == 14) {
       hid_t g = H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
       if (g >= 0) H5Gclose(g);

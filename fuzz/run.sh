@@ -15,6 +15,7 @@ build="${FUZZ_BUILD_DIR:-build-fuzz}"
 targets=(${FUZZ_TARGETS:-case_loader csv_table uff profile_spec sweep_spec measured})
 work="${FUZZ_WORK_DIR:-$(mktemp -d "${TMPDIR:-/tmp}/taxi-fuzz-run.XXXXXX")}"
 mkdir -p "$work"
+work="$(realpath "$work")"  # absolute: fuzz_profile_spec changes its working directory
 
 start=$(date +%s)
 # -O1 with line tables only: the sanitizers' usual level, and the build (the longest part of a
@@ -75,12 +76,15 @@ for target in "${targets[@]}"; do
   rm -rf "$corpus" "$artifacts"
   mkdir -p "$artifacts"
   seed_corpus "$target" "$corpus"
-  dict=()
-  [ -f "fuzz/$target.dict" ] && dict=(-dict="fuzz/$target.dict")
+  opts=()
+  [ -f "fuzz/$target.dict" ] && opts=(-dict="$root/fuzz/$target.dict")
+  # The measured target's input drives a generator: full-length inputs from the start, or a short
+  # run spends its time on files built from a few bytes.
+  [ "$target" = measured ] && opts+=(-len_control=0 -max_len=1024)
   echo "fuzz: $target for ${seconds} s ($(ls "$corpus" | wc -l) seeds)"
   t0=$(date +%s)
   # LeakSanitizer stays on: a reader that leaks on an error path leaks on every bad file.
-  if ! "$build/fuzz/fuzz_$target" "$corpus" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  if ! "$build/fuzz/fuzz_$target" "$corpus" "${opts[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts" >"$work/$target.log" 2>&1; then
     tail -n 60 "$work/$target.log"
     echo "fuzz: $target FAILED; the input that caused it:"
