@@ -84,7 +84,9 @@ for target in "${targets[@]}"; do
   echo "fuzz: $target for ${seconds} s ($(ls "$corpus" | wc -l) seeds)"
   t0=$(date +%s)
   # LeakSanitizer stays on: a reader that leaks on an error path leaks on every bad file.
-  if ! "$build/fuzz/fuzz_$target" "$corpus" "${opts[@]}" -max_total_time="$seconds" -timeout=10 \
+  # The targets' scratch directories (fuzz_support.hpp) go under the work directory, removed with it.
+  mkdir -p "$work/tmp"
+  if ! TMPDIR="$work/tmp" "$build/fuzz/fuzz_$target" "$corpus" "${opts[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts" >"$work/$target.log" 2>&1; then
     tail -n 60 "$work/$target.log"
     echo "fuzz: $target FAILED; the input that caused it:"
