@@ -18,13 +18,15 @@ mkdir -p "$work"
 work="$(realpath "$work")"  # absolute: fuzz_profile_spec changes its working directory
 
 start=$(date +%s)
+# ccache where it is installed (a developer's rebuilds); CI has none and builds cold.
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # -O1 with line tables only: the sanitizers' usual level, and the build (the longest part of a
 # short run) is a third faster than at -O2 -g; asserts stay on (a failed one is a bug too).
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DTAXI_FUZZ=ON -DTAXI_WERROR=ON \
   -DTAXI_BUILD_TESTS=OFF -DTAXI_BUILD_BENCH=OFF \
-  -DCMAKE_C_COMPILER="${CC:-clang-14}" -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" \
-  -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null
+  -DCMAKE_C_COMPILER="${CC:-clang-14}" -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" "${launcher[@]}" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")
 echo "fuzz: build took $(($(date +%s) - start)) s"
 
