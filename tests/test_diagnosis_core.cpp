@@ -655,13 +655,10 @@ TEST(DiagnoseCommand, WritesDiagnosisJsonAndReport) {
       "assert all(a < 3*b for a,b in zip(e,f)), (e,f)\n"
       "print('ok')\n";
   std::ofstream(dir / "check.py") << py;
-  const std::string cmd =
-      "/usr/bin/python3 " + (dir / "check.py").string() + " " + (out / "diagnosis.json").string() + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe.get())) text += buf;
-  EXPECT_EQ(WEXITSTATUS(pclose(pipe.release())), 0) << text;
+  const auto check = taxi::testing_support::run_shell("/usr/bin/python3 " + (dir / "check.py").string() + " " +
+                                                      (out / "diagnosis.json").string());
+  const std::string& text = check.output;
+  EXPECT_EQ(check.status, 0) << text;
   EXPECT_NE(text.find("ok"), std::string::npos) << text;
 
   std::ifstream rep(out / "report.md");
@@ -703,13 +700,10 @@ TEST(DiagnoseCommand, NoCandidatesScoresAShortSingleTestWholeWithoutASplit) {
       "print(repr(d['gain']['before']), repr(d['gain']['after']), repr(d['tests'][0]['error']),"
       " repr(d['tests'][0]['noise_floor']))\n";
   std::ofstream(dir / "check.py") << py;
-  const std::string cmd =
-      "/usr/bin/python3 " + (dir / "check.py").string() + " " + (out / "diagnosis.json").string() + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe.get())) text += buf;
-  ASSERT_EQ(WEXITSTATUS(pclose(pipe.release())), 0) << text;
+  const auto check = taxi::testing_support::run_shell("/usr/bin/python3 " + (dir / "check.py").string() + " " +
+                                                      (out / "diagnosis.json").string());
+  const std::string& text = check.output;
+  ASSERT_EQ(check.status, 0) << text;
   std::istringstream values(text);
   double before = 0.0, after = 0.0, test_error = 0.0, test_floor = 0.0;
   ASSERT_TRUE(values >> before >> after >> test_error >> test_floor) << text;

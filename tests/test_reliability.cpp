@@ -7,14 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <memory>
 #include <string>
 
 #include "solvers/atomic_file.hpp"
@@ -27,17 +25,8 @@ namespace {
 
 CommandRun run(const std::string& args) { return taxi::testing_support::run_taxi(args); }
 
-// A shell command (sh -c), its exit status and everything it printed.
-CommandRun shell(const std::string& command) {
-  const std::string cmd = "sh -c '" + command + "' 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+// A shell command in single quotes (sh -c), for limits and redirections around taxi.
+CommandRun shell(const std::string& command) { return taxi::testing_support::run_shell("sh -c '" + command + "'"); }
 
 const std::string kTaxi = TAXI_BINARY;
 

@@ -25,17 +25,21 @@ struct CommandRun {
   std::string output;  // stdout and stderr
 };
 
-// Runs `taxi ARGS` and collects its exit status and everything it printed.
-inline CommandRun run_taxi(const std::string& args) {
-  const std::string cmd = std::string(TAXI_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line (sh -c) and collects its exit status (128 + N when signal N ended
+// it) and everything it printed on stdout and stderr.
+inline CommandRun run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
   std::string out;
   std::array<char, 4096> buf{};
   size_t n = 0;
   while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
   const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), out};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
+
+// Runs `taxi ARGS` and collects its exit status and everything it printed.
+inline CommandRun run_taxi(const std::string& args) { return run_shell(std::string(TAXI_BINARY) + " " + args); }
 
 // Largest |a − b| over a sampled response relative to the peak |b|.
 inline double relative_error(const std::vector<std::complex<double>>& a, const std::vector<std::complex<double>>& b) {
