@@ -1,6 +1,5 @@
 #include "validation/diagnosis_json.hpp"
 
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
@@ -116,12 +115,7 @@ std::string diagnosis_json(const Diagnosis& d) {
 
 void write_diagnosis_json(const std::filesystem::path& path, const Diagnosis& d) {
   const std::string text = diagnosis_json(d);
-  solvers::write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-  });
+  solvers::write_text_atomically(path, text);
 }
 
 }  // namespace taxi::validation

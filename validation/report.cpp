@@ -286,12 +286,7 @@ std::string report_markdown(const Diagnosis& d) {
 
 void write_report(const fs::path& path, const Diagnosis& d) {
   const std::string text = report_markdown(d);
-  solvers::write_atomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-  });
+  solvers::write_text_atomically(path, text);
 }
 
 }  // namespace taxi::validation
