@@ -26,9 +26,10 @@ int run_info(const std::string& case_arg) {
     std::printf("  %-6s %-30s %4s %9.3f %10.1f %8.2f\n", m.name.c_str(), m.description.c_str(), m.symmetry.c_str(),
                 m.freq_hz, m.gen_mass_kg, 100.0 * m.damping_ratio);
   std::printf(
-      "  rigid-body modes in K: %d; mass implied by the modal model %.1f kg (case states "
-      "%.1f kg)\n\n",
-      aircraft.num_rigid_body_modes(), aircraft.modal_mass_kg(), c.mass.mass_kg);
+      "  rigid-body modes in K: %d (their residual omega^2, up to %.2g rad^2/s^2, set to zero); mass implied by "
+      "the modal model %.1f kg (case states %.1f kg)\n\n",
+      aircraft.num_rigid_body_modes(), aircraft.removed_rigid_eigenvalue_rad2_per_s2(), aircraft.modal_mass_kg(),
+      c.mass.mass_kg);
 
   const auto st = solvers::solve_static_equilibrium(aircraft);
   const auto balance = solvers::rigid_body_gear_loads(aircraft);
@@ -46,7 +47,19 @@ int run_info(const std::string& case_arg) {
   }
   std::printf(
       "  (k_s,w, c_s,w: strut referred to the wheel, linearized about the static stroke;\n"
-      "   orifice as its equivalent damper at the gear's reference stroke rate)\n\n");
+      "   orifice as its equivalent damper at the gear's reference stroke rate)\n");
+  // The static closure (static_equilibrium.hpp): shown when it exceeds 0.01 mm, the size of the
+  // rounding of 6-digit shapes times the static sink.
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < st.gears.size(); ++i)
+    if (std::abs(st.gears[i].closure_m) > std::abs(st.gears[worst].closure_m)) worst = i;
+  if (std::abs(st.gears[worst].closure_m) > 1e-5)
+    std::printf(
+        "  (the rigid-body modes of the model cannot put every wheel at its static height: up to %.3g mm at %s,\n"
+        "   closed in the static state, so the loads are the three-point balance and the modal coordinates\n"
+        "   perturbations about it)\n",
+        1e3 * st.gears[worst].closure_m, aircraft.gears()[worst].point.c_str());
+  std::printf("\n");
 
   for (auto config : {solvers::Configuration::gvt, solvers::Configuration::locked, solvers::Configuration::unlocked}) {
     const auto modes = solvers::system_modes(solvers::assemble_linear_system(aircraft, lin, config));

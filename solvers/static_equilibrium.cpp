@@ -31,6 +31,7 @@ struct Problem {
   // could wander off, e.g. when an elastic mode with a large gear shape joins the model).
   bool bilateral = false;
   std::vector<double> contact_stiffness;
+  Eigen::VectorXd closure;  // e per gear (header)
 };
 
 // Tyre force and stiffness at deflection d in the current stage.
@@ -54,7 +55,7 @@ void residual(const Problem& p, const double* x, double* f) {
   for (int i = 0; i < m; ++i) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
     const double u = x[n + i];
-    const double d = -structure_z(i) - u;
+    const double d = -structure_z(i) - u + p.closure(i);
     tyre_force(i) = iteration_tyre(p, i, d).first;
     f[n + i] = tyre_force(i) - g.wheel_force_N(u, 0.0) - g.unsprung_mass_kg * a.gravity_m_per_s2();
   }
@@ -72,7 +73,7 @@ void jacobian(const Problem& p, const double* x, Eigen::Ref<Eigen::MatrixXd> jac
   for (int i = 0; i < m; ++i) {
     const auto& g = a.gears()[static_cast<size_t>(i)];
     const double u = x[n + i];
-    const double kt = iteration_tyre(p, i, -structure_z(i) - u).second;
+    const double kt = iteration_tyre(p, i, -structure_z(i) - u + p.closure(i)).second;
     const double kw = g.wheel_stiffness_N_per_m(u);
     // ∂d/∂q = −Φ_Li, ∂d/∂u = −1
     jac.topLeftCorner(n, n) += kt * phi.row(i).transpose() * phi.row(i);
@@ -119,22 +120,7 @@ struct KinsolDeleter {
 
 }  // namespace
 
-std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft) {
-  // Σ F_i = W, Σ F_i x_i = W x_cg, Σ F_i y_i = W y_cg.
-  const auto& mass = aircraft.source().mass;
-  const int m = aircraft.num_gears();
-  Eigen::MatrixXd eq(3, m);
-  for (int i = 0; i < m; ++i) {
-    const auto& pt = aircraft.modal().point(aircraft.gear_points()[static_cast<size_t>(i)]);
-    eq(0, i) = 1.0;
-    eq(1, i) = pt.x_m;
-    eq(2, i) = pt.y_m;
-  }
-  const double w = mass.mass_kg * mass.gravity_m_per_s2;
-  const Eigen::Vector3d rhs(w, w * mass.x_cg_m, w * mass.y_cg_m);
-  const Eigen::VectorXd loads = eq.completeOrthogonalDecomposition().solve(rhs);
-  return {loads.data(), loads.data() + loads.size()};
-}
+std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft) { return aircraft.static_loads().loads_N; }
 
 std::vector<std::string> mass_property_notes(const Aircraft& aircraft) {
   std::vector<std::string> notes;
@@ -143,12 +129,30 @@ std::vector<std::string> mass_property_notes(const Aircraft& aircraft) {
   char buf[400];
   const double modal = aircraft.modal_mass_kg(), stated = c.mass.mass_kg;
   // 2 %: the YF-16 data state 5644 kg for a modal model of 5644.15 kg (rounding); a stated mass
-  // off by more is another aircraft or a unit slip, and the loads would not be what it says.
+  // off by more is another aircraft or a unit slip: the gears carry the stated weight, but the
+  // rigid-body inertia of the dynamics is the modal model's.
   if (std::abs(stated - modal) > 0.02 * modal) {
     std::snprintf(buf, sizeof buf,
-                  "%s: [mass] mass_kg = %.6g kg, but the modal model's rigid-body modes carry %.6g kg; the gear "
-                  "loads follow the modal model (check mass_kg, or the generalized masses and shapes)",
-                  where.c_str(), stated, modal);
+                  "%s: [mass] mass_kg = %.6g kg, but the modal model's rigid-body modes carry %.6g kg (%+.1f %%); the "
+                  "static gear loads follow [mass], the inertia of the motion the modal model (check mass_kg, or the "
+                  "generalized masses and the rigid-body shapes)",
+                  where.c_str(), stated, modal, 100.0 * (modal - stated) / stated);
+    notes.emplace_back(buf);
+  }
+  const auto& balance = aircraft.static_loads();
+  // 1 mm: below any CG survey's accuracy.
+  if (balance.cg_off_layout_m > 1e-3) {
+    std::snprintf(buf, sizeof buf,
+                  "%s: [mass] puts the CG %.4g m off the %s of the gears, which cannot carry that moment: the static "
+                  "loads balance the weight only (the model must hold the rest through its own stiffness)",
+                  where.c_str(), balance.cg_off_layout_m, balance.equations == 1 ? "point" : "line");
+    notes.emplace_back(buf);
+  }
+  if (balance.indeterminate && aircraft.num_gears() > 1) {
+    std::snprintf(buf, sizeof buf,
+                  "%s: %d gears on %d balance equations: the static loads start from the minimum-norm split and the "
+                  "static solve shares them by the gears' and the airframe's stiffness",
+                  where.c_str(), aircraft.num_gears(), balance.equations);
     notes.emplace_back(buf);
   }
   const double w2_min = aircraft.min_stiffness_eigenvalue_rad2_per_s2();
@@ -175,14 +179,13 @@ std::vector<std::string> mass_property_notes(const Aircraft& aircraft) {
 StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   const int n = aircraft.num_modes(), m = aircraft.num_gears();
   if (m == 0) throw std::invalid_argument("static equilibrium: the case has no gear");
-  Problem problem{&aircraft, {}, 0.0, false, {}};
-  const Eigen::VectorXd& heave = aircraft.unit_heave();
+  Problem problem{&aircraft, {}, 0.0, false, {}, Eigen::VectorXd::Zero(m)};
   const double g = aircraft.gravity_m_per_s2();
-  problem.gravity_force = -g * (aircraft.modal().generalized_mass().asDiagonal() * heave);
-  problem.weight_N = g * aircraft.modal_mass_kg();
+  problem.gravity_force = aircraft.gravity_force();
+  problem.weight_N = g * aircraft.source().mass.mass_kg;
 
-  // Starting point: loads that balance the weight in the rigid-body directions of K (least
-  // squares over the gears), tyre deflections and strokes that carry them, and the rigid
+  // Starting point: the static gear loads of [mass] (aircraft.hpp; the solution itself when the
+  // layout is determinate), tyre deflections and strokes that carry them, and the rigid
   // displacement that puts the wheels there.
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(m);
   Eigen::VectorXd start_load = ones * (problem.weight_N / m);
@@ -218,30 +221,20 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     target_structure_z(i) = -d - u;
   }
   // Rigid-body sink and attitude: q = N c with Φ_L q ≈ target in least squares, N the rigid-body
-  // modes (null space of K, M-normalized eigenvectors of K below 1e-6 of its largest
-  // eigenvalue). Heave alone is not enough: when the gears carry unequal shares, a level sink
+  // modes (Aircraft::rigid_modes). Heave alone is not enough: when the gears carry unequal shares, a level sink
   // leaves some tyres unloaded, and a one-sided linear tyre then has no stiffness to pull the
   // Newton iteration back into contact.
+  // The closure e (header) is the rest of that least squares, where the layout fixes the loads.
   {
     const Eigen::MatrixXd& phi = aircraft.gear_shapes();
-    const Eigen::VectorXd mass = aircraft.modal().generalized_mass();
-    const Eigen::VectorXd inv_sqrt_m = mass.cwiseSqrt().cwiseInverse();
-    const Eigen::MatrixXd k_scaled = inv_sqrt_m.asDiagonal() * aircraft.modal().stiffness() * inv_sqrt_m.asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (k_scaled + k_scaled.transpose()));
-    const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
-    std::vector<Eigen::Index> rigid;
-    for (Eigen::Index j = 0; j < eig.eigenvalues().size(); ++j)
-      if (std::abs(eig.eigenvalues()(j)) <= 1e-6 * largest) rigid.push_back(j);
-    Eigen::VectorXd q0;
-    if (rigid.empty()) {
-      q0 = heave * (target_structure_z.mean() / (phi * heave).mean());
-    } else {
-      Eigen::MatrixXd basis(n, static_cast<Eigen::Index>(rigid.size()));
-      for (size_t r = 0; r < rigid.size(); ++r)
-        basis.col(static_cast<Eigen::Index>(r)) = inv_sqrt_m.asDiagonal() * eig.eigenvectors().col(rigid[r]);
-      q0 = basis * (phi * basis).completeOrthogonalDecomposition().solve(target_structure_z);
-    }
+    const Eigen::MatrixXd& basis = aircraft.rigid_modes();
+    const Eigen::VectorXd q0 = basis * (phi * basis).completeOrthogonalDecomposition().solve(target_structure_z);
     for (int j = 0; j < n; ++j) x0[static_cast<size_t>(j)] = q0(j);
+    const auto& balance = aircraft.static_loads();
+    bool loads_as_stated = !balance.indeterminate;
+    for (int i = 0; i < m; ++i)
+      loads_as_stated = loads_as_stated && start_load(i) == balance.loads_N[static_cast<size_t>(i)];
+    if (loads_as_stated) problem.closure = phi * q0 - target_structure_z;
   }
 
   SundialsContext ctx;
@@ -308,8 +301,9 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     const auto& gi = aircraft.gears()[static_cast<size_t>(i)];
     GearStaticState gs;
     gs.wheel_travel_m = xs[n + i];
+    gs.closure_m = problem.closure(i);
     gs.stroke_m = gi.geometry.stroke_m(gs.wheel_travel_m);
-    gs.tyre_deflection_m = -structure_z(i) - gs.wheel_travel_m;
+    gs.tyre_deflection_m = -structure_z(i) - gs.wheel_travel_m + gs.closure_m;
     gs.tyre_force_N = gi.tyre.force_N(gs.tyre_deflection_m, 0.0);
     gs.strut_force_N = gi.strut.force_N(gs.stroke_m, 0.0);
     st.gears.push_back(gs);

@@ -2,11 +2,19 @@
 // Static equilibrium on a flat runway under gravity (unlocked struts, friction zero at rest;
 // locking the struts at this stroke changes nothing statically). Unknowns: modal coordinates q
 // and wheel travels u (strut stroke s = s(u), geometry.hpp).
-//   K q − Φ_Lᵀ F_t(d) − Q_g = 0           (airframe; Q_g = −g M a, a = unit heave)
+//   K q − Φ_Lᵀ F_t(d) − Q_g = 0           (airframe; Q_g = −Φ_Lᵀ F_0, F_0 the static loads of [mass])
 //   F_t(d) − F_w(u) − m_u g = 0            (each wheel; F_w = F_s(s(u), 0) / r(u))
-// with tyre deflection d = −Φ_L q − u: q = 0, u = 0 is the weightless aircraft standing with
-// fully extended struts on tyres that just touch the ground. Solved with KINSOL (Newton with
-// line search, analytic Jacobian).
+// with tyre deflection d = −Φ_L q − u + e: q = 0, u = 0 is the weightless aircraft standing with
+// fully extended struts on tyres that just touch the ground (when e = 0). Solved with KINSOL
+// (Newton with line search, analytic Jacobian).
+// The closure e: the static loads F_0 fix each gear's static stroke and tyre deflection, and the
+// rigid-body modes must put the wheels there. A consistent model does so exactly (e = 0 to
+// round-off), but a mode subset need not: the suspended YF-16's symmetric modes carry some roll
+// (its suspension is not symmetric), so their heave cannot set both mains at one height. e is
+// the least-squares miss of the rigid-body modes, per gear, so that the static state is the
+// three-point balance whatever the modal basis, and the modal coordinates are perturbations
+// about it (Freymann). Zero when the layout is indeterminate (more gears than balance
+// equations: there the stiffness shares the loads).
 #include <Eigen/Core>
 
 #include <string>
@@ -22,6 +30,7 @@ struct GearStaticState {
   double tyre_force_N = 0.0;    // vertical ground load
   double strut_force_N = 0.0;   // axial strut force
   double wheel_travel_m = 0.0;  // u, with s = s(u)
+  double closure_m = 0.0;       // e in d = ξ − Φ_L q − u + e (header comment)
 };
 
 struct StaticState {
@@ -34,15 +43,17 @@ struct StaticState {
 StaticState solve_static_equilibrium(const Aircraft& aircraft);
 
 // The three-point (rigid-body) balance of the stated mass properties: the vertical gear loads
-// that carry weight m g at (x_cg, y_cg) for gears at the given points. Exactly determined for
-// three gears not on one line; least-squares minimum-norm otherwise. Independent of the modal
-// model: used to check it.
+// that carry weight m g at (x_cg, y_cg) for gears at the given points (Aircraft::static_loads,
+// static_loads.hpp). Exactly determined for three gears not on one line; minimum-norm over the
+// equations the layout resolves otherwise. Independent of the modal model: the static state is
+// built on it (for a determinate layout it is the solution's tyre loads).
 std::vector<double> rigid_body_gear_loads(const Aircraft& aircraft);
 
-// What the stated [mass] says against the modal model (the static loads come from the modal
-// model; the stated mass only checks it and starts the solve): a mass more than 2 % off the
-// modal model's rigid-body mass, a CG that puts a negative three-point load on a gear. Empty when
-// consistent; each note names the case file. The commands print them as notes.
+// What the stated [mass] says against the modal model (the static loads come from [mass]; the
+// modal model's rigid-body modes give the inertia): a mass more than 2 % off the modal model's
+// rigid-body mass, a CG that puts a negative three-point load on a gear or lies off a layout
+// that cannot carry its moment, more gears than balance equations, a slightly indefinite K.
+// Empty when consistent; each note names the case file. The commands print them as notes.
 std::vector<std::string> mass_property_notes(const Aircraft& aircraft);
 
 }  // namespace taxi::solvers

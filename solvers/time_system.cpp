@@ -39,8 +39,7 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
       dof_(n_ + (unlocked_ ? m_ : 0)) {
   // The constant mass matrix of the configuration (the linear assembly holds it).
   mass_ = assemble_linear_system(aircraft, linearize_gears(aircraft, st), configuration).mass;
-  gravity_force_ =
-      -aircraft.gravity_m_per_s2() * (aircraft.modal().generalized_mass().asDiagonal() * aircraft.unit_heave());
+  gravity_force_ = aircraft.gravity_force();
   const auto mg = static_cast<size_t>(m_);
   mode_.assign(mg, FrictionMode::none);
   sign_.assign(mg, 0);
@@ -130,7 +129,8 @@ double TimeSystem::breakaway_N(int g) const {
   return fr ? fr->breakaway_N(stroke_(g), tyre_force_(g)) : 0.0;
 }
 
-// d = ξ − Φ_g q − u (tyre deflection) and the strut stroke s(u), ṡ = u̇ / r(u).
+// d = ξ − Φ_g q − u + e (tyre deflection; e the static closure, static_equilibrium.hpp) and the strut stroke s(u), ṡ =
+// u̇ / r(u).
 void TimeSystem::kinematics(double t, const double* y) {
   const Aircraft& a = *aircraft_;
   ground_->at(t, xi_.data(), xi_dot_.data());
@@ -141,7 +141,7 @@ void TimeSystem::kinematics(double t, const double* y) {
     const auto gs = static_cast<size_t>(g);
     const auto& gear = a.gears()[gs];
     const double u = travel(y, g), ud = travel_rate(y, g);
-    deflection_(g) = xi_[gs] - z_(g) - u;
+    deflection_(g) = xi_[gs] - z_(g) - u + st_->gears[gs].closure_m;
     deflection_rate_(g) = xi_dot_[gs] - z_dot_(g) - ud;
     if (!unlocked_) {
       stroke_(g) = st_->gears[gs].stroke_m;

@@ -26,8 +26,8 @@ TEST(StaticEquilibrium, Yf16GearLoadsEqualThreePointBalance) {
   }
   double total = 0.0;
   for (const auto& g : st.gears) total += g.tyre_force_N;
-  // Vertical equilibrium of the model itself holds to the Newton tolerance.
-  EXPECT_NEAR(total, aircraft.modal_mass_kg() * 9.81, 1e-6 * total);
+  // The stated weight is carried, to the Newton tolerance.
+  EXPECT_NEAR(total, aircraft.source().mass.mass_kg * 9.81, 1e-6 * total);
   EXPECT_LT(st.residual_N, 1e-6);
 }
 
