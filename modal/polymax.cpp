@@ -253,7 +253,8 @@ PolymaxResult polymax(const FrfSet& frfs, const PolymaxSettings& s) {
         if (!best) continue;
         const bool f_ok = std::abs(best->freq_hz - pole.freq_hz) <= s.stability.freq_tol * pole.freq_hz;
         if (!f_ok) continue;
-        const bool d_ok = std::abs(best->damping - pole.damping) <= s.stability.damping_tol * std::abs(pole.damping);
+        const bool d_ok = std::abs(best->damping - pole.damping) <=
+                          s.stability.damping_tol * std::abs(pole.damping) + s.stability.damping_abs_tol;
         const bool v_ok = m == 1 || mac(best->participation, pole.participation) >= s.stability.mac_min;
         pole.stability = d_ok && v_ok ? Stability::stable
                          : d_ok       ? Stability::damping
@@ -274,7 +275,7 @@ std::vector<Pole> select_poles(const StabilizationDiagram& diagram, const Polyma
   for (const auto& order : diagram.poles)
     for (const auto& p : order)
       if ((p.stability == Stability::stable || (s.select_vector_stable && p.stability == Stability::vector)) &&
-          p.physical(s.max_damping))
+          p.physical(s.max_damping, s.undamped_floor))
         cand.push_back(&p);
   std::sort(cand.begin(), cand.end(), [](const Pole* a, const Pole* b) { return a->freq_hz < b->freq_hz; });
   const auto n_orders = static_cast<double>(diagram.orders.size());
@@ -308,7 +309,8 @@ std::vector<Pole> select_poles(const StabilizationDiagram& diagram, const Polyma
       const Pole* best = nullptr;
       double best_d = 0.0;
       for (const auto* p : members) {
-        const double d = std::abs(p->freq_hz - fm) / fm + std::abs(p->damping - zm) / std::max(zm, 1e-12);
+        const double d = std::abs(p->freq_hz - fm) / fm +
+                         std::abs(p->damping - zm) / std::max(std::abs(zm), s.stability.damping_abs_tol);
         if (!best || d < best_d || (d == best_d && p->order > best->order)) {
           best = p;
           best_d = d;

@@ -7,6 +7,7 @@
 // an automatic choice of the physical poles by clustering the stable ones.
 #include <Eigen/Core>
 
+#include <cmath>
 #include <complex>
 #include <vector>
 
@@ -16,8 +17,11 @@ namespace taxi::modal {
 
 struct StabilityCriteria {
   double freq_tol = 0.01;     // |Δf| / f against the nearest pole of the previous order
-  double damping_tol = 0.05;  // |Δζ| / ζ
-  double mac_min = 0.98;      // MAC of the participation vectors
+  double damping_tol = 0.05;  // |Δζ| <= damping_tol ζ + damping_abs_tol
+  // Absolute part of the damping test: a lightly damped or undamped mode (a suspension mode, ζ of
+  // 1e-4 or 0) scatters by some 1e-4 in ζ from order to order, far more than 5 % of itself.
+  double damping_abs_tol = 2e-4;
+  double mac_min = 0.98;  // MAC of the participation vectors
 };
 
 // Weighting of the equations of one output at one line: `relative` divides by the mean |H_oi(ω)|
@@ -36,7 +40,12 @@ struct PolymaxSettings {
   // equations; off = the classical constraint α_p = I.
   bool noise_compensation = true;
   StabilityCriteria stability;
-  double max_damping = 0.20;  // physical poles: 0 < ζ < this
+  double max_damping = 0.20;  // physical poles: −undamped_floor <= ζ < this
+  // An undamped mode (ζ = 0: rigid-body modes on a suspension whose damping was not measured)
+  // is estimated with ζ a little either side of 0. A pole with |ζ| <= this is kept as such
+  // (`Pole::undamped`) and reported with ζ = 0 by the caller; below −this a pole is unstable and
+  // not physical.
+  double undamped_floor = 5e-4;
   // Poles that count for the automatic selection: fully stable ones and, when set, also those
   // stable in frequency and participation vector (damping is the most scattered estimate; the
   // cluster's median damping is what is reported).
@@ -60,7 +69,10 @@ struct Pole {
   double damping = 0.0;            // −Re λ / |λ| (fraction of critical)
   Eigen::VectorXcd participation;  // [inputs], unit norm
   Stability stability = Stability::new_pole;
-  [[nodiscard]] bool physical(double max_damping) const { return damping > 0.0 && damping < max_damping; }
+  [[nodiscard]] bool physical(double max_damping, double undamped_floor = 0.0) const {
+    return damping >= -undamped_floor && damping < max_damping && (undamped_floor > 0.0 || damping > 0.0);
+  }
+  [[nodiscard]] bool undamped(double undamped_floor) const { return std::abs(damping) <= undamped_floor; }
 };
 
 struct StabilizationDiagram {
