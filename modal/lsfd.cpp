@@ -12,6 +12,8 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 
 namespace taxi::modal {
 namespace {
@@ -32,6 +34,76 @@ std::pair<Eigen::Index, Eigen::Index> band(const FrfSet& h, double f_min, double
 
 }  // namespace
 
+namespace detail {
+
+LsfdProblem lsfd_problem(const FrfSet& frfs, const LsfdSettings& s) {
+  frfs.validate();
+  const Eigen::Index m = frfs.num_inputs();
+  const Eigen::Index l = frfs.num_outputs();
+  const Eigen::Index nfrf = l * m;
+  LsfdProblem p;
+  std::tie(p.first, p.lines) = band(frfs, s.f_min_hz, s.f_max_hz);
+  p.lower = s.lower_residual;
+  p.upper = s.upper_residual;
+  const Eigen::Index nf = p.lines;
+  if (nf < 1) throw std::invalid_argument("LSFD: no spectral line in the band");
+  // FRFs in receptance form, and the line weights (1 / rms over all FRFs at the line).
+  Eigen::MatrixXcd hd = frfs.h.middleRows(p.first, nf);
+  p.iw.resize(nf);
+  for (Eigen::Index k = 0; k < nf; ++k)
+    p.iw(k) = cd(0.0, 2.0 * std::numbers::pi * frfs.freq_hz[static_cast<size_t>(p.first + k)]);
+  for (Eigen::Index o = 0; o < l; ++o) {
+    const int d = frfs.output_derivative[static_cast<size_t>(o)];
+    if (d == 0) continue;
+    for (Eigen::Index i = 0; i < m; ++i) hd.col(o * m + i).array() /= p.iw.array().pow(d);
+  }
+  p.w = Eigen::VectorXd::Ones(nf);
+  if (s.weighting == LsfdWeighting::line_rms) {
+    const Eigen::VectorXd e = hd.rowwise().squaredNorm() / static_cast<double>(nfrf);
+    const double floor = 1e-12 * e.mean() + std::numeric_limits<double>::min();
+    p.w = (e.array() + floor).rsqrt();
+  }
+  // Per FRF scaling (does not change each FRF's solution, keeps the numbers O(1)).
+  p.col_scale.resize(nfrf);
+  for (Eigen::Index c = 0; c < nfrf; ++c) {
+    const double rms = std::sqrt((hd.col(c).cwiseAbs2().array() * p.w.array().square()).mean());
+    p.col_scale(c) = rms > 0.0 ? rms : 1.0;
+  }
+  p.B.resize(2 * nf, nfrf);
+  for (Eigen::Index k = 0; k < nf; ++k)
+    for (Eigen::Index j = 0; j < nfrf; ++j) {
+      const cd h = hd(k, j) * (p.w(k) / p.col_scale(j));
+      p.B(2 * k, j) = h.real();
+      p.B(2 * k + 1, j) = h.imag();
+    }
+  return p;
+}
+
+Eigen::MatrixXd lsfd_design(const LsfdProblem& p, const std::vector<cd>& poles) {
+  const auto n = static_cast<Eigen::Index>(poles.size());
+  const Eigen::Index ncol = 2 * n + p.residual_columns();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * p.lines, ncol);
+  for (Eigen::Index k = 0; k < p.lines; ++k) {
+    const double wk = p.w(k);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      const cd lambda = poles[static_cast<size_t>(r)];
+      const cd g = 1.0 / (p.iw(k) - lambda), gc = 1.0 / (p.iw(k) - std::conj(lambda));
+      const cd b1 = g + gc;                   // real part of the residue
+      const cd b2 = cd(0.0, 1.0) * (g - gc);  // imaginary part
+      A(2 * k, 2 * r) = wk * b1.real();
+      A(2 * k + 1, 2 * r) = wk * b1.imag();
+      A(2 * k, 2 * r + 1) = wk * b2.real();
+      A(2 * k + 1, 2 * r + 1) = wk * b2.imag();
+    }
+    Eigen::Index c = 2 * n;
+    if (p.lower) A(2 * k, c++) = wk * (1.0 / (p.iw(k) * p.iw(k))).real();
+    if (p.upper) A(2 * k, c) = wk;
+  }
+  return A;
+}
+
+}  // namespace detail
+
 LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSettings& s) {
   frfs.validate();
   if (poles.empty()) throw std::invalid_argument("LSFD: no poles");
@@ -46,54 +118,12 @@ LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSe
   for (const auto& p : poles)
     if (p.participation.size() != 0 && p.participation.size() != m)
       throw std::invalid_argument("LSFD: a participation vector does not have one entry per input");
-
-  // FRFs in receptance form, and the line weights (1 / rms over all FRFs at the line).
-  Eigen::MatrixXcd hd = frfs.h.middleRows(first, nf);
-  Eigen::VectorXcd iw(nf);
-  for (Eigen::Index k = 0; k < nf; ++k)
-    iw(k) = cd(0.0, 2.0 * std::numbers::pi * frfs.freq_hz[static_cast<size_t>(first + k)]);
-  for (Eigen::Index o = 0; o < l; ++o) {
-    const int d = frfs.output_derivative[static_cast<size_t>(o)];
-    if (d == 0) continue;
-    for (Eigen::Index i = 0; i < m; ++i) hd.col(o * m + i).array() /= iw.array().pow(d);
-  }
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(nf);
-  if (s.weighting == LsfdWeighting::line_rms) {
-    const Eigen::VectorXd e = hd.rowwise().squaredNorm() / static_cast<double>(nfrf);
-    const double floor = 1e-12 * e.mean() + std::numeric_limits<double>::min();
-    w = (e.array() + floor).rsqrt();
-  }
-  // Per FRF scaling (does not change each FRF's solution, keeps the numbers O(1)).
-  Eigen::VectorXd col_scale(nfrf);
-  for (Eigen::Index c = 0; c < nfrf; ++c) {
-    const double rms = std::sqrt((hd.col(c).cwiseAbs2().array() * w.array().square()).mean());
-    col_scale(c) = rms > 0.0 ? rms : 1.0;
-  }
-
-  const Eigen::Index rows = 2 * nf;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, ncol);
-  Eigen::MatrixXd B(rows, nfrf);
-  for (Eigen::Index k = 0; k < nf; ++k) {
-    const double wk = w(k);
-    for (Eigen::Index r = 0; r < n; ++r) {
-      const cd lambda = poles[static_cast<size_t>(r)].lambda;
-      const cd g = 1.0 / (iw(k) - lambda), gc = 1.0 / (iw(k) - std::conj(lambda));
-      const cd b1 = g + gc;                   // real part of the residue
-      const cd b2 = cd(0.0, 1.0) * (g - gc);  // imaginary part
-      A(2 * k, 2 * r) = wk * b1.real();
-      A(2 * k + 1, 2 * r) = wk * b1.imag();
-      A(2 * k, 2 * r + 1) = wk * b2.real();
-      A(2 * k + 1, 2 * r + 1) = wk * b2.imag();
-    }
-    Eigen::Index c = 2 * n;
-    if (s.lower_residual) A(2 * k, c++) = wk * (1.0 / (iw(k) * iw(k))).real();
-    if (s.upper_residual) A(2 * k, c) = wk;
-    for (Eigen::Index j = 0; j < nfrf; ++j) {
-      const cd h = hd(k, j) * (wk / col_scale(j));
-      B(2 * k, j) = h.real();
-      B(2 * k + 1, j) = h.imag();
-    }
-  }
+  const detail::LsfdProblem problem = detail::lsfd_problem(frfs, s);
+  std::vector<cd> lambdas;
+  for (const auto& p : poles) lambdas.push_back(p.lambda);
+  Eigen::MatrixXd A = detail::lsfd_design(problem, lambdas);
+  const Eigen::MatrixXd& B = problem.B;
+  const Eigen::VectorXd& col_scale = problem.col_scale;
   Eigen::VectorXd scale = A.colwise().norm().transpose();
   for (Eigen::Index c = 0; c < ncol; ++c)
     if (scale(c) > 0.0)
@@ -187,6 +217,20 @@ std::vector<ModeEstimate> mode_estimates(const FrfSet& frfs, const LsfdResult& m
     }
     e.complex_shape = rotated / c;
     e.shape = e.complex_shape.real();
+    // MPD: |ψ|-weighted mean of each component's phase from the real axis of the rotated shape
+    // (folded into [0°, 90°]: a component at 180° lies on the line).
+    {
+      double wsum = 0.0, dsum = 0.0;
+      for (Eigen::Index o = 0; o < l; ++o) {
+        const double a = std::abs(e.complex_shape(o));
+        if (a == 0.0) continue;
+        double dev = std::abs(std::arg(e.complex_shape(o)));
+        if (dev > 0.5 * std::numbers::pi) dev = std::numbers::pi - dev;
+        wsum += a;
+        dsum += a * dev;
+      }
+      e.mpd_deg = wsum > 0.0 ? dsum / wsum * 180.0 / std::numbers::pi : 0.0;
+    }
     // Modal mass: φ_o² = M A_oo at the driving points, A_oi = 2iω_d ψ_o l_i.
     if (frfs.force_input) {
       cd num = 0.0;
@@ -201,6 +245,16 @@ std::vector<ModeEstimate> mode_estimates(const FrfSet& frfs, const LsfdResult& m
           ++e.driving_points;
         }
       if (den > 0.0) e.modal_mass = (num / den).real();
+      if (e.driving_points > 0) {
+        e.mass_physical = e.modal_mass > 0.0;
+        for (Eigen::Index o = 0; o < l; ++o)
+          for (Eigen::Index i = 0; i < m; ++i) {
+            if (frfs.outputs[static_cast<size_t>(o)].name != frfs.inputs[static_cast<size_t>(i)].name) continue;
+            const double phi = e.shape(o);
+            const double a = (cd(0.0, 2.0 * lambda.imag()) * model.residues(ri, o * m + i)).real();
+            if (std::abs(phi) >= 0.1 && a <= 0.0) e.mass_physical = false;
+          }
+      }
     }
     out.push_back(std::move(e));
   }

@@ -46,6 +46,14 @@ struct ModeEstimate {
   // 0 when the set has no driving point or its inputs are not forces.
   double modal_mass = 0.0;
   int driving_points = 0;
+  // Mean phase deviation of ψ_r from its best straight line in the complex plane, in degrees,
+  // weighted by |ψ_or| (0 for a normal mode). With MPC the physical check of a shape.
+  double mpd_deg = 0.0;
+  // A physical mode has A_oo = φ_o² / M > 0 at every driving point: M > 0 from each one alone.
+  // False when the least-squares M is not positive, or a driving point where the shape is at
+  // least 10 % of its maximum gives M of the other sign (the residue there has the wrong phase:
+  // a spurious pole, two modes merged, or a reference that is not a force at that DOF).
+  bool mass_physical = true;
 };
 
 // The poles' participation vectors are not used (may be empty). Throws std::invalid_argument for
@@ -59,5 +67,24 @@ Eigen::MatrixXcd synthesize(const LsfdResult& model, const std::vector<double>& 
 // Modal parameters of every mode of an LSFD result; driving points are outputs and inputs with
 // the same name.
 std::vector<ModeEstimate> mode_estimates(const FrfSet& frfs, const LsfdResult& model);
+
+namespace detail {
+// The weighted linear problem of lsfd(), shared with the pole refinement (pole_refinement.hpp):
+// data B [2 lines x FRFs] (real and imaginary parts of line k in rows 2k, 2k+1, in receptance
+// form, line k weighted by w_k, FRF j divided by col_scale_j), and for given poles the design
+// matrix A [2 lines x (2 modes + residual terms)] with the same line weights, so that the
+// residues are X = argmin ‖A X − B‖ (columns 2r, 2r+1: Re and Im of R_r; then LR, UR).
+struct LsfdProblem {
+  Eigen::Index first = 0, lines = 0;
+  Eigen::VectorXcd iw;        // [lines]
+  Eigen::VectorXd w;          // [lines]
+  Eigen::VectorXd col_scale;  // [FRFs]
+  Eigen::MatrixXd B;          // [2 lines x FRFs]
+  bool lower = true, upper = true;
+  [[nodiscard]] Eigen::Index residual_columns() const { return (lower ? 1 : 0) + (upper ? 1 : 0); }
+};
+LsfdProblem lsfd_problem(const FrfSet& frfs, const LsfdSettings& settings);
+Eigen::MatrixXd lsfd_design(const LsfdProblem& problem, const std::vector<std::complex<double>>& poles);
+}  // namespace detail
 
 }  // namespace taxi::modal
