@@ -16,6 +16,7 @@
 #include "modal/gvt_uff.hpp"
 #include "modal/lsfd.hpp"
 #include "modal/mac.hpp"
+#include "modal/modal_fit.hpp"
 #include "modal/polymax.hpp"
 #include "modal/uff.hpp"
 #include "solvers/atomic_file.hpp"
@@ -45,6 +46,7 @@ struct FitOptions {
   double fmin = 0.0, fmax = 0.0;
   int max_order = 0;
   int plot_frfs = 12;
+  bool no_refine = false;
 };
 
 bool is_hdf5(const std::string& path) {
@@ -119,19 +121,35 @@ int run_fit(const FitOptions& o) {
     which = std::to_string(frfs.outputs.size() * frfs.inputs.size()) + " FRFs";
   }
   for (const auto& n : notes) std::cerr << "note: " << n << "\n";
-  modal::PolymaxSettings ps;
-  ps.f_min_hz = o.fmin;
-  ps.f_max_hz = o.fmax;
-  ps.max_order = o.max_order;
-  const modal::PolymaxResult pm = modal::polymax(frfs, ps);
-  if (pm.selected.empty())
-    throw std::runtime_error(o.input + ": no stable physical pole in " + g(pm.diagram.f_min_hz) + "-" +
-                             g(pm.diagram.f_max_hz) + " Hz (try another band or --max-order)");
-  modal::LsfdSettings ls;
-  ls.f_min_hz = pm.diagram.f_min_hz;
-  ls.f_max_hz = pm.diagram.f_max_hz;
-  const modal::LsfdResult fit = modal::lsfd(frfs, pm.selected, ls);
-  const auto est = modal::mode_estimates(frfs, fit);
+  modal::ModalFitSettings fs_settings;
+  fs_settings.polymax.f_min_hz = o.fmin;
+  fs_settings.polymax.f_max_hz = o.fmax;
+  fs_settings.polymax.max_order = o.max_order;
+  fs_settings.refine = !o.no_refine;
+  modal::ModalFit mf;
+  try {
+    mf = modal::fit_modes(frfs, fs_settings);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(o.input + ": " + e.what() + " (try another band or --max-order)");
+  }
+  for (const auto& n : mf.notes) std::cerr << "note: " << n << "\n";
+  const modal::PolymaxResult& pm = mf.polymax;
+  const modal::LsfdResult& fit = mf.lsfd;
+  const auto& est = mf.modes;
+  // Per mode: what a reader of the tables must know before using the numbers.
+  std::vector<std::string> flags(est.size());
+  for (size_t r = 0; r < est.size(); ++r) {
+    std::string& f = flags[r];
+    if (mf.undamped[r]) f += "undamped";
+    if (est[r].driving_points > 0 && !est[r].mass_physical) {
+      f += std::string(f.empty() ? "" : ";") + "nonphysical_mass";
+      std::fprintf(stderr,
+                   "warning: mode %zu (%.6g Hz): modal mass %.6g kg is not physical (a driving-point residue has the "
+                   "wrong sign: a spurious pole, merged modes or a reference that is not a force there); do not use "
+                   "it as a generalized mass\n",
+                   r + 1, est[r].freq_hz, est[r].modal_mass);
+    }
+  }
 
   // Dataset 55 per mode, shapes per node.
   uff::File out;
@@ -185,11 +203,11 @@ int run_fit(const FitOptions& o) {
   uff::write(o.output, out);
 
   // Tables.
-  std::string modes = "mode,freq_hz,damping_pct_crit,modal_mass_kg,mpc,driving_points,stable_orders\n";
+  std::string modes = "mode,freq_hz,damping_pct_crit,modal_mass_kg,mpc,driving_points,stable_orders,flag,mpd_deg\n";
   for (size_t r = 0; r < est.size(); ++r)
     modes += "mode" + std::to_string(r + 1) + "," + g(est[r].freq_hz) + "," + g(100.0 * est[r].damping) + "," +
              g(est[r].modal_mass) + "," + g(est[r].mpc) + "," + std::to_string(est[r].driving_points) + "," +
-             std::to_string(pm.cluster_sizes[r]) + "\n";
+             std::to_string(mf.stable_orders[r]) + "," + flags[r] + "," + g(est[r].mpd_deg) + "\n";
   write_text(files.modes_csv, modes);
   std::string shapes = "dof,node,direction";
   for (size_t r = 0; r < est.size(); ++r) shapes += ",mode" + std::to_string(r + 1);
@@ -232,8 +250,10 @@ int run_fit(const FitOptions& o) {
         .field("damping", est[r].damping)
         .field("modal_mass", est[r].modal_mass)
         .field("mpc", est[r].mpc)
-        .field("order", pm.selected[r].order)
-        .field("stable_orders", pm.cluster_sizes[r])
+        .field("mpd_deg", est[r].mpd_deg)
+        .field("order", mf.poles[r].order)
+        .field("stable_orders", mf.stable_orders[r])
+        .field("flag", flags[r])
         .end_object();
   j.end_array();
   const Eigen::MatrixXcd syn = modal::synthesize(fit, frfs.freq_hz);
@@ -288,10 +308,10 @@ int run_fit(const FitOptions& o) {
 
   std::printf("%s (%s): %zu modes in %.6g-%.6g Hz, orders %d-%d\n", o.input.c_str(), which.c_str(), est.size(),
               pm.diagram.f_min_hz, pm.diagram.f_max_hz, pm.diagram.orders.front(), pm.diagram.orders.back());
-  std::printf("%5s %12s %10s %14s %8s %7s\n", "mode", "freq_hz", "damp_%", "modal_mass", "MPC", "stable");
+  std::printf("%5s %12s %10s %14s %8s %7s  %s\n", "mode", "freq_hz", "damp_%", "modal_mass", "MPC", "stable", "flag");
   for (size_t r = 0; r < est.size(); ++r)
-    std::printf("%5zu %12.6g %10.4g %14.6g %8.4f %7d\n", r + 1, est[r].freq_hz, 100.0 * est[r].damping,
-                est[r].modal_mass, est[r].mpc, pm.cluster_sizes[r]);
+    std::printf("%5zu %12.6g %10.4g %14.6g %8.4f %7d  %s\n", r + 1, est[r].freq_hz, 100.0 * est[r].damping,
+                est[r].modal_mass, est[r].mpc, mf.stable_orders[r], flags[r].c_str());
   std::fprintf(stderr, "taxi fit-modes: -> %s, %s, %s, %s\n", o.output.c_str(), files.modes_csv.c_str(),
                files.shapes_csv.c_str(), files.fit_json.c_str());
   return 0;
@@ -370,6 +390,8 @@ void add_fit_modes_command(CLI::App& app, Action& action) {
   cmd->add_option("--fmin", o->fmin, "Lowest frequency of the band [Hz] (default: the data's)");
   cmd->add_option("--fmax", o->fmax, "Highest frequency of the band [Hz] (default: the data's)");
   cmd->add_option("--max-order", o->max_order, "Highest pLSCF model order (default: 96 / references, 8-64)");
+  cmd->add_flag("--no-refine", o->no_refine,
+                "Keep the pLSCF poles (no least-squares refinement of the poles on the FRFs)");
   cmd->add_option("--plot-frfs", o->plot_frfs, "FRFs kept in the plot file (driving points first)")
       ->capture_default_str();
   cmd->footer(
