@@ -9,6 +9,7 @@
 #include <random>
 
 #include "modal/lsfd.hpp"
+#include "modal/pole_refinement.hpp"
 #include "modal/polymax.hpp"
 
 namespace {
@@ -45,7 +46,8 @@ taxi::modal::FrfSet make_set(int outputs, int inputs, int lines, int modes) {
           const double wr = 2.0 * std::numbers::pi * f[static_cast<size_t>(r)];
           h += phi(o, r) * phi(i * 10, r) / cd(wr * wr - w * w, 2.0 * z[static_cast<size_t>(r)] * wr * w);
         }
-        s.h(k, static_cast<Eigen::Index>(o) * inputs + i) = h + 0.01 * std::abs(h) * cd(normal(gen), normal(gen)) / std::sqrt(2.0);
+        s.h(k, static_cast<Eigen::Index>(o) * inputs + i) =
+            h + 0.01 * std::abs(h) * cd(normal(gen), normal(gen)) / std::sqrt(2.0);
       }
   }
   return s;
@@ -86,8 +88,28 @@ void BM_Lsfd(benchmark::State& state) {
   state.counters["peak_rss_MB"] = peak_rss_mb();
 }
 
+// The least-squares refinement of the selected poles that `taxi fit-modes` runs between two LSFD
+// solves (modal/pole_refinement.hpp), on the 42 virtual FRFs of the starting residues.
+void BM_RefinePoles(benchmark::State& state) {
+  const auto& s = data();
+  const auto pm = taxi::modal::polymax(s);
+  int evaluations = 0;
+  bool accepted = false;
+  for (auto _ : state) {
+    const auto r = taxi::modal::refine_poles(s, pm.selected);
+    evaluations = r.evaluations;
+    accepted = r.accepted;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["modes"] = static_cast<double>(pm.selected.size());
+  state.counters["evaluations"] = evaluations;
+  state.counters["accepted"] = accepted ? 1.0 : 0.0;
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+}
+
 }  // namespace
 
 BENCHMARK(BM_Polymax)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Lsfd)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_RefinePoles)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();
