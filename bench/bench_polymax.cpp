@@ -9,6 +9,7 @@
 #include <random>
 
 #include "modal/lsfd.hpp"
+#include "modal/modal_fit.hpp"
 #include "modal/pole_refinement.hpp"
 #include "modal/polymax.hpp"
 
@@ -89,7 +90,8 @@ void BM_Lsfd(benchmark::State& state) {
 }
 
 // The least-squares refinement of the selected poles that `taxi fit-modes` runs between two LSFD
-// solves (modal/pole_refinement.hpp), on the 42 virtual FRFs of the starting residues.
+// solves (modal/pole_refinement.hpp), on the 40 virtual FRFs of the starting residues; this entry
+// point builds the weighted LSFD problem and solves the starting LSFD itself.
 void BM_RefinePoles(benchmark::State& state) {
   const auto& s = data();
   const auto pm = taxi::modal::polymax(s);
@@ -107,9 +109,48 @@ void BM_RefinePoles(benchmark::State& state) {
   state.counters["peak_rss_MB"] = peak_rss_mb();
 }
 
+// The refinement as fit_modes runs it: on the LSFD problem and the residues of the first LSFD
+// solve, both prepared outside the timed loop (its cost inside the chain).
+void BM_RefinePolesPrepared(benchmark::State& state) {
+  const auto& s = data();
+  const auto pm = taxi::modal::polymax(s);
+  const auto problem = taxi::modal::detail::lsfd_problem(s, {});
+  Eigen::MatrixXd x;
+  taxi::modal::detail::lsfd_fit(s, problem, pm.selected, &x);
+  int evaluations = 0, iterations = 0;
+  for (auto _ : state) {
+    const auto r = taxi::modal::detail::refine_poles(problem, pm.selected, x, {});
+    evaluations = r.evaluations;
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["evaluations"] = evaluations;
+  state.counters["iterations"] = iterations;
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+}
+
+// The whole chain of `taxi fit-modes` (modal/modal_fit.hpp): pLSCF, LSFD, MPC/MPD screening,
+// pole refinement, LSFD again, mode estimates and flags.
+void BM_FitModes(benchmark::State& state) {
+  const auto& s = data();
+  size_t modes = 0;
+  bool accepted = false;
+  for (auto _ : state) {
+    const auto fit = taxi::modal::fit_modes(s);
+    modes = fit.modes.size();
+    accepted = fit.refinement.accepted;
+    benchmark::DoNotOptimize(fit.modes.data());
+  }
+  state.counters["modes"] = static_cast<double>(modes);
+  state.counters["accepted"] = accepted ? 1.0 : 0.0;
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+}
+
 }  // namespace
 
 BENCHMARK(BM_Polymax)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Lsfd)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_RefinePoles)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_RefinePolesPrepared)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FitModes)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -1,8 +1,9 @@
 // LSFD: with the poles λ_r fixed, every FRF is linear in its residues and residual terms, and all
 // FRFs share one basis: one real least-squares problem (real and imaginary parts stacked, lines
 // weighted alike for every FRF, columns scaled to unit norm) with one right-hand side per FRF,
-// solved by a single column-pivoting QR. Shapes and participation vectors then come from the
-// rank-one fit (SVD) of each mode's residue matrix.
+// solved by a single column-pivoting QR (its thin Q formed, QᵀB one matrix product:
+// detail::least_squares). Shapes and participation vectors then come from the rank-one fit (SVD)
+// of each mode's residue matrix.
 #include "modal/lsfd.hpp"
 
 #include <Eigen/QR>
@@ -47,35 +48,48 @@ LsfdProblem lsfd_problem(const FrfSet& frfs, const LsfdSettings& s) {
   p.upper = s.upper_residual;
   const Eigen::Index nf = p.lines;
   if (nf < 1) throw std::invalid_argument("LSFD: no spectral line in the band");
-  // FRFs in receptance form, and the line weights (1 / rms over all FRFs at the line).
-  Eigen::MatrixXcd hd = frfs.h.middleRows(p.first, nf);
+  // B in two passes down the columns (both arrays column-major, no complex copy of the set):
+  // the FRFs in receptance form with the sums of |H|² per line, then the line weights
+  // (1 / rms over all FRFs at the line) and the FRF scaling.
   p.iw.resize(nf);
   for (Eigen::Index k = 0; k < nf; ++k)
     p.iw(k) = cd(0.0, 2.0 * std::numbers::pi * frfs.freq_hz[static_cast<size_t>(p.first + k)]);
+  const Eigen::VectorXcd inv_iw = p.iw.cwiseInverse();
+  p.B.resize(2 * nf, nfrf);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(nf);
   for (Eigen::Index o = 0; o < l; ++o) {
     const int d = frfs.output_derivative[static_cast<size_t>(o)];
-    if (d == 0) continue;
-    for (Eigen::Index i = 0; i < m; ++i) hd.col(o * m + i).array() /= p.iw.array().pow(d);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::Index j = o * m + i;
+      for (Eigen::Index k = 0; k < nf; ++k) {
+        cd h = frfs.h(p.first + k, j);
+        for (int q = 0; q < d; ++q) h *= inv_iw(k);
+        p.B(2 * k, j) = h.real();
+        p.B(2 * k + 1, j) = h.imag();
+        e(k) += h.real() * h.real() + h.imag() * h.imag();
+      }
+    }
   }
   p.w = Eigen::VectorXd::Ones(nf);
   if (s.weighting == LsfdWeighting::line_rms) {
-    const Eigen::VectorXd e = hd.rowwise().squaredNorm() / static_cast<double>(nfrf);
+    e /= static_cast<double>(nfrf);
     const double floor = 1e-12 * e.mean() + std::numeric_limits<double>::min();
     p.w = (e.array() + floor).rsqrt();
   }
   // Per FRF scaling (does not change each FRF's solution, keeps the numbers O(1)).
   p.col_scale.resize(nfrf);
-  for (Eigen::Index c = 0; c < nfrf; ++c) {
-    const double rms = std::sqrt((hd.col(c).cwiseAbs2().array() * p.w.array().square()).mean());
-    p.col_scale(c) = rms > 0.0 ? rms : 1.0;
-  }
-  p.B.resize(2 * nf, nfrf);
-  for (Eigen::Index k = 0; k < nf; ++k)
-    for (Eigen::Index j = 0; j < nfrf; ++j) {
-      const cd h = hd(k, j) * (p.w(k) / p.col_scale(j));
-      p.B(2 * k, j) = h.real();
-      p.B(2 * k + 1, j) = h.imag();
+  for (Eigen::Index j = 0; j < nfrf; ++j) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < nf; ++k)
+      sum += (p.B(2 * k, j) * p.B(2 * k, j) + p.B(2 * k + 1, j) * p.B(2 * k + 1, j)) * p.w(k) * p.w(k);
+    const double rms = std::sqrt(sum / static_cast<double>(nf));
+    p.col_scale(j) = rms > 0.0 ? rms : 1.0;
+    for (Eigen::Index k = 0; k < nf; ++k) {
+      const double f = p.w(k) / p.col_scale(j);
+      p.B(2 * k, j) *= f;
+      p.B(2 * k + 1, j) *= f;
     }
+  }
   return p;
 }
 
@@ -102,38 +116,48 @@ Eigen::MatrixXd lsfd_design(const LsfdProblem& p, const std::vector<cd>& poles) 
   return A;
 }
 
-}  // namespace detail
-
-LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSettings& s) {
-  frfs.validate();
-  if (poles.empty()) throw std::invalid_argument("LSFD: no poles");
-  const Eigen::Index m = frfs.num_inputs();
-  const Eigen::Index l = frfs.num_outputs();
-  const Eigen::Index nfrf = l * m;
-  const auto n = static_cast<Eigen::Index>(poles.size());
-  const auto [first, nf] = band(frfs, s.f_min_hz, s.f_max_hz);
-  const Eigen::Index ncol = 2 * n + (s.lower_residual ? 1 : 0) + (s.upper_residual ? 1 : 0);
-  if (nf < 1 || 2 * nf < ncol)
-    throw std::invalid_argument("LSFD: too few spectral lines in the band for " + std::to_string(n) + " modes");
-  for (const auto& p : poles)
-    if (p.participation.size() != 0 && p.participation.size() != m)
-      throw std::invalid_argument("LSFD: a participation vector does not have one entry per input");
-  const detail::LsfdProblem problem = detail::lsfd_problem(frfs, s);
-  std::vector<cd> lambdas;
-  for (const auto& p : poles) lambdas.push_back(p.lambda);
-  Eigen::MatrixXd A = detail::lsfd_design(problem, lambdas);
-  const Eigen::MatrixXd& B = problem.B;
-  const Eigen::VectorXd& col_scale = problem.col_scale;
+LeastSquares least_squares(const Eigen::MatrixXd& A_unscaled, const Eigen::MatrixXd& B) {
+  Eigen::MatrixXd A = A_unscaled;
   Eigen::VectorXd scale = A.colwise().norm().transpose();
-  for (Eigen::Index c = 0; c < ncol; ++c)
+  for (Eigen::Index c = 0; c < A.cols(); ++c)
     if (scale(c) > 0.0)
       A.col(c) /= scale(c);
     else
       scale(c) = 1.0;
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-  Eigen::MatrixXd X = qr.solve(B);
-  for (Eigen::Index c = 0; c < ncol; ++c) X.row(c) /= scale(c);
+  const Eigen::Index k = qr.rank();
+  LeastSquares out;
+  out.Q = qr.householderQ() * Eigen::MatrixXd::Identity(A.rows(), k);
+  out.QtB.noalias() = out.Q.transpose() * B;
+  const Eigen::MatrixXd y = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(out.QtB);
+  out.X = Eigen::MatrixXd::Zero(A.cols(), B.cols());
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Index c = qr.colsPermutation().indices()(i);
+    out.X.row(c) = y.row(i) / scale(c);
+  }
+  return out;
+}
+
+LsfdResult lsfd_fit(const FrfSet& frfs, const LsfdProblem& problem, const std::vector<Pole>& poles,
+                    Eigen::MatrixXd* x_out) {
+  if (poles.empty()) throw std::invalid_argument("LSFD: no poles");
+  const Eigen::Index m = frfs.num_inputs();
+  const Eigen::Index l = frfs.num_outputs();
+  const Eigen::Index nfrf = l * m;
+  const auto n = static_cast<Eigen::Index>(poles.size());
+  const Eigen::Index ncol = 2 * n + problem.residual_columns();
+  if (2 * problem.lines < ncol)
+    throw std::invalid_argument("LSFD: too few spectral lines in the band for " + std::to_string(n) + " modes");
+  for (const auto& p : poles)
+    if (p.participation.size() != 0 && p.participation.size() != m)
+      throw std::invalid_argument("LSFD: a participation vector does not have one entry per input");
+  std::vector<cd> lambdas;
+  for (const auto& p : poles) lambdas.push_back(p.lambda);
+  Eigen::MatrixXd X = least_squares(lsfd_design(problem, lambdas), problem.B).X;
+  if (x_out != nullptr) *x_out = X;
+  const Eigen::VectorXd& col_scale = problem.col_scale;
   for (Eigen::Index j = 0; j < nfrf; ++j) X.col(j) *= col_scale(j);
+  const bool lower = problem.lower, upper = problem.upper;
 
   LsfdResult out;
   out.output_derivative = frfs.output_derivative;
@@ -145,8 +169,8 @@ LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSe
   Eigen::Index c = 2 * n;
   for (Eigen::Index o = 0; o < l; ++o)
     for (Eigen::Index i = 0; i < m; ++i) {
-      if (s.lower_residual) out.lower(o, i) = X(c, o * m + i);
-      if (s.upper_residual) out.upper(o, i) = X(c + (s.lower_residual ? 1 : 0), o * m + i);
+      if (lower) out.lower(o, i) = X(c, o * m + i);
+      if (upper) out.upper(o, i) = X(c + (lower ? 1 : 0), o * m + i);
     }
   // Shapes and participation vectors: the best rank-one fit of each mode's residue matrix,
   // R_r ≈ ψ_r l_rᵀ with |l_r| = 1.
@@ -162,6 +186,19 @@ LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSe
     out.participation.col(r) = svd.matrixV().col(0).conjugate();
   }
   return out;
+}
+
+}  // namespace detail
+
+LsfdResult lsfd(const FrfSet& frfs, const std::vector<Pole>& poles, const LsfdSettings& s) {
+  frfs.validate();
+  if (poles.empty()) throw std::invalid_argument("LSFD: no poles");
+  const auto n = static_cast<Eigen::Index>(poles.size());
+  const auto [first, nf] = band(frfs, s.f_min_hz, s.f_max_hz);
+  const Eigen::Index ncol = 2 * n + (s.lower_residual ? 1 : 0) + (s.upper_residual ? 1 : 0);
+  if (nf < 1 || 2 * nf < ncol)
+    throw std::invalid_argument("LSFD: too few spectral lines in the band for " + std::to_string(n) + " modes");
+  return detail::lsfd_fit(frfs, detail::lsfd_problem(frfs, s), poles);
 }
 
 Eigen::MatrixXcd synthesize(const LsfdResult& model, const std::vector<double>& freq_hz) {

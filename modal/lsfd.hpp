@@ -85,6 +85,24 @@ struct LsfdProblem {
 };
 LsfdProblem lsfd_problem(const FrfSet& frfs, const LsfdSettings& settings);
 Eigen::MatrixXd lsfd_design(const LsfdProblem& problem, const std::vector<std::complex<double>>& poles);
+
+// min ‖A X − B‖ as lsfd() solves it: the columns of A scaled to unit norm, a column-pivoting QR
+// A P = Q R of numerical rank k, its thin Q [rows x k] formed once, so that QᵀB is one blocked
+// matrix product (applying the k reflectors to each of 1,000 FRFs one after the other streams B
+// through memory k times), and X = P [R₁₁⁻¹ QᵀB; 0] with the column scaling undone. Q is an
+// orthonormal basis of the range of A: the residual is B − Q (QᵀB).
+struct LeastSquares {
+  Eigen::MatrixXd Q;    // [rows x rank]
+  Eigen::MatrixXd QtB;  // [rank x right-hand sides]
+  Eigen::MatrixXd X;    // [columns of A x right-hand sides]
+};
+LeastSquares least_squares(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
+// lsfd() on a prepared problem (fit_modes builds it once for its LSFD solves and the pole
+// refinement); `x`, when given, receives X = A⁺ B of the problem's data (the FRF scaling
+// col_scale not put back).
+LsfdResult lsfd_fit(const FrfSet& frfs, const LsfdProblem& problem, const std::vector<Pole>& poles,
+                    Eigen::MatrixXd* x = nullptr);
 }  // namespace detail
 
 }  // namespace taxi::modal

@@ -25,7 +25,11 @@ ModalFit fit_modes(const FrfSet& frfs, const ModalFitSettings& s) {
   ls.f_min_hz = out.polymax.diagram.f_min_hz;
   ls.f_max_hz = out.polymax.diagram.f_max_hz;
   ls.weighting = s.lsfd_weighting;
-  out.lsfd = lsfd(frfs, out.poles, ls);
+  // One weighted problem (B is the largest array of the chain) for every LSFD solve and the
+  // refinement; x: the residues of the last solve, the refinement's start.
+  const detail::LsfdProblem problem = detail::lsfd_problem(frfs, ls);
+  Eigen::MatrixXd x;
+  out.lsfd = detail::lsfd_fit(frfs, problem, out.poles, &x);
   out.modes = mode_estimates(frfs, out.lsfd);
   // Physical screening of the shapes.
   std::vector<Pole> kept;
@@ -41,23 +45,25 @@ ModalFit fit_modes(const FrfSet& frfs, const ModalFitSettings& s) {
     kept_orders.push_back(out.stable_orders[r]);
   }
   if (kept.empty()) throw std::runtime_error("no selected pole has the shape of a normal mode");
-  const bool dropped = kept.size() != out.poles.size();
-  out.poles = std::move(kept);
-  out.stable_orders = std::move(kept_orders);
+  if (kept.size() != out.poles.size()) {
+    out.poles = std::move(kept);
+    out.stable_orders = std::move(kept_orders);
+    out.lsfd = detail::lsfd_fit(frfs, problem, out.poles, &x);
+    out.modes = mode_estimates(frfs, out.lsfd);
+  }
   if (s.refine) {
     PoleRefinementSettings rs = s.refinement;
     rs.max_damping = s.polymax.max_damping;
     rs.undamped_floor = s.polymax.undamped_floor;
-    out.refinement = refine_poles(frfs, out.poles, ls, rs);
-    if (out.refinement.accepted)
+    out.refinement = detail::refine_poles(problem, out.poles, x, rs);
+    if (out.refinement.accepted) {
       out.poles = out.refinement.poles;
-    else
+      out.lsfd = detail::lsfd_fit(frfs, problem, out.poles);
+      out.modes = mode_estimates(frfs, out.lsfd);
+    } else {
       out.notes.push_back("pole refinement not kept (output error " + g(out.refinement.cost_start) + " -> " +
                           g(out.refinement.cost) + "); pLSCF poles used");
-  }
-  if (dropped || out.refinement.accepted) {
-    out.lsfd = lsfd(frfs, out.poles, ls);
-    out.modes = mode_estimates(frfs, out.lsfd);
+    }
   }
   for (auto& e : out.modes) {
     const bool undamped = std::abs(e.damping) <= s.polymax.undamped_floor;

@@ -12,6 +12,7 @@
 
 #include "gvt_frf_generator.hpp"
 #include "modal/modal_fit.hpp"
+#include "modal/pole_refinement.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -259,6 +260,66 @@ TEST(FitModes, NonPhysicalModalMassIsFlagged) {
   }
   EXPECT_GE(flagged, 3);
   EXPECT_NE(r.output.find("is not physical"), std::string::npos) << r.output;
+}
+
+// The refinement's normal equations, accumulated from small Gram matrices (pole_refinement.hpp),
+// against the tall Kaufman Jacobian built column by column, −vec(P⊥ (∂A/∂θ_i) X), with ∂A/∂θ_i
+// by central differences of the design matrix; and 2 JᵀR against the finite-difference gradient
+// of F = ‖P⊥ B‖² (Kaufman's gradient is exact: the term it drops lies in the range of A, normal
+// to R). YF-16 accelerances on the 0.05 Hz grid with 1 % noise, five of its poles 0.3 % off in
+// frequency and 10 % in damping.
+TEST(FitModes, RefinementNormalEquationsMatchTheTallJacobian) {
+  using cd = std::complex<double>;
+  const GvtTruth t = testing_gvt::gvt_truth("yf16");
+  testing_gvt::GvtFrfOptions go;
+  go.references = {"left_main", "nose_gear"};
+  go.noise = 0.01;
+  go.seed = 11u;
+  go.f_first_hz = 0.5;
+  go.df_hz = 0.05;
+  go.lines = 391;
+  const modal::FrfSet s = testing_gvt::gvt_frf_set(t, go);
+  const modal::detail::LsfdProblem problem = modal::detail::lsfd_problem(s, {});
+  std::vector<cd> lambda;
+  std::vector<double> scale;
+  for (const size_t r : {0u, 3u, 4u, 5u, 8u}) {
+    const double wn = 2.0 * std::numbers::pi * t.f_hz[r] * 1.003, zeta = 1.1 * t.zeta[r];
+    lambda.emplace_back(-zeta * wn, wn * std::sqrt(1.0 - zeta * zeta));
+    scale.push_back(std::abs(lambda.back()));
+  }
+  const auto n = static_cast<Eigen::Index>(lambda.size());
+  Eigen::MatrixXd jtj;
+  Eigen::VectorXd jtr;
+  const double f0 = modal::detail::refinement_normal_equations(problem, problem.B, lambda, scale, jtj, jtr);
+  const auto moved = [&](Eigen::Index i, double h) {
+    std::vector<cd> l = lambda;
+    const auto r = static_cast<size_t>(i / 2);
+    l[r] += (i % 2 == 0 ? cd(h, 0.0) : cd(0.0, h)) * scale[r];
+    return l;
+  };
+  const auto cost = [&](const std::vector<cd>& l) {
+    const auto ls = modal::detail::least_squares(modal::detail::lsfd_design(problem, l), problem.B);
+    return (problem.B - ls.Q * ls.QtB).squaredNorm();
+  };
+  EXPECT_NEAR(cost(lambda), f0, 1e-12 * f0);
+  const auto ls = modal::detail::least_squares(modal::detail::lsfd_design(problem, lambda), problem.B);
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(ls.Q.rows(), ls.Q.rows()) - ls.Q * ls.Q.transpose();
+  Eigen::MatrixXd J(problem.B.size(), 2 * n);
+  const double h = 1e-6;
+  for (Eigen::Index i = 0; i < 2 * n; ++i) {
+    const Eigen::MatrixXd dA =
+        (modal::detail::lsfd_design(problem, moved(i, h)) - modal::detail::lsfd_design(problem, moved(i, -h))) /
+        (2.0 * h);
+    const Eigen::MatrixXd Ji = -P * dA * ls.X;
+    J.col(i) = Eigen::Map<const Eigen::VectorXd>(Ji.data(), Ji.size());
+    const double grad = (cost(moved(i, h)) - cost(moved(i, -h))) / (2.0 * h);
+    EXPECT_NEAR(2.0 * jtr(i), grad, 1e-5 * jtr.cwiseAbs().maxCoeff()) << "parameter " << i;
+  }
+  const Eigen::MatrixXd R = problem.B - ls.Q * ls.QtB;
+  const Eigen::VectorXd jtr_tall = J.transpose() * Eigen::Map<const Eigen::VectorXd>(R.data(), R.size());
+  const Eigen::MatrixXd jtj_tall = J.transpose() * J;
+  EXPECT_LT((jtr - jtr_tall).cwiseAbs().maxCoeff(), 1e-6 * jtr_tall.cwiseAbs().maxCoeff());
+  EXPECT_LT((jtj - jtj_tall).cwiseAbs().maxCoeff(), 1e-6 * jtj_tall.cwiseAbs().maxCoeff());
 }
 
 }  // namespace
