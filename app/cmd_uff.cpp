@@ -84,6 +84,8 @@ std::string describe(const uff::Dataset& d, const uff::File& f, size_t index) {
           s += c.even ? " step " + g(c.abscissa_increment) + " (even)" : " (uneven)";
           s += ", " + std::to_string(c.y.size()) + " values, " + (c.is_complex() ? "complex" : "real") + " " +
                (c.is_double() ? "double" : "single");
+          if (c.binary_byte_order != 0)
+            s += std::string(", binary 58b (") + (c.binary_byte_order == 2 ? "big" : "little") + "-endian)";
           s += ", units " + uff::to_utf8(c.abscissa.units_label) + " / " + uff::to_utf8(c.ordinate.units_label);
           if (c.denominator.units_label != "NONE") s += " per " + uff::to_utf8(c.denominator.units_label);
           const double fs = uff::ordinate_si_factor(c, f.units_for(index));
@@ -188,7 +190,8 @@ void json_dataset(Json& j, const uff::Dataset& d, const uff::File& f, size_t ind
           j.field("ordinate_data_type", c.ordinate_data_type)
               .field("complex", c.is_complex())
               .field("double", c.is_double())
-              .field("even", c.even);
+              .field("even", c.even)
+              .field("binary", c.binary_byte_order != 0);
           auto axis = [&](const char* name, const uff::AxisUnits& a) {
             j.key(name)
                 .begin_object()
@@ -226,6 +229,7 @@ void json_dataset(Json& j, const uff::Dataset& d, const uff::File& f, size_t ind
 
 int run_uff(const UffOptions& o) {
   const uff::File f = uff::read(o.file);
+  for (const auto& n : f.notes) std::cerr << "note: " << n << "\n";
   if (o.json) {
     Json j;
     j.begin_object().field("format", "taxi-uff-listing").field("version", 1).field("file", o.file);

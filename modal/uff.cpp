@@ -10,8 +10,10 @@
 #include "modal/uff.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,26 +104,12 @@ std::string fmt_g(double v) {
 
 class Reader {
  public:
-  Reader(std::string_view text, std::string file) : file_(std::move(file)) {
-    size_t start = 0;
-    while (start <= text.size()) {
-      const auto nl = text.find('\n', start);
-      std::string_view line = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      if (nl == std::string_view::npos) {
-        if (!line.empty()) lines_.push_back(line);
-        break;
-      }
-      lines_.push_back(line);
-      start = nl + 1;
-    }
-  }
+  Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
 
   File read() {
     File f;
     size_t i = 0;
-    const size_t n = lines_.size();
-    while (i < n) {
+    while (has_line(i)) {
       if (trim(lines_[i]).empty()) {
         ++i;
         continue;
@@ -130,7 +118,7 @@ class Reader {
       const size_t open = i++;
       // The dataset number is the record right after '-1' (pyuff reads it there too): a blank
       // line is not skipped, or the dataset's first record would be taken for its number.
-      if (i >= n) fail_outside(open, "'-1' at the end of the file opens no dataset");
+      if (!has_line(i)) fail_outside(open, "'-1' at the end of the file opens no dataset");
       const std::string_view head = trim(lines_[i]);
       const auto head_fields = fields(head);
       std::string_view num = head_fields.empty() ? std::string_view{} : head_fields[0];
@@ -144,46 +132,51 @@ class Reader {
       // An ASCII dataset's number stands alone on its line; more fields mean a record of the
       // dataset (the number line missing), which must not be read as a dataset of that number.
       if (!parse_int(num, type) || type <= 0 || (!binary && head_fields.size() > 1))
-        fail_outside(i, "expected the dataset number alone on the line after '-1' (line " + std::to_string(open + 1) +
-                            "), got " + (head.empty() ? std::string("a blank line") : shown(lines_[i])));
+        fail_outside(i, "expected the dataset number alone on the line after '-1' (line " +
+                            std::to_string(line_number(open)) + "), got " +
+                            (head.empty() ? std::string("a blank line") : shown(lines_[i])));
       type_ = type;
-      if (binary)
-        fail(i, "binary dataset " + std::to_string(type) +
-                    "b is not supported; export the file as ASCII UFF (dataset " + std::to_string(type) + ")");
-      size_t close = i + 1;
-      while (close < n && trim(lines_[close]) != "-1") ++close;
-      if (close >= n) fail(open, "no closing '-1' before the end of the file");
+      if (binary && type != 58)
+        fail(i, "binary dataset " + std::to_string(type) + "b is not supported (58b is); export the file as ASCII UFF");
 
       Dataset d;
       d.type = type;
-      d.line = static_cast<int>(open + 1);
-      begin_ = i + 1;
-      pos_ = begin_;
-      end_ = close;
-      switch (type) {
-        case 151:
-          d.content = read_151();
-          break;
-        case 164:
-          d.content = read_164();
-          break;
-        case 15:
-          d.content = read_15();
-          break;
-        case 2411:
-          d.content = read_2411();
-          break;
-        case 55:
-          d.content = read_55();
-          break;
-        case 58:
-          d.content = read_58();
-          break;
-        default: {
-          Unsupported u;
-          u.header = std::string(lines_[i]);
-          for (size_t k = begin_; k < end_; ++k) u.lines.emplace_back(lines_[k]);
-          d.content = std::move(u);
+      d.line = static_cast<int>(line_number(open));
+      size_t close = i + 1;
+      if (binary) {
+        d.content = read_58b(i, f.notes);
+        close = pos_;  // read_58b leaves pos_ at the closing '-1'
+      } else {
+        while (has_line(close) && trim(lines_[close]) != "-1") ++close;
+        if (!has_line(close)) fail(open, "no closing '-1' before the end of the file");
+        begin_ = i + 1;
+        pos_ = begin_;
+        end_ = close;
+        switch (type) {
+          case 151:
+            d.content = read_151();
+            break;
+          case 164:
+            d.content = read_164();
+            break;
+          case 15:
+            d.content = read_15();
+            break;
+          case 2411:
+            d.content = read_2411();
+            break;
+          case 55:
+            d.content = read_55();
+            break;
+          case 58:
+            d.content = read_58();
+            break;
+          default: {
+            Unsupported u;
+            u.header = std::string(lines_[i]);
+            for (size_t k = begin_; k < end_; ++k) u.lines.emplace_back(lines_[k]);
+            d.content = std::move(u);
+          }
         }
       }
       f.datasets.push_back(std::move(d));
@@ -194,10 +187,48 @@ class Reader {
 
  private:
   [[noreturn]] void fail(size_t line_index, const std::string& what) const {
-    throw UffError(file_ + ":" + std::to_string(line_index + 1) + ": dataset " + std::to_string(type_) + ": " + what);
+    fail_number(line_number(line_index), what);
+  }
+  [[noreturn]] void fail_number(size_t number, const std::string& what) const {
+    throw UffError(file_ + ":" + std::to_string(number) + ": dataset " + std::to_string(type_) + ": " + what);
   }
   [[noreturn]] void fail_outside(size_t line_index, const std::string& what) const {
-    throw UffError(file_ + ":" + std::to_string(line_index + 1) + ": " + what);
+    throw UffError(file_ + ":" + std::to_string(line_number(line_index)) + ": " + what);
+  }
+
+  // ---- lines, split as they are needed (a 58b's bytes are not lines) ------------------------
+  // True when line i exists, splitting the text up to it. A trailing '\r' is dropped; a last
+  // line without '\n' counts when it is not empty.
+  bool has_line(size_t i) {
+    while (lines_.size() <= i && !split_done_) {
+      const auto nl = text_.find('\n', cursor_);
+      std::string_view line =
+          text_.substr(cursor_, nl == std::string_view::npos ? std::string_view::npos : nl - cursor_);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      if (nl == std::string_view::npos) {
+        split_done_ = true;
+        cursor_ = text_.size();
+        if (line.empty()) break;
+      } else {
+        cursor_ = nl + 1;
+      }
+      lines_.push_back(line);
+      numbers_.push_back(next_number_++);
+      ends_.push_back(cursor_);
+    }
+    return i < lines_.size();
+  }
+  // Line number (1-based, as an editor counts) of line index i; past the end: the next one.
+  size_t line_number(size_t i) const { return i < numbers_.size() ? numbers_[i] : next_number_; }
+  // Forgets the lines from index `keep` on and goes on splitting at byte `offset`, whose line
+  // number is `number`.
+  void resplit(size_t keep, size_t offset, size_t number) {
+    lines_.resize(keep);
+    numbers_.resize(keep);
+    ends_.resize(keep);
+    cursor_ = offset;
+    next_number_ = number;
+    split_done_ = false;
   }
 
   bool at_end() const { return pos_ >= end_; }
@@ -442,8 +473,26 @@ class Reader {
     return a;
   }
 
-  Function58 read_58() {
-    Function58 f;
+  // Record 6 field `field` (an entity name, A10 in columns b+1..b+10) followed by a node number
+  // (I10) that does not read as an integer: when the name fills its 10 columns, it ran over them.
+  void check_entity_overflow(std::string_view line, size_t at, size_t b, int field, const char* name,
+                             const char* next) const {
+    const std::string_view node = columns(line, b + 10, b + 20);
+    int v = 0;
+    if (trim(node).empty() || parse_int(node, v) || line.size() < b + 10 || line[b + 9] == ' ') return;
+    std::string_view run = columns(line, b, std::string_view::npos);
+    const auto blank = run.find(' ', 10);
+    if (blank != std::string_view::npos) run = run.substr(0, blank);
+    fail(at, "record 6 field " + std::to_string(field) + " (" + name + ", columns " + std::to_string(b + 1) + "-" +
+                 std::to_string(b + 10) + "): " + shown(run) + " overflows its 10 columns into field " +
+                 std::to_string(field + 1) + " (" + next + ", columns " + std::to_string(b + 11) + "-" +
+                 std::to_string(b + 20) +
+                 "); an entity name has at most 10 characters (rename the point in the "
+                 "exporting program)");
+  }
+
+  // Records 1-11 of dataset 58 (ASCII in 58 and 58b); returns the number of values.
+  size_t read_58_header(Function58& f) {
     for (size_t k = 0; k < 5; ++k) f.id[k] = text_record("record " + std::to_string(k + 1) + " (ID line)");
     {
       const auto [line, at] = next_line("record 6 (DOF identification)");
@@ -453,9 +502,11 @@ class Reader {
       f.version = int_field(line, at, 15, 20, r + "3 (version number)");
       f.load_case = int_field(line, at, 20, 30, r + "4 (load case)");
       f.response_entity = std::string(trim(columns(line, 31, 41)));
+      check_entity_overflow(line, at, 31, 5, "response entity name", "response node");
       f.response_node = int_field(line, at, 41, 51, r + "6 (response node)");
       f.response_direction = int_field(line, at, 51, 55, r + "7 (response direction)");
       f.reference_entity = std::string(trim(columns(line, 56, 66)));
+      check_entity_overflow(line, at, 56, 8, "reference entity name", "reference node");
       f.reference_node = int_field(line, at, 66, 76, r + "9 (reference node)");
       f.reference_direction = int_field(line, at, 76, 80, r + "10 (reference direction)");
       if (f.response_entity.empty()) f.response_entity = "NONE";
@@ -511,11 +562,15 @@ class Reader {
     f.ordinate = read_axis("record 9 (ordinate data characteristics)");
     f.denominator = read_axis("record 10 (ordinate denominator data characteristics)");
     f.z_axis = read_axis("record 11 (z-axis data characteristics)");
+    return n;
+  }
 
-    const size_t per = (f.is_complex() ? 2u : 1u) + (f.even ? 0u : 1u);
-    const size_t data_line = pos_;
-    const auto v = values<double>("record 12 (data values)", n * per);
-    expect_end("record 12");
+  // Values of record 12 per abscissa point: (x,) re (, im).
+  static size_t values_per_point(const Function58& f) { return (f.is_complex() ? 2u : 1u) + (f.even ? 0u : 1u); }
+
+  // x and y from the values of record 12; the abscissa of uneven data must increase.
+  void fill_58(Function58& f, const std::vector<double>& v, size_t n, size_t data_number) const {
+    const size_t per = values_per_point(f);
     f.x.resize(n);
     f.y.resize(n);
     for (size_t k = 0; k < n; ++k) {
@@ -529,13 +584,156 @@ class Reader {
     if (!f.even)
       for (size_t k = 1; k < n; ++k)
         if (!(f.x[k] > f.x[k - 1]))
-          fail(data_line, "record 12: the abscissa must increase, value " + std::to_string(k + 1) + " (" +
-                              fmt_g(f.x[k]) + ") follows " + fmt_g(f.x[k - 1]));
+          fail_number(data_number, "record 12: the abscissa must increase, value " + std::to_string(k + 1) + " (" +
+                                       fmt_g(f.x[k]) + ") follows " + fmt_g(f.x[k - 1]));
+  }
+
+  Function58 read_58() {
+    Function58 f;
+    const size_t n = read_58_header(f);
+    const size_t data_line = pos_;
+    const auto v = values<double>("record 12 (data values)", n * values_per_point(f));
+    expect_end("record 12");
+    fill_58(f, v, n, line_number(data_line));
     return f;
   }
 
+  // Up to 16 bytes at an offset, printable ASCII as it is, the rest as \xNN.
+  std::string bytes_at(size_t offset) const {
+    if (offset >= text_.size()) return "the end of the file";
+    std::string s = "'";
+    for (size_t k = offset; k < std::min(text_.size(), offset + 16); ++k) {
+      const auto c = static_cast<unsigned char>(text_[k]);
+      if (c >= 0x20 && c < 0x7f) {
+        s += static_cast<char>(c);
+      } else {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02X", c);
+        s += buf;
+      }
+    }
+    return s + (offset + 16 < text_.size() ? "...'" : "'");
+  }
+
+  // Dataset 58b. The ID line (line index `id`): "58b", byte order (1 little-endian, 2
+  // big-endian), floating-point format (2 IEEE 754), ASCII lines that follow (11), bytes of
+  // binary data, 4 unused fields. Then records 1-11 in ASCII, then record 12 as bytes, each value
+  // at the precision of the ordinate data type (4 or 8 bytes, the abscissa of uneven data too), in
+  // the order of the ASCII record; then the closing '-1'. Record 7 says how many bytes there are:
+  // the ID line's count is checked against it, not trusted (Test.Lab and old pyuff write counts
+  // that disagree), and line ends between the bytes and the closing '-1' are skipped (Test.Lab
+  // writes one; the definition none). Leaves pos_ at the closing '-1'.
+  Function58 read_58b(size_t id, std::vector<std::string>& notes) {
+    const auto idf = fields(trim(lines_[id]));
+    const char* names[4] = {"byte ordering", "floating-point format", "number of ASCII lines", "number of bytes"};
+    long long v[4] = {0, 0, 0, 0};
+    for (size_t k = 0; k < 4; ++k) {
+      int x = 0;
+      if (idf.size() <= k + 1)
+        fail(id, "the 58b line: field " + std::to_string(k + 3) + " (" + names[k] +
+                     ") is missing; a 58b line gives byte ordering, floating-point format, ASCII lines and bytes "
+                     "(format I6,A1,I6,I6,I12,I12,...), got " +
+                     shown(lines_[id]));
+      if (!parse_int(idf[k + 1], x) || x < 0)
+        fail(id, "the 58b line: field " + std::to_string(k + 3) + " (" + names[k] +
+                     "): expected a non-negative integer, got " + shown(idf[k + 1]));
+      v[k] = x;
+    }
+    if (v[0] != 1 && v[0] != 2)
+      fail(id, "the 58b line: field 3 (byte ordering): expected 1 (little-endian) or 2 (big-endian), got " +
+                   std::to_string(v[0]));
+    if (v[1] != 2)
+      fail(id, "the 58b line: field 4 (floating-point format): expected 2 (IEEE 754), got " + std::to_string(v[1]) +
+                   (v[1] == 1   ? " (DEC VMS)"
+                    : v[1] == 3 ? " (IBM 370)"
+                                : "") +
+                   ", which is not read; export the file as ASCII UFF");
+    if (v[2] != 11)
+      fail(id, "the 58b line: field 5 (number of ASCII lines): expected 11 (records 1-11 of dataset 58), got " +
+                   std::to_string(v[2]));
+    const bool big = v[0] == 2;
+    const auto stated = static_cast<size_t>(v[3]);
+
+    // Records 1-11: the 11 lines after the ID line, or fewer when a '-1' or the end comes first.
+    size_t last = id;
+    while (last < id + 11 && has_line(last + 1) && trim(lines_[last + 1]) != "-1") ++last;
+    if (last < id + 11)
+      fail(last + 1, "record " + std::to_string(last - id + 1) + " is missing: the " +
+                         (has_line(last + 1) ? "dataset closes" : "file ends") +
+                         " before it (a 58b has 11 ASCII records after the 58b line, then the binary data)");
+    begin_ = id + 1;
+    pos_ = begin_;
+    end_ = last + 1;
+    Function58 f;
+    f.binary_byte_order = big ? 2 : 1;
+    const size_t n = read_58_header(f);
+
+    // Record 12: the bytes right after the line end of record 11.
+    const size_t width = f.is_double() ? 8 : 4;
+    const size_t count = n * values_per_point(f);
+    const size_t need = count * width;
+    const size_t start = ends_[last];
+    const size_t data_number = line_number(last) + 1;
+    const std::string what = std::to_string(count) + " values of " + std::to_string(width) + " bytes (" +
+                             std::to_string(n) + " points, ordinate data type " + std::to_string(f.ordinate_data_type) +
+                             " in record 7) = " + std::to_string(need) + " bytes";
+    const size_t have = text_.size() - start;
+    if (have < need)
+      fail_number(data_number,
+                  "record 12 (binary data): expected " + what +
+                      (stated != need ? " (the 58b line says " + std::to_string(stated) + ")" : std::string()) +
+                      ", the file ends after " + std::to_string(have));
+    std::vector<double> vals(count);
+    const auto* p = reinterpret_cast<const unsigned char*>(text_.data() + start);
+    for (size_t k = 0; k < count; ++k, p += width) {
+      uint64_t u = 0;
+      for (size_t b = 0; b < width; ++b) u |= static_cast<uint64_t>(p[b]) << (8 * (big ? width - 1 - b : b));
+      const double x = width == 8 ? std::bit_cast<double>(u) : std::bit_cast<float>(static_cast<uint32_t>(u));
+      if (!std::isfinite(x))
+        fail_number(data_number, "record 12 (binary data): value " + std::to_string(k + 1) + " (bytes " +
+                                     std::to_string(k * width + 1) + "-" + std::to_string((k + 1) * width) +
+                                     ") is not a finite number (" + (std::isnan(x) ? "NaN" : "infinite") + ")");
+      vals[k] = x;
+    }
+    // After the bytes: optional line ends, then the closing '-1' on a line of its own (or at the end
+    // of the file without a line end).
+    size_t after = start + need;
+    const auto newlines = static_cast<size_t>(std::count(text_.begin() + static_cast<std::ptrdiff_t>(start),
+                                                         text_.begin() + static_cast<std::ptrdiff_t>(after), '\n'));
+    size_t number = data_number + newlines;
+    size_t q = after;
+    while (q < text_.size() && (text_[q] == '\r' || text_[q] == '\n')) number += text_[q++] == '\n' ? 1 : 0;
+    resplit(last + 1, q, number);
+    // The closing delimiter as the definition writes it, "    -1" (I6): a looser match could take
+    // the tail of a short block ("-1" after four blanks read as a value) for it.
+    const std::string_view closing = has_line(last + 1) ? lines_[last + 1] : std::string_view{};
+    if (closing.substr(0, 6) != "    -1" || !trim(closing.substr(std::min<size_t>(6, closing.size()))).empty()) {
+      std::string m = "record 12 (binary data): expected " + what + ", then the closing '    -1', got " + bytes_at(q) +
+                      " after them";
+      if (stated != need) m += "; the 58b line says " + std::to_string(stated) + " bytes";
+      if (stated != need && stated <= have) {
+        const std::string_view rest = text_.substr(start + stated, 8);
+        if (rest.substr(0, 6) == "    -1" || trim(rest).substr(0, 2) == "-1")
+          m += ", and the closing '-1' follows that many: record 7 and the byte count disagree";
+      }
+      fail_number(number, m);
+    }
+    pos_ = last + 1;
+    if (stated != need)
+      notes.push_back(file_ + ":" + std::to_string(line_number(id)) + ": dataset 58: the 58b line says " +
+                      std::to_string(stated) + " bytes of binary data, record 7 " + what +
+                      "; read as record 7 says (the closing '-1' follows them)");
+    fill_58(f, vals, n, data_number);
+    return f;
+  }
+
+  std::string_view text_;
   std::string file_;
   std::vector<std::string_view> lines_;
+  std::vector<size_t> numbers_;  // line number of each line (1-based)
+  std::vector<size_t> ends_;     // offset just past each line's '\n'
+  size_t cursor_ = 0, next_number_ = 1;
+  bool split_done_ = false;
   int type_ = 0;
   size_t begin_ = 0, pos_ = 0, end_ = 0;
   size_t widest_ = 0;  // longest number read by values() since reset

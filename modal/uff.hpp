@@ -1,13 +1,16 @@
 #pragma once
-// Universal File Format (ASCII), the exchange format of modal-test software (I-DEAS, Siemens
-// Test.Lab, ME'scope, pyuff, ...): read and write datasets 151 (header), 164 (units), 15 and 2411
-// (nodes), 55 (data at nodes: mode shapes) and 58 (function data: FRFs, time histories). Other
-// datasets are kept verbatim (listed as unsupported, written back as they were read). The binary
-// variant 58b is rejected. Field layouts follow the published dataset definitions; see
-// docs/gvt-import.md for what is read how.
+// Universal File Format, the exchange format of modal-test software (I-DEAS, Siemens Test.Lab,
+// ME'scope, pyuff, ...): read and write datasets 151 (header), 164 (units), 15 and 2411 (nodes),
+// 55 (data at nodes: mode shapes) and 58 (function data: FRFs, time histories); read the binary
+// variant 58b (ASCII records 1-11, record 12 as IEEE 754 bytes), with the deviations Simcenter
+// Test.Lab writes (line ends between the bytes and the closing -1, a byte count that disagrees
+// with record 7). A 58b is written back as ASCII 58. Other datasets are kept verbatim (listed as
+// unsupported, written back as they were read). Field layouts follow the published dataset
+// definitions; see docs/gvt-import.md for what is read how.
 //
 // Errors are UffError "<file>:<line>: dataset <n>: <what>" ("<file>:<line>: <what>" outside any
-// dataset). Values are kept in the file's units; si_factor() converts with dataset 164.
+// dataset); line numbers count the line ends inside binary data, as an editor does. Values are
+// kept in the file's units; si_factor() converts with dataset 164.
 #include <array>
 #include <complex>
 #include <filesystem>
@@ -115,6 +118,9 @@ struct Function58 {
   AxisUnits abscissa, ordinate, denominator, z_axis;
   std::vector<double> x;                // abscissa of every value (computed when even)
   std::vector<std::complex<double>> y;  // ordinate; real data: imaginary part 0
+  // Read from a binary 58b (record 12 as bytes; the writer writes ASCII 58): byte order of the
+  // file, 1 little-endian, 2 big-endian; 0 = ASCII.
+  int binary_byte_order = 0;
 
   [[nodiscard]] bool is_complex() const { return ordinate_data_type == 5 || ordinate_data_type == 6; }
   [[nodiscard]] bool is_double() const { return ordinate_data_type == 4 || ordinate_data_type == 6; }
@@ -136,6 +142,9 @@ struct Dataset {
 
 struct File {
   std::vector<Dataset> datasets;
+  // What the reader tolerated and the user may want to know ("<file>:<line>: dataset 58: ..."):
+  // a 58b byte count that disagrees with record 7, ... Not written.
+  std::vector<std::string> notes;
 
   // The units in force for dataset i: the last 164 before it (SI when there is none).
   [[nodiscard]] Units164 units_for(size_t i) const;

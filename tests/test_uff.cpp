@@ -1,16 +1,22 @@
 // UFF reader and writer: real files written by other tools load (tests/data/uff, values
 // read from the files by eye), every supported dataset round-trips, each class of malformed file
-// is rejected with its line and dataset.
+// is rejected with its line and dataset; binary 58b files, as the definition and as Test.Lab
+// write them, read to the numbers of their ASCII 58 equivalent.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <utility>
 
+#include "modal/gvt_uff.hpp"
 #include "modal/uff.hpp"
 #include "test_support.hpp"
 
@@ -620,7 +626,7 @@ TEST(UffMalformed, EachClassIsRejectedWithItsLine) {
   expect_error("    -1\n   abc\n    -1\n", "bad.uff:2: ", "expected the dataset number alone");
   expect_error("    -1\n    58\nid\n", "bad.uff:1: dataset 58: ", "no closing '-1'");
   expect_error("    -1\n    58b     1     2        11        48     0     0           0           0\n",
-               "bad.uff:2: dataset 58: ", "binary dataset 58b is not supported");
+               "bad.uff:3: dataset 58: ", "record 1 is missing: the file ends before it");
   // 58: a bad integer in record 6, an unknown ordinate type, too few and too many values, a bad
   // number, a record missing.
   expect_error(
@@ -672,6 +678,358 @@ TEST(UffMalformed, HugeValueCountIsAnErrorNotAnAllocation) {
   expect_error(
       k58Head + "         6 2147483647         0  0.0E+00  0.0E+00  0.0E+00\n" + k58Axes + "  1.0 2.0 3.0\n    -1\n",
       "bad.uff:15: dataset 58: ", "expected 6442450941 values, the dataset closes after 3");
+}
+
+// ---- record 6: an entity name longer than its 10 columns ----------------------------------------
+
+TEST(UffMalformed, EntityNameOverflowingItsColumnsIsNamedAsSuch) {
+  const std::string r7 = "         2         2         1  1.0E+00  1.0E+00  0.0E+00\n";
+  // "LEFT_WINGTIP" (12 characters) written with %-10s: the rest of the record moves 2 columns.
+  expect_error(
+      "    -1\n    58\nid1\nid2\nid3\nid4\nid5\n"
+      "    4         0    0         0 LEFT_WINGTIP         5   3 NONE               1   3\n" +
+          r7 + k58Axes + "  1.0 2.0\n    -1\n",
+      "bad.uff:8: dataset 58: ",
+      "record 6 field 5 (response entity name, columns 32-41): 'LEFT_WINGTIP' overflows its 10 columns "
+      "into field 6 (response node, columns 42-51)");
+  expect_error(
+      "    -1\n    58\nid1\nid2\nid3\nid4\nid5\n"
+      "    4         0    0         0 NONE               5   3 SHAKER_NOSE1         1   3\n" +
+          r7 + k58Axes + "  1.0 2.0\n    -1\n",
+      "bad.uff:8: dataset 58: ",
+      "record 6 field 8 (reference entity name, columns 57-66): 'SHAKER_NOSE1' overflows its 10 columns "
+      "into field 9 (reference node, columns 67-76)");
+  // Exactly 10 characters fill the field and read.
+  const uff::File f = uff::parse(
+      "    -1\n    58\nid1\nid2\nid3\nid4\nid5\n"
+      "    4         0    0         0 LEFT_WING1         5   3 SHAKER_NOS         1   3\n" +
+          r7 + k58Axes + "  1.0 2.0\n    -1\n",
+      "ok.uff");
+  EXPECT_EQ(get<uff::Function58>(f, 0).response_entity, "LEFT_WING1");
+  EXPECT_EQ(get<uff::Function58>(f, 0).response_node, 5);
+  EXPECT_EQ(get<uff::Function58>(f, 0).reference_entity, "SHAKER_NOS");
+}
+
+// ---- dataset 58b --------------------------------------------------------------------------------
+// The files are made here byte by byte: the values' IEEE bytes by memcpy (reversed for the other
+// byte order), the ASCII records with printf; nothing of the reader's is used.
+
+struct Spec58 {
+  int type = 2;  // ordinate data type
+  bool even = true;
+  std::vector<double> x, re, im;  // x only when uneven; im only when complex
+};
+
+// Dyadic values of at most 6 significant digits: exact in float, in double and in E13.5.
+Spec58 dyadic(int type, bool even, size_t n) {
+  Spec58 s;
+  s.type = type;
+  s.even = even;
+  for (size_t k = 0; k < n; ++k) {
+    const double kk = static_cast<double>(k);
+    if (!even) s.x.push_back(1.5 + 0.25 * kk * kk);
+    s.re.push_back((k % 2 ? -1.0 : 1.0) * 0.0625 * (kk + 1.0) * (k == 3 ? 16384.0 : 1.0));
+    if (type == 5 || type == 6) s.im.push_back(3.90625e-3 * (kk - 2.0));
+  }
+  return s;
+}
+
+bool is_double(int type) { return type == 4 || type == 6; }
+bool is_complex(int type) { return type == 5 || type == 6; }
+size_t count_values(const Spec58& s) { return s.re.size() * ((s.even ? 1 : 2) + (is_complex(s.type) ? 1 : 0)); }
+
+// Record 12's values in the order of the ASCII record.
+std::vector<double> interleaved(const Spec58& s) {
+  std::vector<double> v;
+  for (size_t k = 0; k < s.re.size(); ++k) {
+    if (!s.even) v.push_back(s.x[k]);
+    v.push_back(s.re[k]);
+    if (is_complex(s.type)) v.push_back(s.im[k]);
+  }
+  return v;
+}
+
+std::string ieee_bytes(double v, bool dbl, bool big_endian) {
+  unsigned char b[8];
+  const size_t w = dbl ? 8 : 4;
+  if (dbl) {
+    std::memcpy(b, &v, 8);
+  } else {
+    const auto f = static_cast<float>(v);
+    std::memcpy(b, &f, 4);
+  }
+  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(b, b + w);
+  return {reinterpret_cast<const char*>(b), w};
+}
+
+std::string printf_line(const char* format, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, args...);
+  return buf;
+}
+
+// Records 1-11 (each followed by eol).
+std::string records_1_to_11(const Spec58& s, const std::string& eol) {
+  std::string t;
+  for (const char* id : {"FRF wing tip", "NONE", "01-Jan-24 12:00:00", "NONE", "NONE"}) t += std::string(id) + eol;
+  t += "    4         0    0         0 NONE              11   3 NONE               1   3" + eol;
+  t += printf_line("%10d%10d%10d%13.5E%13.5E%13.5E", s.type, static_cast<int>(s.re.size()), s.even ? 1 : 0,
+                   s.even ? 0.5 : 0.0, s.even ? 0.25 : 0.0, 0.0) +
+       eol;
+  for (const char* a :
+       {"        18    0    0    0 Frequency            Hz", "        12    0    0    0 Acceleration         m/s^2",
+        "        13    0    0    0 Force                N", "         0    0    0    0 NONE                 NONE"})
+    t += a + eol;
+  return t;
+}
+
+std::string ascii_58(const Spec58& s) {
+  std::string t = "    -1\n    58\n" + records_1_to_11(s, "\n");
+  const auto v = interleaved(s);
+  for (size_t k = 0; k < v.size(); ++k) t += printf_line("%20.12E", v[k]) + ((k + 1) % 4 == 0 ? "\n" : "");
+  if (v.size() % 4) t += "\n";
+  return t + "    -1\n";
+}
+
+struct Layout58b {
+  std::string eol = "\n";          // of the ASCII lines
+  std::string before_close;        // between the bytes and the closing "    -1"
+  std::string after_close = "\n";  // after it ("" at the end of the file)
+  bool big_endian = false;
+  long long stated_bytes = -1;  // the 58b line's count (-1: the right one)
+};
+
+std::string binary_58b(const Spec58& s, const Layout58b& l) {
+  const bool dbl = is_double(s.type);
+  const long long bytes = static_cast<long long>(count_values(s) * (dbl ? 8 : 4));
+  std::string t = "    -1" + l.eol;
+  t += printf_line("%6d%1s%6d%6d%12d%12lld%6d%6d%12d%12d", 58, "b", l.big_endian ? 2 : 1, 2, 11,
+                   l.stated_bytes < 0 ? bytes : l.stated_bytes, 0, 0, 0, 0) +
+       l.eol;
+  t += records_1_to_11(s, l.eol);
+  for (double v : interleaved(s)) t += ieee_bytes(v, dbl, l.big_endian);
+  return t + l.before_close + "    -1" + l.after_close;
+}
+
+void expect_same_function(const uff::Function58& b, const uff::Function58& a) {
+  EXPECT_EQ(b.ordinate_data_type, a.ordinate_data_type);
+  EXPECT_EQ(b.even, a.even);
+  EXPECT_EQ(b.response_node, a.response_node);
+  EXPECT_EQ(b.reference_direction, a.reference_direction);
+  EXPECT_EQ(b.id, a.id);
+  ASSERT_EQ(b.x.size(), a.x.size());
+  for (size_t k = 0; k < a.x.size(); ++k) {
+    EXPECT_EQ(b.x[k], a.x[k]) << k;
+    EXPECT_EQ(b.y[k], a.y[k]) << k;
+  }
+}
+
+TEST(Uff58b, EveryTypeAndSpacingReadsToTheNumbersOfItsAsciiEquivalent) {
+  for (int type : {2, 4, 5, 6})
+    for (bool even : {true, false})
+      for (bool big : {false, true}) {
+        SCOPED_TRACE("type " + std::to_string(type) + (even ? " even" : " uneven") + (big ? " big" : " little"));
+        const Spec58 s = dyadic(type, even, 7);
+        Layout58b l;
+        l.big_endian = big;
+        const uff::File b = uff::parse(binary_58b(s, l), "b.uff");
+        const uff::File a = uff::parse(ascii_58(s), "a.uff");
+        ASSERT_EQ(b.datasets.size(), 1u);
+        EXPECT_TRUE(b.notes.empty());
+        const auto& fb = get<uff::Function58>(b, 0);
+        EXPECT_EQ(fb.binary_byte_order, big ? 2 : 1);
+        expect_same_function(fb, get<uff::Function58>(a, 0));
+      }
+}
+
+// The layouts that Simcenter Test.Lab and others write (pyuff issues #38, #61, #88, PRs #92,
+// #103): line ends between the bytes and the closing -1, CR LF line ends, a closing -1 at the end
+// of the file without a line end, a byte count that disagrees with record 7.
+TEST(Uff58b, TestLabLayoutsRead) {
+  const Spec58 s = dyadic(5, true, 9);
+  const uff::File a = uff::parse(ascii_58(s), "a.uff");
+  struct Case {
+    const char* name;
+    Layout58b l;
+    bool note;
+  };
+  const long long right = static_cast<long long>(count_values(s) * 4);
+  const std::vector<Case> cases = {
+      {"definition: the -1 right after the bytes", {}, false},
+      {"CR LF after the bytes (Test.Lab 2021, pyuff #61/#88)", {"\r\n", "\r\n", "\r\n", false, -1}, false},
+      {"LF after the bytes (pyuff #38)", {"\n", "\n", "\n", false, -1}, false},
+      {"two line ends after the bytes", {"\r\n", "\r\n\r\n", "\r\n", false, -1}, false},
+      {"closing -1 at the end of the file, no line end", {"\n", "", "", false, -1}, false},
+      {"CR LF, then a closing -1 without a line end", {"\r\n", "\r\n", "", false, -1}, false},
+      {"byte count counts the CR LF", {"\r\n", "\r\n", "\r\n", false, right + 2}, true},
+      {"byte count of single precision for double (old pyuff)", {"\n", "", "\n", false, right / 2}, true},
+      {"byte count 0", {"\n", "", "\n", true, 0}, true},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string text = binary_58b(s, c.l);
+    const uff::File b = uff::parse(text, "b.uff");
+    ASSERT_EQ(b.datasets.size(), 1u);
+    expect_same_function(get<uff::Function58>(b, 0), get<uff::Function58>(a, 0));
+    ASSERT_EQ(b.notes.size(), c.note ? 1u : 0u);
+    if (c.note) {
+      EXPECT_NE(b.notes[0].find("b.uff:2: dataset 58: the 58b line says " + std::to_string(c.l.stated_bytes) +
+                                " bytes of binary data, record 7 18 values of 4 bytes"),
+                std::string::npos)
+          << b.notes[0];
+    }
+  }
+}
+
+// Datasets before and after binary ones: the bytes may hold '\n' and even "    -1\n"; the line
+// numbers after them count the line ends in the bytes, as an editor does.
+TEST(Uff58b, BytesThatLookLikeDelimitersAndTheLineNumbersAfterThem) {
+  Spec58 s = dyadic(4, true, 3);
+  // "    -1\n\n" as the bytes of a little-endian double.
+  const char tricky[8] = {' ', ' ', ' ', ' ', '-', '1', '\n', '\n'};
+  double v = 0.0;
+  std::memcpy(&v, tricky, 8);
+  if (std::endian::native == std::endian::big) GTEST_SKIP() << "the bytes are laid out for a little-endian host";
+  ASSERT_TRUE(std::isfinite(v));
+  s.re[1] = v;
+  const std::string head = "    -1\n   151\nmodel\n    -1\n";
+  const std::string b1 = binary_58b(s, {"\r\n", "\r\n", "\r\n", false, -1});
+  const std::string b2 = binary_58b(s, {});
+  const std::string tail = "    -1\n   164\n         1SI                           2\n  1.0  1.0  1.0\n  273.15\n";
+  const std::string text = head + b1 + b2 + tail + "    -1\n";
+  const uff::File f = uff::parse(text, "mixed.uff");
+  ASSERT_EQ(f.datasets.size(), 4u);
+  EXPECT_EQ(get<uff::Function58>(f, 1).y[1].real(), v);
+  EXPECT_EQ(get<uff::Function58>(f, 2).y[1].real(), v);
+  const auto line_of = [&](size_t offset) { return 1 + std::count(text.begin(), text.begin() + offset, '\n'); };
+  EXPECT_EQ(f.datasets[1].line, line_of(head.size()));
+  EXPECT_EQ(f.datasets[2].line, line_of(head.size() + b1.size()));
+  EXPECT_EQ(f.datasets[3].line, line_of(head.size() + b1.size() + b2.size()));
+  // An error after the binary datasets names the line an editor shows.
+  const std::string bad = head + b1 + b2 + "    -1\n   164\n         x\n    -1\n";
+  const long long bad_line = line_of(head.size() + b1.size() + b2.size()) + 2;
+  expect_error(bad, "bad.uff:" + std::to_string(bad_line) + ": dataset 164: ", "record 1 field 1 (units code)");
+}
+
+// Noisy single-precision data (not dyadic): the binary values are the floats nearest to the
+// numbers; an ASCII export of them (E13.5) is within half a unit of its 6th digit.
+TEST(Uff58b, NoisySinglePrecisionAgreesWithItsSixDigitAsciiExport) {
+  std::mt19937 rng(58);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Spec58 s;
+  s.type = 5;
+  for (int k = 0; k < 400; ++k) {
+    const double f = 0.5 + 0.25 * k;
+    const std::complex<double> h = 1.0 / std::complex<double>(40.0 * 40.0 - f * f, 2.0 * 0.02 * 40.0 * f);
+    s.re.push_back(h.real() * (1.0 + 0.01 * noise(rng)));
+    s.im.push_back(h.imag() * (1.0 + 0.01 * noise(rng)));
+  }
+  const uff::File b = uff::parse(binary_58b(s, {"\r\n", "\r\n", "\r\n", false, -1}), "b.uff");
+  std::string ascii = "    -1\n    58\n" + records_1_to_11(s, "\n");
+  const auto v = interleaved(s);
+  for (size_t k = 0; k < v.size(); ++k)
+    ascii += printf_line("%13.5E", static_cast<double>(static_cast<float>(v[k]))) + ((k + 1) % 6 == 0 ? "\n" : "");
+  const uff::File a = uff::parse(ascii + "\n    -1\n", "a.uff");
+  const auto& fb = get<uff::Function58>(b, 0);
+  const auto& fa = get<uff::Function58>(a, 0);
+  ASSERT_EQ(fb.y.size(), fa.y.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < fb.y.size(); ++k) {
+    EXPECT_EQ(fb.y[k].real(), static_cast<double>(static_cast<float>(s.re[k])));
+    for (const auto& [x, y] : {std::pair{fb.y[k].real(), fa.y[k].real()}, std::pair{fb.y[k].imag(), fa.y[k].imag()}})
+      worst = std::max(worst, std::abs(x - y) / std::abs(x));
+  }
+  EXPECT_LE(worst, 5.0000001e-6);
+  EXPECT_GT(worst, 1e-6);  // the ASCII export is rounded, the binary data are not
+  // Through the FRF import: the same set as from the ASCII file, to the same rounding.
+  std::vector<std::string> notes;
+  const auto hb = taxi::modal::frf_set_from_uff(b, "b.uff", notes);
+  const auto ha = taxi::modal::frf_set_from_uff(a, "a.uff", notes);
+  ASSERT_EQ(hb.h.rows(), ha.h.rows());
+  EXPECT_LE(((hb.h - ha.h).cwiseAbs().array() / hb.h.cwiseAbs().array()).maxCoeff(), 7.1e-6);
+}
+
+// Truncated and garbled 58b files: an error naming the file, the line, the dataset and what was
+// expected; never a crash, a hang or an allocation the file's counts ask for.
+TEST(Uff58b, TruncatedAndGarbledFilesAreRefusedWithWhatWasExpected) {
+  const Spec58 s = dyadic(6, false, 4);  // 12 doubles, 96 bytes
+  const std::string good = binary_58b(s, {});
+  const size_t data = good.find("NONE                 NONE\n") + 26;  // first byte of record 12
+  ASSERT_EQ(good.size(), data + 96 + 7);
+  // The file ends inside the bytes.
+  expect_error(good.substr(0, data + 50), "bad.uff:14: dataset 58: ",
+               "record 12 (binary data): expected 12 values of 8 bytes (4 points, ordinate data type 6 in record "
+               "7) = 96 bytes, the file ends after 50");
+  // ... or right after them, or the closing -1 is missing before the next dataset.
+  expect_error(good.substr(0, data + 96),
+               "bad.uff:14: dataset 58: ", "then the closing '    -1', got the end of the file");
+  expect_error(good.substr(0, data + 96) + "   151\n", "dataset 58: ", "then the closing '    -1', got '   151\\x0A'");
+  // Record 7 says 5 points, the bytes hold 4 (the 58b line says 96): the closing -1 is not where
+  // record 7 puts it.
+  {
+    std::string t = good;
+    const size_t r7 = t.find("         6         4         0");
+    t.replace(r7, 30, "         6         5         0");
+    expect_error(t, "dataset 58: ",
+                 "expected 15 values of 8 bytes (5 points, ordinate data type 6 in record 7) = 120 bytes (the 58b "
+                 "line says 96), the file ends after 103");
+    expect_error(t + "    -1\n   151\nx\n    -1\n", "dataset 58: ",
+                 "the 58b line says 96 bytes, and the closing '-1' follows that many: record 7 and the byte count "
+                 "disagree");
+  }
+  // The 58b line: fields missing, not numbers, out of range.
+  const std::string rest = good.substr(good.find("FRF wing tip") - 0);
+  const auto with_id = [&](const std::string& id) { return "    -1\n" + id + "\n" + rest; };
+  expect_error(with_id("    58b"), "bad.uff:2: dataset 58: ", "the 58b line: field 3 (byte ordering) is missing");
+  expect_error(with_id("    58b     1     x          11          96"),
+               "bad.uff:2: dataset 58: ", "field 4 (floating-point format): expected a non-negative integer, got 'x'");
+  expect_error(with_id("    58b     3     2          11          96"), "bad.uff:2: dataset 58: ",
+               "field 3 (byte ordering): expected 1 (little-endian) or 2 (big-endian), got 3");
+  expect_error(with_id("    58b     1     3          11          96"),
+               "bad.uff:2: dataset 58: ", "field 4 (floating-point format): expected 2 (IEEE 754), got 3 (IBM 370)");
+  expect_error(with_id("    58b     1     2          12          96"),
+               "bad.uff:2: dataset 58: ", "field 5 (number of ASCII lines): expected 11");
+  expect_error(with_id("    55b     1     2          11          96"),
+               "bad.uff:2: dataset 55: ", "binary dataset 55b is not supported");
+  // The header cut short by the end of the file or by a -1; a bad record 7.
+  expect_error(good.substr(0, good.find("    4         0")),
+               "bad.uff:8: dataset 58: ", "record 6 is missing: the file ends before it");
+  expect_error(good.substr(0, good.find("    4         0")) + "    -1\n",
+               "bad.uff:8: dataset 58: ", "record 6 is missing: the dataset closes before it");
+  {
+    std::string t = good;
+    t.replace(t.find("         6         4"), 20, "         6         y");
+    expect_error(t, "bad.uff:9: dataset 58: ", "record 7 field 2 (number of values): expected an integer, got 'y'");
+  }
+  // A count of 2^31 - 1 points: an error, not 51 GB.
+  {
+    std::string t = good;
+    t.replace(t.find("         6         4"), 20, "         6 2147483647");
+    expect_error(t, "bad.uff:14: dataset 58: ", "= 51539607528 bytes (the 58b line says 96), the file ends after 103");
+  }
+  // A NaN among the values; an abscissa that does not increase.
+  {
+    std::string t = good;
+    t.replace(data + 8, 8, ieee_bytes(std::nan(""), true, false));
+    expect_error(t, "bad.uff:14: dataset 58: ", "value 2 (bytes 9-16) is not a finite number (NaN)");
+    t = good;
+    t.replace(data + 24, 8, ieee_bytes(-1.0, true, false));
+    expect_error(t, "bad.uff:14: dataset 58: ", "record 12: the abscissa must increase, value 2 (-1) follows 1.5");
+  }
+}
+
+// What the fuzz target starts from (tests/data/uff/ is its seed corpus) also reads here.
+TEST(Uff58b, RealFileFromPyuffReads) {
+  const uff::File f = uff::read(kSamples / "binary8byte.uff");
+  ASSERT_EQ(f.datasets.size(), 1u);
+  const auto& d = get<uff::Function58>(f, 0);
+  EXPECT_EQ(d.binary_byte_order, 1);
+  EXPECT_EQ(d.ordinate_data_type, 4);
+  ASSERT_EQ(d.y.size(), 250u);
+  EXPECT_DOUBLE_EQ(d.x[249], 2.49);
+  EXPECT_EQ(d.response_entity, "sine 5 Hz");
+  // A 5 Hz sine sampled at 100 Hz: sample 5 is its peak.
+  EXPECT_NEAR(d.y[5].real(), 1.0, 1e-7);
 }
 
 TEST(UffRead, MissingFile) { EXPECT_THROW(uff::read("/nonexistent/file.uff"), uff::UffError); }
