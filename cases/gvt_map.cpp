@@ -2,6 +2,7 @@
 #include "cases/gvt_map.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -125,6 +126,32 @@ class MapReader {
 
 std::string indexed(const std::string& k, size_t i) { return k + "[" + std::to_string(i + 1) + "]"; }
 
+// What a map that is not TOML looks like, from its extension or its first line ("" when it looks
+// like TOML with a syntax error).
+std::string other_format(const std::filesystem::path& path, const std::string& text) {
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".json") return "JSON (extension .json)";
+  if (ext == ".csv") return "CSV (extension .csv)";
+  if (ext == ".yaml" || ext == ".yml") return "YAML (extension " + ext + ")";
+  if (ext == ".xml") return "XML (extension .xml)";
+  if (ext == ".uff" || ext == ".unv") return "a UFF file (extension " + ext + "); give it with --uff";
+  const auto b = text.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = text.find('\n', b);
+  const std::string first = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  const auto next = first.find_first_not_of(" \t[", 1);
+  if (first[0] == '{' || (first[0] == '[' && next != std::string::npos && (first[next] == '{' || first[next] == '"')))
+    return "JSON";
+  if (first[0] == '<') return "XML";
+  if (first.rfind("-1", 0) == 0) return "a UFF file; give it with --uff";
+  if (first.find('=') == std::string::npos && first[0] != '[' && first[0] != '#') {
+    if (first.find(',') != std::string::npos || first.find(';') != std::string::npos) return "CSV";
+    if (first.find(':') != std::string::npos || first.rfind("---", 0) == 0) return "YAML";
+  }
+  return {};
+}
+
 }  // namespace
 
 GvtMap load_gvt_map(const std::filesystem::path& path) {
@@ -139,8 +166,12 @@ GvtMap load_gvt_map(const std::filesystem::path& path) {
     root = toml::parse(text.str(), m.file);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw CaseError(m.file + (b.line > 0 ? ":" + std::to_string(b.line) : "") +
-                    ": TOML syntax error: " + std::string(e.description()));
+    const std::string where = m.file + (b.line > 0 ? ":" + std::to_string(b.line) : "");
+    const std::string other = other_format(path, text.str());
+    if (!other.empty())
+      throw CaseError(where + ": the GVT map must be TOML (docs/gvt-import.md); this looks like " + other +
+                      " (TOML reads: " + std::string(e.description()) + ")");
+    throw CaseError(where + ": TOML syntax error: " + std::string(e.description()));
   }
   const MapReader r(m.file);
   r.allow(root, "", {"point", "mode", "suspension", "options", "channel", "test", "measured"});

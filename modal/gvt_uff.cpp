@@ -42,6 +42,7 @@ std::string dof_name(int node, int direction) { return std::to_string(node) + ":
 ModalData modal_data_from_uff(const uff::File& file, const std::string& fname, const GvtImportSpec& spec,
                               std::vector<std::string>& notes) {
   if (spec.points.empty()) throw std::runtime_error(fname + ": the map names no point");
+  notes.insert(notes.end(), file.notes.begin(), file.notes.end());
   // Modes of the file, by mode number.
   std::vector<ModeSet> found;
   std::vector<size_t> index_of;  // dataset index
@@ -105,6 +106,7 @@ ModalData modal_data_from_uff(const uff::File& file, const std::string& fname, c
     mode.symmetry = map.symmetry;
     mode.freq_hz = d.frequency_hz();
     double mass = 0.0;
+    std::string mass_field;  // where the mass comes from, for messages
     if (d.is_normal_mode()) {
       mode.damping_ratio = d.viscous_damping_ratio();
       if (mode.damping_ratio == 0.0 && d.hysteretic_damping_ratio() > 0.0) {
@@ -113,17 +115,29 @@ ModalData modal_data_from_uff(const uff::File& file, const std::string& fname, c
                         " taken as viscous damping ratio " + fmt(mode.damping_ratio) + " (η / 2)");
       }
       mass = d.modal_mass();
+      mass_field = d.real_params.size() >= 2 ? "modal mass (record 8 field 2)" : "modal mass (record 8 has no field 2)";
     } else {
       mode.damping_ratio = d.viscous_damping_ratio();
       const double wd = d.eigenvalue().imag();
       if (std::abs(d.modal_a()) > 0.0 && wd != 0.0) mass = std::abs(d.modal_a()) / (2.0 * std::abs(wd));
+      mass_field = "modal mass |modal A| / 2|Im λ| (record 8 fields 3-4)";
     }
-    if (!(mass > 0.0)) {
+    // A negative or non-finite mass is not a mass: refused whatever the map says (unit_modal_mass
+    // stands for a mass the file does not give, 0, and replaces nothing else).
+    if (!std::isfinite(mass) || mass < 0.0)
+      throw std::runtime_error(
+          where + mass_field + " is " + fmt(mass) + (mass < 0.0 ? ", negative" : ", not a finite number") +
+          "; a modal mass must be positive (a negative one is a sign error in the export or "
+          "the fit)" +
+          (spec.unit_modal_mass ? "; [options] unit_modal_mass = true replaces only a mass of 0" : ""));
+    if (mass == 0.0) {
       if (!spec.unit_modal_mass)
-        throw std::runtime_error(where +
-                                 "no modal mass in the file (field 0); if the shapes are scaled "
-                                 "to unit modal mass, say so in the map ([options] unit_modal_mass = true)");
+        throw std::runtime_error(where + "no modal mass in the file (" + mass_field +
+                                 " is 0); if the shapes are scaled to unit modal mass, say so in the map ([options] "
+                                 "unit_modal_mass = true)");
       mass = 1.0;
+      notes.push_back(where + mass_field + " is 0: taken as 1 (unit modal mass, [options] unit_modal_mass = true) = " +
+                      fmt(mass * uff::si_factor(units, -1, 1, 0)) + " kg");
     }
     // Mass: file units of force s² / length to kg.
     mode.gen_mass_kg = mass * uff::si_factor(units, -1, 1, 0);
@@ -244,6 +258,7 @@ FrfSet frf_set_from_uff(const uff::File& file, const std::string& fname, std::ve
     double factor;
   };
   std::vector<Item> items;
+  notes.insert(notes.end(), file.notes.begin(), file.notes.end());
   for (size_t i = 0; i < file.datasets.size(); ++i) {
     const auto& ds = file.datasets[i];
     const auto* f = std::get_if<uff::Function58>(&ds.content);

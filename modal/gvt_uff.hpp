@@ -37,13 +37,16 @@ struct GvtImportSpec {
   std::vector<GvtModeMap> modes;  // empty: every mode of the file, named "mode<N>"
   std::vector<std::pair<std::string, double>> suspension_N_per_m;
   // Where a mode's modal mass field is 0: the shapes are scaled to unit modal mass (1 in file
-  // units). Off: such a mode is an error.
+  // units), said in a note. Off: such a mode is an error. A negative or non-finite mass is an
+  // error either way.
   bool unit_modal_mass = false;
   int load_case = 0;  // only datasets 55 of this load case (0: any)
 };
 
-// Throws std::runtime_error "<file>:<line>: dataset 55: ..." or "<map>:<line>: point[k]: ...".
-// `notes` receives what was assumed (hysteretic damping converted, complex modes realized, ...).
+// Throws std::runtime_error "<file>:<line>: dataset 55: mode <n>: ..." (a modal mass that is
+// negative, not finite, or 0 without unit_modal_mass, with its value) or "<map>:<line>: point[k]:
+// ...". `notes` receives the reader's notes (uff::File::notes) and what was assumed (hysteretic
+// damping converted, complex modes realized, unit modal mass, ...).
 ModalData modal_data_from_uff(const uff::File& file, const std::string& file_name, const GvtImportSpec& spec,
                               std::vector<std::string>& notes);
 
@@ -57,7 +60,8 @@ uff::File modal_data_to_uff(const ModalData& data, const GvtExportOptions& optio
 
 // Every FRF (function type 4) of the file on one axis: outputs are the response DOFs, inputs the
 // reference DOFs ("<node>:<direction>"), all combinations present. Lines at f <= 0 are dropped.
-// Other datasets 58 (time histories, spectra, coherences) are skipped with a note.
+// Other datasets 58 (time histories, spectra, coherences) are skipped with a note; the reader's
+// notes (uff::File::notes) come first.
 FrfSet frf_set_from_uff(const uff::File& file, const std::string& file_name, std::vector<std::string>& notes);
 
 std::string dof_name(int node, int direction);

@@ -273,6 +273,103 @@ TEST(ImportGvt, DampingConventionsAndDirections) {
   }
 }
 
+// A modal mass that is negative, not finite or 0 (without unit_modal_mass) is refused with the
+// file, the dataset's line, the mode and the value; unit_modal_mass replaces a 0 with a note and
+// never a negative mass.
+TEST(ImportGvt, NonPhysicalModalMassesAreRefusedWithTheirValue) {
+  const auto file_with_mass = [](const std::string& mass) {
+    return "    -1\n   151\nmodel\n    -1\n    -1\n    55\nbending\nNONE\nNONE\nNONE\nNONE\n"
+           "         1         2         2         8         2         3\n         2         4         1         7\n"
+           "  5.00000E+00 " +
+           mass + "  2.00000E-02  0.00000E+00\n         3\n  1.00000E-01  2.00000E-01  3.00000E-01\n    -1\n";
+  };
+  modal::GvtImportSpec spec;
+  spec.points = {{"p", 3, 3, modal::PointRole::response, true, 1.0, 2.0, 0.0, "map:1: point[1]"}};
+  const auto error_of = [&](const std::string& mass, bool unit) {
+    spec.unit_modal_mass = unit;
+    std::vector<std::string> notes;
+    try {
+      (void)modal::modal_data_from_uff(uff::parse(file_with_mass(mass), "gvt.uff"), "gvt.uff", spec, notes);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (bool unit : {false, true}) {
+    const std::string neg = error_of("-1.25000E+02", unit);
+    EXPECT_NE(neg.find("gvt.uff:5: dataset 55: mode 7: modal mass (record 8 field 2) is -125, negative; a modal mass "
+                       "must be positive"),
+              std::string::npos)
+        << neg;
+    EXPECT_EQ(neg.find("no modal mass"), std::string::npos) << neg;
+    EXPECT_EQ(neg.find("replaces only a mass of 0") != std::string::npos, unit) << neg;
+  }
+  EXPECT_NE(error_of(" 0.00000E+00", false)
+                .find("gvt.uff:5: dataset 55: mode 7: no modal mass in the file (modal "
+                      "mass (record 8 field 2) is 0); if the shapes are scaled"),
+            std::string::npos);
+  // Not finite: the reader already refuses it, naming the line and the record.
+  EXPECT_NE(error_of("         NaN", false).find("gvt.uff:14: dataset 55: record 8: value 2: expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(error_of("     1.0E+400", true).find("gvt.uff:14: dataset 55: record 8: value 2"), std::string::npos);
+  // unit_modal_mass with a 0: 1 in file units, said so.
+  spec.unit_modal_mass = true;
+  std::vector<std::string> notes;
+  const auto d =
+      modal::modal_data_from_uff(uff::parse(file_with_mass(" 0.00000E+00"), "gvt.uff"), "gvt.uff", spec, notes);
+  EXPECT_DOUBLE_EQ(d.modes[0].gen_mass_kg, 1.0);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("gvt.uff:5: dataset 55: mode 7: modal mass (record 8 field 2) is 0: taken as 1 (unit modal "
+                          "mass, [options] unit_modal_mass = true) = 1 kg"),
+            std::string::npos)
+      << notes[0];
+  // Through the command: the message on stderr, exit status 2, no tables written.
+  const fs::path dir = temp_dir();
+  write(dir / "gvt.uff", file_with_mass("-1.25000E+02"));
+  write(dir / "map.toml",
+        "[[point]]\nname = \"p\"\nnode = 3\ndirection = \"+Z\"\nx_m = 1.0\ny_m = 0.0\nz_m = 0.0\n"
+        "[options]\nunit_modal_mass = true\n");
+  const auto r = run("import-gvt --uff " + (dir / "gvt.uff").string() + " --map " + (dir / "map.toml").string() +
+                     " -o " + (dir / "case").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("taxi: error: " + (dir / "gvt.uff").string() +
+                          ":5: dataset 55: mode 7: modal mass (record 8 field 2) is -125, negative"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "case" / "modes.csv"));
+  fs::remove_all(dir);
+}
+
+// The map is TOML: a JSON, CSV or YAML file given for it is named as not TOML.
+TEST(ImportGvt, AMapThatIsNotTomlIsSaidToBeNotToml) {
+  const fs::path d = temp_dir();
+  const auto error_of = [&](const std::string& name, const std::string& text) {
+    write(d / name, text);
+    try {
+      (void)cases::load_gvt_map(d / name);
+    } catch (const cases::CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string json = error_of("map.json", "{\n  \"point\": [{\"name\": \"a\", \"node\": 1}]\n}\n");
+  EXPECT_NE(json.find((d / "map.json").string() + ":1: the GVT map must be TOML (docs/gvt-import.md); this looks "
+                                                  "like JSON"),
+            std::string::npos)
+      << json;
+  const std::string csv = error_of("map.csv", "point,node,direction\nnose_gear,1,+Z\n");
+  EXPECT_NE(csv.find("the GVT map must be TOML (docs/gvt-import.md); this looks like CSV"), std::string::npos) << csv;
+  const std::string yaml = error_of("map.yaml", "point:\n  - name: a\n    node: 1\n");
+  EXPECT_NE(yaml.find("the GVT map must be TOML"), std::string::npos) << yaml;
+  // JSON content in a .toml file: the same; a TOML syntax error in a TOML file keeps its detail.
+  EXPECT_NE(error_of("m.toml", "[{\"name\": \"a\"}]\n").find("the GVT map must be TOML"), std::string::npos);
+  const std::string toml = error_of("m2.toml", "[[point]]\nname = \"a\nnode = 1\n");
+  EXPECT_NE(toml.find((d / "m2.toml").string() + ":2: TOML syntax error"), std::string::npos) << toml;
+  // A UFF file given as the map.
+  EXPECT_NE(error_of("modes.uff", "    -1\n    55\n").find("the GVT map must be TOML"), std::string::npos);
+  fs::remove_all(d);
+}
+
 TEST(ImportGvt, MapErrorsNameTheirLine) {
   const fs::path d = temp_dir();
   auto error_of = [&](const std::string& text) {
