@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/case_analysis.hpp"
 #include "app/commands.hpp"
 #include "app/output_guard.hpp"
 #include "cases/case.hpp"
@@ -74,9 +75,26 @@ int run_import_gvt(const ImportGvtOptions& o) {
                files.suspension.string().c_str());
   const std::filesystem::path case_file = std::filesystem::path(o.output) / "case.toml";
   if (std::filesystem::exists(case_file)) {
-    const cases::Case c = cases::load_case(case_file);
-    std::fprintf(stderr, "taxi import-gvt: %s loads with the new tables (%d modes)\n", case_file.string().c_str(),
-                 c.modal.num_modes());
+    // The case as `taxi info` loads it (analyse_case): the tables, the aircraft (K from the new
+    // modes and the suspension), the static equilibrium, the system modes. A failure is the error
+    // `taxi info` would report; the tables stay written.
+    CaseAnalysis a;
+    try {
+      a = analyse_case(case_file.string(), print_case_notes);
+    } catch (const std::exception&) {
+      std::fprintf(stderr,
+                   "taxi import-gvt: the tables are written, but %s does not load with them as `taxi info` loads "
+                   "it (fix the map or the case, then import again with --overwrite):\n",
+                   case_file.string().c_str());
+      throw;
+    }
+    std::string counts;
+    for (const auto& [config, modes] : a.modes)
+      counts += (counts.empty() ? "" : ", ") + std::to_string(modes.size()) + " " + solvers::to_string(config);
+    std::fprintf(stderr,
+                 "taxi import-gvt: %s loads with the new tables (%d modes) as `taxi info` loads it: static "
+                 "equilibrium in %d Newton iterations, oscillatory system modes %s\n",
+                 case_file.string().c_str(), a.aircraft->num_modes(), a.static_state.newton_iterations, counts.c_str());
   } else {
     std::fprintf(stderr,
                  "taxi import-gvt: no case.toml in %s yet; its [modes], [points], [mode_shapes]%s sections "

@@ -3,19 +3,19 @@
 #include <cstdio>
 #include <string>
 
+#include "app/case_analysis.hpp"
 #include "app/commands.hpp"
 #include "cases/case.hpp"
-#include "solvers/aircraft.hpp"
-#include "solvers/linear_system.hpp"
-#include "solvers/static_equilibrium.hpp"
 
 namespace taxi::app {
 namespace {
 
 int run_info(const std::string& case_arg) {
   const std::string path = resolve_case_path(case_arg);
-  const solvers::Aircraft aircraft(cases::load_case(path));
-  print_case_notes(aircraft);
+  // Everything is computed before anything is printed (analyse_case: `taxi import-gvt` checks a
+  // case with the same function).
+  const CaseAnalysis analysis = analyse_case(path, print_case_notes);
+  const solvers::Aircraft& aircraft = *analysis.aircraft;
   const auto& c = aircraft.source();
   const auto& modal = aircraft.modal();
   std::printf("case %s (%s)\n  %s\n\n", c.name.c_str(), path.c_str(), c.description.c_str());
@@ -30,9 +30,9 @@ int run_info(const std::string& case_arg) {
       "%.1f kg)\n\n",
       aircraft.num_rigid_body_modes(), aircraft.modal_mass_kg(), c.mass.mass_kg);
 
-  const auto st = solvers::solve_static_equilibrium(aircraft);
-  const auto balance = solvers::rigid_body_gear_loads(aircraft);
-  const auto lin = solvers::linearize_gears(aircraft, st);
+  const auto& st = analysis.static_state;
+  const auto& balance = analysis.rigid_body_loads_N;
+  const auto& lin = analysis.linear_gears;
   std::printf("Gears and static state (flat runway, g = %.3f m/s^2, %d Newton iterations):\n",
               aircraft.gravity_m_per_s2(), st.newton_iterations);
   std::printf("  %-12s %8s %11s %11s %9s %9s %11s %11s %11s\n", "gear", "m_u[kg]", "load[N]", "3-pt[N]", "s[m]", "d[m]",
@@ -48,8 +48,7 @@ int run_info(const std::string& case_arg) {
       "  (k_s,w, c_s,w: strut referred to the wheel, linearized about the static stroke;\n"
       "   orifice as its equivalent damper at the gear's reference stroke rate)\n\n");
 
-  for (auto config : {solvers::Configuration::gvt, solvers::Configuration::locked, solvers::Configuration::unlocked}) {
-    const auto modes = solvers::system_modes(solvers::assemble_linear_system(aircraft, lin, config));
+  for (const auto& [config, modes] : analysis.modes) {
     std::printf("%s configuration: %zu oscillatory modes (overdamped and rigid roots not listed)\n  f [Hz]  ",
                 solvers::to_string(config), modes.size());
     for (const auto& m : modes) std::printf(" %7.3f", m.freq_hz);

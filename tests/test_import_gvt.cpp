@@ -100,7 +100,9 @@ void rebuild(bool wide, double shape_tol) {
   const CommandRun r = run("import-gvt --uff " + (d / "yf16_gvt.uff").string() + " --map " + (d / "map.toml").string() +
                            " -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("loads with the new tables (10 modes)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("loads with the new tables (10 modes) as `taxi info` loads it: static equilibrium in"),
+            std::string::npos)
+      << r.output;
   const auto rebuilt = cases::load_case(out / "case.toml");
   expect_same_modal_data(data, rebuilt.modal.data(), shape_tol);
   // Again into the same folder: its tables are a case's now, replaced only with --overwrite.
@@ -120,6 +122,93 @@ TEST(ImportGvt, Yf16RebuiltFromUffEqualsTheShippedCase) { rebuild(true, 1e-15); 
 TEST(ImportGvt, Yf16RebuiltFromStandardPrecisionUff) {
   // 6E13.5 keeps 6 significant digits; the shipped shapes have 7.
   rebuild(false, 5e-6);
+}
+
+// The last line of a command's output that starts with "taxi: error:".
+std::string error_line(const std::string& output) {
+  std::string last;
+  size_t at = 0;
+  while ((at = output.find("taxi: error:", at)) != std::string::npos) {
+    const auto end = output.find('\n', at);
+    last = output.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    at = end == std::string::npos ? output.size() : end;
+  }
+  return last;
+}
+
+// The check of the imported case is `taxi info`'s: a suspension stiffer than the GVT allows gives
+// tables that load (cases::load_case) but a stiffness K that solvers::Aircraft refuses. import-gvt
+// reports it with `taxi info`'s own message and fails; the old check passed it.
+TEST(ImportGvt, CaseIsCheckedAsTaxiInfoLoadsIt) {
+  const fs::path d = temp_dir();
+  modal::ModalData data = cases::load_case(cases::builtin_case_path("yf16")).modal.data();
+  uff::write(d / "gvt.uff", modal::modal_data_to_uff(data, {}));
+  for (auto& [point, k] : data.suspension_N_per_m) k *= 1e4;
+  write(d / "map.toml", yf16_map(data));
+  const fs::path out = d / "case";
+  fs::create_directories(out);
+  fs::copy_file(fs::path(TAXI_CASES_DIR) / "yf16" / "case.toml", out / "case.toml");
+  const CommandRun r = run("import-gvt --uff " + (d / "gvt.uff").string() + " --map " + (d / "map.toml").string() +
+                           " -o " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("does not load with them as `taxi info` loads it"), std::string::npos) << r.output;
+  EXPECT_NO_THROW((void)cases::load_case(out / "case.toml"));  // what the old check ran
+  const CommandRun info = run("info " + out.string());
+  EXPECT_EQ(info.status, 2) << info.output;
+  EXPECT_FALSE(error_line(r.output).empty()) << r.output;
+  EXPECT_EQ(error_line(r.output), error_line(info.output)) << r.output << "\n---\n" << info.output;
+  fs::remove_all(d);
+}
+
+// A GVT as a test gives it: written in the standard 6-digit fields, exact or with noise (frequencies
+// and masses with relative noise of standard deviation `noise`, shapes 4 times that). The import
+// reads them to that rounding, and its verdict on the case is `taxi info`'s: both load it, or both
+// refuse it with the same message. Measured: rounding alone keeps the YF-16 sound; with noise of
+// 5e-4 the suspended rigid-body modes no longer satisfy ω²M = Φ_Lᵀ c_S Φ_L, K has no null space
+// left (a note: its rigid-body modes carry 0.02 kg of the 5644 kg) and the static equilibrium
+// does not converge. The old check (load_case alone) passed that case.
+TEST(ImportGvt, NoisyRoundedGvtIsJudgedAsTaxiInfoJudgesIt) {
+  const modal::ModalData exact = cases::load_case(cases::builtin_case_path("yf16")).modal.data();
+  for (double noise : {0.0, 5e-4}) {
+    SCOPED_TRACE("noise " + std::to_string(noise));
+    const fs::path d = temp_dir();
+    modal::ModalData noisy = exact;
+    std::mt19937 rng(17);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (auto& m : noisy.modes) {
+      m.freq_hz *= 1.0 + noise * n01(rng);
+      m.gen_mass_kg *= 1.0 + noise * n01(rng);
+    }
+    for (Eigen::Index i = 0; i < noisy.shapes.size(); ++i) noisy.shapes.data()[i] *= 1.0 + 4.0 * noise * n01(rng);
+    uff::write(d / "gvt.uff", modal::modal_data_to_uff(noisy, {}));
+    write(d / "map.toml", yf16_map(exact));
+    const fs::path out = d / "case";
+    fs::create_directories(out);
+    fs::copy_file(fs::path(TAXI_CASES_DIR) / "yf16" / "case.toml", out / "case.toml");
+    const CommandRun r = run("import-gvt --uff " + (d / "gvt.uff").string() + " --map " + (d / "map.toml").string() +
+                             " -o " + out.string());
+    const modal::ModalData got = cases::load_case(out / "case.toml").modal.data();  // the tables are written
+    ASSERT_EQ(got.modes.size(), noisy.modes.size());
+    const double six_digits = 5e-6 * (1.0 + 1e-9);  // half a unit of the 6th digit of E13.5
+    for (size_t m = 0; m < got.modes.size(); ++m) {
+      EXPECT_NEAR(got.modes[m].freq_hz, noisy.modes[m].freq_hz, six_digits * noisy.modes[m].freq_hz);
+      EXPECT_NEAR(got.modes[m].gen_mass_kg, noisy.modes[m].gen_mass_kg, six_digits * noisy.modes[m].gen_mass_kg);
+    }
+    ASSERT_EQ(got.shapes.size(), noisy.shapes.size());
+    for (Eigen::Index i = 0; i < got.shapes.size(); ++i)
+      EXPECT_NEAR(got.shapes.data()[i], noisy.shapes.data()[i], six_digits * std::abs(noisy.shapes.data()[i]));
+    const CommandRun info = run("info " + out.string());
+    std::printf("noise %g: taxi info status %d, import-gvt status %d\n", noise, info.status, r.status);
+    if (noise == 0.0) EXPECT_EQ(info.status, 0) << info.output;  // rounding alone keeps the case sound
+    if (info.status == 0) {
+      EXPECT_EQ(r.status, 0) << r.output;
+      EXPECT_NE(r.output.find("as `taxi info` loads it"), std::string::npos) << r.output;
+    } else {
+      EXPECT_EQ(r.status, 2) << r.output;
+      EXPECT_EQ(error_line(r.output), error_line(info.output)) << r.output << "\n---\n" << info.output;
+    }
+    fs::remove_all(d);
+  }
 }
 
 // Property: pseudo-random modal models (fixed seeds; 1-12 modes, 1-20 points, values of either
