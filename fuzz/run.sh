@@ -62,7 +62,7 @@ seed_corpus() {
     case_loader)
       for f in cases/*/*.toml; do case_seed "$f" "$dir/$(echo "$f" | tr '/' '_')"; done ;;
     csv_table) copy_seeds "$dir" cases/*/*.csv ;;
-    uff) copy_seeds "$dir" tests/data/uff/* ;;
+    uff) copy_seeds "$dir" tests/data/uff/* fuzz/corpus/uff/* ;;
     profile_spec) copy_seeds "$dir" fuzz/corpus/profile_spec/* ;;
     sweep_spec) copy_seeds "$dir" fuzz/corpus/sweep_spec/* ;;
     measured) ;;  # the generator's valid file is the empty input
