@@ -100,7 +100,9 @@ void rebuild(bool wide, double shape_tol) {
   const CommandRun r = run("import-gvt --uff " + (d / "yf16_gvt.uff").string() + " --map " + (d / "map.toml").string() +
                            " -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("loads with the new tables (10 modes)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("loads with the new tables (10 modes) as `taxi info` loads it: static equilibrium in"),
+            std::string::npos)
+      << r.output;
   const auto rebuilt = cases::load_case(out / "case.toml");
   expect_same_modal_data(data, rebuilt.modal.data(), shape_tol);
   // Again into the same folder: its tables are a case's now, replaced only with --overwrite.
@@ -120,6 +122,93 @@ TEST(ImportGvt, Yf16RebuiltFromUffEqualsTheShippedCase) { rebuild(true, 1e-15); 
 TEST(ImportGvt, Yf16RebuiltFromStandardPrecisionUff) {
   // 6E13.5 keeps 6 significant digits; the shipped shapes have 7.
   rebuild(false, 5e-6);
+}
+
+// The last line of a command's output that starts with "taxi: error:".
+std::string error_line(const std::string& output) {
+  std::string last;
+  size_t at = 0;
+  while ((at = output.find("taxi: error:", at)) != std::string::npos) {
+    const auto end = output.find('\n', at);
+    last = output.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    at = end == std::string::npos ? output.size() : end;
+  }
+  return last;
+}
+
+// The check of the imported case is `taxi info`'s: a suspension stiffer than the GVT allows gives
+// tables that load (cases::load_case) but a stiffness K that solvers::Aircraft refuses. import-gvt
+// reports it with `taxi info`'s own message and fails; the old check passed it.
+TEST(ImportGvt, CaseIsCheckedAsTaxiInfoLoadsIt) {
+  const fs::path d = temp_dir();
+  modal::ModalData data = cases::load_case(cases::builtin_case_path("yf16")).modal.data();
+  uff::write(d / "gvt.uff", modal::modal_data_to_uff(data, {}));
+  for (auto& [point, k] : data.suspension_N_per_m) k *= 1e4;
+  write(d / "map.toml", yf16_map(data));
+  const fs::path out = d / "case";
+  fs::create_directories(out);
+  fs::copy_file(fs::path(TAXI_CASES_DIR) / "yf16" / "case.toml", out / "case.toml");
+  const CommandRun r = run("import-gvt --uff " + (d / "gvt.uff").string() + " --map " + (d / "map.toml").string() +
+                           " -o " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("does not load with them as `taxi info` loads it"), std::string::npos) << r.output;
+  EXPECT_NO_THROW((void)cases::load_case(out / "case.toml"));  // what the old check ran
+  const CommandRun info = run("info " + out.string());
+  EXPECT_EQ(info.status, 2) << info.output;
+  EXPECT_FALSE(error_line(r.output).empty()) << r.output;
+  EXPECT_EQ(error_line(r.output), error_line(info.output)) << r.output << "\n---\n" << info.output;
+  fs::remove_all(d);
+}
+
+// A GVT as a test gives it: written in the standard 6-digit fields, exact or with noise (frequencies
+// and masses with relative noise of standard deviation `noise`, shapes 4 times that). The import
+// reads them to that rounding, and its verdict on the case is `taxi info`'s: both load it, or both
+// refuse it with the same message. Measured: rounding alone keeps the YF-16 sound; with noise of
+// 5e-4 the suspended rigid-body modes no longer satisfy ω²M = Φ_Lᵀ c_S Φ_L, K has no null space
+// left (a note: its rigid-body modes carry 0.02 kg of the 5644 kg) and the static equilibrium
+// does not converge. The old check (load_case alone) passed that case.
+TEST(ImportGvt, NoisyRoundedGvtIsJudgedAsTaxiInfoJudgesIt) {
+  const modal::ModalData exact = cases::load_case(cases::builtin_case_path("yf16")).modal.data();
+  for (double noise : {0.0, 5e-4}) {
+    SCOPED_TRACE("noise " + std::to_string(noise));
+    const fs::path d = temp_dir();
+    modal::ModalData noisy = exact;
+    std::mt19937 rng(17);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (auto& m : noisy.modes) {
+      m.freq_hz *= 1.0 + noise * n01(rng);
+      m.gen_mass_kg *= 1.0 + noise * n01(rng);
+    }
+    for (Eigen::Index i = 0; i < noisy.shapes.size(); ++i) noisy.shapes.data()[i] *= 1.0 + 4.0 * noise * n01(rng);
+    uff::write(d / "gvt.uff", modal::modal_data_to_uff(noisy, {}));
+    write(d / "map.toml", yf16_map(exact));
+    const fs::path out = d / "case";
+    fs::create_directories(out);
+    fs::copy_file(fs::path(TAXI_CASES_DIR) / "yf16" / "case.toml", out / "case.toml");
+    const CommandRun r = run("import-gvt --uff " + (d / "gvt.uff").string() + " --map " + (d / "map.toml").string() +
+                             " -o " + out.string());
+    const modal::ModalData got = cases::load_case(out / "case.toml").modal.data();  // the tables are written
+    ASSERT_EQ(got.modes.size(), noisy.modes.size());
+    const double six_digits = 5e-6 * (1.0 + 1e-9);  // half a unit of the 6th digit of E13.5
+    for (size_t m = 0; m < got.modes.size(); ++m) {
+      EXPECT_NEAR(got.modes[m].freq_hz, noisy.modes[m].freq_hz, six_digits * noisy.modes[m].freq_hz);
+      EXPECT_NEAR(got.modes[m].gen_mass_kg, noisy.modes[m].gen_mass_kg, six_digits * noisy.modes[m].gen_mass_kg);
+    }
+    ASSERT_EQ(got.shapes.size(), noisy.shapes.size());
+    for (Eigen::Index i = 0; i < got.shapes.size(); ++i)
+      EXPECT_NEAR(got.shapes.data()[i], noisy.shapes.data()[i], six_digits * std::abs(noisy.shapes.data()[i]));
+    const CommandRun info = run("info " + out.string());
+    std::printf("noise %g: taxi info status %d, import-gvt status %d\n", noise, info.status, r.status);
+    if (noise == 0.0) EXPECT_EQ(info.status, 0) << info.output;  // rounding alone keeps the case sound
+    if (info.status == 0) {
+      EXPECT_EQ(r.status, 0) << r.output;
+      EXPECT_NE(r.output.find("as `taxi info` loads it"), std::string::npos) << r.output;
+    } else {
+      EXPECT_EQ(r.status, 2) << r.output;
+      EXPECT_EQ(error_line(r.output), error_line(info.output)) << r.output << "\n---\n" << info.output;
+    }
+    fs::remove_all(d);
+  }
 }
 
 // Property: pseudo-random modal models (fixed seeds; 1-12 modes, 1-20 points, values of either
@@ -271,6 +360,103 @@ TEST(ImportGvt, DampingConventionsAndDirections) {
               std::string::npos)
         << e.what();
   }
+}
+
+// A modal mass that is negative, not finite or 0 (without unit_modal_mass) is refused with the
+// file, the dataset's line, the mode and the value; unit_modal_mass replaces a 0 with a note and
+// never a negative mass.
+TEST(ImportGvt, NonPhysicalModalMassesAreRefusedWithTheirValue) {
+  const auto file_with_mass = [](const std::string& mass) {
+    return "    -1\n   151\nmodel\n    -1\n    -1\n    55\nbending\nNONE\nNONE\nNONE\nNONE\n"
+           "         1         2         2         8         2         3\n         2         4         1         7\n"
+           "  5.00000E+00 " +
+           mass + "  2.00000E-02  0.00000E+00\n         3\n  1.00000E-01  2.00000E-01  3.00000E-01\n    -1\n";
+  };
+  modal::GvtImportSpec spec;
+  spec.points = {{"p", 3, 3, modal::PointRole::response, true, 1.0, 2.0, 0.0, "map:1: point[1]"}};
+  const auto error_of = [&](const std::string& mass, bool unit) {
+    spec.unit_modal_mass = unit;
+    std::vector<std::string> notes;
+    try {
+      (void)modal::modal_data_from_uff(uff::parse(file_with_mass(mass), "gvt.uff"), "gvt.uff", spec, notes);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (bool unit : {false, true}) {
+    const std::string neg = error_of("-1.25000E+02", unit);
+    EXPECT_NE(neg.find("gvt.uff:5: dataset 55: mode 7: modal mass (record 8 field 2) is -125, negative; a modal mass "
+                       "must be positive"),
+              std::string::npos)
+        << neg;
+    EXPECT_EQ(neg.find("no modal mass"), std::string::npos) << neg;
+    EXPECT_EQ(neg.find("replaces only a mass of 0") != std::string::npos, unit) << neg;
+  }
+  EXPECT_NE(error_of(" 0.00000E+00", false)
+                .find("gvt.uff:5: dataset 55: mode 7: no modal mass in the file (modal "
+                      "mass (record 8 field 2) is 0); if the shapes are scaled"),
+            std::string::npos);
+  // Not finite: the reader already refuses it, naming the line and the record.
+  EXPECT_NE(error_of("         NaN", false).find("gvt.uff:14: dataset 55: record 8: value 2: expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(error_of("     1.0E+400", true).find("gvt.uff:14: dataset 55: record 8: value 2"), std::string::npos);
+  // unit_modal_mass with a 0: 1 in file units, said so.
+  spec.unit_modal_mass = true;
+  std::vector<std::string> notes;
+  const auto d =
+      modal::modal_data_from_uff(uff::parse(file_with_mass(" 0.00000E+00"), "gvt.uff"), "gvt.uff", spec, notes);
+  EXPECT_DOUBLE_EQ(d.modes[0].gen_mass_kg, 1.0);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("gvt.uff:5: dataset 55: mode 7: modal mass (record 8 field 2) is 0: taken as 1 (unit modal "
+                          "mass, [options] unit_modal_mass = true) = 1 kg"),
+            std::string::npos)
+      << notes[0];
+  // Through the command: the message on stderr, exit status 2, no tables written.
+  const fs::path dir = temp_dir();
+  write(dir / "gvt.uff", file_with_mass("-1.25000E+02"));
+  write(dir / "map.toml",
+        "[[point]]\nname = \"p\"\nnode = 3\ndirection = \"+Z\"\nx_m = 1.0\ny_m = 0.0\nz_m = 0.0\n"
+        "[options]\nunit_modal_mass = true\n");
+  const auto r = run("import-gvt --uff " + (dir / "gvt.uff").string() + " --map " + (dir / "map.toml").string() +
+                     " -o " + (dir / "case").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("taxi: error: " + (dir / "gvt.uff").string() +
+                          ":5: dataset 55: mode 7: modal mass (record 8 field 2) is -125, negative"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "case" / "modes.csv"));
+  fs::remove_all(dir);
+}
+
+// The map is TOML: a JSON, CSV or YAML file given for it is named as not TOML.
+TEST(ImportGvt, AMapThatIsNotTomlIsSaidToBeNotToml) {
+  const fs::path d = temp_dir();
+  const auto error_of = [&](const std::string& name, const std::string& text) {
+    write(d / name, text);
+    try {
+      (void)cases::load_gvt_map(d / name);
+    } catch (const cases::CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string json = error_of("map.json", "{\n  \"point\": [{\"name\": \"a\", \"node\": 1}]\n}\n");
+  EXPECT_NE(json.find((d / "map.json").string() + ":1: the GVT map must be TOML (docs/gvt-import.md); this looks "
+                                                  "like JSON"),
+            std::string::npos)
+      << json;
+  const std::string csv = error_of("map.csv", "point,node,direction\nnose_gear,1,+Z\n");
+  EXPECT_NE(csv.find("the GVT map must be TOML (docs/gvt-import.md); this looks like CSV"), std::string::npos) << csv;
+  const std::string yaml = error_of("map.yaml", "point:\n  - name: a\n    node: 1\n");
+  EXPECT_NE(yaml.find("the GVT map must be TOML"), std::string::npos) << yaml;
+  // JSON content in a .toml file: the same; a TOML syntax error in a TOML file keeps its detail.
+  EXPECT_NE(error_of("m.toml", "[{\"name\": \"a\"}]\n").find("the GVT map must be TOML"), std::string::npos);
+  const std::string toml = error_of("m2.toml", "[[point]]\nname = \"a\nnode = 1\n");
+  EXPECT_NE(toml.find((d / "m2.toml").string() + ":2: TOML syntax error"), std::string::npos) << toml;
+  // A UFF file given as the map.
+  EXPECT_NE(error_of("modes.uff", "    -1\n    55\n").find("the GVT map must be TOML"), std::string::npos);
+  fs::remove_all(d);
 }
 
 TEST(ImportGvt, MapErrorsNameTheirLine) {
