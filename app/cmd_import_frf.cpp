@@ -51,7 +51,8 @@ int run_import_frf(const ImportFrfOptions& o) {
   solvers::MeasuredFile mf;
   mf.aircraft = map.aircraft.empty() ? "unknown" : map.aircraft;
   mf.description = map.description.empty() ? "imported from " + o.uff : map.description;
-  std::vector<std::string> notes;
+  // The reader's own notes first (a 58b byte count that disagrees with record 7, ...).
+  std::vector<std::string> notes = file.notes;
   for (const auto& tm : map.tests) {
     solvers::MeasuredTest t;
     t.id = tm.id;

@@ -26,10 +26,9 @@ int run_info(const std::string& case_arg) {
     std::printf("  %-6s %-30s %4s %9.3f %10.1f %8.2f\n", m.name.c_str(), m.description.c_str(), m.symmetry.c_str(),
                 m.freq_hz, m.gen_mass_kg, 100.0 * m.damping_ratio);
   std::printf(
-      "  rigid-body modes in K: %d (their residual omega^2, up to %.2g rad^2/s^2, set to zero); mass implied by "
+      "  rigid-body modes in K: %d (residual omega^2 up to %.2g rad^2/s^2, the data's round-off); mass implied by "
       "the modal model %.1f kg (case states %.1f kg)\n\n",
-      aircraft.num_rigid_body_modes(), aircraft.removed_rigid_eigenvalue_rad2_per_s2(), aircraft.modal_mass_kg(),
-      c.mass.mass_kg);
+      aircraft.num_rigid_body_modes(), aircraft.rigid_residual_rad2_per_s2(), aircraft.modal_mass_kg(), c.mass.mass_kg);
 
   const auto& st = analysis.static_state;
   const auto& balance = analysis.rigid_body_loads_N;

@@ -77,17 +77,6 @@ int ModalModel::point_index(const std::string& name) const {
   return -1;
 }
 
-ModalModel ModalModel::with_eigenvalues_removed(const Eigen::MatrixXd& m_orthonormal_vectors,
-                                                const Eigen::VectorXd& eigenvalues_rad2_per_s2) const {
-  require(m_orthonormal_vectors.rows() == num_modes() && m_orthonormal_vectors.cols() == eigenvalues_rad2_per_s2.size(),
-          "stiffness correction: eigenvector and eigenvalue sizes do not match the model");
-  ModalModel out = *this;
-  const Eigen::MatrixXd mv = mass_.asDiagonal() * m_orthonormal_vectors;  // M v
-  out.stiffness_.noalias() -= mv * eigenvalues_rad2_per_s2.asDiagonal() * mv.transpose();
-  out.stiffness_ = 0.5 * (out.stiffness_ + out.stiffness_.transpose()).eval();
-  return out;
-}
-
 ModalModel ModalModel::subset(const std::vector<std::string>& mode_names) const {
   ModalData d;
   d.points = data_.points;

@@ -61,14 +61,6 @@ class ModalModel {
   // Suspension stiffness per point (zero where the GVT had none), length num_points().
   [[nodiscard]] const Eigen::VectorXd& suspension_at_points() const { return suspension_; }
 
-  // The same model with the rigid-body eigenvalues of K set to zero: K − M v λ vᵀ M for every
-  // M-orthonormal eigenvector v (K v = λ M v) given with its eigenvalue. Measured data leave the
-  // rigid-body modes of eq. 8 at the round-off of their cancellation, not zero; the solvers
-  // choose which ones are rigid (solvers/aircraft.cpp) and remove that residual spring to
-  // ground. Throws when a vector's size is not num_modes().
-  [[nodiscard]] ModalModel with_eigenvalues_removed(const Eigen::MatrixXd& m_orthonormal_vectors,
-                                                    const Eigen::VectorXd& eigenvalues_rad2_per_s2) const;
-
   // A new model with only the named modes (in the order given). Throws on an unknown name.
   [[nodiscard]] ModalModel subset(const std::vector<std::string>& mode_names) const;
 

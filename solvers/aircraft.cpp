@@ -82,24 +82,13 @@ Aircraft::Aircraft(const cases::Case& c) : case_(c) {
   for (int j = 0; j < num_rigid_; ++j)
     null_basis.col(j) = inv_sqrt_m.asDiagonal() * eig.eigenvectors().col(rigid[static_cast<size_t>(j)]);
   rigid_modes_ = null_basis;
-  // The rigid-body modes within the tolerance are rigid: their residual eigenvalue (the round-off
-  // of eq. 8's cancellation, a spring to ground of λ M) is removed from K, so that a rigid sink
-  // costs no force and the static loads are those of [mass] whatever the digits of the data.
-  // Those below −tolerance stay (a suspension stated too stiff: noted, not hidden).
-  {
-    std::vector<int> removed;
-    for (int j = 0; j < n; ++j)
-      if (std::abs(eig.eigenvalues()(j)) < rigid_tolerance_) removed.push_back(j);
-    Eigen::MatrixXd vectors(n, static_cast<Eigen::Index>(removed.size()));
-    Eigen::VectorXd values(static_cast<Eigen::Index>(removed.size()));
-    for (size_t r = 0; r < removed.size(); ++r) {
-      const auto col = static_cast<Eigen::Index>(r);
-      vectors.col(col) = inv_sqrt_m.asDiagonal() * eig.eigenvectors().col(removed[r]);
-      values(col) = eig.eigenvalues()(removed[r]);
-      removed_rigid_eigenvalue_ = std::max(removed_rigid_eigenvalue_, std::abs(values(col)));
-    }
-    case_.modal = case_.modal.with_eigenvalues_removed(vectors, values);
-  }
+  // What the data's digits left of the rigid-body eigenvalues (taxi info reports it). It stays in
+  // K: the static state carries it (static_equilibrium.hpp), and in the dynamics it is a spring
+  // to ground of λ M, 1e-5 to 1e-3 of the suspension's for 5- to 7-digit data, against gears some
+  // ten times stiffer than the suspension. Removing it instead would change K by up to the
+  // tolerance, and where a mode added by a diagnosis couples to the rigid-body modes that
+  // coupling is physics, not round-off.
+  for (int j : rigid) rigid_residual_ = std::max(rigid_residual_, std::abs(eig.eigenvalues()(j)));
   // Best uniform heave: min over c of ‖Φ_P N c − 1‖ over all points.
   const Eigen::MatrixXd at_points = m.data().shapes * null_basis;
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(m.num_points());
@@ -113,11 +102,8 @@ Aircraft::Aircraft(const cases::Case& c) : case_(c) {
     const auto& pt = m.point(gear_points_[static_cast<size_t>(i)]);
     layout.push_back({case_.gears[static_cast<size_t>(i)].point, pt.x_m, pt.y_m});
   }
-  gravity_force_ = Eigen::VectorXd::Zero(n);
   if (layout.empty()) return;  // a case has gears; a bare airframe (tests) carries no weight
   static_loads_ = balance_gear_loads(layout, case_.mass);
-  gravity_force_ =
-      -gear_shapes_.transpose() * Eigen::Map<const Eigen::VectorXd>(static_loads_.loads_N.data(), num_gears());
 }
 
 int Aircraft::gear_index(const std::string& point) const {

@@ -28,14 +28,10 @@ class Aircraft {
   [[nodiscard]] const std::vector<int>& gear_points() const { return gear_points_; }
   // Gear index of a point name, or -1.
   [[nodiscard]] int gear_index(const std::string& point) const;
-  // The static gear loads (N, upward on the aircraft, gear order): the balance of the stated
-  // [mass] over the gear layout (static_loads.hpp). The static state and every time run are
-  // built on them, whatever the precision of the mode shapes.
+  // The static gear loads F_0 (N, upward on the aircraft, gear order): the balance of the stated
+  // [mass] over the gear layout (static_loads.hpp). The static state (and the weight in every
+  // time run, StaticState::gravity_force) is built on them, whatever the digits of the shapes.
   [[nodiscard]] const GearLoadBalance& static_loads() const { return static_loads_; }
-  // Q_g: the weight as generalized forces, −Φ_Lᵀ F_0 with F_0 the static gear loads. The
-  // weight enters as the gear loads it causes, so that the modal coordinates are perturbations
-  // about the static state (Freymann): q holds the rigid sink and attitude, no elastic sag.
-  [[nodiscard]] const Eigen::VectorXd& gravity_force() const { return gravity_force_; }
   // Modal coordinates a of a unit rigid heave (every point moves +1 m): the combination of the
   // null space of K that best reproduces a uniform displacement over all points.
   [[nodiscard]] const Eigen::VectorXd& unit_heave() const { return unit_heave_; }
@@ -53,9 +49,9 @@ class Aircraft {
   // suspension's stiffness, noted by mass_property_notes).
   [[nodiscard]] double min_stiffness_eigenvalue_rad2_per_s2() const { return min_stiffness_eigenvalue_; }
   [[nodiscard]] double rigid_tolerance_rad2_per_s2() const { return rigid_tolerance_; }
-  // The largest |ω²| of a rigid-body mode set to zero in K (aircraft.cpp): what the data's digits
-  // left there. modal().stiffness() is the corrected K.
-  [[nodiscard]] double removed_rigid_eigenvalue_rad2_per_s2() const { return removed_rigid_eigenvalue_; }
+  // The largest |ω²| of a rigid-body mode (below the tolerance): what the data's digits left of
+  // eq. 8's cancellation (aircraft.cpp).
+  [[nodiscard]] double rigid_residual_rad2_per_s2() const { return rigid_residual_; }
 
  private:
   cases::Case case_;
@@ -64,13 +60,12 @@ class Aircraft {
   Eigen::VectorXd unit_heave_;
   Eigen::MatrixXd rigid_modes_;
   GearLoadBalance static_loads_;
-  Eigen::VectorXd gravity_force_;
   int num_rigid_ = 0;
   double modal_mass_kg_ = 0.0;
   double heave_fit_residual_m_ = 0.0;
   double min_stiffness_eigenvalue_ = 0.0;
   double rigid_tolerance_ = 0.0;
-  double removed_rigid_eigenvalue_ = 0.0;
+  double rigid_residual_ = 0.0;
 };
 
 }  // namespace taxi::solvers

@@ -710,7 +710,9 @@ FrfResult frf_multi_harmonic_balance(const Aircraft& aircraft, const StaticState
     bal.evaluate(pt.z, pt.w, pt.h, r, nullptr, nullptr);
     LineStability stab = LineStability::unknown;
     double mu_max = 0.0;
-    if (opt.stability) {
+    // Stability belongs to a periodic solution: the last iterate of a line that did not converge
+    // is none, and its multipliers would call it stable or not at random.
+    if (opt.stability && converged) {
       const Eigen::VectorXcd mu = bal.floquet_multipliers(pt.w);
       cd lead(0.0, 0.0);
       for (const cd& x : mu)

@@ -23,7 +23,7 @@ namespace {
 
 struct Problem {
   const Aircraft* aircraft;
-  Eigen::VectorXd gravity_force;  // Q_g = −g M a
+  Eigen::VectorXd gravity_force;  // Q_g (header)
   double weight_N;
   // First stage: one-sided tyres continued below contact by a spring of their stiffness at the
   // starting deflection (contact_stiffness), so that a Newton step that lifts a wheel off still
@@ -181,7 +181,9 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   if (m == 0) throw std::invalid_argument("static equilibrium: the case has no gear");
   Problem problem{&aircraft, {}, 0.0, false, {}, Eigen::VectorXd::Zero(m)};
   const double g = aircraft.gravity_m_per_s2();
-  problem.gravity_force = aircraft.gravity_force();
+  const auto& balance_loads = aircraft.static_loads().loads_N;
+  problem.gravity_force =
+      -aircraft.gear_shapes().transpose() * Eigen::Map<const Eigen::VectorXd>(balance_loads.data(), m);
   problem.weight_N = g * aircraft.source().mass.mass_kg;
 
   // Starting point: the static gear loads of [mass] (aircraft.hpp; the solution itself when the
@@ -234,7 +236,10 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
     bool loads_as_stated = !balance.indeterminate;
     for (int i = 0; i < m; ++i)
       loads_as_stated = loads_as_stated && start_load(i) == balance.loads_N[static_cast<size_t>(i)];
-    if (loads_as_stated) problem.closure = phi * q0 - target_structure_z;
+    if (loads_as_stated) {
+      problem.closure = phi * q0 - target_structure_z;
+      problem.gravity_force += aircraft.modal().stiffness() * q0;
+    }
   }
 
   SundialsContext ctx;
@@ -294,6 +299,7 @@ StaticState solve_static_equilibrium(const Aircraft& aircraft) {
   double max_res = 0.0;
   for (double v : f) max_res = std::isfinite(v) ? std::max(max_res, std::abs(v)) : HUGE_VAL;
   st.q = Eigen::Map<const Eigen::VectorXd>(xs, n);
+  st.gravity_force = problem.gravity_force;
   st.newton_iterations = static_cast<int>(iterations);
   st.residual_N = max_res;
   const Eigen::VectorXd structure_z = aircraft.gear_shapes() * st.q;

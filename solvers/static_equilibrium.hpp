@@ -2,7 +2,7 @@
 // Static equilibrium on a flat runway under gravity (unlocked struts, friction zero at rest;
 // locking the struts at this stroke changes nothing statically). Unknowns: modal coordinates q
 // and wheel travels u (strut stroke s = s(u), geometry.hpp).
-//   K q − Φ_Lᵀ F_t(d) − Q_g = 0           (airframe; Q_g = −Φ_Lᵀ F_0, F_0 the static loads of [mass])
+//   K q − Φ_Lᵀ F_t(d) − Q_g = 0           (airframe; Q_g the weight, below)
 //   F_t(d) − F_w(u) − m_u g = 0            (each wheel; F_w = F_s(s(u), 0) / r(u))
 // with tyre deflection d = −Φ_L q − u + e: q = 0, u = 0 is the weightless aircraft standing with
 // fully extended struts on tyres that just touch the ground (when e = 0). Solved with KINSOL
@@ -15,6 +15,12 @@
 // three-point balance whatever the modal basis, and the modal coordinates are perturbations
 // about it (Freymann). Zero when the layout is indeterminate (more gears than balance
 // equations: there the stiffness shares the loads).
+// The weight Q_g: −Φ_Lᵀ F_0, the generalized force of the static loads F_0 of [mass]
+// (Aircraft::static_loads), plus K q_s where the layout fixes the loads, q_s the rigid-body sink
+// and attitude above: measured data leave K's rigid-body eigenvalues at their round-off
+// (aircraft.cpp), and a sink of q_s would otherwise lean on that residual spring to ground
+// (83 N at the YF-16's nose gear with 0.1 % shape noise). The static state is then q_s with the
+// loads F_0 exactly, and the time runs keep Q_g (StaticState::gravity_force).
 #include <Eigen/Core>
 
 #include <string>
@@ -34,7 +40,8 @@ struct GearStaticState {
 };
 
 struct StaticState {
-  Eigen::VectorXd q;  // modal coordinates
+  Eigen::VectorXd q;              // modal coordinates
+  Eigen::VectorXd gravity_force;  // Q_g (header comment), constant in every time run
   std::vector<GearStaticState> gears;
   int newton_iterations = 0;
   double residual_N = 0.0;  // max |residual| at the solution

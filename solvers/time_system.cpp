@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "gear/stops.hpp"
 #include "solvers/linear_system.hpp"
@@ -37,9 +39,15 @@ TimeSystem::TimeSystem(const Aircraft& aircraft, const StaticState& st, const Gr
       n_(aircraft.num_modes()),
       m_(aircraft.num_gears()),
       dof_(n_ + (unlocked_ ? m_ : 0)) {
+  // A static state made by hand must carry its weight (solve_static_equilibrium sets it).
+  if (st.gravity_force.size() != n_ || static_cast<int>(st.gears.size()) != m_)
+    throw std::invalid_argument("time system: the static state has " + std::to_string(st.gravity_force.size()) +
+                                " generalized weights and " + std::to_string(st.gears.size()) +
+                                " gears for a model of " + std::to_string(n_) + " modes and " + std::to_string(m_) +
+                                " gears (build it with solve_static_equilibrium)");
   // The constant mass matrix of the configuration (the linear assembly holds it).
   mass_ = assemble_linear_system(aircraft, linearize_gears(aircraft, st), configuration).mass;
-  gravity_force_ = aircraft.gravity_force();
+  gravity_force_ = st.gravity_force;
   const auto mg = static_cast<size_t>(m_);
   mode_.assign(mg, FrictionMode::none);
   sign_.assign(mg, 0);

@@ -107,7 +107,7 @@ class TimeSystem {
   bool unlocked_;
   int n_, m_, dof_;
   Eigen::MatrixXd mass_, mass_inverse_;  // M_c; inverse of the current mode (stuck rows/cols 0)
-  Eigen::VectorXd gravity_force_;        // Q_g = −Φ_Lᵀ F_0 (Aircraft::gravity_force)
+  Eigen::VectorXd gravity_force_;        // Q_g (StaticState::gravity_force)
   std::vector<FrictionMode> mode_;
   std::vector<int> sign_;
   std::vector<double> band_;  // sliding smoothing band v_s per gear (0: sign law)

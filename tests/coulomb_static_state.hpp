@@ -23,6 +23,9 @@ inline solvers::StaticState coulomb_static_state(const solvers::Aircraft& a) {
   gs.stroke_m = (gs.strut_force_N - f0) / k;
   gs.wheel_travel_m = gear.geometry.travel_m(gs.stroke_m);
   st.q(0) = -gs.tyre_deflection_m - gs.wheel_travel_m;
+  // The weight as the static solve writes it (static_equilibrium.hpp): −Φ_Lᵀ F_0, K q = 0 for
+  // the rigid heave.
+  st.gravity_force = -a.gear_shapes().transpose() * Eigen::VectorXd::Constant(1, gs.tyre_force_N);
   st.gears.push_back(gs);
   return st;
 }

@@ -64,13 +64,9 @@ TEST(GvtModel, GvtConfigurationReproducesTable1Frequencies) {
   for (const auto& row : kTable1) expected.push_back(row.freq_hz);
   std::sort(expected.begin(), expected.end());
   for (size_t k = 0; k < 10; ++k) {
-    // The eigenvalues of a 20x20 first-order system with condition ~1e3 are good to ~1e-13
-    // relative, but the aircraft removes the rigid-body residual of K (the 7-digit data leave
-    // |ω²| ≲ 1e-5 rad²/s² there, aircraft.cpp), which moves a GVT frequency by at most
-    // Δω²/(2ω²) relative (3e-7 at 0.621 Hz); anything beyond that is an assembly error.
-    const double w2 = std::pow(2.0 * M_PI * expected[k], 2);
-    const double tol = 1e-10 + aircraft.removed_rigid_eigenvalue_rad2_per_s2() / (2.0 * w2);
-    EXPECT_NEAR(modes[k].freq_hz, expected[k], tol * expected[k]) << "mode " << k;
+    // 1e-8 relative: the eigenvalues of a 20x20 first-order system with condition ~1e3 are
+    // good to ~1e-13; anything above 1e-8 would be an assembly error, not round-off.
+    EXPECT_NEAR(modes[k].freq_hz, expected[k], 1e-8 * expected[k]) << "mode " << k;
   }
   // The modal damping of Table 1 comes back as each mode's damping ratio.
   for (const auto& row : kTable1) {

@@ -160,7 +160,7 @@ TEST(GvtPrecision, NoisyFrequenciesAndMassesGiveTheExactAircraft) {
   in.close();
   std::ofstream(dir / "modes.csv") << out;
   const solvers::Aircraft a(cases::load_case(dir / "case.toml"));
-  EXPECT_GT(a.removed_rigid_eigenvalue_rad2_per_s2(), 1e-3);  // the noise reached K
+  EXPECT_GT(a.rigid_residual_rad2_per_s2(), 1e-3);  // the noise reached K
   expect_like_exact_yf16(a, "0.05 % noise on frequencies and masses");
   fs::remove_all(dir);
 }

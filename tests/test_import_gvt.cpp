@@ -13,6 +13,9 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "cases/case.hpp"
 #include "cases/gvt_map.hpp"
@@ -162,12 +165,12 @@ TEST(ImportGvt, CaseIsCheckedAsTaxiInfoLoadsIt) {
 
 // A GVT as a test gives it: written in the standard 6-digit fields, exact or with noise (frequencies
 // and masses with relative noise of standard deviation `noise`, shapes 4 times that). The import
-// reads them to that rounding, and its verdict on the case is `taxi info`'s: both load it, or both
-// refuse it with the same message. Measured: rounding alone keeps the YF-16 sound; with noise of
-// 5e-4 the suspended rigid-body modes no longer satisfy ω²M = Φ_Lᵀ c_S Φ_L, K has no null space
-// left (a note: its rigid-body modes carry 0.02 kg of the 5644 kg) and the static equilibrium
-// does not converge. The old check (load_case alone) passed that case.
-TEST(ImportGvt, NoisyRoundedGvtIsJudgedAsTaxiInfoJudgesIt) {
+// reads them to that rounding, and the case loads in `taxi info` and in import-gvt's check with
+// the three-point loads. With noise of 5e-4 the suspended rigid-body modes no longer satisfy
+// ω²M = Φ_Lᵀ c_S Φ_L exactly (K's rigid eigenvalues ~0.1 rad²/s²): with the old fixed rigid-body
+// tolerance and the loads from the modal model, K had no null space left and the static
+// equilibrium failed.
+TEST(ImportGvt, NoisyRoundedGvtLoadsWithTheThreePointLoads) {
   const modal::ModalData exact = cases::load_case(cases::builtin_case_path("yf16")).modal.data();
   for (double noise : {0.0, 5e-4}) {
     SCOPED_TRACE("noise " + std::to_string(noise));
@@ -198,14 +201,26 @@ TEST(ImportGvt, NoisyRoundedGvtIsJudgedAsTaxiInfoJudgesIt) {
     for (Eigen::Index i = 0; i < got.shapes.size(); ++i)
       EXPECT_NEAR(got.shapes.data()[i], noisy.shapes.data()[i], six_digits * std::abs(noisy.shapes.data()[i]));
     const CommandRun info = run("info " + out.string());
-    std::printf("noise %g: taxi info status %d, import-gvt status %d\n", noise, info.status, r.status);
-    if (noise == 0.0) EXPECT_EQ(info.status, 0) << info.output;  // rounding alone keeps the case sound
-    if (info.status == 0) {
-      EXPECT_EQ(r.status, 0) << r.output;
-      EXPECT_NE(r.output.find("as `taxi info` loads it"), std::string::npos) << r.output;
-    } else {
-      EXPECT_EQ(r.status, 2) << r.output;
-      EXPECT_EQ(error_line(r.output), error_line(info.output)) << r.output << "\n---\n" << info.output;
+    // Rounded and noisy data both give a sound case: the static loads come from [mass] and the
+    // rigid-body tolerance from the suspension (solvers/aircraft.cpp), not from the last digit
+    // of the shapes. Before, the 5e-4 draw left 0.02 kg in the rigid-body modes and no static
+    // state. (A case that taxi info refuses is refused alike by import-gvt:
+    // CaseIsCheckedAsTaxiInfoLoadsIt.)
+    EXPECT_EQ(info.status, 0) << info.output;
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("as `taxi info` loads it"), std::string::npos) << r.output;
+    // The static loads printed by taxi info: the three-point balance, 11074 / 22148 / 22148 N,
+    // to 0.1 % (the bound for rounded data; the noise does not enter the balance).
+    const std::pair<const char*, double> loads[] = {
+        {"nose_gear", 11074.0}, {"left_main", 22148.0}, {"right_main", 22148.0}};
+    for (const auto& [gear, load_N] : loads) {
+      const auto at = info.output.find("\n  " + std::string(gear) + " ");
+      ASSERT_NE(at, std::string::npos) << gear << "\n" << info.output;
+      std::istringstream row(info.output.substr(at + 1));
+      std::string name;
+      double unsprung_kg = 0.0, got_N = 0.0;
+      row >> name >> unsprung_kg >> got_N;
+      EXPECT_NEAR(got_N, load_N, 1e-3 * load_N) << gear;
     }
     fs::remove_all(d);
   }

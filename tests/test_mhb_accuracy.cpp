@@ -82,7 +82,7 @@ void check_reference(const std::string& name, bool friction, double worst_limit 
     Accuracy acc;
     double sum = 0.0;
     for (size_t k = 0; k < ref.settings.freq_hz.size(); ++k) {
-      if (!steady[k] || rep.lines[k].stability != solvers::LineStability::stable) continue;
+      if (!steady[k] || !rep.lines[k].converged || rep.lines[k].stability != solvers::LineStability::stable) continue;
       const auto hm = mhb.response[ch][k], hr = ref.response[ch][k];
       if (largest == 0.0) {  // a channel that does not move (a locked strut's stroke): neither may the balance's
         EXPECT_EQ(std::abs(hm), 0.0) << name << " " << channel << " at " << s.freq_hz[k] << " Hz";
@@ -110,7 +110,7 @@ void check_reference(const std::string& name, bool friction, double worst_limit 
   // balance that is rarely steady or stable would make the targets above empty.
   int compared = 0;
   for (size_t k = 0; k < steady.size(); ++k)
-    compared += steady[k] && rep.lines[k].stability == solvers::LineStability::stable ? 1 : 0;
+    compared += steady[k] && rep.lines[k].converged && rep.lines[k].stability == solvers::LineStability::stable ? 1 : 0;
   std::printf("%s: %d of %zu lines steady in time and stable in the balance; H up to %d\n", name.c_str(), compared,
               steady.size(), rep.max_harmonics_used);
   EXPECT_GE(compared, min_compared) << name;
@@ -123,13 +123,14 @@ TEST(MultiHarmonicAccuracy, UnlockedNoFriction5mm) { check_reference("yf16_unloc
 TEST(MultiHarmonicAccuracy, UnlockedNoFriction10mm) { check_reference("yf16_unlocked_10mm_no_friction", false); }
 TEST(MultiHarmonicAccuracy, Locked3mm) { check_reference("yf16_locked_3mm", true); }
 // With the strut friction at 2 and 5 mm the struts stick over most of the cycle and the
-// targets are NOT met (issue 16 left open there): measured worst / RMS over the channels 0.85 /
-// 0.31 at 2 mm (11 lines steady in time, the wingtips at 2-2.25 Hz worst; the stepped sine
-// itself changes by up to 100 % between 2500 and 5000 periods there, tests/data/mhb_reference
-// README) and 0.08 / 0.018 at 5 mm. These bounds guard what the balance does today, so that a
+// targets are NOT met (issue 16 left open there). Only lines where the balance converged are
+// compared (an unconverged line's last iterate is no periodic solution and gets no stability),
+// and few are at 2 mm: 9 of the 57 (45 are not steady in the stepped sine itself, most others do
+// not converge in the balance). Measured worst / RMS over the channels: 0.038 / 0.036 at 2 mm,
+// 0.061 / 0.014 at 5 mm (31 lines). These bounds guard what the balance does today, so that a
 // change that makes it worse fails; they are not the accuracy the issue asks for.
-TEST(MultiHarmonicAccuracy, UnlockedFriction2mm) { check_reference("yf16_unlocked_2mm_friction", true, 1.0, 0.35, 10); }
-TEST(MultiHarmonicAccuracy, UnlockedFriction5mm) { check_reference("yf16_unlocked_5mm_friction", true, 0.1, 0.025); }
+TEST(MultiHarmonicAccuracy, UnlockedFriction2mm) { check_reference("yf16_unlocked_2mm_friction", true, 0.06, 0.05, 8); }
+TEST(MultiHarmonicAccuracy, UnlockedFriction5mm) { check_reference("yf16_unlocked_5mm_friction", true, 0.08, 0.02); }
 TEST(MultiHarmonicAccuracy, UnlockedFriction10mm) { check_reference("yf16_unlocked_10mm_friction", true); }
 
 TEST(MultiHarmonicReference, TheScriptStillMakesTheCommittedData) {

@@ -45,8 +45,11 @@ struct FitSettings {
   // included) over the whole fit, probes of refine_start included: a many-parameter candidate on
   // harmonic-balance replays (missing_mode on the nonlinear yf16: > 6 min unbounded) stops with
   // what it has reached. Checked between iterations: the next iteration (n Jacobian columns and a
-  // trial step) must fit in what is left.
-  long max_evaluations = 150;
+  // trial step) must fit in what is left. 200: missing_mode's 10 parameters take 11-12
+  // evaluations an iteration, and its probes ~10; 150 left it 4-5 iterations, which stopped one
+  // draw of the nonlinear hidden-effect tests at 3x the planted model's error (the next
+  // iteration reaches it). The other candidates converge well within it.
+  long max_evaluations = 200;
   // When every gear of the candidate case is linear (as above), for stages on FRF tests only
   // (pole-residue: ~1 ms a replay); a stage that replays time tests keeps max_evaluations.
   long max_evaluations_linear = 1500;
