@@ -113,9 +113,10 @@ TEST(StaticEquilibrium, ExtraModeWithLargeGearShapesConverges) {
   EXPECT_LT((st.q - sb.q).cwiseAbs().maxCoeff(), 1e-9);
 }
 
-// The stated [mass] only checks the modal model (the loads follow the modal model): a stated mass
-// of another aircraft, or a CG outside the gears, is said (both used to pass without a word);
-// the shipped case, whose stated 5644 kg is its modal 5644.15 kg rounded, says nothing.
+// The stated [mass] sets the static loads, the modal model the inertia: a stated mass of another
+// aircraft is said with both numbers and carried (never replaced by the modal model's), a CG
+// outside the gears is said; the shipped case, whose stated 5644.15 kg is its modal mass to
+// rounding, says nothing.
 TEST(StaticEquilibrium, StatedMassPropertiesThatContradictTheModalModelAreNoted) {
   cases::Case c = testing_support::load_shipped("yf16");
   EXPECT_TRUE(solvers::mass_property_notes(solvers::Aircraft(c)).empty());
@@ -123,7 +124,19 @@ TEST(StaticEquilibrium, StatedMassPropertiesThatContradictTheModalModelAreNoted)
   auto notes = solvers::mass_property_notes(solvers::Aircraft(c));
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("mass_kg = 99999"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("5644"), std::string::npos) << notes[0];  // the modal model's mass
+  EXPECT_NE(notes[0].find("follow [mass]"), std::string::npos) << notes[0];
   EXPECT_NE(notes[0].find(c.source.string()), std::string::npos) << notes[0];
+  {
+    // The gears carry the stated weight, whatever the modal model says (15 % heavier: the struts
+    // still have stroke for it; 99999 kg would bottom them out).
+    c.mass.mass_kg = 6500.0;
+    const solvers::Aircraft heavy(c);
+    const auto st = solvers::solve_static_equilibrium(heavy);
+    double total_N = 0.0;
+    for (const auto& g : st.gears) total_N += g.tyre_force_N;
+    EXPECT_NEAR(total_N, 6500.0 * c.mass.gravity_m_per_s2, 1e-6 * total_N);
+  }
   c = testing_support::load_shipped("yf16");
   c.mass.x_cg_m = 50.0;  // far aft of the mains: the nose gear would have to pull
   notes = solvers::mass_property_notes(solvers::Aircraft(c));
