@@ -527,7 +527,7 @@ class GearReader {
     const toml::table& t = r_.table(g_, path_, "tyre");
     r_.allow_keys(t, tp,
                   {"force_n_of_deflection_m", "stiffness_n_per_m", "segments", "power_law", "max_fit_deflection_m",
-                   "damping_n_s_per_m", "tension", "footprint_length_m"});
+                   "damping_n_s_per_m", "tension", "footprint_length_m", "hardening"});
     static const std::vector<std::string> laws = {"force_n_of_deflection_m", "stiffness_n_per_m", "segments",
                                                   "power_law"};
     std::vector<std::string> given;
@@ -584,6 +584,20 @@ class GearReader {
       const double b = r_.number(pl, pp, "exponent", Sign::positive);
       spring = build(keys, [&]() -> std::shared_ptr<const gear::TyreSpring> {
         return std::make_shared<const gear::PowerLawTyreSpring>(a, b);
+      });
+    }
+    if (const toml::table* hd = r_.opt_table(t, tp, "hardening")) {
+      const std::string hp = child(tp, "hardening");
+      if (law != "segments" && law != "power_law")
+        r_.fail_at(hd, hp,
+                   "hardening goes with segments or power_law only (a polynomial tyre takes the "
+                   "quadratic term in force_n_of_deflection_m)");
+      r_.allow_keys(*hd, hp, {"deflection_m", "coefficient_n_per_m2"});
+      const double d0 = r_.number(*hd, hp, "deflection_m", Sign::positive);
+      const double h = r_.number(*hd, hp, "coefficient_n_per_m2", Sign::non_negative);
+      const std::shared_ptr<const gear::TyreSpring> base = spring;
+      spring = build({{"tyre", &t, named(tp)}}, [&]() -> std::shared_ptr<const gear::TyreSpring> {
+        return std::make_shared<const gear::HardenedTyreSpring>(base, d0, h);
       });
     }
     const double damping = r_.number_or(t, tp, "damping_n_s_per_m", Sign::non_negative, 0.0);

@@ -92,6 +92,27 @@ std::string PowerLawTyreSpring::describe() const {
   return o.str();
 }
 
+HardenedTyreSpring::HardenedTyreSpring(std::shared_ptr<const TyreSpring> base, double d0, double h)
+    : base_(std::move(base)), d0_(d0), h_(h) {
+  detail::require(base_ != nullptr, "tyre.hardening", "needs a base tyre law");
+  detail::require(std::isfinite(d0_) && d0_ > 0.0, "tyre.hardening.deflection_m", "must be positive");
+  detail::require(std::isfinite(h_) && h_ >= 0.0, "tyre.hardening.coefficient_n_per_m2", "must be >= 0");
+}
+double HardenedTyreSpring::force_N(double d) const {
+  const double e = d - d0_;
+  return base_->force_N(d) + h_ * e * e;
+}
+double HardenedTyreSpring::slope_N_per_m(double d) const { return base_->slope_N_per_m(d) + 2.0 * h_ * (d - d0_); }
+double HardenedTyreSpring::potential_energy_J(double d) const {
+  const double e = d - d0_;
+  return base_->potential_energy_J(d) + h_ * (e * e * e + d0_ * d0_ * d0_) / 3.0;
+}
+std::string HardenedTyreSpring::describe() const {
+  std::ostringstream o;
+  o << base_->describe() << " + " << h_ << "*(d - " << d0_ << ")^2";
+  return o.str();
+}
+
 std::vector<double> parse_tyre_polynomial(const std::string& text) {
   // Terms of the form  [sign] coefficient [* d [^ power]]  joined by + or -.
   std::vector<double> coeffs;

@@ -1,6 +1,7 @@
 #pragma once
 // Static force-deflection laws of a tyre, P(d) for deflection d > 0 (m, compression).
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,32 @@ class PowerLawTyreSpring final : public TyreSpring {
 
  private:
   double a_, b_;
+};
+
+// A tyre law with a hardening term about a reference deflection d0 (the static one),
+//   P(d) = P_base(d) + h (d − d0)²   (d > 0, h ≥ 0),
+// which leaves the force and the tangent at d0 as they are (the static state and the
+// small-amplitude dynamics about it unchanged) and adds the curvature 2h there. The term is the
+// quadratic of the polynomial tyres (c₂ d² with c₁ moved to keep the tangent) written about d0,
+// two-sided like it, so the same data give the same h whatever the base law; at first contact it
+// leaves the force h d0² (a polynomial's constant term does the same). The case key is
+// tyre.hardening (cases/README.md).
+class HardenedTyreSpring final : public TyreSpring {
+ public:
+  HardenedTyreSpring(std::shared_ptr<const TyreSpring> base, double reference_deflection_m,
+                     double coefficient_N_per_m2);
+  [[nodiscard]] double force_N(double d) const override;
+  [[nodiscard]] double slope_N_per_m(double d) const override;
+  [[nodiscard]] std::string describe() const override;
+  // The base law's energy (NaN when it has none) + h ((d − d0)³ + d0³) / 3.
+  [[nodiscard]] double potential_energy_J(double d) const override;
+  [[nodiscard]] const TyreSpring& base() const { return *base_; }
+  [[nodiscard]] double reference_deflection_m() const { return d0_; }
+  [[nodiscard]] double coefficient_N_per_m2() const { return h_; }
+
+ private:
+  std::shared_ptr<const TyreSpring> base_;
+  double d0_, h_;
 };
 
 // Parses "5.0e5*d + 3.0e6*d^2" (the gear.json notation; a bare number is the constant term)
