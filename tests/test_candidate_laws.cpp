@@ -237,4 +237,39 @@ TEST(CandidateLaws, SegmentedTyreGetsTheHardeningOfItsTable) {
   fs::remove_all(dir);
 }
 
+// ---- a candidate that cannot apply says why, naming the gear and the law ------------------
+
+TEST(CandidateLaws, TableStrutsGetAOneLineReason) {
+  // Every strut a cycling table (the loader's own example table, scaled to the gear loads): the
+  // gas_spring and orifice_damping candidates do not apply, each with one line naming the gear
+  // group and the table law.
+  const fs::path dir = temp_dir("table");
+  std::string t = read_text(std::string(TAXI_CASES_DIR) + "/yf16_linear/case.toml");
+  const std::string abs = std::string(TAXI_CASES_DIR) + "/yf16/";
+  for (std::size_t at; (at = t.find("\"../yf16/")) != std::string::npos;) t.replace(at, 9, "\"" + abs);
+  const std::string table = R"([gear.strut.table]
+    static_stroke_m = [0.0, 0.1, 0.2]
+    static_force_n = [1.0e3, 6.0e4, 1.6e5]
+    preload_n = [5.0e3, 8.0e4]
+    frequency_hz = [1.0, 10.0]
+    amplitude_m = [0.001, 0.01]
+    stiffness_n_per_m = [6.0e5, 5.0e5, 6.5e5, 5.5e5, 1.0e6, 9.0e5, 1.1e6, 1.0e6]
+    damping_n_s_per_m = [2.0e4, 1.8e4, 2.2e4, 2.0e4, 4.0e4, 3.8e4, 4.2e4, 4.0e4])";
+  for (const std::string head : {"[gear.strut.linear]\n    preload_n = -", "[gear.strut.linear]\n    preload_n = -"}) {
+    const auto at = t.find(head);
+    ASSERT_NE(at, std::string::npos);
+    const auto end = t.find("  [gear.tyre]", at);
+    t.replace(at, end - at, table + "\n");
+  }
+  std::ofstream(dir / "table.toml") << t;
+  Loaded x(dir / "table.toml");
+  for (const auto& m : {validation::gas_spring_candidate(x.in), validation::orifice_damping_candidate(x.in)}) {
+    EXPECT_FALSE(m.applicable) << m.cause << ": " << m.note;
+    EXPECT_EQ(m.note.find('\n'), std::string::npos) << m.note;
+    EXPECT_NE(m.note.find("table strut"), std::string::npos) << m.note;
+    EXPECT_TRUE(m.note.rfind("nose_gear:", 0) == 0 || m.note.rfind("mains:", 0) == 0) << m.note;
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace

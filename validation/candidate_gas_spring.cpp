@@ -50,6 +50,12 @@ CandidateModel gas_spring_candidate(const CandidateInputs& in) {
       notes.push_back(label + ": exponent refitted");
       continue;
     }
+    if (doc.has(k("strut.table"))) {
+      notes.push_back(label +
+                      ": table strut (cycling-test stiffness over preload, frequency and amplitude) not "
+                      "extended, its table already holds the stroke dependence a gas spring would add");
+      continue;
+    }
     const double stiff = detail::number_or(doc, k("strut.linear.stiffness_n_per_m"), 0.0);
     if (!(stiff > 0.0)) {
       notes.push_back(label + ": no linear spring to replace (skipped)");

@@ -33,6 +33,7 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
   };
   std::vector<Group> groups;
   std::string added, refitted;
+  std::vector<std::string> skipped;
   for (const auto* pts : {&g.nose, &g.mains}) {
     if (pts->empty()) continue;
     const std::string& p = pts->front();
@@ -48,6 +49,10 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
       m.parameters.push_back({label + ".orifice_cd_scale", 1.0, 0.5, 2.0, true});
       groups.push_back({*pts, Kind::daniels, 0.0, 0.0, 0.0, 1.0});
       refitted += (refitted.empty() ? "" : ", ") + label + " (Daniels)";
+    } else if (doc.has(gear_key(p, "strut.table"))) {
+      skipped.push_back(label +
+                        ": table strut (cycling-test damping over preload, frequency and amplitude) not "
+                        "extended, an orifice would come on top of the table's damping");
     } else {
       const std::size_t gi = detail::gear_index(*in.base, p);
       const double v_ref = in.base->gears[gi].reference_stroke_rate_m_per_s;
@@ -68,9 +73,10 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
   }
   if (groups.empty()) {
     m.applicable = false;
-    m.note = "the case has no gear";
+    m.note = skipped.empty() ? "the case has no gear" : skipped.front();
     return m;
   }
+  for (const auto& n : skipped) m.note += (m.note.empty() ? "" : "; ") + n;
   if (!added.empty()) m.note = "orifice added (replacing the linear damping) at " + added;
   if (!refitted.empty()) m.note += (m.note.empty() ? "" : "; ") + std::string("orifice refitted at ") + refitted;
   m.apply = [groups](cases::CaseDocument& doc, const std::vector<double>& v) {
