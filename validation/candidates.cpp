@@ -140,7 +140,11 @@ CandidateResult run_candidate(const DiagnosisContext& ctx, const std::string& ca
   // lengths are in the written case), so the context's options serve every candidate.
   const Replayer replayer(c, ctx.replay_options());
   r.error_before = ctx.held_out_error_before();
-  r.error_after = ctx.error_on(replayer, ctx.split().held_out);
+  // The per-test held-out scores stay with the result: the decision compares their per-line
+  // contributions with the baseline's (diagnose.hpp).
+  r.held_out_scores = ctx.score_parts(replayer, ctx.split().held_out);
+  r.error_after = rms_error(r.held_out_scores);
+  r.uncertainty = fit.uncertainty;
   r.fit_error_before = ctx.fit_error_before();
   r.fit_error_after = ctx.error_on(replayer, ctx.split().fit);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <set>
@@ -115,6 +116,75 @@ std::string choose_cause(std::vector<CandidateResult>& c, double floor, const st
   const CandidateResult& best = c.front();
   if (std::isfinite(best.error_after) && best.error_before - best.error_after > floor) return best.cause;
   return "none";
+}
+
+namespace {
+std::string fmt3(double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+}  // namespace
+
+Decision decide(std::vector<CandidateResult>& c, const std::vector<TestError>& before, double floor, double alpha) {
+  Decision dec;
+  dec.false_alarm_rate = alpha;
+  // Only candidates whose held-out error is a number take part (a failed replay is no contender).
+  std::size_t m = 0;
+  bool all_scored = !c.empty();
+  for (auto& x : c) {
+    if (!std::isfinite(x.error_after)) continue;
+    ++m;
+    if (x.held_out_scores.empty() || before.empty()) {
+      all_scored = false;
+      continue;
+    }
+    try {
+      x.fall = paired_fall(before, x.held_out_scores);
+      x.fall_tested = true;
+    } catch (const std::invalid_argument&) {
+      all_scored = false;
+    }
+  }
+  dec.comparisons = std::max<std::size_t>(1, m);
+  dec.z_threshold = normal_upper_quantile(alpha / static_cast<double>(dec.comparisons));
+  if (c.empty() || !std::isfinite(c.front().error_after)) {
+    dec.rule = "paired";
+    dec.sentence = "No candidate was scored, so nothing was tested.";
+    return dec;
+  }
+  const CandidateResult& best = c.front();
+  dec.best = best.cause;
+  if (!all_scored || !best.fall_tested) {
+    dec.rule = "floor";
+    dec.significant = best.error_before - best.error_after > floor;
+    dec.sentence = "Some candidate gave no per-line held-out scores, so the fall of the first, " +
+                   fmt3(best.error_before - best.error_after) + ", was compared with the held-out noise floor " +
+                   fmt3(floor) + (dec.significant ? " and exceeds it." : " and does not exceed it.");
+    return dec;
+  }
+  dec.rule = "paired";
+  dec.fall = best.fall;
+  dec.significant = best.fall.z > dec.z_threshold;
+  std::string s = "The held-out E² of the first candidate, " + best.cause + ", falls by " + fmt3(best.fall.fall_e2) +
+                  " ± " + fmt3(best.fall.se_e2) + " (the noise of the difference on the same " +
+                  std::to_string(best.fall.lines) + " held-out lines), z = " + fmt3(best.fall.z) + " against " +
+                  fmt3(dec.z_threshold) + " (one-sided false-alarm rate " + fmt3(alpha) + " over " +
+                  std::to_string(dec.comparisons) + " candidate(s))";
+  s += dec.significant ? ": significant." : ": not significant.";
+  if (c.size() > 1 && std::isfinite(c[1].error_after) && c[1].fall_tested) {
+    dec.second = c[1].cause;
+    dec.margin = paired_fall(c[1].held_out_scores, best.held_out_scores);
+    dec.margin_tested = true;
+    dec.margin_significant = dec.margin.z > dec.z_threshold;
+    s += " The margin over the second, " + dec.second + " (held-out error " + fmt3(c[1].error_after) + " against " +
+         fmt3(best.error_after) + "): E² " + fmt3(dec.margin.fall_e2) + " ± " + fmt3(dec.margin.se_e2) +
+         ", z = " + fmt3(dec.margin.z) +
+         (dec.margin_significant ? ", significant: the data tell the two apart."
+                                 : ", not significant: the data do not tell the two apart.");
+  }
+  dec.sentence = s;
+  return dec;
 }
 
 // DIR/extended_case/<case file> among others (diagnose.hpp).
@@ -283,7 +353,10 @@ Diagnosis diagnose(const fs::path& case_path, const fs::path& measured_path, con
     for (auto& th : pool) th.join();
   }
   for (auto& r : results) (r.applicable ? d.candidates : d.skipped).push_back(std::move(r));
-  d.cause = choose_cause(d.candidates, d.held_out_noise_floor, d.signatures);
+  (void)choose_cause(d.candidates, d.held_out_noise_floor, d.signatures);  // the ranking
+  d.decision = decide(d.candidates, held_before, d.held_out_noise_floor, o.false_alarm_rate);
+  d.cause = d.decision.significant ? d.decision.best : "none";
+  say("decision: " + d.decision.sentence);
 
   // 4. Extended case and gain.
   d.gain.before = held_error_before;

@@ -11,11 +11,18 @@
 // context.split().fit (e.g. with Ceres on context.residuals()), writes its extended case under
 // context.candidate_dir(cause), scores it on context.split().held_out and returns the result.
 //
-// Cause rule (spec §3): the candidate with the lowest held-out error, provided its fall
-//   error_before − error_after > held-out noise floor
-// (a fall smaller than the error a perfect model would show in those tests cannot be told from
-// noise); otherwise "none". Gain: before = baseline held-out error, after = the chosen
-// candidate's held-out error (= before for "none"), ratio = before / after.
+// Cause rule (spec §3, issue 18): the candidate with the lowest held-out error, provided its fall
+// is significant against the noise of the DIFFERENCE of the two errors (paired_fall() in
+// error_metric.hpp: both errors are computed on the same noisy lines, so most of the noise
+// cancels in their difference; the noise floor, the error a perfect model would show, is not the
+// yardstick of a fall):
+//   z = (E_before² − E_after²) / SE  >  z_α,  z_α = Φ⁻¹(1 − α/m)  (one-sided),
+// α = DiagnoseOptions::false_alarm_rate (0.05), m = the candidates compared (Bonferroni: naming the
+// best of m makes m chances of a false alarm). Otherwise "none". Results without per-line
+// held-out scores (CandidateResult::held_out_scores empty: a stand-in runner) fall back to the
+// floor rule (fall > held-out noise floor), said in Decision::rule. The margin: the first against
+// the second candidate by the same paired test. Gain: before = baseline held-out error, after =
+// the chosen candidate's held-out error (= before for "none"), ratio = before / after.
 //
 // Signature checks (signature.hpp: left/right asymmetry under symmetric excitation, amplitude
 // dependence between levels, clipped tyre force, unexplained resonances) run on the baseline
@@ -38,6 +45,20 @@
 
 namespace taxi::validation {
 
+// How sure a fit is (fit_candidate.hpp): standard errors and correlations of the fitted
+// parameters from the covariance at the solution, σ² (JᵀJ)⁻¹ in the scaled coordinates u (Ceres
+// Covariance), σ² = Σr²/(m − n) from the fit's own residuals, mapped to the parameters' units
+// through dv/du (v for log-scaled, upper − lower for linear ones); and the parameters the fit left
+// on a bound.
+struct ParameterUncertainty {
+  bool available = false;                         // false: not computed (no parameter, or the Jacobian is singular)
+  std::vector<double> standard_errors;            // per parameter, SI units (NaN when not available)
+  std::vector<std::vector<double>> correlations;  // n × n, parameter order
+  std::vector<int> at_bound;                      // per parameter: −1 lower bound, +1 upper bound, 0 inside
+  std::vector<std::string> bound_notes;           // "<name> at its upper bound 2: the data want more", per bound hit
+  std::string note;                               // how it was computed, or why not
+};
+
 // What a candidate returns. error_* are RMS test errors (error_metric.hpp) on the held-out parts
 // (error_*) and on the fitted parts (fit_error_*), before = the case as given.
 struct CandidateResult {
@@ -51,6 +72,12 @@ struct CandidateResult {
   double gain = 0.0;                    // error_before / error_after; filled by diagnose() when left 0
   std::string note;                     // one line: what was fitted, iterations, anything odd
   std::filesystem::path extended_case;  // the case file with the extension (loadable by load_case)
+  ParameterUncertainty uncertainty;     // of parameters (fit_candidate); empty when not computed
+  // The per-test scores on the held-out parts (DiagnosisContext::score_parts), whose per-line
+  // contributions the decision compares with the baseline's; empty for a runner that gives none.
+  std::vector<TestError> held_out_scores;
+  PairedFall fall;           // against the baseline on the held-out parts (filled by diagnose())
+  bool fall_tested = false;  // fall computed (held_out_scores given)
 };
 
 class DiagnosisContext;
@@ -127,6 +154,8 @@ class DiagnosisContext {
 
 struct DiagnoseOptions {
   ReplayOptions replay;
+  // The false-alarm rate of the cause rule (one-sided, over all the candidates compared).
+  double false_alarm_rate = 0.05;
   std::vector<Candidate> candidates = default_candidates();
   DiscrepancyOptions discrepancy;
   int split_blocks = 8;  // single-test split (split.hpp)
@@ -147,6 +176,21 @@ struct Gain {
   std::vector<std::string> held_out_tests;
 };
 
+// The decision of the cause rule, as computed.
+struct Decision {
+  std::string rule;  // "paired" (the paired test) or "floor" (fallback, see the header)
+  double false_alarm_rate = 0.05;
+  std::size_t comparisons = 0;  // m
+  double z_threshold = 0.0;     // Φ⁻¹(1 − α/m)
+  std::string best;             // the first candidate ("" when none)
+  PairedFall fall;              // its fall against the baseline
+  bool significant = false;
+  std::string second;  // the second candidate ("" when fewer than two)
+  PairedFall margin;   // second's held-out E² − first's, the same paired test
+  bool margin_tested = false, margin_significant = false;
+  std::string sentence;  // one paragraph for the report
+};
+
 struct Diagnosis {
   std::filesystem::path case_path, measured_path, out_dir;
   std::string error_metric;
@@ -163,6 +207,7 @@ struct Diagnosis {
   std::filesystem::path extended_case;
   std::string extended_case_note;
   Gain gain;
+  Decision decision;
   double fit_error_before = 0.0, held_out_noise_floor = 0.0;
   std::vector<std::string> notes;
   std::filesystem::path json_path, report_path, replay_path, extended_replay_path;
@@ -177,12 +222,19 @@ struct Diagnosis {
 Diagnosis diagnose(const std::filesystem::path& case_path, const std::filesystem::path& measured_path,
                    const std::filesystem::path& out_dir, const DiagnoseOptions& options = {});
 
-// The spec's cause rule on a list of results (applicable ones), given the held-out noise floor:
-// sorts them best first (lowest held-out error; an exactly equal error ranks the candidate with
-// more signature evidence first, signature_evidence(), then keeps the given order) and returns
-// the cause ("none" when no fall beats the floor).
+// The ranking, and the floor rule (the fallback of decide() for results without per-line scores)
+// on a list of results (applicable ones), given the held-out noise floor: sorts them best first (lowest held-out error;
+// an exactly equal error ranks the candidate with more signature evidence first, signature_evidence(), then keeps the
+// given order) and returns the cause ("none" when no fall beats the floor).
 std::string choose_cause(std::vector<CandidateResult>& candidates, double held_out_noise_floor,
                          const std::vector<Signature>& signatures = {});
+
+// The issue-18 cause rule on ranked results (choose_cause's order, best first), given the
+// baseline's held-out scores: fills each candidate's fall and returns the decision (the cause is
+// decision.best when decision.significant, else "none"). Results without held_out_scores: the
+// floor rule of choose_cause.
+Decision decide(std::vector<CandidateResult>& ranked, const std::vector<TestError>& held_out_before,
+                double held_out_noise_floor, double false_alarm_rate = 0.05);
 
 // Writes a case file into dir (created) through cases::CaseDocument, its CSV paths made absolute
 // (the tables are not copied: the copy loads from anywhere), then loads the copy to check it.

@@ -26,6 +26,47 @@ void labels(solvers::Json& j, const std::string& key, const std::vector<TestPart
   j.end_array();
 }
 
+// Additive keys of a candidate (validation/README.md): standard_errors {name: se | null},
+// correlations {parameters: [names], matrix: [[...]]}, at_bound {name: "upper" | "lower"} for the
+// parameters on a bound, bound_notes [sentences], uncertainty_note.
+void uncertainty(solvers::Json& j, const CandidateResult& c) {
+  const ParameterUncertainty& u = c.uncertainty;
+  const std::size_t n = c.parameters.size();
+  const bool sized = u.standard_errors.size() == n && u.correlations.size() == n && u.at_bound.size() == n;
+  j.key("standard_errors").begin_object();
+  for (std::size_t i = 0; i < n; ++i)
+    j.field(c.parameters[i].first,
+            sized && u.available ? u.standard_errors[i] : std::numeric_limits<double>::quiet_NaN());
+  j.end_object();
+  j.key("correlations").begin_object();
+  j.key("parameters").begin_array();
+  for (const auto& p : c.parameters) j.value(p.first);
+  j.end_array();
+  j.key("matrix").begin_array();
+  if (sized && u.available)
+    for (const auto& row : u.correlations) j.numbers(row);
+  j.end_array();
+  j.end_object();
+  j.key("at_bound").begin_object();
+  if (sized)
+    for (std::size_t i = 0; i < n; ++i)
+      if (u.at_bound[i] != 0) j.field(c.parameters[i].first, u.at_bound[i] > 0 ? "upper" : "lower");
+  j.end_object();
+  j.key("bound_notes").begin_array();
+  for (const auto& s : u.bound_notes) j.value(s);
+  j.end_array();
+  j.field("uncertainty_note", u.note);
+}
+
+void paired(solvers::Json& j, const std::string& key, const PairedFall& p) {
+  j.key(key).begin_object();
+  j.field("e2", p.fall_e2);
+  j.field("se_e2", p.se_e2);
+  j.field("z", p.z);
+  j.field("lines", static_cast<long>(p.lines));
+  j.end_object();
+}
+
 }  // namespace
 
 std::string diagnosis_json(const Diagnosis& d) {
@@ -62,9 +103,33 @@ std::string diagnosis_json(const Diagnosis& d) {
     j.field("error_after", c.error_after);
     j.field("gain", c.gain);
     j.field("note", c.note);
+    uncertainty(j, c);
+    if (c.fall_tested) {
+      j.key("fall").begin_object();
+      j.field("e2", c.fall.fall_e2);
+      j.field("se_e2", c.fall.se_e2);
+      j.field("z", c.fall.z);
+      j.field("lines", static_cast<long>(c.fall.lines));
+      j.end_object();
+    }
     j.end_object();
   }
   j.end_array();
+  j.key("decision").begin_object();
+  j.field("rule", d.decision.rule);
+  j.field("false_alarm_rate", d.decision.false_alarm_rate);
+  j.field("comparisons", static_cast<long>(d.decision.comparisons));
+  j.field("z_threshold", d.decision.z_threshold);
+  j.field("best", d.decision.best);
+  paired(j, "fall", d.decision.fall);
+  j.field("significant", d.decision.significant);
+  j.field("second", d.decision.second);
+  if (d.decision.margin_tested) {
+    paired(j, "margin", d.decision.margin);
+    j.field("margin_significant", d.decision.margin_significant);
+  }
+  j.field("sentence", d.decision.sentence);
+  j.end_object();
   j.field("extended_case", d.extended_case.string());
   j.key("gain").begin_object();
   j.field("before", d.gain.before);
@@ -74,6 +139,31 @@ std::string diagnosis_json(const Diagnosis& d) {
   for (const auto& id : d.gain.held_out_tests) j.value(id);
   j.end_array();
   j.end_object();
+  // The chain of causes (spec, additive key): one entry for one named cause, none for "none".
+  j.key("causes").begin_array();
+  for (const auto& c : d.candidates) {
+    if (d.cause == "none" || c.cause != d.cause) continue;
+    j.begin_object();
+    j.field("cause", c.cause);
+    j.key("parameters").begin_object();
+    for (const auto& [name, value] : c.parameters) j.field(name, value);
+    j.end_object();
+    j.key("standard_errors").begin_object();
+    for (std::size_t i = 0; i < c.parameters.size(); ++i)
+      j.field(c.parameters[i].first, c.uncertainty.available && i < c.uncertainty.standard_errors.size()
+                                         ? c.uncertainty.standard_errors[i]
+                                         : std::numeric_limits<double>::quiet_NaN());
+    j.end_object();
+    j.field("error_before", c.error_before);
+    j.field("error_after", c.error_after);
+    j.field("gain", c.gain);
+    j.key("held_out_tests").begin_array();
+    for (const auto& id : d.gain.held_out_tests) j.value(id);
+    j.end_array();
+    j.end_object();
+    break;
+  }
+  j.end_array();
   j.key("split").begin_object();
   j.field("kind", d.split.kind);
   j.field("rule", d.split.rule);

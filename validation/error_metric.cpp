@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -145,6 +146,8 @@ ChannelError frf_channel_error(const std::vector<cd>& measured, const std::vecto
       // buried lines (ρ ≪ 1, where e is no longer ≈ n/H and w|e|² → 0) add ~ρ², not 1.
       floor_term = w / (1.0 + rho2);
     }
+    // E|δ ln H|² = σ²/|H|² on the line; times w/Σw below.
+    ce.residual_noise_var.push_back(ah > 0.0 ? (s / ah) * (s / ah) : 0.0);
     e[j] = log_ratio(simulated[j], measured[k]);
     ce.weight.push_back(w);
     ce.weight_sum += w;
@@ -155,6 +158,7 @@ ChannelError frf_channel_error(const std::vector<cd>& measured, const std::vecto
     const double c = ce.weight_sum > 0.0 ? ce.weight[j] * std::norm(e[j]) / ce.weight_sum : 0.0;
     ce.contribution.push_back(c);
     ce.residual.push_back(ce.weight_sum > 0.0 ? std::sqrt(ce.weight[j] / ce.weight_sum) * e[j] : cd(0.0, 0.0));
+    ce.residual_noise_var[j] *= ce.weight_sum > 0.0 ? ce.weight[j] / ce.weight_sum : 0.0;
     sum += c;
   }
   ce.error = std::sqrt(sum);
@@ -189,6 +193,7 @@ ChannelError time_channel_error(const std::vector<double>& t, const std::vector<
     const double c = signal > 0.0 ? ce.weight[j] * r * r / signal : (r == 0.0 ? 0.0 : 1.0);
     ce.contribution.push_back(c);
     ce.residual.emplace_back(signal > 0.0 ? std::sqrt(ce.weight[j] / signal) * r : 0.0, 0.0);
+    ce.residual_noise_var.push_back(signal > 0.0 ? ce.weight[j] / signal * sigma * sigma : 0.0);
     sum += c;
   }
   ce.error = std::sqrt(sum);
@@ -247,6 +252,56 @@ void append_residuals(const std::vector<TestError>& tests, std::vector<double>& 
         if (t.kind == "frf") out.push_back(scale * r.imag());
       }
   }
+}
+
+PairedFall paired_fall(const std::vector<TestError>& before, const std::vector<TestError>& after) {
+  if (before.size() != after.size())
+    throw std::invalid_argument("paired fall: " + std::to_string(before.size()) + " tests against " +
+                                std::to_string(after.size()));
+  PairedFall p;
+  double var = 0.0;
+  const auto n_tests = static_cast<double>(before.size());
+  for (std::size_t t = 0; t < before.size(); ++t) {
+    const TestError& b = before[t];
+    const TestError& a = after[t];
+    if (b.test_id != a.test_id || b.kind != a.kind || b.channels.size() != a.channels.size())
+      throw std::invalid_argument("paired fall: test '" + b.test_id + "' against '" + a.test_id + "'");
+    // The weight of a line's contribution in rms_error²: 1/(T·C_t).
+    const double scale = 1.0 / (n_tests * static_cast<double>(std::max<std::size_t>(1, b.channels.size())));
+    const double k = b.kind == "frf" ? 2.0 : 4.0;
+    for (std::size_t c = 0; c < b.channels.size(); ++c) {
+      const ChannelError& cb = b.channels[c];
+      const ChannelError& ca = a.channels[c];
+      if (cb.contribution.size() != ca.contribution.size() || cb.residual.size() != ca.residual.size() ||
+          cb.residual_noise_var.size() != cb.residual.size())
+        throw std::invalid_argument("paired fall: test '" + b.test_id + "' scored on other lines");
+      for (std::size_t j = 0; j < cb.contribution.size(); ++j) {
+        p.fall_e2 += scale * (cb.contribution[j] - ca.contribution[j]);
+        var += scale * scale * k * std::norm(cb.residual[j] - ca.residual[j]) * cb.residual_noise_var[j];
+        ++p.lines;
+      }
+    }
+  }
+  p.se_e2 = std::sqrt(var);
+  if (p.se_e2 > 0.0)
+    p.z = p.fall_e2 / p.se_e2;
+  else
+    p.z = p.fall_e2 == 0.0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), p.fall_e2);
+  return p;
+}
+
+double normal_upper_quantile(double p) {
+  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("normal quantile: p must lie in (0, 1)");
+  // P(N > z) = erfc(z/√2)/2 decreases in z: bisection to machine precision.
+  double lo = -40.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (0.5 * std::erfc(mid / std::numbers::sqrt2) > p)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace taxi::validation

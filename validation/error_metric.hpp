@@ -79,6 +79,10 @@ struct ChannelError {
   // residual of this channel. Time: sqrt(Δ_k/Σ Δ y²)·(s_k − y_k) as the real part.
   std::vector<std::complex<double>> residual;
   std::vector<double> weight;  // FRF w_k, time Δ_k, per selected line/sample
+  // Per selected line/sample: the variance of the measurement noise in residual[j], E|δr_j|²
+  // (FRF: (w_k/Σw)·σ_k²/|H_k|², the noise of ln H being δ ln H ≈ n/H, circular; time:
+  // (Δ_k/Σ Δ y²)·σ², real). What paired_fall() needs.
+  std::vector<double> residual_noise_var;
 };
 ChannelError frf_channel_error(const std::vector<std::complex<double>>& measured,
                                const std::vector<std::complex<double>>& simulated, const std::vector<double>& sigma,
@@ -105,5 +109,35 @@ double rms_noise_floor(const std::vector<TestError>& tests);
 // every channel's residual, scaled by 1/sqrt(channels · tests), so that Σ r² = rms_error(tests)².
 // Appended to out in test, channel, line order (a fixed length for fixed selections).
 void append_residuals(const std::vector<TestError>& tests, std::vector<double>& out);
+
+// Paired comparison of two models scored on the SAME parts of the same measured data (same tests,
+// channels, lines/samples, noise estimate: `before` and `after` from score() on identical
+// selections). Per line/sample l (over every test and channel, each weighted 1/(T·C_t) as in
+// rms_error), d_l = c_before,l − c_after,l is its contribution to the fall of E² (c: the
+// ChannelError contributions), so Σ d_l = E_before² − E_after².
+//
+// The noise of that fall. Write r = r⁰ + δr for the residuals (r⁰ noiseless, δr the measurement
+// noise, the same in both models since both are compared with the same measured line). Then
+//   d_l = |r⁰_b|² − |r⁰_a|² + 2 Re( conj(r_b − r_a) δr_l )
+// exactly: the |δr|² terms cancel, and r_b − r_a = r⁰_b − r⁰_a has no noise (FRF: √(w/Σw)·
+// ln(S_b/S_a)). So most of the noise cancels; what is left is linear in δr and has zero mean,
+//   Var d_l = 2 |r_b − r_a|² E|δr_l|²  (FRF, circular complex noise),  4 (r_b − r_a)² E|δr_l|²
+// (time, real), with E|δr|² = residual_noise_var from the data's own noise estimate. Lines and
+// samples are independent in the noise (a stepped-sine line is its own dwell; the noise estimate
+// assumes white noise of a time record), so Var Σd = Σ Var d_l. This is the variance of the
+// difference conditional on the lines compared, not the scatter of d across lines (which holds
+// the effect itself: a fall concentrated on a resonance would look like noise). Valid while the
+// noise is small on the lines that weigh (ρ ≫ 1; buried lines weigh ~ρ² and hardly count).
+struct PairedFall {
+  double fall_e2 = 0.0;   // E_before² − E_after² = Σ d_l
+  double se_e2 = 0.0;     // its standard error from the noise (sqrt Σ Var d_l)
+  double z = 0.0;         // fall_e2 / se_e2 (±∞ when se_e2 = 0 and the fall is not 0; 0 when both are)
+  std::size_t lines = 0;  // lines/samples compared (over channels)
+};
+// Throws std::invalid_argument when the two scorings are not of the same parts.
+PairedFall paired_fall(const std::vector<TestError>& before, const std::vector<TestError>& after);
+
+// The one-sided standard normal quantile: z with P(N(0,1) > z) = p, 0 < p < 1.
+double normal_upper_quantile(double p);
 
 }  // namespace taxi::validation

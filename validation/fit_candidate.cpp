@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <map>
@@ -304,6 +305,98 @@ StageOutcome least_squares(const DiagnosisContext& ctx, const cases::CaseDocumen
 
 }  // namespace
 
+std::string bound_note(const std::string& name, double bound, bool upper) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g", bound);
+  return name + " at its " + (upper ? "upper" : "lower") + " bound " + b + ": the data want " +
+         (upper ? "more" : "less");
+}
+
+ParameterUncertainty parameter_uncertainty(const DiagnosisContext& ctx, const cases::CaseDocument& base,
+                                           const CandidateModel& model, const std::vector<double>& values,
+                                           const std::vector<TestPart>& parts, const FitSettings& settings,
+                                           long* evaluations) {
+  ParameterUncertainty pu;
+  const std::size_t n = model.parameters.size();
+  pu.standard_errors.assign(n, std::numeric_limits<double>::quiet_NaN());
+  pu.correlations.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
+  pu.at_bound.assign(n, 0);
+  if (n == 0) {
+    pu.note = "no parameter";
+    return pu;
+  }
+  std::vector<double> u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const FitParameter& p = model.parameters[i];
+    u[i] = to_u(p, values[i]);
+    // On a bound: within 1e-6 of the scaled range (the fit clamps onto it).
+    const double tol = 1e-6 * std::max(1.0, u_upper(p) - u_lower(p));
+    if (u[i] >= u_upper(p) - tol) {
+      pu.at_bound[i] = 1;
+      pu.bound_notes.push_back(bound_note(p.name, p.upper, true));
+    } else if (u[i] <= u_lower(p) + tol) {
+      pu.at_bound[i] = -1;
+      pu.bound_notes.push_back(bound_note(p.name, p.lower, false));
+    }
+  }
+  std::vector<double> r0;
+  long count = 0;
+  try {
+    r0 = candidate_residuals(ctx, base, model, values, parts);
+    ++count;
+  } catch (const std::exception& e) {
+    pu.note = std::string("no covariance: the fitted case cannot be simulated (") + e.what() + ")";
+    return pu;
+  }
+  const std::size_t m = r0.size();
+  if (m <= n) {
+    pu.note = "no covariance: " + std::to_string(m) + " residuals for " + std::to_string(n) + " parameters";
+    if (evaluations) *evaluations += count;
+    return pu;
+  }
+  double ss = 0.0;
+  for (double x : r0) ss += x * x;
+  const double sigma2 = ss / static_cast<double>(m - n);
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  CandidateCost cost(ctx, base, model, parts, settings, m);
+  problem.AddResidualBlock(&cost, nullptr, u.data());
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;  // detects a rank-deficient Jacobian (then false)
+  co.null_space_rank = 0;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{u.data(), u.data()}};
+  const bool ok = cov.Compute(blocks, &problem);
+  count += cost.evaluations();
+  if (evaluations) *evaluations += count;
+  std::vector<double> c(n * n);
+  if (!ok || !cov.GetCovarianceBlock(u.data(), u.data(), c.data())) {
+    pu.note = "no covariance: the Jacobian at the solution is singular (a parameter the data do not determine)" +
+              (cost.last_error().empty() ? std::string() : "; " + cost.last_error());
+    return pu;
+  }
+  // C_v = D C_u D σ², D = diag(dv/du).
+  std::vector<double> dv(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const FitParameter& p = model.parameters[i];
+    dv[i] = p.log_scale ? values[i] : (p.upper - p.lower);
+  }
+  for (std::size_t i = 0; i < n; ++i) pu.standard_errors[i] = std::sqrt(std::max(0.0, sigma2 * c[i * n + i])) * dv[i];
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double den = std::sqrt(c[i * n + i] * c[j * n + j]);
+      pu.correlations[i][j] = den > 0.0 ? c[i * n + j] / den : (i == j ? 1.0 : 0.0);
+    }
+  pu.available = true;
+  char b[160];
+  std::snprintf(b, sizeof b, "Ceres covariance (dense SVD) on %zu residuals, sigma^2 = %.3g from the fit residuals", m,
+                sigma2);
+  pu.note = b;
+  return pu;
+}
+
 ResponseProbe make_probe(const DiagnosisContext& ctx, const cases::CaseDocument& base, const CandidateModel& model,
                          const std::vector<TestPart>& parts) {
   const auto& file = ctx.measured();
@@ -572,6 +665,12 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
   }
   out.evaluations = used;
   out.simulations = simulations;
+  if (settings.covariance) {
+    long cov_evals = 0;
+    out.uncertainty = parameter_uncertainty(ctx, base, fitted, out.values, parts, settings, &cov_evals);
+    out.simulations += cov_evals * n_tests;
+    term += "; covariance: " + std::to_string(cov_evals) + " evaluations";
+  }
   out.termination = (notes.empty() ? term : notes + "; " + term) + "; " + std::to_string(used) + " evaluations, cap " +
                     std::to_string(budget) + (linear ? " (linear case)" : "");
   out.seconds = seconds();

@@ -60,6 +60,9 @@ struct FitSettings {
   // Optional wall-time safety in seconds (0: none, the default). A fit stopped by the clock
   // depends on the machine's load; the diagnosis itself never sets it.
   double max_seconds = 0.0;
+  // The covariance of the fitted parameters at the solution (FitOutcome::uncertainty): one more
+  // Jacobian on the thinned fit parts (n + 1 evaluations, outside the evaluation cap).
+  bool covariance = true;
 };
 
 struct FitOutcome {
@@ -73,7 +76,21 @@ struct FitOutcome {
   // One line: what stopped the fit, "converged (...)", "iteration cap N", "evaluation cap N"
   // (or "wall-time safety S s"), per stage, and the start refinement's note when there is one.
   std::string termination;
+  // Standard errors, correlations and bound flags at the returned values (diagnose.hpp): Ceres
+  // Covariance (DENSE_SVD; a singular Jacobian, a parameter the data do not determine, gives no
+  // covariance and says so) on the thinned fit parts, times σ² = Σr²/(m − n), mapped to SI units.
+  ParameterUncertainty uncertainty;
 };
+
+// The uncertainty of a candidate's parameters at values on parts, as FitOutcome::uncertainty.
+// evaluations (optional) counts the cases built.
+ParameterUncertainty parameter_uncertainty(const DiagnosisContext& ctx, const cases::CaseDocument& base,
+                                           const CandidateModel& model, const std::vector<double>& values,
+                                           const std::vector<TestPart>& parts, const FitSettings& settings = {},
+                                           long* evaluations = nullptr);
+
+// "<name> at its upper bound <v>: the data want more" (lower: "want less").
+std::string bound_note(const std::string& name, double bound, bool upper);
 
 // The replay options for a case: the context's, plus the case's tyre footprints as contact
 // lengths for runway tests when the options give none (the Replayer takes footprints from its

@@ -159,8 +159,12 @@ std::string cause_sentence(const Diagnosis& d) {
     s << "The cause is **" << d.cause << "**: adding " << adds(d.cause);
     if (it != d.candidates.end() && !it->parameters.empty()) s << " (" << params(*it) << ")";
     s << " and fitting it lowers the held-out error (" << held_list(d) << ") from " << num(d.gain.before) << " to "
-      << num(d.gain.after) << ", a gain of " << num(d.gain.ratio) << ", more than the held-out noise floor "
-      << num(d.held_out_noise_floor) << " explains.";
+      << num(d.gain.after) << ", a gain of " << num(d.gain.ratio);
+    if (d.decision.rule == "paired")
+      s << ", more than the noise of the difference explains (z = " << num(d.decision.fall.z) << " against "
+        << num(d.decision.z_threshold) << ").";
+    else
+      s << ", more than the held-out noise floor " << num(d.held_out_noise_floor) << " explains.";
     s << signature_remark(d);
     return s.str();
   }
@@ -172,7 +176,12 @@ std::string cause_sentence(const Diagnosis& d) {
   } else {
     const CandidateResult& b = d.candidates.front();
     s << "the best candidate, " << b.cause << ", moves the held-out error from " << num(b.error_before) << " to "
-      << num(b.error_after) << ", a fall no larger than the held-out noise floor " << num(d.held_out_noise_floor);
+      << num(b.error_after);
+    if (d.decision.rule == "paired")
+      s << ", a fall the noise of the difference explains (z = " << num(d.decision.fall.z) << ", threshold "
+        << num(d.decision.z_threshold) << ")";
+    else
+      s << ", a fall no larger than the held-out noise floor " << num(d.held_out_noise_floor);
   }
   // Point at the largest discrepancy so the sentence is still useful.
   const Discrepancy* worst = nullptr;
@@ -263,6 +272,39 @@ std::string report_markdown(const Diagnosis& d) {
         << num(c.fit_error_after) << " | " << cell(c.note.empty() ? "–" : c.note) << " |\n";
     }
     r << "\n";
+    if (!d.decision.sentence.empty()) r << "Decision: " << d.decision.sentence << "\n\n";
+    // How sure: standard errors, correlations, bounds.
+    bool any = false;
+    for (const auto& c : d.candidates) any = any || !c.parameters.empty();
+    if (any) {
+      r << "### Fitted parameters: standard errors and correlations\n\n"
+           "Standard errors from the covariance at the solution (σ²(JᵀJ)⁻¹ on the fit parts, σ² from the fit "
+           "residuals, in SI units).\n\n| cause | parameter | value | standard error | bound | correlations |\n"
+           "|---|---|---|---|---|---|\n";
+      for (const auto& c : d.candidates) {
+        const ParameterUncertainty& u = c.uncertainty;
+        const std::size_t n = c.parameters.size();
+        const bool sized = u.standard_errors.size() == n && u.correlations.size() == n && u.at_bound.size() == n;
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string corr;
+          if (sized && u.available)
+            for (std::size_t k = 0; k < n; ++k)
+              if (k != i) corr += (corr.empty() ? "" : ", ") + c.parameters[k].first + " " + num(u.correlations[i][k]);
+          std::string bound = "–";
+          if (sized && u.at_bound[i] != 0)
+            for (const auto& note : u.bound_notes)
+              if (note.rfind(c.parameters[i].first + " at its", 0) == 0) bound = note;
+          r << "| " << c.cause << " | " << c.parameters[i].first << " | " << num(c.parameters[i].second) << " | "
+            << (sized && u.available ? num(u.standard_errors[i]) : "–") << " | " << cell(bound) << " | "
+            << cell(corr.empty() ? "–" : corr) << " |\n";
+        }
+      }
+      r << "\n";
+      for (const auto& c : d.candidates)
+        if (!c.uncertainty.available && !c.parameters.empty())
+          r << "- " << c.cause << ": " << (c.uncertainty.note.empty() ? "no covariance" : c.uncertainty.note) << "\n";
+      r << "\n";
+    }
   }
   if (!d.skipped.empty()) {
     r << "Not scored:\n\n";

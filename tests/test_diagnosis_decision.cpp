@@ -1,0 +1,294 @@
+// The diagnosis' decision (issue 18, items 1-2): a cause is named when its held-out fall is
+// significant against the noise of the DIFFERENCE of the two errors (validation/error_metric.hpp
+// paired_fall, validation/diagnose.hpp decide), not against the noise floor; and how sure the fit
+// is (standard errors, correlations, bounds; validation/fit_candidate.hpp).
+//
+//   PairedFall.VarianceMatchesTheNoiseDraws   the SE of the fall against the scatter of the fall
+//                                             over noise draws (no diagnosis, cheap)
+//   DiagnosisDecision.FalseAlarms...          baseline + noise, 40 seeded draws: at most 1 in 20
+//                                             name a cause at the default threshold
+//   DiagnosisDecision.TwelvePercent...        12 % softer right main strut at 2 % noise: named,
+//                                             with its standard error, in the JSON and report
+//   DiagnosisDecision.SmallEffect...          3 % softer, the fall below the noise floor: named
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "diagnosis_generator.hpp"
+#include "diagnosis_output.hpp"
+#include "validation/candidate_model.hpp"
+#include "validation/diagnose.hpp"
+#include "validation/error_metric.hpp"
+#include "validation/fit_candidate.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace gen = taxi::diagnosis_testing;
+namespace v = taxi::validation;
+using cd = std::complex<double>;
+
+fs::path scratch(const std::string& name) { return gen::scratch("taxi_test_diagnosis_decision", name); }
+fs::path shipped(const std::string& name) { return taxi::testing_support::shipped_case_path(name); }
+
+cd sdof(double f, double fn, double zeta) {
+  const double r = f / fn;
+  return 1.0 / cd(1.0 - r * r, 2.0 * zeta * r);
+}
+
+// ---- the paired test's variance ------------------------------------------------------------
+// Truth: a 10 Hz mode; model b (before) 3 % off in frequency, model a (after) 1 % off, 2 % noise
+// on 200 lines. Over 400 noise draws the fall E_b² − E_a² scatters as paired_fall's SE says
+// (within 15 %).
+TEST(PairedFall, VarianceMatchesTheNoiseDraws) {
+  const int n = 200;
+  std::vector<double> f(n);
+  for (int k = 0; k < n; ++k) f[k] = 5.0 + 10.0 * k / (n - 1);
+  std::vector<cd> truth(n), sb(n), sa(n);
+  for (int k = 0; k < n; ++k) {
+    truth[k] = sdof(f[k], 10.0, 0.05);
+    sb[k] = sdof(f[k], 10.3, 0.05);
+    sa[k] = sdof(f[k], 10.1, 0.05);
+  }
+  std::vector<std::size_t> idx(n);
+  for (int k = 0; k < n; ++k) idx[k] = k;
+  gen::Draws d(4242);
+  std::vector<double> falls;
+  double se_sum = 0.0;
+  const int draws = 400;
+  for (int i = 0; i < draws; ++i) {
+    std::vector<cd> h = truth;
+    for (auto& x : h) x *= cd(1.0 + 0.02 * d.normal() / std::sqrt(2.0), 0.02 * d.normal() / std::sqrt(2.0));
+    const auto sigma = v::frf_noise_sigma(f, h);
+    v::TestError tb, ta;
+    tb.test_id = ta.test_id = "t";
+    tb.kind = ta.kind = "frf";
+    tb.channels = {v::frf_channel_error(h, sb, sigma, idx)};
+    ta.channels = {v::frf_channel_error(h, sa, sigma, idx)};
+    const v::PairedFall p = v::paired_fall({tb}, {ta});
+    EXPECT_NEAR(p.fall_e2, std::pow(tb.channels[0].error, 2) - std::pow(ta.channels[0].error, 2), 1e-12);
+    EXPECT_EQ(p.lines, static_cast<std::size_t>(n));
+    falls.push_back(p.fall_e2);
+    se_sum += p.se_e2;
+  }
+  double mean = 0.0, var = 0.0;
+  for (double x : falls) mean += x / draws;
+  for (double x : falls) var += (x - mean) * (x - mean) / (draws - 1);
+  const double se = se_sum / draws;
+  EXPECT_NEAR(std::sqrt(var) / se, 1.0, 0.15) << "scatter " << std::sqrt(var) << ", SE " << se;
+  // Identical models: no fall, no noise.
+  std::vector<cd> h = truth;
+  const auto sigma = v::frf_noise_sigma(f, h);
+  v::TestError t;
+  t.test_id = "t";
+  t.kind = "frf";
+  t.channels = {v::frf_channel_error(h, sb, sigma, idx)};
+  const v::PairedFall z = v::paired_fall({t}, {t});
+  EXPECT_EQ(z.fall_e2, 0.0);
+  EXPECT_EQ(z.z, 0.0);
+  EXPECT_NEAR(v::normal_upper_quantile(0.05), 1.6448536269514722, 1e-9);
+  EXPECT_NEAR(v::normal_upper_quantile(0.05 / 2.0), 1.959963984540054, 1e-9);
+}
+
+// ---- candidates as the registry runs them, without the "within the floor" shortcut ----------
+// validation/candidates.cpp does not fit when the baseline's held-out error is within the noise
+// floor; under the null that skips about half the draws, which would make the false-alarm count
+// say little about the decision. This runner is the registry's (build, fit on the thinned fit
+// parts, write, score on the held-out parts) without that shortcut, so every draw is decided by
+// the paired test.
+v::Candidate unshortcut(const std::string& cause) {
+  v::CandidateBuilder build = nullptr;
+  for (const auto& [c, b] : v::candidate_builders())
+    if (c == cause) build = b;
+  return {cause, [cause, build](const v::DiagnosisContext& ctx) {
+            v::CandidateResult r;
+            r.cause = cause;
+            const taxi::cases::CaseDocument doc = taxi::cases::CaseDocument::read(ctx.case_path());
+            v::CandidateInputs in;
+            in.doc = &doc;
+            in.base = &ctx.base_case();
+            in.static_state = &ctx.baseline().static_state();
+            in.measured = &ctx.measured();
+            const v::CandidateModel model = build(in);
+            if (!model.applicable) {
+              r.applicable = false;
+              r.note = model.note;
+              return r;
+            }
+            v::FitSettings s;
+            s.max_lines_per_test = s.max_lines_linear;
+            s.max_iterations = s.max_iterations_linear;
+            const auto parts = v::thin_parts(ctx.measured(), ctx.split().fit, s.max_lines_per_test, 600);
+            const v::FitOutcome fit = v::fit_candidate(ctx, doc, model, parts, s);
+            for (std::size_t i = 0; i < model.parameters.size(); ++i)
+              r.parameters.emplace_back(model.parameters[i].name, fit.values[i]);
+            r.extended_case = ctx.candidate_dir(cause) / ctx.case_path().filename();
+            v::applied(doc, model, fit.values).write(r.extended_case);
+            const v::Replayer rp(taxi::cases::load_case(r.extended_case), ctx.replay_options());
+            r.error_before = ctx.held_out_error_before();
+            r.held_out_scores = ctx.score_parts(rp, ctx.split().held_out);
+            r.error_after = v::rms_error(r.held_out_scores);
+            r.uncertainty = fit.uncertainty;
+            r.note = fit.termination;
+            return r;
+          }};
+}
+
+// FRF data of a case: two tests (1 and 3 mm, all gears in phase), 2 % noise, the generator's lines.
+fs::path frf_data(const fs::path& truth_case, std::uint64_t seed, const fs::path& dir, int lines = 80) {
+  gen::GeneratorOptions o;
+  o.frf_lines = lines;
+  const taxi::solvers::Aircraft a(taxi::cases::load_case(truth_case));
+  gen::Draws d(seed);
+  taxi::solvers::MeasuredFile file;
+  file.aircraft = taxi::cases::load_case(truth_case).name;
+  for (const auto& [i, amp] : {std::pair{1, 1e-3}, std::pair{2, 3e-3}}) {
+    auto t = gen::detail::frf_test(a, o, amp, "frf_" + std::to_string(i));
+    gen::detail::add_frf_noise(t, o.noise_fraction, d);
+    file.tests.push_back(std::move(t));
+  }
+  fs::create_directories(dir);
+  const fs::path m = dir / "measured.h5";
+  taxi::solvers::write_measured(m, file);
+  return m;
+}
+
+v::DiagnoseOptions options_with(const std::vector<std::string>& causes) {
+  v::DiagnoseOptions o;
+  o.candidates.clear();
+  for (const auto& c : causes) o.candidates.push_back(unshortcut(c));
+  o.candidate_threads = 1;
+  return o;
+}
+
+// ---- false alarms, measured ----------------------------------------------------------------
+// Baseline yf16_linear + 2 % noise, 40 seeded noise draws, the linear case's candidates
+// (gear_asymmetry, missing_mode: both fit on pole-residue replays; m = 2 in the Bonferroni
+// threshold). At most 2 of 40 (1 in 20) may name a cause.
+TEST(DiagnosisDecision, FalseAlarmsOnBaselinePlusNoiseAtMostOneInTwenty) {
+  const fs::path base = shipped("yf16_linear");
+  const int draws = 40;
+  int named = 0;
+  double z_max = -1e300;
+  std::ostringstream log;
+  for (int i = 0; i < draws; ++i) {
+    const fs::path dir = scratch("null_" + std::to_string(i));
+    const fs::path m = frf_data(base, 1800 + static_cast<std::uint64_t>(i), dir);
+    const v::Diagnosis d = v::diagnose(base, m, dir / "out", options_with({"gear_asymmetry", "missing_mode"}));
+    ASSERT_EQ(d.decision.rule, "paired");
+    ASSERT_FALSE(d.candidates.empty());
+    EXPECT_TRUE(d.candidates.front().fall_tested);
+    if (d.cause != "none") ++named;
+    z_max = std::max(z_max, d.decision.fall.z);
+    log << "draw " << i << ": " << d.decision.best << " z " << d.decision.fall.z << " (threshold "
+        << d.decision.z_threshold << "), before " << d.gain.before << " floor " << d.held_out_noise_floor << ", cause "
+        << d.cause << "\n";
+    fs::remove_all(dir);
+  }
+  std::printf("false alarms: %d of %d draws name a cause (largest z %.3g)\n", named, draws, z_max);
+  EXPECT_LE(named * 20, draws) << log.str();
+}
+
+// ---- a planted effect, named with its standard error ---------------------------------------
+// The right main strut softer by ks (at the same static stroke), every mode active, 2 % noise on
+// FRFs at 1 and 3 mm. Returns the diagnosis (gear_asymmetry and missing_mode compared) and a
+// message for failures.
+v::Diagnosis planted_softer_strut(double ks, const fs::path& dir, std::string& message) {
+  const fs::path base = shipped("yf16_linear");
+  fs::create_directories(dir);
+  const gen::detail::BaselineInfo b = gen::detail::baseline_info(base);
+  taxi::cases::CaseDocument doc = taxi::cases::CaseDocument::read(base);
+  (void)doc.unshare_gear(b.right);
+  gen::detail::scale_strut_spring(doc, b.right, ks, b.at(b.right).stroke_m);
+  doc.remove("modes.use");
+  doc.remove("modes.symmetry");
+  const fs::path planted = dir / "planted.toml";
+  doc.write(planted);
+  const fs::path m = frf_data(planted, 91, dir);
+  v::Diagnosis d = v::diagnose(base, m, dir / "out", options_with({"gear_asymmetry", "missing_mode"}));
+  std::ostringstream msg;
+  msg << "planted stiffness scale " << ks << ": " << d.decision.sentence << "\nbefore " << d.gain.before << " after "
+      << d.gain.after << " floor " << d.held_out_noise_floor << "\n";
+  for (const auto& c : d.candidates) {
+    msg << c.cause << " " << c.error_after << " z " << c.fall.z << ":";
+    for (std::size_t i = 0; i < c.parameters.size(); ++i)
+      msg << " " << c.parameters[i].first << "=" << c.parameters[i].second << " ± "
+          << (i < c.uncertainty.standard_errors.size() ? c.uncertainty.standard_errors[i] : -1.0);
+    for (const auto& n : c.uncertainty.bound_notes) msg << " [" << n << "]";
+    msg << " (" << c.uncertainty.note << ")\n";
+  }
+  message = msg.str();
+  std::printf("%s", message.c_str());
+  return d;
+}
+
+void expect_named_with_standard_errors(const v::Diagnosis& d, double ks, const std::string& msg) {
+  EXPECT_EQ(d.cause, "gear_asymmetry") << msg;
+  EXPECT_EQ(d.decision.rule, "paired");
+  EXPECT_GT(d.decision.fall.z, d.decision.z_threshold) << msg;
+  ASSERT_FALSE(d.candidates.empty());
+  const v::CandidateResult& g = d.candidates.front();
+  ASSERT_EQ(g.cause, "gear_asymmetry");
+  ASSERT_TRUE(g.uncertainty.available) << g.uncertainty.note;
+  ASSERT_EQ(g.uncertainty.standard_errors.size(), g.parameters.size());
+  for (std::size_t i = 0; i < g.parameters.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(g.uncertainty.standard_errors[i]) && g.uncertainty.standard_errors[i] > 0.0)
+        << g.parameters[i].first;
+    EXPECT_NEAR(g.uncertainty.correlations[i][i], 1.0, 1e-9);
+    if (g.parameters[i].first.find("strut_stiffness_scale") != std::string::npos) {
+      // Within 4 standard errors of the truth (and 0.5 % for the linearization's bias).
+      EXPECT_NEAR(g.parameters[i].second, ks, 4.0 * g.uncertainty.standard_errors[i] + 0.005 * ks) << msg;
+    }
+  }
+}
+
+// 12 % softer (issue 18's case): named, stiffness scale with its standard error, the decision,
+// standard errors, correlations and bounds in diagnosis.json and report.md.
+TEST(DiagnosisDecision, TwelvePercentSofterStrutIsNamedWithItsStandardError) {
+  const fs::path dir = scratch("ks088");
+  std::string msg;
+  const v::Diagnosis d = planted_softer_strut(0.88, dir, msg);
+  expect_named_with_standard_errors(d, 0.88, msg);
+  std::ifstream in(d.json_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string json = ss.str();
+  for (const char* key : {"\"decision\"", "\"z_threshold\"", "\"standard_errors\"", "\"correlations\"", "\"at_bound\"",
+                          "\"bound_notes\"", "\"causes\"", "\"margin\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  // missing_mode's damping ends on its upper bound here, and says so.
+  std::ifstream rin(d.report_path);
+  std::stringstream rs;
+  rs << rin.rdbuf();
+  EXPECT_NE(rs.str().find("standard error"), std::string::npos);
+  EXPECT_NE(rs.str().find("Decision:"), std::string::npos);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// 3 % softer: the held-out fall is BELOW the held-out noise floor (the floor rule said none), and
+// still far beyond the noise of the difference: named.
+TEST(DiagnosisDecision, SmallEffectBelowTheFloorIsNamed) {
+  const fs::path dir = scratch("ks097");
+  std::string msg;
+  const v::Diagnosis d = planted_softer_strut(0.97, dir, msg);
+  EXPECT_LT(d.gain.before - d.gain.after, d.held_out_noise_floor) << msg;
+  expect_named_with_standard_errors(d, 0.97, msg);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// ---- the bound sentence ---------------------------------------------------------------------
+TEST(DiagnosisDecision, BoundSentences) {
+  EXPECT_EQ(v::bound_note("right_main.strut_stiffness_scale", 2.0, true),
+            "right_main.strut_stiffness_scale at its upper bound 2: the data want more");
+  EXPECT_EQ(v::bound_note("x", 0.5, false), "x at its lower bound 0.5: the data want less");
+}
+
+}  // namespace
