@@ -76,7 +76,8 @@ void add_diagnose_command(CLI::App& app, Action& action) {
                   "FRF replay method: auto (first-harmonic balance for nonlinear gears, for its cost in the fits; "
                   "else pole-residue), direct, pole-residue, multi-harmonic-balance (the periodic steady state; "
                   "5-15x slower with strut friction), harmonic-balance, stepped-sine")
-      ->check(CLI::IsMember({"auto", "direct", "pole-residue", "multi-harmonic-balance", "harmonic-balance", "stepped-sine"}));
+      ->check(CLI::IsMember(
+          {"auto", "direct", "pole-residue", "multi-harmonic-balance", "harmonic-balance", "stepped-sine"}));
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG plots (the report says so)");
   cmd->add_flag("--no-candidates", o->no_candidates,
                 "replay and discrepancies only: no candidate is fitted, the cause is none");
@@ -84,7 +85,9 @@ void add_diagnose_command(CLI::App& app, Action& action) {
       "Replays every test of the measured file with the case as measured, scores each test and\n"
       "channel (error figure in diagnosis.json's error_metric, noise floor from the data), finds\n"
       "the band or window of the error, fits the candidate extensions on some tests and scores\n"
-      "them on held-out ones (a single test is split into frequency bands or time windows), and\n"
+      "them on held-out ones (a single test is split into frequency bands or time windows), names\n"
+      "the best when its held-out fall is significant against the noise of the difference (5 %\n"
+      "false alarms over the candidates; standard errors of the fitted parameters), and\n"
       "writes DIR/diagnosis.json (format taxi-diagnosis v1), DIR/report.md, DIR/plots/*.png,\n"
       "DIR/replay.h5 (the simulated tests) and the extended case. Exit 0 when the diagnosis ran.\n"
       "Example: taxi diagnose --case cases/yf16/case.toml --measured agile.h5 --out diag");
