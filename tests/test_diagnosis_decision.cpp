@@ -16,6 +16,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -264,12 +265,31 @@ TEST(DiagnosisDecision, TwelvePercentSofterStrutIsNamedWithItsStandardError) {
   for (const char* key : {"\"decision\"", "\"z_threshold\"", "\"standard_errors\"", "\"correlations\"", "\"at_bound\"",
                           "\"bound_notes\"", "\"causes\"", "\"margin\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
+  // The JSON parses, and its keys have the documented shapes.
+  const std::string check =
+      "/usr/bin/python3 -c \"import json,sys\n"
+      "d=json.load(open(sys.argv[1]))\n"
+      "c=d['candidates'][0]\n"
+      "n=len(c['parameters'])\n"
+      "assert c['correlations']['parameters']==list(c['parameters'])\n"
+      "assert len(c['correlations']['matrix'])==n and all(len(r)==n for r in c['correlations']['matrix'])\n"
+      "assert all(c['standard_errors'][k]>0 for k in c['parameters'])\n"
+      "assert d['decision']['rule']=='paired' and d['decision']['significant'] is True\n"
+      "assert d['decision']['fall']['z']>d['decision']['z_threshold']\n"
+      "assert d['causes'][0]['cause']=='gear_asymmetry' and "
+      "set(d['causes'][0]['standard_errors'])==set(c['parameters'])\n"
+      "assert any(x['bound_notes'] for x in d['candidates'])\n"
+      "\" " +
+      d.json_path.string();
+  EXPECT_EQ(std::system(check.c_str()), 0) << json;
   // missing_mode's damping ends on its upper bound here, and says so.
   std::ifstream rin(d.report_path);
   std::stringstream rs;
   rs << rin.rdbuf();
   EXPECT_NE(rs.str().find("standard error"), std::string::npos);
   EXPECT_NE(rs.str().find("Decision:"), std::string::npos);
+  EXPECT_NE(rs.str().find("X1.damping_pct_crit at its upper bound 10: the data want more"), std::string::npos)
+      << rs.str();
   if (!HasFailure()) fs::remove_all(dir);
 }
 
