@@ -21,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "diagnosis_generator.hpp"
@@ -29,6 +30,7 @@
 #include "validation/diagnose.hpp"
 #include "validation/error_metric.hpp"
 #include "validation/fit_candidate.hpp"
+#include "validation/report.hpp"
 
 namespace {
 
@@ -290,7 +292,48 @@ TEST(DiagnosisDecision, TwelvePercentSofterStrutIsNamedWithItsStandardError) {
   EXPECT_NE(rs.str().find("Decision:"), std::string::npos);
   EXPECT_NE(rs.str().find("X1.damping_pct_crit at its upper bound 10: the data want more"), std::string::npos)
       << rs.str();
+  // The answer first (issue 18 item 5): the paragraph after the title says what is wrong (the
+  // gears transfer differently), where (the right main), how sure (the fitted scale with its
+  // standard error, the fall in standard deviations of its noise) and what to change (the
+  // extended case), with the numbers.
+  const std::string report = rs.str();
+  const auto title_end = report.find("\n\n");
+  ASSERT_NE(title_end, std::string::npos);
+  const std::string first = report.substr(title_end + 2, report.find("\n\n", title_end + 2) - title_end - 2);
+  EXPECT_EQ(first.rfind("**Answer.**", 0), 0u) << report.substr(0, 600);
+  if (std::getenv("TAXI_TEST_VERBOSE")) std::printf("%s\n", first.c_str());
+  for (const char* what : {"left and right main gears that transfer differently", "right_main", "strut_stiffness_scale",
+                           " ± ", "falls from", "standard deviations of its noise", "extended_case"})
+    EXPECT_NE(first.find(what), std::string::npos) << what << "\n" << first;
   if (!HasFailure()) fs::remove_all(dir);
+}
+
+// The answer paragraph when nothing is named: it says so, with the best candidate's numbers and
+// where the largest disagreement is, and does not tell the user to change the case.
+TEST(DiagnosisDecision, AnswerParagraphWhenNothingIsNamed) {
+  v::Diagnosis d;
+  d.cause = "none";
+  v::CandidateResult c;
+  c.cause = "tyre_stiffening";
+  c.error_before = 0.118;
+  c.error_after = 0.117;
+  d.candidates.push_back(c);
+  d.decision.rule = "paired";
+  d.decision.fall.z = 0.4;
+  d.decision.z_threshold = 2.73;
+  v::Discrepancy x;
+  x.test = "frf_2";
+  x.channel = "left_wingtip.acc_z";
+  x.error = 0.13;
+  x.noise_floor = 0.12;
+  x.band_hz = std::make_pair(5.2, 9.1);
+  d.discrepancies.push_back(x);
+  const std::string a = v::answer_paragraph(d);
+  EXPECT_EQ(a.rfind("**Answer.** Nothing stands out above the measurement noise", 0), 0u) << a;
+  for (const char* what : {"tyre_stiffening", "0.118", "0.117", "0.4 standard deviations", "2.73", "frf_2",
+                           "left_wingtip.acc_z", "5.2-9.1 Hz", "can stay as it is"})
+    EXPECT_NE(a.find(what), std::string::npos) << what << "\n" << a;
+  EXPECT_EQ(a.find("To change the case"), std::string::npos) << a;
 }
 
 // 3 % softer: the held-out fall is BELOW the held-out noise floor (the floor rule said none), and

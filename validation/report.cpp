@@ -149,7 +149,113 @@ std::string signature_remark(const Diagnosis& d) {
   return out;
 }
 
+// What the data show, per cause (the spec's vocabulary table).
+std::string shows(const std::string& cause) {
+  static const std::map<std::string, std::string> m = {
+      {"gear_asymmetry",
+       "left and right main gears that transfer differently (antisymmetric modes answer a "
+       "symmetric excitation)"},
+      {"strut_friction", "struts that lock at small amplitude (a response that depends on the excitation level)"},
+      {"orifice_damping", "strut damping that grows with the stroke rate faster than linearly"},
+      {"gas_spring", "a strut stiffness that depends on stroke and preload"},
+      {"tyre_liftoff", "tyre forces clipped at zero (free-flight arcs, impacts on touchdown)"},
+      {"tyre_stiffening", "tyre forces that grow faster than linearly with deflection"},
+      {"missing_mode", "a resonance the modal model lacks"},
+      {"tyre_footprint", "short bumps and ramp corners reaching the axle smoothed and attenuated"},
+  };
+  const auto it = m.find(cause);
+  return it == m.end() ? "what " + cause + " describes" : it->second;
+}
+
+// The gears, groups or added modes the parameters name ("<where>.<name>"), in order.
+std::string where_of(const CandidateResult& c) {
+  std::vector<std::string> w;
+  for (const auto& [k, v] : c.parameters) {
+    const std::string at = k.substr(0, k.find('.'));
+    if (std::find(w.begin(), w.end(), at) == w.end()) w.push_back(at);
+  }
+  std::string out;
+  for (std::size_t i = 0; i < w.size(); ++i) out += (i == 0 ? "" : i + 1 == w.size() ? " and " : ", ") + w[i];
+  return out;
+}
+
+// "name = value ± se" per parameter (± only where the covariance gave one).
+std::string params_with_errors(const CandidateResult& c) {
+  std::string s;
+  for (std::size_t i = 0; i < c.parameters.size(); ++i) {
+    s += (s.empty() ? "" : ", ") + c.parameters[i].first + " = " + num(c.parameters[i].second, 4);
+    if (c.uncertainty.available && i < c.uncertainty.standard_errors.size() &&
+        std::isfinite(c.uncertainty.standard_errors[i]))
+      s += " ± " + num(c.uncertainty.standard_errors[i], 2);
+  }
+  return s;
+}
+
+const Discrepancy* worst_discrepancy(const Diagnosis& d) {
+  const Discrepancy* worst = nullptr;
+  for (const auto& x : d.discrepancies)
+    if (!worst || x.error > worst->error) worst = &x;
+  return worst;
+}
+
+std::string discrepancy_place(const Discrepancy& x) {
+  std::string s = "test " + x.test + ", " + x.channel;
+  if (x.band_hz) s += ", " + num(x.band_hz->first) + "-" + num(x.band_hz->second) + " Hz";
+  if (x.window_s) s += ", " + num(x.window_s->first) + "-" + num(x.window_s->second) + " s";
+  return s;
+}
+
 }  // namespace
+
+// The report's first paragraph, for a structures engineer: what is wrong, where, how sure, what to
+// change in the case, with the numbers; the sections after it hold the detail.
+std::string answer_paragraph(const Diagnosis& d) {
+  std::ostringstream s;
+  const Discrepancy* worst = worst_discrepancy(d);
+  const auto named = std::find_if(d.candidates.begin(), d.candidates.end(),
+                                  [&](const CandidateResult& c) { return c.cause == d.cause; });
+  if (d.cause != "none" && named != d.candidates.end()) {
+    const CandidateResult& c = *named;
+    s << "**Answer.** The measurements show " << shows(d.cause) << ", which the case does not model: it lacks "
+      << adds(d.cause);
+    const std::string where = where_of(c);
+    if (!where.empty()) s << ", at " << where;
+    s << ".";
+    if (worst) s << " The largest disagreement is in " << discrepancy_place(*worst) << ".";
+    if (!c.parameters.empty()) s << " Fitted: " << params_with_errors(c) << ".";
+    for (const auto& b : c.uncertainty.bound_notes) s << " " << b << ".";
+    s << " With it the error on the held-out tests (" << held_list(d) << ") falls from " << num(d.gain.before) << " to "
+      << num(d.gain.after) << " (x" << num(d.gain.ratio) << "; the noise alone would leave "
+      << num(d.held_out_noise_floor) << ").";
+    if (d.decision.rule == "paired") {
+      s << " How sure: the fall is " << num(d.decision.fall.z) << " standard deviations of its noise (a cause is named "
+        << "above " << num(d.decision.z_threshold) << ")";
+      if (d.decision.margin_tested)
+        s << "; the next candidate, " << d.decision.second << ", is " << num(d.decision.margin.z)
+          << " standard deviations behind ("
+          << (d.decision.margin_significant ? "a clear margin" : "not a clear margin") << ")";
+      s << ".";
+    }
+    s << " To change the case: start from `" << d.extended_case.string() << "`, which holds " << adds(d.cause)
+      << " with these values.";
+    return s.str();
+  }
+  s << "**Answer.** Nothing stands out above the measurement noise that one of the candidate extensions explains";
+  if (!d.candidates.empty()) {
+    const CandidateResult& b = d.candidates.front();
+    s << ": the best, " << b.cause << ", moves the held-out error from " << num(b.error_before) << " to "
+      << num(b.error_after);
+    if (d.decision.rule == "paired")
+      s << " (" << num(d.decision.fall.z) << " standard deviations of its noise; a cause is named above "
+        << num(d.decision.z_threshold) << ")";
+  }
+  s << ". The case can stay as it is for what these tests measure";
+  if (worst)
+    s << "; the largest disagreement, " << num(worst->error) << " against a noise floor of " << num(worst->noise_floor)
+      << ", is in " << discrepancy_place(*worst);
+  s << ".";
+  return s.str();
+}
 
 std::string cause_sentence(const Diagnosis& d) {
   std::ostringstream s;
@@ -202,6 +308,7 @@ std::string report_markdown(const Diagnosis& d) {
   std::ostringstream r;
   r << "# Diagnosis: " << d.case_path.filename().string() << " against " << d.measured_path.filename().string()
     << "\n\n";
+  r << answer_paragraph(d) << "\n\n";
   r << "- case: `" << d.case_path.string() << "`\n- measured: `" << d.measured_path.string() << "`"
     << (d.aircraft.empty() ? "" : " (aircraft " + d.aircraft + ")") << "\n- cause: **" << d.cause << "**\n\n";
   r << (d.cause_sentence.empty() ? cause_sentence(d) : d.cause_sentence) << "\n\n";

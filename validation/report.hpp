@@ -27,6 +27,10 @@ PlotOutcome make_plots(const std::string& python, const std::filesystem::path& s
 // The sentence naming the cause (also in the report's first lines).
 std::string cause_sentence(const Diagnosis& d);
 
+// The report's opening paragraph, for a structures engineer: what is wrong, where, how sure, what
+// to change in the case, with the numbers ("**Answer.** ..."). The rest of report.md is the detail.
+std::string answer_paragraph(const Diagnosis& d);
+
 std::string report_markdown(const Diagnosis& d);
 // Writes report_markdown(d) atomically. Throws std::runtime_error naming the file.
 void write_report(const std::filesystem::path& path, const Diagnosis& d);
