@@ -886,10 +886,11 @@ TEST(Uff58b, TestLabLayoutsRead) {
 TEST(Uff58b, BytesThatLookLikeDelimitersAndTheLineNumbersAfterThem) {
   Spec58 s = dyadic(4, true, 3);
   // "    -1\n\n" as the bytes of a little-endian double.
-  const char tricky[8] = {' ', ' ', ' ', ' ', '-', '1', '\n', '\n'};
+  char tricky[8] = {' ', ' ', ' ', ' ', '-', '1', '\n', '\n'};
+  // The double whose little-endian bytes these are, on either host.
+  if (std::endian::native == std::endian::big) std::reverse(tricky, tricky + 8);
   double v = 0.0;
   std::memcpy(&v, tricky, 8);
-  if (std::endian::native == std::endian::big) GTEST_SKIP() << "the bytes are laid out for a little-endian host";
   ASSERT_TRUE(std::isfinite(v));
   s.re[1] = v;
   const std::string head = "    -1\n   151\nmodel\n    -1\n";
