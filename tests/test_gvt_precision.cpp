@@ -42,7 +42,10 @@ fs::path yf16_with_shapes(const std::string& tag, Edit edit) {
     std::string cell;
     std::getline(row, cell, ',');
     out += cell;
-    while (std::getline(row, cell, ',')) out += "," + edit(std::stod(cell));
+    while (std::getline(row, cell, ',')) {
+      out += ',';
+      out += edit(std::stod(cell));
+    }
     out += "\n";
   }
   in.close();
@@ -154,7 +157,10 @@ TEST(GvtPrecision, NoisyFrequenciesAndMassesGiveTheExactAircraft) {
     ASSERT_EQ(cells.size(), 6u) << line;  // mode,description,symmetry,freq_hz,gen_mass_kg,damping
     cells[3] = rounded(std::stod(cells[3]) * (1.0 + noise(rng)), 6);
     cells[4] = rounded(std::stod(cells[4]) * (1.0 + noise(rng)), 6);
-    for (size_t k = 0; k < cells.size(); ++k) out += (k ? "," : "") + cells[k];
+    for (size_t k = 0; k < cells.size(); ++k) {
+      if (k > 0) out += ',';
+      out += cells[k];
+    }
     out += "\n";
   }
   in.close();
