@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "candidate_test_support.hpp"
 #include "cases/case_document.hpp"
 #include "diagnosis_generator.hpp"
 #include "solvers/aircraft.hpp"
@@ -25,6 +26,8 @@ namespace {
 using namespace taxi;
 namespace fs = std::filesystem;
 namespace dt = taxi::diagnosis_testing;
+using testing_support::only;
+using testing_support::parameter;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("taxi_laws_" + name + "_" + std::to_string(::getpid()));
@@ -100,20 +103,6 @@ std::vector<Segment> hardening_table(double k, double dk, double d0, double h) {
     s.push_back({a, slope, f(a) - slope * a});
   }
   return s;
-}
-
-validation::DiagnoseOptions only(const std::string& cause) {
-  validation::DiagnoseOptions o;
-  o.candidates.clear();
-  for (auto& c : validation::default_candidates())
-    if (c.cause == cause) o.candidates.push_back(c);
-  return o;
-}
-
-double parameter(const validation::CandidateResult& r, const std::string& name) {
-  for (const auto& [n, v] : r.parameters)
-    if (n == name) return v;
-  throw std::runtime_error("no parameter " + name);
 }
 
 struct Loaded {

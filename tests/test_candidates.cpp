@@ -12,9 +12,10 @@
 #include <random>
 #include <tuple>
 
+#include "candidate_test_support.hpp"
 #include "cases/case_document.hpp"
-#include "replay_method.hpp"
 #include "gear/gear.hpp"
+#include "replay_method.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
 #include "solvers/measured_data.hpp"
@@ -28,6 +29,8 @@ namespace {
 using namespace taxi;
 namespace fs = std::filesystem;
 using cd = std::complex<double>;
+using testing_support::only;
+using testing_support::parameter;
 
 std::string case_path(const std::string& name) { return std::string(TAXI_CASES_DIR) + "/" + name + "/case.toml"; }
 
@@ -239,20 +242,6 @@ fs::path write_truth(const cases::CaseDocument& truth, const fs::path& dir) {
   const fs::path p = dir / "measured.h5";
   solvers::write_measured(p, mf);
   return p;
-}
-
-validation::DiagnoseOptions only(const std::string& cause) {
-  validation::DiagnoseOptions o;
-  o.candidates.clear();
-  for (auto& c : validation::default_candidates())
-    if (c.cause == cause) o.candidates.push_back(c);
-  return o;
-}
-
-double parameter(const validation::CandidateResult& r, const std::string& name) {
-  for (const auto& [n, v] : r.parameters)
-    if (n == name) return v;
-  throw std::runtime_error("no parameter " + name);
 }
 
 TEST(CandidateFit, RecoversAPlantedRightStrutStiffness) {
