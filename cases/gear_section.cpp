@@ -18,6 +18,7 @@
 
 #include "gear/daniels_orifice.hpp"
 #include "gear/friction.hpp"
+#include "gear/gas_hardening.hpp"
 #include "gear/gas_spring.hpp"
 #include "gear/geometry.hpp"
 #include "gear/linear_spring_damper.hpp"
@@ -192,15 +193,15 @@ class GearReader {
   gear::StrutLaw read_strut() const {
     const std::string sp = child(path_, "strut");
     const toml::table& s = r_.table(g_, path_, "strut");
-    r_.allow_keys(
-        s, sp,
-        {"stroke_max_m", "gas", "orifice", "linear", "gas_daniels", "orifice_daniels", "table", "friction", "stops"});
+    r_.allow_keys(s, sp,
+                  {"stroke_max_m", "gas", "orifice", "linear", "gas_daniels", "orifice_daniels", "table",
+                   "gas_hardening", "friction", "stops"});
     const double stroke_max = r_.number(s, sp, "stroke_max_m", Sign::positive);
     exclusive(s, sp, "gas", "gas_daniels");
     exclusive(s, sp, "orifice", "orifice_daniels");
     const LibKey strut_key{"strut", &s, named(sp)};
 
-    // Element order: gas, orifice, linear, table, stops.
+    // Element order: gas, orifice, linear, table, gas hardening, stops.
     std::vector<Element> elements;
     if (const toml::table* t = r_.opt_table(s, sp, "gas"))
       elements.push_back(read_gas(*t, child(sp, "gas"), strut_key, stroke_max));
@@ -212,6 +213,17 @@ class GearReader {
       elements.push_back(read_orifice_daniels(*t, child(sp, "orifice_daniels")));
     if (const toml::table* t = r_.opt_table(s, sp, "linear")) elements.push_back(read_linear(*t, child(sp, "linear")));
     if (const toml::table* t = r_.opt_table(s, sp, "table")) elements.push_back(read_table(*t, child(sp, "table")));
+    // The hardening is an addition to a strut's spring, never a spring of its own: it holds no
+    // static force, so it is not counted among the elements the check below asks for.
+    const bool has_spring =
+        s.contains("gas") || s.contains("gas_daniels") || s.contains("linear") || s.contains("table");
+    if (const toml::table* t = r_.opt_table(s, sp, "gas_hardening")) {
+      if (!has_spring)
+        r_.fail_at(t, child(sp, "gas_hardening"),
+                   "expected a strut spring beside it (gas, gas_daniels, linear or table): the hardening has no "
+                   "force of its own at the static stroke");
+      elements.push_back(read_gas_hardening(*t, child(sp, "gas_hardening"), strut_key, stroke_max));
+    }
     if (elements.empty())
       r_.fail_at(&s, sp,
                  "expected at least one strut element: " + child(sp, "gas") + ", " + child(sp, "gas_daniels") + ", " +
@@ -404,6 +416,26 @@ class GearReader {
                       {".pin", ".pin_diameter_m"},
                       {".discharge.multiplier", ""}}};
     return build({own}, [&]() -> Element { return std::make_shared<const gear::DanielsOrifice>(std::move(geo), dm); });
+  }
+
+  Element read_gas_hardening(const toml::table& t, const std::string& p, const LibKey& strut_key,
+                             double stroke_max) const {
+    r_.allow_keys(t, p, {"static_stroke_m", "static_force_n", "stiffness_n_per_m", "polytropic_n"});
+    const double s0 = r_.number(t, p, "static_stroke_m", Sign::non_negative);
+    const double f0 = r_.number(t, p, "static_force_n", Sign::positive);
+    const double k = r_.number(t, p, "stiffness_n_per_m", Sign::positive);
+    const double n = r_.number(t, p, "polytropic_n", Sign::positive);
+    if (!(s0 < stroke_max))
+      r_.fail_at(t.get("static_stroke_m"), child(p, "static_stroke_m"),
+                 "expected less than stroke_max_m = " + fmt(stroke_max) + ", got " + fmt(s0));
+    const double n_min = k * (stroke_max - s0) / f0;
+    if (!(n > n_min))
+      r_.fail_at(t.get("polytropic_n"), child(p, "polytropic_n"),
+                 "expected more than stiffness_n_per_m * (stroke_max_m - static_stroke_m) / static_force_n = " +
+                     fmt(k) + " * (" + fmt(stroke_max) + " - " + fmt(s0) + ") / " + fmt(f0) + " = " + fmt(n_min) +
+                     " (the gas volume at full stroke must stay positive), got " + fmt(n));
+    return build({{"gas_hardening", &t, named(p)}, strut_key},
+                 [&]() -> Element { return std::make_shared<const gear::GasHardening>(s0, f0, k, n, stroke_max); });
   }
 
   Element read_linear(const toml::table& t, const std::string& p) const {

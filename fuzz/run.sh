@@ -71,14 +71,17 @@ seed_corpus() {
   copy_seeds "$dir" tests/data/fuzz/"$target"/*
 }
 
-status=0
-for target in "${targets[@]}"; do
+# One target: its output goes to $work/<target>.out (printed when it ends), its status is the
+# function's. The targets run side by side, as many at once as there are cores (libFuzzer uses
+# one each), so that the whole run takes SECONDS per pair of targets on the 2-core CI machine.
+fuzz_one() {
+  local target="$1" corpus artifacts t0
   corpus="$work/corpus/$target"
   artifacts="$work/artifacts/$target/"
   rm -rf "$corpus" "$artifacts"
   mkdir -p "$artifacts"
   seed_corpus "$target" "$corpus"
-  opts=()
+  local opts=()
   [ -f "fuzz/$target.dict" ] && opts=(-dict="$root/fuzz/$target.dict")
   # The measured target's input drives a generator: full-length inputs from the start, or a short
   # run spends its time on files built from a few bytes.
@@ -87,19 +90,36 @@ for target in "${targets[@]}"; do
   t0=$(date +%s)
   # LeakSanitizer stays on: a reader that leaks on an error path leaks on every bad file.
   # The targets' scratch directories (fuzz_support.hpp) go under the work directory, removed with it.
-  mkdir -p "$work/tmp"
-  if ! TMPDIR="$work/tmp" "$build/fuzz/fuzz_$target" "$corpus" "${opts[@]}" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts" >"$work/$target.log" 2>&1; then
+  mkdir -p "$work/tmp/$target"
+  if ! TMPDIR="$work/tmp/$target" "$build/fuzz/fuzz_$target" "$corpus" "${opts[@]}" -max_total_time="$seconds" \
+    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts" >"$work/$target.log" 2>&1; then
     tail -n 60 "$work/$target.log"
     echo "fuzz: $target FAILED; the input that caused it:"
     ls -1 "$artifacts"* 2>/dev/null || echo "  (no input saved: see $work/$target.log)"
     echo "fuzz: rerun it with: $build/fuzz/fuzz_$target <input>; log: $work/$target.log"
-    status=1
-    continue
+    return 1
   fi
   echo "fuzz: $target ok in $(($(date +%s) - t0)) s: $(grep -E '^(stat::number_of_executed_units|cov:|#[0-9]+.*DONE)' \
     "$work/$target.log" | tail -n 1)"
+}
+
+status=0
+parallel="${FUZZ_JOBS:-$(nproc)}"
+declare -A pid_target=()
+finish_one() {
+  # Waits for any running target, prints its output, records a failure.
+  local done_pid rc=0
+  wait -n -p done_pid "${!pid_target[@]}" || rc=$?
+  cat "$work/${pid_target[$done_pid]}.out"
+  [ "$rc" -eq 0 ] || status=1
+  unset "pid_target[$done_pid]"
+}
+for target in "${targets[@]}"; do
+  while ((${#pid_target[@]} >= parallel)); do finish_one; done
+  fuzz_one "$target" >"$work/$target.out" 2>&1 &
+  pid_target[$!]="$target"
 done
+while ((${#pid_target[@]} > 0)); do finish_one; done
 echo "fuzz: total $(($(date +%s) - start)) s"
 if [ "$status" -eq 0 ] && [ -z "${FUZZ_WORK_DIR:-}" ]; then rm -rf "$work"; fi
 exit "$status"

@@ -1,7 +1,9 @@
 // The diagnosis candidates on every tyre and strut law a case can hold (issue 18, item 4):
 // tyre_stiffening on segmented (a tyre maker's load-deflection table) and power-law tyres, as a
 // hardening term h (d − d0)² about the static deflection (gear::HardenedTyreSpring, the case key
-// tyre.hardening), and the one-line reason of a candidate that cannot apply.
+// tyre.hardening); gas_spring and orifice_damping on table struts (a gas spring's hardening,
+// gear::GasHardening, and an orifice on top of the table); the one-line reason of a candidate
+// that cannot apply.
 // Data from an independent path: the truth is a segmented tyre table sampled from a hardening
 // law (chords between nodes, not the candidate's form), simulated in time (taxi runs over a
 // bump, CVODES) with noise drawn here from a seeded RNG; the fit sees only the data.
@@ -11,6 +13,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
 #include <sstream>
 
 #include "candidate_test_support.hpp"
@@ -226,38 +231,241 @@ TEST(CandidateLaws, SegmentedTyreGetsTheHardeningOfItsTable) {
   fs::remove_all(dir);
 }
 
-// ---- a candidate that cannot apply says why, naming the gear and the law ------------------
+// ---- table struts: gas_spring adds a gas spring's hardening, orifice_damping an orifice -----
 
-TEST(CandidateLaws, TableStrutsGetAOneLineReason) {
-  // Every strut a cycling table (the loader's own example table, scaled to the gear loads): the
-  // gas_spring and orifice_damping candidates do not apply, each with one line naming the gear
-  // group and the table law.
-  const fs::path dir = temp_dir("table");
+// cases/yf16_linear with each strut's [gear.strut.linear] replaced by `strut(point)` (TOML lines
+// of the strut's elements); CSV paths made absolute.
+fs::path yf16_with_struts(const fs::path& dir, const std::string& name,
+                          const std::function<std::string(const std::string&)>& strut) {
   std::string t = read_text(std::string(TAXI_CASES_DIR) + "/yf16_linear/case.toml");
   const std::string abs = std::string(TAXI_CASES_DIR) + "/yf16/";
   for (std::size_t at; (at = t.find("\"../yf16/")) != std::string::npos;) t.replace(at, 9, "\"" + abs);
-  const std::string table = R"([gear.strut.table]
+  for (const std::string p : {"nose_gear", "left_main"}) {
+    const auto g = t.find("point = \"" + p + "\"");
+    const auto at = t.find("    [gear.strut.linear]", g);
+    const auto end = t.find("  [gear.tyre]", at);
+    if (g == std::string::npos || at == std::string::npos || end == std::string::npos)
+      throw std::runtime_error("yf16_linear: no linear strut at " + p);
+    t.replace(at, end - at, strut(p));
+  }
+  const fs::path p = dir / (name + ".toml");
+  std::ofstream(p) << t;
+  return p;
+}
+
+// The linear struts of yf16_linear (preload F_p, stiffness K, damping c, full stroke) per gear.
+struct LinearStrut {
+  double preload, k, c, smax;
+};
+std::map<std::string, LinearStrut> yf16_linear_struts() {
+  const Loaded l(fs::path(TAXI_CASES_DIR) / "yf16_linear" / "case.toml");
+  std::map<std::string, LinearStrut> m;
+  for (const std::string p : {"nose_gear", "left_main"}) {
+    const auto pre = [&](const std::string& k) { return l.doc.get_number("gear." + p + ".strut." + k); };
+    m[p] = {pre("linear.preload_n"), pre("linear.stiffness_n_per_m"), pre("linear.damping_n_s_per_m"),
+            pre("stroke_max_m")};
+  }
+  return m;
+}
+
+// A cycling table that is that linear strut: the static curve its spring line (two points span
+// it exactly), stiffness K and damping c at every preload, frequency and amplitude.
+std::string table_of(const LinearStrut& s) {
+  std::ostringstream o;
+  o.precision(17);
+  const double f_top = s.preload + s.k * s.smax;
+  o << "    [gear.strut.table]\n    static_stroke_m = [0.0, " << s.smax << "]\n    static_force_n = [" << s.preload
+    << ", " << f_top << "]\n    preload_n = [" << 0.1 * f_top << ", " << f_top << "]\n    frequency_hz = [1.0, 10.0]\n"
+    << "    amplitude_m = [0.001, 0.01]\n    stiffness_n_per_m = [";
+  for (int i = 0; i < 8; ++i) o << (i ? ", " : "") << s.k;
+  o << "]\n    damping_n_s_per_m = [";
+  for (int i = 0; i < 8; ++i) o << (i ? ", " : "") << s.c;
+  o << "]\n";
+  return o.str();
+}
+
+TEST(CandidateLaws, TableStrutsGetAGasSpringsHardeningAndAnOrifice) {
+  // Table struts equal to yf16_linear's linear struts: both candidates apply to both gear groups
+  // (a table strut keeps its table and gets an element on top). Written and loaded back with
+  // their start values, the static state is the same (the hardening has no force at s0, an
+  // orifice none at rest) and the hardening's curvature at s0 is (n + 1) K² / (n F0).
+  const fs::path dir = temp_dir("table_apply");
+  const auto lin = yf16_linear_struts();
+  Loaded x(yf16_with_struts(dir, "table", [&](const std::string& p) { return table_of(lin.at(p)); }));
+  const auto gas = validation::gas_spring_candidate(x.in);
+  const auto orifice = validation::orifice_damping_candidate(x.in);
+  for (const auto* m : {&gas, &orifice}) {
+    ASSERT_TRUE(m->applicable) << m->cause << ": " << m->note;
+    ASSERT_EQ(m->parameters.size(), 2u) << m->cause;
+    EXPECT_NE(m->note.find("table strut"), std::string::npos) << m->note;
+  }
+  validation::applied(x.doc, gas, {gas.parameters[0].start, gas.parameters[1].start}).write(dir / "gas.toml");
+  validation::applied(x.doc, orifice, {orifice.parameters[0].start, orifice.parameters[1].start})
+      .write(dir / "orifice.toml");
+  for (const auto& f : {dir / "gas.toml", dir / "orifice.toml"}) {
+    const Loaded y(f);
+    for (const std::string p : {"nose_gear", "left_main", "right_main"}) {
+      const std::size_t i = x.at(p);
+      // The static solver's tolerance is far below 1e-9 m of stroke.
+      EXPECT_NEAR(y.st.gears[i].stroke_m, x.st.gears[i].stroke_m, 1e-9) << f << " " << p;
+      EXPECT_EQ(y.c.gears[i].strut.elements().size(), 2u) << f << " " << p;  // table + the addition
+    }
+  }
+  const Loaded y(dir / "gas.toml");
+  for (std::size_t g = 0; g < 2; ++g) {
+    const std::string p = g == 0 ? "nose_gear" : "left_main";
+    const std::size_t i = x.at(p);
+    const double s0 = x.st.gears[i].stroke_m, f0 = x.st.gears[i].strut_force_N, k = lin.at(p).k;
+    const double n = gas.parameters[g].start;
+    const auto& h = *y.c.gears[i].strut.elements().at(1);
+    const double e = 1e-5;
+    const double curvature = (h.force_N(s0 + e, 0.0) - 2.0 * h.force_N(s0, 0.0) + h.force_N(s0 - e, 0.0)) / (e * e);
+    // Central difference of a smooth law: relative truncation error ~ (F''''/F'') e² / 12 ~ 1e-7.
+    EXPECT_NEAR(curvature, (n + 1) * k * k / (n * f0), 1e-4 * (n + 1) * k * k / (n * f0)) << p;
+    EXPECT_NEAR(h.force_N(s0, 0.0), 0.0, 1e-9 * f0) << p;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(CandidateLaws, TableStrutsTooStiffForAGasSpringSayWhyInOneLine) {
+  // The loader's example table scaled to the gear loads, its stiffness ten times a gas spring's:
+  // 5e6-1.1e7 N/m against static forces of 3-22 kN, so a gas spring of that tangent would empty
+  // before full stroke (n_min = K (s_max − s0) / F0 > 2) at both gear groups. gas_spring does not apply and says why in
+  // one line naming the gear group and the table; orifice_damping applies on top of the table's damping.
+  const fs::path dir = temp_dir("table");
+  const std::string table = R"(    [gear.strut.table]
     static_stroke_m = [0.0, 0.1, 0.2]
     static_force_n = [1.0e3, 6.0e4, 1.6e5]
     preload_n = [5.0e3, 8.0e4]
     frequency_hz = [1.0, 10.0]
     amplitude_m = [0.001, 0.01]
-    stiffness_n_per_m = [6.0e5, 5.0e5, 6.5e5, 5.5e5, 1.0e6, 9.0e5, 1.1e6, 1.0e6]
-    damping_n_s_per_m = [2.0e4, 1.8e4, 2.2e4, 2.0e4, 4.0e4, 3.8e4, 4.2e4, 4.0e4])";
-  for (const std::string head : {"[gear.strut.linear]\n    preload_n = -", "[gear.strut.linear]\n    preload_n = -"}) {
-    const auto at = t.find(head);
-    ASSERT_NE(at, std::string::npos);
-    const auto end = t.find("  [gear.tyre]", at);
-    t.replace(at, end - at, table + "\n");
+    stiffness_n_per_m = [6.0e6, 5.0e6, 6.5e6, 5.5e6, 1.0e7, 9.0e6, 1.1e7, 1.0e7]
+    damping_n_s_per_m = [2.0e4, 1.8e4, 2.2e4, 2.0e4, 4.0e4, 3.8e4, 4.2e4, 4.0e4]
+)";
+  Loaded x(yf16_with_struts(dir, "table", [&](const std::string&) { return table; }));
+  const auto gas = validation::gas_spring_candidate(x.in);
+  EXPECT_FALSE(gas.applicable) << gas.note;
+  EXPECT_EQ(gas.note.find('\n'), std::string::npos) << gas.note;
+  EXPECT_NE(gas.note.find("table strut"), std::string::npos) << gas.note;
+  EXPECT_NE(gas.note.find("empty before full stroke"), std::string::npos) << gas.note;
+  EXPECT_TRUE(gas.note.rfind("nose_gear:", 0) == 0 || gas.note.rfind("mains:", 0) == 0) << gas.note;
+  const auto orifice = validation::orifice_damping_candidate(x.in);
+  EXPECT_TRUE(orifice.applicable) << orifice.note;
+  EXPECT_NE(orifice.note.find("on top of the table strut's damping"), std::string::npos) << orifice.note;
+  fs::remove_all(dir);
+}
+
+// ---- fit: a gas spring behind a table strut, from taxi runs ---------------------------------
+
+TEST(CandidateLaws, TableStrutGetsTheGasSpringItsTableMissed) {
+  // The truth: each strut a polytropic gas spring (PolytropicGasSpring, V_s = n A F0 / K, the
+  // gear's own law, not the candidate's element) of the static force and tangent of yf16_linear's
+  // linear spring at the static stroke, with its linear damping; n drawn here (seeded) from
+  // 1.15-1.6 above the exponent the full stroke needs. The baseline: table struts that hold the
+  // spring's tangent line and the damping (what a small-amplitude cycling test of that strut
+  // gives). Taxi runs over (1 − cos) bumps 3, 4.5 and 6 cm high, 2 % noise; the fit sees only the
+  // data and must give each group's n back.
+  const fs::path dir = temp_dir("table_fit");
+  const auto lin = yf16_linear_struts();
+  const fs::path base = yf16_with_struts(dir, "base", [&](const std::string& p) { return table_of(lin.at(p)); });
+  const Loaded b(base);
+  dt::Draws draws(20261221);
+  std::map<std::string, double> n_true;
+  const fs::path truth_path = yf16_with_struts(dir, "truth", [&](const std::string& p) {
+    const LinearStrut& s = lin.at(p);
+    const auto& st = b.st.gears[b.at(p)];
+    const double s0 = st.stroke_m, f0 = st.strut_force_N, area = 4e-3;
+    const double n_min = s.k * (s.smax - s0) / f0;
+    const double n = std::max(1.15, 1.05 * n_min) + draws.uniform(0.0, 0.45);
+    n_true[p] = n;
+    const double vs = n * area * f0 / s.k, v0 = vs + area * s0, p0 = f0 / area * std::pow(vs / v0, n);
+    std::ostringstream o;
+    o.precision(17);
+    o << "    [gear.strut.gas]\n    piston_area_m2 = " << area << "\n    p0_pa = " << p0 << "\n    v0_m3 = " << v0
+      << "\n    polytropic_n = " << n << "\n    [gear.strut.linear]\n    damping_n_s_per_m = " << s.c << "\n";
+    return o.str();
+  });
+  const cases::Case truth = cases::load_case(truth_path);
+  const solvers::Aircraft a(truth);
+  dt::GeneratorOptions o;
+  io::MeasuredFile file;
+  file.aircraft = "yf16_linear";
+  int k = 0;
+  for (const double height : {0.03, 0.045, 0.06}) {
+    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
+    dt::detail::add_time_noise(t, o.noise_fraction, draws);
+    file.tests.push_back(std::move(t));
   }
-  std::ofstream(dir / "table.toml") << t;
-  Loaded x(dir / "table.toml");
-  for (const auto& m : {validation::gas_spring_candidate(x.in), validation::orifice_damping_candidate(x.in)}) {
-    EXPECT_FALSE(m.applicable) << m.cause << ": " << m.note;
-    EXPECT_EQ(m.note.find('\n'), std::string::npos) << m.note;
-    EXPECT_NE(m.note.find("table strut"), std::string::npos) << m.note;
-    EXPECT_TRUE(m.note.rfind("nose_gear:", 0) == 0 || m.note.rfind("mains:", 0) == 0) << m.note;
+  io::write_measured(dir / "measured.h5", file);
+  const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("gas_spring"));
+  ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
+  const auto& r = d.candidates[0];
+  const double nn = parameter(r, "nose_gear.polytropic_n"), nm = parameter(r, "mains.polytropic_n");
+  std::printf("planted n: nose %.4f, mains %.4f; fitted: nose %.4f, mains %.4f; error %.4g -> %.4g\n",
+              n_true["nose_gear"], n_true["left_main"], nn, nm, r.error_before, r.error_after);
+  // The element is the truth's gas spring less the table's line, exactly, so only the noise keeps
+  // n from coming back. Seen with this seed: mains 1.5708 for 1.5685 (0.15 %), nose 1.4033 for
+  // 1.4799 (5.2 %: the nose strut moves less over these bumps, its curvature is seen less);
+  // bounds 5 % and 10 %, about twice the nose's. Held-out error 0.132 -> 0.0197: the 2 % noise
+  // is 0.02, 1.5x of it allowed; the baseline's error at least 3x the noise.
+  EXPECT_NEAR(nm, n_true["left_main"], 0.05 * n_true["left_main"]) << r.note;
+  EXPECT_NEAR(nn, n_true["nose_gear"], 0.10 * n_true["nose_gear"]) << r.note;
+  EXPECT_LT(r.error_after, 0.03) << r.note;
+  EXPECT_GT(r.error_before, 0.06) << r.note;
+  EXPECT_NO_THROW((void)cases::load_case(d.extended_case));
+  fs::remove_all(dir);
+}
+
+TEST(CandidateLaws, TableStrutGetsTheOrificeDampingItsTableMissed) {
+  // The truth: the table struts of the test above with an orifice on top at each gear group,
+  // c₂ = ρ A_h³ / (2 C_d² A_o²) drawn here (seeded) so that its equivalent damping at the gear's
+  // reference stroke rate is 0.3-0.8 of the table's; the baseline the tables alone. Taxi runs over
+  // (1 − cos) bumps 3, 4.5 and 6 cm high, 2 % noise; the fit must give each group's area back.
+  const fs::path dir = temp_dir("table_orifice");
+  const auto lin = yf16_linear_struts();
+  const fs::path base = yf16_with_struts(dir, "base", [&](const std::string& p) { return table_of(lin.at(p)); });
+  const Loaded b(base);
+  dt::Draws draws(20261222);
+  std::map<std::string, double> area_true;
+  const double rho = 870.0, a_h = 4e-3, cd = 0.8;
+  const fs::path truth_path = yf16_with_struts(dir, "truth", [&](const std::string& p) {
+    const double v_ref = b.c.gears[b.at(p)].reference_stroke_rate_m_per_s;
+    const double c2 = draws.uniform(0.3, 0.8) * lin.at(p).c * 3.0 * std::numbers::pi / (8.0 * v_ref);
+    const double a_o = std::sqrt(rho * a_h * a_h * a_h / (2.0 * cd * cd * c2));
+    area_true[p] = a_o;
+    std::ostringstream o;
+    o.precision(17);
+    o << table_of(lin.at(p)) << "    [gear.strut.orifice]\n    oil_density_kg_m3 = " << rho
+      << "\n    hydraulic_area_m2 = " << a_h << "\n    discharge_coefficient = " << cd
+      << "\n    orifice_area_compression_m2 = " << a_o << "\n    orifice_area_extension_m2 = " << a_o << "\n";
+    return o.str();
+  });
+  const cases::Case truth = cases::load_case(truth_path);
+  const solvers::Aircraft a(truth);
+  dt::GeneratorOptions o;
+  io::MeasuredFile file;
+  file.aircraft = "yf16_linear";
+  int k = 0;
+  for (const double height : {0.03, 0.045, 0.06}) {
+    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
+    dt::detail::add_time_noise(t, o.noise_fraction, draws);
+    file.tests.push_back(std::move(t));
   }
+  io::write_measured(dir / "measured.h5", file);
+  const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("orifice_damping"));
+  ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
+  const auto& r = d.candidates[0];
+  const double an = parameter(r, "nose_gear.orifice_area_compression_m2");
+  const double am = parameter(r, "mains.orifice_area_compression_m2");
+  std::printf("planted area: nose %.4g, mains %.4g; fitted: nose %.4g, mains %.4g; error %.4g -> %.4g\n",
+              area_true["nose_gear"], area_true["left_main"], an, am, r.error_before, r.error_after);
+  // Seen with this seed: both areas within 0.1 %, held-out error 0.617 -> 0.0199. The bounds are
+  // those of the gas-spring fit above (the orifice's damping shows at every bump, more than the
+  // gas curvature); the 2 % noise is 0.02, 1.5x of it allowed.
+  EXPECT_NEAR(am, area_true["left_main"], 0.05 * area_true["left_main"]) << r.note;
+  EXPECT_NEAR(an, area_true["nose_gear"], 0.10 * area_true["nose_gear"]) << r.note;
+  EXPECT_LT(r.error_after, 0.03) << r.note;
+  EXPECT_GT(r.error_before, 0.06) << r.note;
   fs::remove_all(dir);
 }
 

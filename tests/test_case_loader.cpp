@@ -16,6 +16,7 @@
 
 #include "cases/case.hpp"
 #include "gear/daniels_orifice.hpp"
+#include "gear/gas_hardening.hpp"
 #include "gear/gas_spring.hpp"
 #include "gear/linear_spring_damper.hpp"
 #include "gear/orifice.hpp"
@@ -1550,6 +1551,59 @@ TEST_F(RichCase, GasVolumeAndGasColumnMustOutlastTheStroke) {
                 "pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining");
   EXPECT_THAT(error(), HasSubstr(at("v0_m3 = 3.0e-4", "gear[2].strut.gas.v0_m3") +
                                  ": expected more than piston_area_m2 * stroke_max_m"));
+}
+
+// [gear.strut.gas_hardening] beside a table strut: built as the element after the table, and
+// its three refusals (a gas volume that vanishes before full stroke, a static stroke beyond it,
+// a hardening with no spring beside it), each naming the key and its line.
+TEST_F(RichCase, GasHardeningBesideATableStrut) {
+  const std::string hardening =
+      "    [gear.strut.gas_hardening]\n    static_stroke_m = 0.1\n    static_force_n = 1000.0\n"
+      "    stiffness_n_per_m = 9000.0\n    polytropic_n = 1.2\n";
+  replace("    [gear.strut.friction]\n    breakaway_n = 1500.0",
+          hardening + "    [gear.strut.friction]\n    breakaway_n = 1500.0");
+  const Case c = load();
+  const auto& left = c.gears[0];
+  ASSERT_EQ(left.strut.elements().size(), 5u);  // gas, orifice, table, hardening, stops
+  const auto* h = element<taxi::gear::GasHardening>(left.strut, 3);
+  ASSERT_NE(h, nullptr);
+  EXPECT_NEAR(h->force_N(0.1, 0.0), 0.0, 1e-9);
+  // F(s0 + 0.05) = F0 ((1 − K·0.05/(n F0))^−n − 1) − K·0.05
+  const double u = 1.0 - 9000.0 * 0.05 / (1.2 * 1000.0);
+  EXPECT_NEAR(h->force_N(0.15, 0.0), 1000.0 * (std::pow(u, -1.2) - 1.0) - 9000.0 * 0.05, 1e-9);
+
+  // n must exceed K (s_max − s0) / F0 = 9000 * 0.1 / 1000 = 0.9.
+  check_rich_edits(*this,
+                   {{"    [gear.strut.friction]\n    breakaway_n = 1500.0",
+                     "    [gear.strut.gas_hardening]\n    static_stroke_m = 0.1\n    static_force_n = 1000.0\n"
+                     "    stiffness_n_per_m = 9000.0\n    polytropic_n = 0.8\n    [gear.strut.friction]\n"
+                     "    breakaway_n = 1500.0",
+                     "polytropic_n = 0.8", "gear[1].strut.gas_hardening.polytropic_n",
+                     "expected more than stiffness_n_per_m * (stroke_max_m - static_stroke_m) / static_force_n = "
+                     "9000 * (0.2 - 0.1) / 1000 = 0.9 (the gas volume at full stroke must stay positive)"},
+                    {"    [gear.strut.friction]\n    breakaway_n = 1500.0",
+                     "    [gear.strut.gas_hardening]\n    static_stroke_m = 0.25\n    static_force_n = 1000.0\n"
+                     "    stiffness_n_per_m = 9000.0\n    polytropic_n = 1.2\n    [gear.strut.friction]\n"
+                     "    breakaway_n = 1500.0",
+                     "static_stroke_m = 0.25", "gear[1].strut.gas_hardening.static_stroke_m",
+                     "expected less than stroke_max_m = 0.2, got 0.25"}});
+  // The right gear without its gas spring: an orifice beside the hardening is no spring.
+  use_rich();
+  erase_between("    [gear.strut.gas]\n    piston_area_m2 = 0.002\n    p0_pa = 1.0e6\n    v0_m3 = 3.0e-4",
+                "    [gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = "
+                "0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    "
+                "pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining");
+  replace(
+      "    [gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = "
+      "0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    "
+      "pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining",
+      "    [gear.strut.gas_hardening]\n    static_stroke_m = 0.1\n    static_force_n = 1000.0\n"
+      "    stiffness_n_per_m = 9000.0\n    polytropic_n = 1.2\n"
+      "    [gear.strut.orifice_daniels]\n    oil_density_kg_m3 = 912.0\n    lower_chamber_diameter_m = "
+      "0.1524\n    piston_shaft_diameter_m = 0.1397\n    orifice_plate_diameter_m = 0.0285877\n    "
+      "pin_diameter_m = [0.020, 0.022, 0.026]\n    pin_remaining");
+  EXPECT_THAT(error(), HasSubstr("gear[2].strut.gas_hardening"));
+  EXPECT_THAT(error(), HasSubstr("expected a strut spring beside it (gas, gas_daniels, linear or table)"));
 }
 
 TEST_F(RichCase, NonMonotonicAxes) {

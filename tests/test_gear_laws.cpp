@@ -7,6 +7,7 @@
 #include "gear/daniels_orifice.hpp"
 #include "gear/describing_function.hpp"
 #include "gear/friction.hpp"
+#include "gear/gas_hardening.hpp"
 #include "gear/gas_spring.hpp"
 #include "gear/gear.hpp"
 #include "gear/geometry.hpp"
@@ -96,6 +97,78 @@ TEST(GasSpring, DanielsFormIsTheSameLaw) {
 }
 
 // ---------------------------------------------------------------- orifice
+// The hardening element against the gas spring it is the remainder of: the polytropic spring of
+// static force F0 and tangent K at s0 (V_s = n A F0 / K, V0 = V_s + A s0, p0 = (F0/A)(V_s/V0)^n,
+// any area A), less its tangent line F0 + K (s − s0). Force and potential both come from
+// PolytropicGasSpring's own closed forms, not from the element's. Tolerances: the two are the
+// same algebra evaluated differently, so they agree to round-off of forces ~1e5 N (1e-9
+// relative); the potential's derivative by a central difference of step 1e-6 m has a truncation
+// error ~F''' h² / 6 ≪ 1e-6 of the force scale.
+TEST(GasHardening, IsTheGasSpringOfTheSameStaticForceAndTangentLessItsTangentLine) {
+  const double s0 = 0.06, f0 = 2.2e4, k = 2.0e5, smax = 0.12, area = 4e-3;
+  for (const double n : {1.0, 1.1, 1.4, 2.0}) {
+    ASSERT_GT(n, k * (smax - s0) / f0);
+    const GasHardening h(s0, f0, k, n, smax);
+    const double vs = n * area * f0 / k, v0 = vs + area * s0;
+    const PolytropicGasSpring gas(area, {f0 / area * std::pow(vs / v0, n), v0}, n, n, smax);
+    EXPECT_NEAR(h.force_N(s0, 0.3), 0.0, 1e-9 * f0);
+    EXPECT_NEAR(h.tangent(s0, 0.0).stiffness_N_per_m, 0.0, 1e-9 * k);
+    EXPECT_EQ(h.equivalent_damping_N_s_per_m(s0, 0.5), 0.0);
+    for (const double s : {0.0, 0.02, 0.05, 0.07, 0.1, 0.119}) {
+      const double ref = gas.force_N(s, 1.0) - f0 - k * (s - s0);
+      EXPECT_NEAR(h.force_N(s, 0.0), ref, 1e-9 * gas.force_N(s, 1.0)) << "n " << n << " s " << s;
+      EXPECT_NEAR(h.tangent(s, 0.0).stiffness_N_per_m, gas.tangent(s, 1.0).stiffness_N_per_m - k,
+                  1e-9 * gas.tangent(s, 1.0).stiffness_N_per_m);
+      const double pe_ref = gas.potential_energy_J(s) - f0 * s - 0.5 * k * ((s - s0) * (s - s0) - s0 * s0);
+      EXPECT_NEAR(h.potential_energy_J(s), pe_ref, 1e-9 * f0 * smax) << "n " << n << " s " << s;
+      const double step = 1e-6;
+      EXPECT_NEAR((h.potential_energy_J(s + step) - h.potential_energy_J(s - step)) / (2 * step), h.force_N(s, 0.0),
+                  1e-6 * f0);
+    }
+    // Hardening both ways: a gas spring is convex, so its remainder beyond the tangent is > 0.
+    EXPECT_GT(h.force_N(0.0, 0.0), 0.0);
+    EXPECT_GT(h.force_N(0.1, 0.0), 0.0);
+    // The describing function (the default numerical first harmonic) has no stiffness in the
+    // limit of small amplitude (the linear limit: the tangent at s0 is zero); its leading term
+    // comes from the third derivative: for F ≈ F2 x² / 2 + F3 x³ / 6 the first harmonic's
+    // stiffness is F3 X² / 8, with F3 = (n + 1)(n + 2) K³ / (n² F0²). At X = 1 mm the next term
+    // is below 1 % of it here; 5 % allows the quadrature.
+    const double f3 = (n + 1) * (n + 2) * k * k * k / (n * n * f0 * f0);
+    const double x = 1e-3;
+    const auto df = h.describing_function(s0, x, 10.0);
+    EXPECT_NEAR(df.stiffness_N_per_m, f3 * x * x / 8.0, 0.05 * f3 * x * x / 8.0) << "n " << n;
+    EXPECT_NEAR(df.damping_N_s_per_m, 0.0, 1e-9 * k);
+  }
+}
+
+TEST(GasHardening, RefusesAGasVolumeThatVanishesBeforeFullStroke) {
+  // n must exceed K (s_max − s0) / F0 = 9.6e5 * 0.06 / 2.2e4 = 2.62.
+  try {
+    (void)GasHardening(0.06, 2.2e4, 9.6e5, 2.0, 0.12);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gas_hardening.polytropic_n"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((void)GasHardening(0.06, 2.2e4, 9.6e5, 2.7, 0.12));
+}
+
+TEST(GasHardening, StaysFiniteAndSmoothBeyondTheGasVolume) {
+  // Beyond 2 % of the static gas volume the force continues along its tangent (Newton iterates
+  // may go there): finite, continuous and with a continuous slope across that stroke.
+  const double s0 = 0.06, f0 = 2.2e4, k = 9.6e5, n = 2.7;
+  const GasHardening h(s0, f0, k, n, 0.12);
+  const double s_lim = s0 + 0.98 * n * f0 / k;
+  for (const double s : {s_lim + 1e-3, s_lim + 1.0}) EXPECT_TRUE(std::isfinite(h.force_N(s, 0.0))) << s;
+  // Continuity across s_lim: the difference over ±e is the slope's 2 e F' (no jump), and the
+  // slope's difference is 2 e F''; 1e-3 of them allows the curvature's share (F'' e / F' ~ 4e-6).
+  const double e = 1e-9;
+  const double slope = h.tangent(s_lim, 0.0).stiffness_N_per_m;
+  EXPECT_NEAR(h.force_N(s_lim + e, 0.0) - h.force_N(s_lim - e, 0.0), 2 * e * slope, 1e-3 * 2 * e * slope);
+  const double curvature = (n + 1) * k * k * std::pow(0.02, -(n + 2)) / (n * f0);  // F'' at u = 0.02 (header)
+  EXPECT_NEAR(h.tangent(s_lim + e, 0.0).stiffness_N_per_m, slope, 1e-9 * slope);
+  EXPECT_NEAR(h.tangent(s_lim - e, 0.0).stiffness_N_per_m, slope - e * curvature, 1e-3 * e * curvature);
+}
+
 TEST(Orifice, ForceGrowsWithTheSquareOfStrokeRate) {
   const OrificeDamper o(870.0, 0.005, 0.8, 2.4e-5, 1.2e-5);
   EXPECT_NEAR(o.force_N(0.0, 0.2) / o.force_N(0.0, 0.1), 4.0, 1e-12);

@@ -11,6 +11,14 @@
 //    Then F(s) = F0 / (1 − K (s − s0)/(n F0))^n whatever A (A = the hydraulic area when the
 //    strut has an orifice, else 4e-3 m²). The gas volume must stay positive at full stroke,
 //    V0 > A s_max ⇔ n > K (s_max − s0)/F0, which bounds n from below.
+//  - A table strut (a strut cycling table: static curve, small-amplitude stiffness K and damping
+//    over preload, frequency and amplitude) keeps its table, and the gas spring's hardening
+//    about the static stroke is added (gear::GasHardening, [gear.strut.gas_hardening]): the gas
+//    spring of the same static force F0 and tangent K less its tangent line, so the statics and
+//    the small-amplitude dynamics stay the table's, and only the curvature
+//    d²F/ds² = (n + 1) K² / (n F0) at s0 is new. K is the table's stiffness for linear analyses
+//    (its smallest amplitude and lowest frequency at the static force). The same lower bound
+//    on n holds.
 // Bounds: n in [1, 2] (isothermal to beyond adiabatic nitrogen, 1.4), linear; start 1.1 (the
 // yf16 estimate) or the case's n.
 #include <algorithm>
@@ -33,6 +41,7 @@ CandidateModel gas_spring_candidate(const CandidateInputs& in) {
     double ext_ratio;        // refit: n_extension / n
     double f0, k, s0, area;  // replace: static force, tangent, static stroke, piston area
     bool keep_linear_damping;
+    bool hardening = false;  // table strut: add [gear.strut.gas_hardening], keep the table
   };
   std::vector<Group> groups;
   std::vector<std::string> notes;
@@ -50,10 +59,38 @@ CandidateModel gas_spring_candidate(const CandidateInputs& in) {
       notes.push_back(label + ": exponent refitted");
       continue;
     }
-    if (doc.has(k("strut.table"))) {
-      notes.push_back(label +
-                      ": table strut (cycling-test stiffness over preload, frequency and amplitude) not "
-                      "extended, its table already holds the stroke dependence a gas spring would add");
+    const bool table = doc.has(k("strut.table"));
+    if (table && doc.has(k("strut.gas_hardening"))) {
+      const double n = doc.get_number(k("strut.gas_hardening.polytropic_n"));
+      const double kk = doc.get_number(k("strut.gas_hardening.stiffness_n_per_m"));
+      const double f0 = doc.get_number(k("strut.gas_hardening.static_force_n"));
+      const double s0 = doc.get_number(k("strut.gas_hardening.static_stroke_m"));
+      const double n_min = std::max(1.0, 1.02 * kk * (doc.get_number(k("strut.stroke_max_m")) - s0) / f0);
+      m.parameters.push_back({label + ".polytropic_n", std::clamp(n, n_min, 2.0), n_min, 2.0, false});
+      groups.push_back({*pts, true, 1.0, f0, kk, s0, 0.0, false, true});
+      notes.push_back(label + ": hardening exponent of the table strut refitted");
+      continue;
+    }
+    if (table) {
+      const std::size_t gi = detail::gear_index(*in.base, p);
+      const auto& st = detail::static_of(in, p);
+      const double s0 = st.stroke_m;
+      const double f0 = st.strut_force_N;
+      const double kk = in.base->gears[gi].strut.linear_stiffness_N_per_m(s0);
+      const double smax = doc.get_number(k("strut.stroke_max_m"));
+      if (!(f0 > 0.0) || !(kk > 0.0)) {
+        notes.push_back(label + ": table strut with no positive static force and stiffness (skipped)");
+        continue;
+      }
+      const double n_min = std::max(1.0, 1.02 * kk * (smax - s0) / f0);
+      if (n_min >= 2.0) {
+        notes.push_back(label +
+                        ": table strut whose gas spring of that tangent would empty before full stroke (skipped)");
+        continue;
+      }
+      m.parameters.push_back({label + ".polytropic_n", std::max(1.1, n_min), n_min, 2.0, false});
+      groups.push_back({*pts, false, 1.0, f0, kk, s0, 0.0, false, true});
+      notes.push_back(label + ": gas-spring hardening added to the table strut (same static force and tangent)");
       continue;
     }
     const double stiff = detail::number_or(doc, k("strut.linear.stiffness_n_per_m"), 0.0);
@@ -92,6 +129,13 @@ CandidateModel gas_spring_candidate(const CandidateInputs& in) {
       for (const auto& p : gr.points) {
         (void)doc.unshare_gear(p);
         const auto k = [&](const std::string& rest) { return gear_key(p, rest); };
+        if (gr.hardening) {
+          doc.set(k("strut.gas_hardening.static_stroke_m"), gr.s0, true);
+          doc.set(k("strut.gas_hardening.static_force_n"), gr.f0, true);
+          doc.set(k("strut.gas_hardening.stiffness_n_per_m"), gr.k, true);
+          doc.set(k("strut.gas_hardening.polytropic_n"), n, true);
+          continue;
+        }
         if (gr.refit) {
           doc.set(k("strut.gas.polytropic_n"), n);
           if (doc.has(k("strut.gas.polytropic_n_extension")))

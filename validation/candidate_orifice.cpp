@@ -8,6 +8,11 @@
 //    function of c₂ ṡ|ṡ| is c_eq = 8 c₂ V / (3π)):  c₂ = 3π c_lin / (8 V),
 //    A_o = sqrt(ρ A_h³ / (2 C_d² c₂)), with ρ = 870 kg/m³ (hydraulic oil), C_d = 0.8, A_h the gas
 //    piston area when the strut has one (else 4e-3 m²; only c₂ matters), equal areas both ways.
+//  - A table strut keeps its table (its damping is what cycling tests measured) and gets an
+//    orifice on top: the damping that grows with the stroke rate beyond the table's. Its
+//    equivalent damping 8 c₂ V / (3π) vanishes at small rates, so the small-amplitude dynamics
+//    stay the table's; it starts at a quarter of the table's damping at the reference rate V,
+//    c₂ = 3π (c_table / 4) / (8 V), and its lower bound (÷100 on c₂) lets the fit take it away.
 // Bounds: ÷10 to ×10 on the area (÷100 to ×100 on c₂), log-scaled: the equivalent damping of an
 // orifice is proportional to the stroke rate, and a shaker test's rates may be far below the
 // reference rate the start is matched at.
@@ -25,14 +30,14 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
   CandidateModel m;
   m.cause = "orifice_damping";
   const GearGroups g = gear_groups(*in.base);
-  enum class Kind { refit, daniels, add };
+  enum class Kind { refit, daniels, add, on_table };
   struct Group {
     std::vector<std::string> points;
     Kind kind;
     double rho, a_h, cd, ext_ratio;
   };
   std::vector<Group> groups;
-  std::string added, refitted;
+  std::string added, refitted, on_table;
   std::vector<std::string> skipped;
   for (const auto* pts : {&g.nose, &g.mains}) {
     if (pts->empty()) continue;
@@ -50,9 +55,24 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
       groups.push_back({*pts, Kind::daniels, 0.0, 0.0, 0.0, 1.0});
       refitted += (refitted.empty() ? "" : ", ") + label + " (Daniels)";
     } else if (doc.has(gear_key(p, "strut.table"))) {
-      skipped.push_back(label +
-                        ": table strut (cycling-test damping over preload, frequency and amplitude) not "
-                        "extended, an orifice would come on top of the table's damping");
+      const std::size_t gi = detail::gear_index(*in.base, p);
+      const auto& gear = in.base->gears[gi];
+      const double v_ref = gear.reference_stroke_rate_m_per_s;
+      // The elements' damping (the table's), not friction's: that one has no equivalent viscous
+      // damping at a rate amplitude (it is unbounded at rest).
+      double c_table = 0.0;
+      for (const auto& e : gear.strut.elements())
+        c_table += e->equivalent_damping_N_s_per_m(detail::static_of(in, p).stroke_m, v_ref);
+      if (!(c_table > 0.0) || !(v_ref > 0.0)) {
+        skipped.push_back(label + ": table strut without damping at the reference stroke rate (skipped)");
+        continue;
+      }
+      const double rho = 870.0, cd = 0.8, a_h = 4e-3;
+      const double c2 = 3.0 * std::numbers::pi * (0.25 * c_table) / (8.0 * v_ref);
+      const double a_o = std::sqrt(rho * a_h * a_h * a_h / (2.0 * cd * cd * c2));
+      m.parameters.push_back({label + ".orifice_area_compression_m2", a_o, a_o / 10.0, a_o * 10.0, true});
+      groups.push_back({*pts, Kind::on_table, rho, a_h, cd, 1.0});
+      on_table += (on_table.empty() ? "" : ", ") + label;
     } else {
       const std::size_t gi = detail::gear_index(*in.base, p);
       const double v_ref = in.base->gears[gi].reference_stroke_rate_m_per_s;
@@ -78,6 +98,9 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
   }
   for (const auto& n : skipped) m.note += (m.note.empty() ? "" : "; ") + n;
   if (!added.empty()) m.note = "orifice added (replacing the linear damping) at " + added;
+  if (!on_table.empty())
+    m.note +=
+        (m.note.empty() ? "" : "; ") + std::string("orifice added on top of the table strut's damping at ") + on_table;
   if (!refitted.empty()) m.note += (m.note.empty() ? "" : "; ") + std::string("orifice refitted at ") + refitted;
   m.apply = [groups](cases::CaseDocument& doc, const std::vector<double>& v) {
     for (std::size_t i = 0; i < groups.size(); ++i) {
@@ -96,6 +119,13 @@ CandidateModel orifice_damping_candidate(const CandidateInputs& in) {
               const std::string full = k(std::string("strut.orifice_daniels.") + key);
               doc.set(full, v[i] * detail::number_or(doc, full, 1.0));
             }
+            break;
+          case Kind::on_table:
+            doc.set(k("strut.orifice.oil_density_kg_m3"), gr.rho, true);
+            doc.set(k("strut.orifice.hydraulic_area_m2"), gr.a_h, true);
+            doc.set(k("strut.orifice.discharge_coefficient"), gr.cd, true);
+            doc.set(k("strut.orifice.orifice_area_compression_m2"), v[i], true);
+            doc.set(k("strut.orifice.orifice_area_extension_m2"), v[i], true);
             break;
           case Kind::add: {
             doc.set(k("strut.orifice.oil_density_kg_m3"), gr.rho, true);
