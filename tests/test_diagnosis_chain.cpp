@@ -6,6 +6,8 @@
 //   DiagnosisChain.AsymmetryAndMissingModeBothNamedLargerFirst  two effects planted together
 //       (tests/diagnosis_generator_chain.hpp): both named, the larger first, each step's gain,
 //       the final case within the noise, causes[] in diagnosis.json, the chain in report.md
+//   DiagnosisChain.LiftoffAndFootprintBothNamedInFrfsAndTaxiRuns  one-sided tyres and tyre
+//       footprints planted together, FRFs and taxi runs: both named, the larger first
 //   DiagnosisChain.OracleStopsAfterOneStep / CapIsSaidInTheReport / SplitIsTheSameInEveryStep
 //       stand-in runners (no fit): the chain's bookkeeping, cheaply
 //   DiagnosisChain.FalseAlarmsWithEveryCandidate  baseline + noise, 40 draws, all 8 candidates of
@@ -162,6 +164,91 @@ TEST(DiagnosisChain, AsymmetryAndMissingModeBothNamedLargerFirst) {
   for (const char* what : {"Together the error on the held-out tests", "nothing more stands out", "extended_case"})
     EXPECT_NE(first.find(what), std::string::npos) << what << "\n" << first;
   EXPECT_NE(report.find("## Chain of causes"), std::string::npos);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// ---- two effects in FRFs and taxi runs: tyre lift-off and tyre footprints --------------------
+// yf16_linear (bilateral tyres, point contact); planted: one-sided tyres (they cannot pull) and a
+// footprint of 0.3-0.5 m per gear group, drawn here (seeded). The file: FRFs with every shaker in
+// phase at 0.3 and 0.6 of the linear model's lift-off amplitude and at 3-5 times it (drawn), and
+// taxi runs over a short (1 − cos) bump (0.6 m x 2 cm, shorter than two footprints) at 8, 12 and
+// 16 m/s; 2 % noise. The split holds out the top FRF (lift-off shows there) and the last taxi run
+// (the footprint shows there). Candidates: tyre_liftoff and tyre_footprint (the registry's
+// runners; the others are the false-alarm test's business, and each costs a round here).
+TEST(DiagnosisChain, LiftoffAndFootprintBothNamedInFrfsAndTaxiRuns) {
+  const fs::path dir = scratch("liftoff_footprint");
+  const fs::path base = shipped("yf16_linear");
+  const gen::detail::BaselineInfo b = gen::detail::baseline_info(base);
+  gen::Draws d(20261223);
+  taxi::cases::CaseDocument doc = taxi::cases::CaseDocument::read(base);
+  // (right_main is the same_as copy of left_main: it follows.)
+  for (const auto& p : {b.nose, b.left}) doc.set("gear." + p + ".tyre.tension", false, true);
+  const double ln = d.uniform(0.3, 0.5), lm = d.uniform(0.3, 0.5);
+  doc.set("gear." + b.nose + ".tyre.footprint_length_m", ln, true);
+  doc.set("gear." + b.left + ".tyre.footprint_length_m", lm, true);
+  const fs::path truth_path = dir / "planted_case.toml";
+  doc.write(truth_path);
+  const taxi::solvers::Aircraft truth(taxi::cases::load_case(truth_path));
+  gen::GeneratorOptions go;
+  const double a_lift = gen::detail::liftoff_amplitude_m(taxi::solvers::Aircraft(b.c), go);
+  const double over = d.uniform(3.0, 5.0);
+  taxi::io::MeasuredFile file;
+  file.aircraft = b.c.name;
+  int k = 0;
+  for (const double amp : {0.3 * a_lift, 0.6 * a_lift, over * a_lift}) {
+    auto t = gen::detail::frf_test(truth, go, amp, "frf_" + std::to_string(++k));
+    gen::detail::add_frf_noise(t, go.noise_fraction, d);
+    file.tests.push_back(std::move(t));
+  }
+  k = 0;
+  for (const double v : {8.0, 12.0, 16.0}) {
+    auto t = gen::detail::taxi_test(truth, go, {0.6, 0.02}, v, "taxi_" + std::to_string(++k));
+    gen::detail::add_time_noise(t, go.noise_fraction, d);
+    file.tests.push_back(std::move(t));
+  }
+  taxi::io::write_measured(dir / "measured.h5", file);
+  v::DiagnoseOptions o;
+  o.candidates.clear();
+  for (auto& c : v::default_candidates())
+    if (c.cause == "tyre_liftoff" || c.cause == "tyre_footprint") o.candidates.push_back(c);
+  ASSERT_EQ(o.candidates.size(), 2u);
+  const v::Diagnosis r = v::diagnose(base, dir / "measured.h5", dir / "out", o);
+  std::ostringstream planted;
+  planted << "planted: one-sided tyres (top FRF at " << over << " x the lift-off amplitude " << a_lift
+          << " m), footprints nose " << ln << " m, mains " << lm << " m\n";
+  const std::string msg = planted.str() + describe(r);
+  std::printf("%s", msg.c_str());
+  const auto named = r.causes();
+  ASSERT_EQ(named.size(), 2u) << msg;
+  // The larger first: the one whose correction alone lowers the held-out error more in the
+  // first round (both candidates are fitted from the baseline there).
+  ASSERT_FALSE(r.chain.empty());
+  std::string larger;
+  double best = 1e300;
+  for (const auto& c : r.chain[0].candidates)
+    if (c.error_after < best) best = c.error_after, larger = c.cause;
+  EXPECT_EQ(named[0]->cause, larger) << msg;
+  EXPECT_NE(named[1]->cause, named[0]->cause) << msg;
+  EXPECT_EQ(r.chain.back().cause, "none") << msg;
+  for (const auto* s : named) {
+    EXPECT_GT(s->gain, 1.05) << msg;
+    EXPECT_GT(s->decision.fall.z, s->decision.z_threshold) << msg;
+  }
+  EXPECT_DOUBLE_EQ(named[1]->error_before, named[0]->error_after);
+  // The final case within the noise: a perfect model's held-out error is the 2 % noise; 1.4x it
+  // allows a remainder of 1 sigma RMS (the bound of the FRF-only chain test above).
+  EXPECT_LT(r.gain.after, 1.4 * 0.02) << msg;
+  // The footprints as planted: measured 0.37862 m for 0.37878 m (nose) and 0.34841 m for 0.34848 m
+  // (mains), 0.05 %, with lift-off already named; 2 % bounds (40x that, for other noise draws:
+  // the fit's scatter with 2 % noise on three runs).
+  for (const auto* s : named) {
+    if (s->cause != "tyre_footprint") continue;
+    const v::CandidateResult& c = *s->named();
+    for (const auto& [key, x] : c.parameters) {
+      if (key.find("nose") != std::string::npos) EXPECT_NEAR(x, ln, 0.02 * ln) << key << "\n" << msg;
+      if (key.find("mains") != std::string::npos) EXPECT_NEAR(x, lm, 0.02 * lm) << key << "\n" << msg;
+    }
+  }
   if (!HasFailure()) fs::remove_all(dir);
 }
 
@@ -370,8 +457,7 @@ TEST(DiagnosisChain, MissingModeOnACaseWithX1AddsX2) {
   const taxi::solvers::StaticState st = taxi::solvers::solve_static_equilibrium(taxi::solvers::Aircraft(c));
   gen::GeneratorOptions go;
   go.frf_lines = 10;
-  const taxi::io::MeasuredFile mf =
-      taxi::io::read_measured(gen::baseline_plus_noise(with_x1, 1, dir, go, {1e-3}));
+  const taxi::io::MeasuredFile mf = taxi::io::read_measured(gen::baseline_plus_noise(with_x1, 1, dir, go, {1e-3}));
   v::CandidateInputs in;
   in.doc = &d1;
   in.base = &c;
