@@ -11,12 +11,13 @@
 #include "app/commands.hpp"
 #include "app/output_guard.hpp"
 #include "studies/compare_file.hpp"
+#include "studies/sweep_record.hpp"
 
 namespace taxi::app {
 namespace {
 
 struct PlotOptions {
-  std::string input, measured, test, channels, output;
+  std::string input, measured, test, channels, output, map;
 };
 
 int run_plot(const PlotOptions& o) {
@@ -43,6 +44,11 @@ int run_plot(const PlotOptions& o) {
   if (!o.measured.empty()) args.insert(args.end(), {"--measured", o.measured});
   if (!o.test.empty()) args.insert(args.end(), {"--test", o.test});
   if (!o.channels.empty()) args.insert(args.end(), {"--channels", o.channels});
+  if (!o.map.empty()) {
+    // (The script checks that the input is a sweep and names the columns it has.)
+    if (modal_fit || comparison) throw std::runtime_error("--map applies to a sweep file (taxi sweep) only");
+    args.insert(args.end(), {"--map", o.map});
+  }
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
@@ -67,6 +73,17 @@ int run_plot(const PlotOptions& o) {
   return 0;
 }
 
+// The columns --map takes (the gear ones per gear of the case).
+std::string map_help() {
+  std::string s =
+      "A sweep file only: colour map of COLUMN over speed (x) and profile height (y), one panel per value of the "
+      "other swept parameters. COLUMN: a ride and loads column (";
+  for (const char* p : {"pilot_", "cg_"})
+    for (const char* c : studies::kSweepRidePointColumns) s += std::string(p) + c + ", ";
+  for (const char* c : studies::kSweepRideGearColumns) s += std::string("<gear>_") + c + ", ";
+  return s + "NaN cells blank) or <channel>.peak (largest |value|), <channel>.rms";
+}
+
 }  // namespace
 
 int plot_result_file(const std::string& input, const std::string& output) {
@@ -88,11 +105,13 @@ void add_plot_command(CLI::App& app, Action& action) {
                   "Test id to draw (default: with --measured, every FRF test of the result's configuration; "
                   "a taxi-measured input alone: every test)");
   cmd->add_option("--channels", o->channels, "Channels to draw, comma-separated (default: all)");
+  cmd->add_option("--map", o->map, map_help())->option_text("COLUMN");
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
   cmd->footer(
       "Examples:\n  taxi plot yf16.h5 -o yf16.png\n"
       "  taxi plot sim.h5 --measured agile.h5 --test run3 --channels left_wingtip.acc_z -o cmp.png\n"
-      "  taxi plot modes.fit.json -o stabilization.png");
+      "  taxi plot modes.fit.json -o stabilization.png\n"
+      "  taxi plot sweep.h5 --map pilot_peak_g -o pilot.png   (a sweep's ride column over speed and height)");
   cmd->callback([&action, o] { action = [o] { return run_plot(*o); }; });
 }
 

@@ -68,9 +68,9 @@ int run_sweep_command(const SweepCliOptions& o, const std::string& command_line)
     // Reads the journal only: safe beside the running sweep.
     if (rank != 0) return 0;
     const studies::SweepChannels channels = studies::sweep_channels(spec);
-    studies::write_sweep_snapshot(
-        o.output, o.snapshot, spec,
-        studies::SweepFileInfo{command_line, TAXI_VERSION, channels.names, channels.units, shard});
+    studies::write_sweep_snapshot(o.output, o.snapshot, spec,
+                                  studies::SweepFileInfo{command_line, TAXI_VERSION, channels.names, channels.units,
+                                                         shard, channels.ride_columns});
     std::cerr << "sweep: wrote " << o.snapshot << " (" << studies::read_sweep_file(o.snapshot).records.size() << " of "
               << spec.case_count() << " cases, from " << o.output << ".journal)\n";
     return 0;
@@ -169,6 +169,7 @@ void add_sweep_command(CLI::App& app, Action& action, const std::string& command
       "Examples:\n  taxi sweep mats.toml -o mats.h5 --threads 2 --csv mats.csv\n"
       "  mpirun -n 4 taxi sweep mats.toml -o mats.h5     (build with -DTAXI_MPI=ON)\n"
       "  taxi plot mats.h5 -o mats.png --channels nose_gear.tyre_force\n"
+      "  taxi plot mats.h5 -o pilot.png --map pilot_peak_g   (a ride column over speed and height)\n"
       "  taxi sweep mats.toml -o mats.h5 --snapshot now.h5   (beside the running sweep: the cases so far)\n"
       "  taxi sweep mats.toml --shard 3/8 -o part3.h5        (one of 8 jobs; then taxi sweep-merge)");
   cmd->callback(

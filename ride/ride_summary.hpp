@@ -16,6 +16,12 @@ struct RideOptions {
   std::string pilot_point;  // empty: the case's pilot/pilot_station/cockpit point
   double window_s = 1.0;    // running RMS (ISO 2631-1: 1 s)
   int range_bins = 10, mean_bins = 10;
+  // A sweep keeps only the pilot station, the CG and the peak loads of each case (its summary
+  // columns): it skips the other acc_z points, the rainflow count and the per-sample running RMS,
+  // which cost per sample (the figures it keeps are the same).
+  bool other_points = true;
+  bool rainflow = true;
+  bool running_rms = true;
 };
 
 struct PointRide {

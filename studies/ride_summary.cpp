@@ -112,7 +112,7 @@ ride::RideSummary ride_summary(const solvers::Aircraft& aircraft, const solvers:
   if (!out.pilot_point.empty()) names.push_back(out.pilot_point);
   if (out.cg_point != out.pilot_point) names.push_back(out.cg_point);
   for (const auto& c : result.channels)
-    if (c.ends_with(".acc_z")) {
+    if (options.other_points && c.ends_with(".acc_z")) {
       const std::string p = c.substr(0, c.size() - 6);
       if (std::find(names.begin(), names.end(), p) == names.end()) names.push_back(p);
     }
@@ -138,7 +138,7 @@ ride::RideSummary ride_summary(const solvers::Aircraft& aircraft, const solvers:
       const std::vector<double> a_w = filter->apply(a);
       pr.weighted = true;
       pr.metrics = ride::ride_metrics(a_w, dt, options.window_s);
-      pr.running_rms_m_s2 = ride::running_rms(a_w, dt, options.window_s);
+      if (options.running_rms) pr.running_rms_m_s2 = ride::running_rms(a_w, dt, options.window_s);
     }
     out.points.push_back(std::move(pr));
   }
@@ -171,8 +171,10 @@ ride::RideSummary ride_summary(const solvers::Aircraft& aircraft, const solvers:
       gl.peak_strut_force_N = peak;
       gl.strut_load_factor = gl.static_strut_force_N > 0.0 ? peak / gl.static_strut_force_N : kNaN;
       gl.peak_strut_t_s = result.t_s[i_peak];
-      gl.strut_cycles = ride::rainflow(f);
-      gl.strut_rainflow = ride::range_mean_table(gl.strut_cycles, options.range_bins, options.mean_bins);
+      if (options.rainflow) {
+        gl.strut_cycles = ride::rainflow(f);
+        gl.strut_rainflow = ride::range_mean_table(gl.strut_cycles, options.range_bins, options.mean_bins);
+      }
     } else {
       out.notes.push_back(gp + ".strut_force is not in the result's channels: no strut load figures");
     }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 
 #include "cases/case.hpp"
 #include "io/measured_data.hpp"
@@ -11,6 +12,7 @@
 #include "solvers/ground_input.hpp"
 #include "solvers/linear_system.hpp"
 #include "solvers/time_response.hpp"
+#include "studies/ride_summary.hpp"
 
 namespace taxi::studies {
 
@@ -25,6 +27,43 @@ std::string channel_unit(const std::string& name) {
 }
 
 constexpr std::size_t kCacheSize = 4;
+
+// The ride columns of one case (sweep_ride_columns order) from its ride summary: NaN where the
+// summary has no figure (no pilot station, weighting not valid at the output rate, a channel
+// not in the result), never 0.
+std::vector<double> ride_values(const ride::RideSummary& s, const std::vector<std::string>& gears) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr std::size_t np = kSweepRidePointColumns.size(), ng = kSweepRideGearColumns.size();
+  std::vector<double> out(2 * np + ng * gears.size(), kNaN);
+  for (const ride::PointRide& p : s.points)
+    for (std::size_t role = 0; role < 2; ++role) {
+      const std::string& name = role == 0 ? s.pilot_point : s.cg_point;
+      if (name.empty() || p.point != name) continue;  // pilot and CG may be one point
+      double* v = out.data() + role * np;
+      if (p.weighted) {
+        v[0] = p.metrics.rms;
+        v[1] = p.metrics.mtvv;
+        v[2] = p.metrics.vdv;
+        v[3] = p.metrics.crest_factor;
+      }
+      v[4] = p.peak_g;
+      v[5] = p.peak_distance_m;
+    }
+  for (std::size_t g = 0; g < gears.size(); ++g)
+    for (const ride::GearLoads& gl : s.gears) {
+      if (gl.gear != gears[g]) continue;
+      double* v = out.data() + 2 * np + g * ng;
+      if (gl.has_tyre) {
+        v[0] = gl.peak_tyre_force_N;
+        v[1] = gl.tyre_load_factor;
+      }
+      if (gl.has_strut) {
+        v[2] = gl.peak_strut_force_N;
+        v[3] = gl.strut_load_factor;
+      }
+    }
+  return out;
+}
 
 }  // namespace
 
@@ -62,6 +101,16 @@ SweepChannels sweep_channels(const SweepSpec& spec) {
                                   "the vocabulary (acc_z, disp_z, axle_acc_z, strut_stroke, tyre_force, strut_force)");
     out.units.push_back(channel_unit(n));
   }
+  if (!spec.ride_pilot_point.empty() && a.modal().point_index(spec.ride_pilot_point) < 0) {
+    std::vector<std::string> points;
+    for (const auto& p : a.modal().points()) points.push_back(p.name);
+    std::string list;
+    for (const auto& p : points) list += (list.empty() ? "" : ", ") + p;
+    throw std::invalid_argument(spec.source.string() + ": ride.pilot_point: \"" + spec.ride_pilot_point +
+                                "\" is not a point of the case " + spec.case_path.string() + " (points: " + list + ")");
+  }
+  for (const auto& g : a.gears()) out.gears.push_back(g.point);
+  out.ride_columns = sweep_ride_columns(out.gears);
   if (spec.contact_length_m.size() > 1 && spec.contact_length_m.size() != static_cast<std::size_t>(a.num_gears()))
     throw std::invalid_argument(
         spec.source.string() + ": run.contact_length_m: " + std::to_string(spec.contact_length_m.size()) +
@@ -85,8 +134,7 @@ SweepChannels sweep_channels(const SweepSpec& spec) {
   return out;
 }
 
-SweepWorker::SweepWorker(const SweepSpec& spec, std::vector<std::string> channels)
-    : spec_(spec), channels_(std::move(channels)) {}
+SweepWorker::SweepWorker(const SweepSpec& spec, SweepChannels channels) : spec_(spec), channels_(std::move(channels)) {}
 
 std::shared_ptr<const SweepWorker::Prepared> SweepWorker::prepare(const SweepPoint& p) {
   for (auto it = cache_.begin(); it != cache_.end(); ++it)
@@ -124,6 +172,7 @@ SweepRecord SweepWorker::run(std::int64_t index) {
     rec.rms.clear();
     rec.t_s.clear();
     rec.history.clear();
+    rec.ride.clear();
   };
   try {
     const auto prep = prepare(p);
@@ -155,7 +204,20 @@ SweepRecord SweepWorker::run(std::int64_t index) {
     ts.output_rate_hz = spec_.output_rate_hz;
     ts.relative_tolerance = spec_.relative_tolerance;
     ts.absolute_tolerance = spec_.absolute_tolerance;
-    ts.channels = channels_;
+    // The ride summary reads the pilot station's and the CG's acc_z and every gear's tyre and
+    // strut force: computed after the sweep's channels (outputs only, so the sweep's channels are
+    // the same to the bit), used for the ride columns and not kept as channels.
+    const std::string pilot = ride_pilot_point(aircraft, spec_.ride_pilot_point);
+    ts.channels = channels_.names;
+    const auto need = [&](const std::string& c) {
+      if (std::find(ts.channels.begin(), ts.channels.end(), c) == ts.channels.end()) ts.channels.push_back(c);
+    };
+    if (!pilot.empty()) need(pilot + ".acc_z");
+    need(ride_cg_point(aircraft) + ".acc_z");
+    for (const auto& g : aircraft.gears()) {
+      need(g.point + ".tyre_force");
+      need(g.point + ".strut_force");
+    }
     ts.friction = spec_.friction;
     const solvers::TimeResult res = solvers::simulate(aircraft, prep->st, ground, ts);
 
@@ -163,7 +225,7 @@ SweepRecord SweepWorker::run(std::int64_t index) {
     rec.stats = {res.steps,       res.rhs_evaluations,   res.jacobian_evaluations,
                  res.root_events, res.reinitializations, res.stick_events,
                  res.slip_events};
-    const std::size_t nc = res.values.size(), ns = res.t_s.size();
+    const std::size_t nc = channels_.names.size(), ns = res.t_s.size();
     rec.peak.resize(nc);
     rec.peak_time_s.resize(nc);
     rec.peak_position_m.resize(nc);
@@ -214,8 +276,26 @@ SweepRecord SweepWorker::run(std::int64_t index) {
     if (spec_.histories) {
       rec.t_s = res.t_s;
       rec.history.reserve(nc * ns);
-      for (const auto& v : res.values) rec.history.insert(rec.history.end(), v.begin(), v.end());
+      for (std::size_t c = 0; c < nc; ++c)
+        rec.history.insert(rec.history.end(), res.values[c].begin(), res.values[c].end());
     }
+
+    // Ride and loads (ride_summary.hpp), as `taxi run` computes them: the first gear's runway
+    // distance at every output time places the points on the runway.
+    io::TimeInputRecord input;
+    input.kind = "runway";
+    if (!aircraft.gears().empty()) {
+      input.distance.push_back({aircraft.gears().front().point, "m", {}});
+      input.distance.front().values.reserve(ns);
+      for (double t : res.t_s) input.distance.front().values.push_back(ground.encounter().position_m(0, t));
+    }
+    ride::RideOptions ro;
+    ro.weighting = spec_.ride_weighting;
+    ro.pilot_point = spec_.ride_pilot_point;
+    ro.other_points = false;
+    ro.rainflow = false;
+    ro.running_rms = false;
+    rec.ride = ride_values(ride_summary(aircraft, prep->st, res, input, ro), channels_.gears);
   } catch (const std::exception& e) {
     fail(e.what());
   }

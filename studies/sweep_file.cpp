@@ -1,6 +1,7 @@
-// taxi-sweep v2 (docs/sweep.md). Extendible chunked datasets under /cases, one row per finished
-// case in case order; the histories of all cases concatenated in a few chunked datasets under
-// /histories (v1, read too: one group per case, which HDF5 and h5py slow down badly at 10^5-10^6
+// taxi-sweep v3 (docs/sweep.md). Extendible chunked datasets under /cases, one row per finished
+// case in case order (v3: with the ride and loads columns, /cases/ride); the histories of all
+// cases concatenated in a few chunked datasets under /histories. Read too: v2 (no ride columns)
+// and v1 (histories as one group per case, which HDF5 and h5py slow down badly at 10^5-10^6
 // members).
 #include "studies/sweep_file.hpp"
 
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 using io::h5::Handle;
 
 constexpr const char* kFormat = "taxi-sweep";
-constexpr int kVersion = 2;
+constexpr int kVersion = 3;  // 3: /cases/ride (ride and loads columns)
 constexpr hsize_t kChunkRows = 256;
 constexpr hsize_t kHistoryChunkSamples = 4096;  // samples per chunk of /histories/t_s and values
 
@@ -186,20 +187,23 @@ std::string history_name(std::int64_t index) {
 }
 
 struct Layout {
-  hsize_t params = 0, channels = 0;
+  hsize_t params = 0, channels = 0, ride = 0;
   [[nodiscard]] std::vector<Column> columns() const {
-    return {{"index", H5T_STD_I64LE, H5T_NATIVE_INT64, 0},
-            {"parameters", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, params},
-            {"status", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
-            {"error", -1, -1, 0},
-            {"peak", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
-            {"peak_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
-            {"peak_position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
-            {"rms", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
-            {"tyre_left_ground", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
-            {"duration_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0},
-            {"solver_stats", H5T_STD_I64LE, H5T_NATIVE_INT64, kSweepStats},
-            {"wall_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0}};
+    std::vector<Column> c{{"index", H5T_STD_I64LE, H5T_NATIVE_INT64, 0},
+                          {"parameters", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, params},
+                          {"status", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
+                          {"error", -1, -1, 0},
+                          {"peak", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+                          {"peak_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+                          {"peak_position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+                          {"rms", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, channels},
+                          {"tyre_left_ground", H5T_STD_I8LE, H5T_NATIVE_INT8, 0},
+                          {"duration_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0},
+                          {"solver_stats", H5T_STD_I64LE, H5T_NATIVE_INT64, kSweepStats},
+                          {"wall_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0}};
+    // (A merge of v2 files has no ride columns: no dataset rather than a 1-D one.)
+    if (ride > 0) c.push_back({"ride", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ride});
+    return c;
   }
 };
 
@@ -233,6 +237,7 @@ struct SweepFileReader {
   SweepTable header;
   FileHeader structure;  // what a merged file copies
   hsize_t rows = 0;
+  long long version = 0;
 
   explicit SweepFileReader(const fs::path& path) : ctx(path.string() + ": ") {
     f = io::h5::open_file_read(path, ctx);
@@ -265,6 +270,11 @@ struct SweepFileReader {
     g = io::h5::open_group(f.get(), "cases", ctx);
     t.channels = io::h5::split_list(io::h5::read_string_attribute(g.get(), "channels", ctx, "cases/channels"));
     t.units = io::h5::split_list(io::h5::read_string_attribute(g.get(), "units", ctx, "cases/units"));
+    // v3: the ride and loads columns (v1 and v2 files have none).
+    version =
+        H5Aexists(f.get(), "version") > 0 ? io::h5::read_integer_attribute(f.get(), "version", ctx, "version") : 1;
+    t.ride_columns = io::h5::split_list(
+        io::h5::read_optional_string_attribute(g.get(), "ride_columns", ctx, "cases/ride_columns").value_or(""));
     rows = static_cast<hsize_t>(io::h5::read_integer_attribute(g.get(), "rows", ctx, "cases/rows"));
   }
 
@@ -359,12 +369,12 @@ struct SweepFileReader {
 
   // The records at file positions *at (in that order), or of every row when at is null.
   [[nodiscard]] std::vector<SweepRecord> read(const std::vector<hsize_t>* at) const {
-    const hsize_t np = header.parameter_names.size(), nc = header.channels.size();
+    const hsize_t np = header.parameter_names.size(), nc = header.channels.size(), nr = header.ride_columns.size();
     const std::string cctx = ctx + "cases/";
     const hid_t gg = g.get();
     std::vector<std::int64_t> index, stats;
     std::vector<std::int8_t> status, lifted;
-    std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
+    std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall, ride;
     std::vector<char*> errors;
     read_rows(gg, "index", H5T_NATIVE_INT64, 0, rows, at, index, cctx);
     read_rows(gg, "parameters", H5T_NATIVE_DOUBLE, np, rows, at, params, cctx);
@@ -381,6 +391,7 @@ struct SweepFileReader {
     read_rows(gg, "duration_s", H5T_NATIVE_DOUBLE, 0, rows, at, duration, cctx);
     read_rows(gg, "solver_stats", H5T_NATIVE_INT64, kSweepStats, rows, at, stats, cctx);
     read_rows(gg, "wall_time_s", H5T_NATIVE_DOUBLE, 0, rows, at, wall, cctx);
+    if (nr > 0) read_rows(gg, "ride", H5T_NATIVE_DOUBLE, nr, rows, at, ride, cctx);
     std::vector<SweepRecord> out(index.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
       SweepRecord& r = out[i];
@@ -399,6 +410,8 @@ struct SweepFileReader {
         r.peak_time_s = slice(peak_t);
         r.peak_position_m = slice(peak_x);
         r.rms = slice(rms);
+        r.ride.assign(ride.begin() + static_cast<std::ptrdiff_t>(i * nr),
+                      ride.begin() + static_cast<std::ptrdiff_t>((i + 1) * nr));
       }
       r.tyre_left_ground = lifted[i];
       r.duration_s = duration[i];
@@ -427,6 +440,7 @@ struct SweepFileBuilder {
       : ctx(target.string() + ": "), header(std::move(h)), info(in) {
     layout.params = header.axes.size();
     layout.channels = in.channels.size();
+    layout.ride = in.ride_columns.size();
     range = sweep_shard_range(header.case_count, in.shard);
   }
   void create(const fs::path& at);
@@ -558,6 +572,7 @@ void SweepFileBuilder::create(const fs::path& at) {
   io::h5::write_string_attribute(m.cases.get(), "units", io::h5::join_list(info.units), m.ctx);
   std::vector<std::string> stat_names(kSweepStatNames.begin(), kSweepStatNames.end());
   io::h5::write_string_attribute(m.cases.get(), "solver_stats", io::h5::join_list(stat_names), m.ctx);
+  io::h5::write_string_attribute(m.cases.get(), "ride_columns", io::h5::join_list(info.ride_columns), m.ctx);
   for (const auto& c : m.layout.columns()) create_column(m.cases.get(), c, m.ctx + "cases/");
   set_int64_attribute(m.cases.get(), "rows", 0, m.ctx);
   {
@@ -567,6 +582,7 @@ void SweepFileBuilder::create(const fs::path& at) {
     write_string_list(g, "channel", info.channels, cctx);
     write_string_list(g, "parameter", names, cctx);
     write_string_list(g, "solver_stat", stat_names, cctx);
+    write_string_list(g, "ride_column", info.ride_columns, cctx);
     std::vector<const char*> per_case;
     for (const auto& c : m.layout.columns())
       if (std::string(c.name) != "index") per_case.push_back(c.name);
@@ -574,6 +590,7 @@ void SweepFileBuilder::create(const fs::path& at) {
     attach_scale(g, "channel", {"peak", "peak_time_s", "peak_position_m", "rms"}, 1, cctx);
     attach_scale(g, "parameter", {"parameters"}, 1, cctx);
     attach_scale(g, "solver_stat", {"solver_stats"}, 1, cctx);
+    if (m.layout.ride > 0) attach_scale(g, "ride_column", {"ride"}, 1, cctx);
   }
   m.histories = io::h5::create_group(f, "histories", m.ctx);
   {
@@ -608,10 +625,10 @@ void SweepFileBuilder::write_rows(const std::vector<SweepRecord>& batch) {
   const std::string cctx = m.ctx + "cases/";
   const auto n = static_cast<hsize_t>(batch.size());
   const auto at = static_cast<hsize_t>(m.rows);
-  const std::size_t np = m.layout.params, nc = m.layout.channels;
+  const std::size_t np = m.layout.params, nc = m.layout.channels, nr = m.layout.ride;
   std::vector<std::int64_t> index, stats;
   std::vector<std::int8_t> status, lifted;
-  std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall;
+  std::vector<double> params, peak, peak_t, peak_x, rms, duration, wall, ride;
   std::vector<const char*> errors;
   for (const auto& r : batch) {
     if (r.parameters.size() != np) throw std::logic_error("sweep record: wrong parameter count");
@@ -619,16 +636,18 @@ void SweepFileBuilder::write_rows(const std::vector<SweepRecord>& batch) {
     params.insert(params.end(), r.parameters.begin(), r.parameters.end());
     status.push_back(static_cast<std::int8_t>(r.status));
     errors.push_back(r.error.c_str());
-    const auto put = [&](std::vector<double>& dst, const std::vector<double>& src) {
-      if (src.size() == nc)
+    const auto put = [&](std::vector<double>& dst, const std::vector<double>& src, std::size_t width = 0) {
+      width = width ? width : nc;
+      if (src.size() == width)
         dst.insert(dst.end(), src.begin(), src.end());
-      else
-        dst.insert(dst.end(), nc, std::numeric_limits<double>::quiet_NaN());  // failed case
+      else  // a failed case (or, for the ride, a record of a journal before the ride columns)
+        dst.insert(dst.end(), width, std::numeric_limits<double>::quiet_NaN());
     };
     put(peak, r.peak);
     put(peak_t, r.peak_time_s);
     put(peak_x, r.peak_position_m);
     put(rms, r.rms);
+    if (nr > 0) put(ride, r.ride, nr);
     lifted.push_back(r.tyre_left_ground);
     duration.push_back(r.duration_s);
     stats.insert(stats.end(), r.stats.begin(), r.stats.end());
@@ -650,6 +669,7 @@ void SweepFileBuilder::write_rows(const std::vector<SweepRecord>& batch) {
   append_rows(g, "duration_s", H5T_NATIVE_DOUBLE, 0, at, n, duration.data(), cctx);
   append_rows(g, "solver_stats", H5T_NATIVE_INT64, kSweepStats, at, n, stats.data(), cctx);
   append_rows(g, "wall_time_s", H5T_NATIVE_DOUBLE, 0, at, n, wall.data(), cctx);
+  if (nr > 0) append_rows(g, "ride", H5T_NATIVE_DOUBLE, nr, at, n, ride.data(), cctx);
   {
     // Histories: appended to the concatenated datasets, [sample][channel].
     std::vector<std::int64_t> hcase, hstart, hlength;
@@ -692,16 +712,27 @@ void SweepFileBuilder::write_rows(const std::vector<SweepRecord>& batch) {
 void SweepFileWriter::Impl::seed_journal_from_file() {
   Impl& m = *this;
   SweepTable header;
+  long long version = 0;
   {
     const io::h5::QuietErrors quiet;
-    header = SweepFileReader(m.path).header;
+    const SweepFileReader reader(m.path);
+    header = reader.header;
+    version = reader.version;
   }
+  // Before the hash: a file of an older taxi differs in its hash too, but this says why.
+  if (version < 3)
+    io::h5::fail(m.ctx, "version",
+                 "is a taxi-sweep v" + std::to_string(version) +
+                     " file (before the ride and loads columns): refusing to resume it. Finish it with the taxi "
+                     "that started it, or pass --overwrite to start again");
   if (header.spec_hash != m.spec->hash)
     io::h5::fail(m.ctx, "spec_hash",
                  "was written for another spec (hash " + header.spec_hash + ", this spec " + m.spec->hash +
                      "); refusing to resume. Remove it or pass --overwrite to start again");
   if (header.channels != m.info.channels)
     io::h5::fail(m.ctx, "cases/channels", "holds other channels than this run; refusing to resume");
+  if (header.ride_columns != m.info.ride_columns)
+    io::h5::fail(m.ctx, "cases/ride_columns", "holds other ride columns than this run; refusing to resume");
   if (header.shard.index != m.info.shard.index || header.shard.count != m.info.shard.count)
     io::h5::fail(m.ctx, "shard",
                  "holds shard " + header.shard.text() + " of this spec, this run is shard " + m.info.shard.text() +
@@ -744,6 +775,11 @@ SweepFileWriter::SweepFileWriter(const fs::path& path, const SweepSpec& spec, co
   const auto journal = read_journal_cases(
       m.journal_path, m.range, info.shard, [&](SweepRecord&& r) { m.done.push_back(r.index); }, m.journal_bytes);
   if (journal) {
+    if (journal->version < 2)
+      io::h5::fail(m.journal_path.string() + ": ", "",
+                   "is a sweep journal of format " + std::to_string(journal->version) +
+                       " (before the ride and loads columns): refusing to resume it. Finish it with the taxi that "
+                       "started it, or pass --overwrite to start again");
     if (journal->spec_hash != spec.hash)
       io::h5::fail(m.journal_path.string() + ": ", "",
                    "is the journal of another spec (hash " + journal->spec_hash + ", this spec " + spec.hash +
@@ -867,6 +903,8 @@ SweepMergeSummary merge_sweep_files(const fs::path& output, const std::vector<fs
       io::h5::fail(ctx, "axes", "has another product than " + ref.path.string());
     if (x.head.channels != ref.head.channels || x.head.units != ref.head.units)
       io::h5::fail(ctx, "cases/channels", "holds other channels than " + ref.path.string());
+    if (x.head.ride_columns != ref.head.ride_columns)
+      io::h5::fail(ctx, "cases/ride_columns", "holds other ride columns than " + ref.path.string());
   }
   std::sort(in.begin(), in.end(),
             [](const Input& a, const Input& b) { return a.head.range.begin < b.head.range.begin; });
@@ -888,7 +926,8 @@ SweepMergeSummary merge_sweep_files(const fs::path& output, const std::vector<fs
   if (covered < s.case_count) s.missing.push_back({covered, s.case_count});
 
   SweepFileBuilder m(output, ref.structure,
-                     SweepFileInfo{command_line, taxi_version, ref.head.channels, ref.head.units, SweepShard{}});
+                     SweepFileInfo{command_line, taxi_version, ref.head.channels, ref.head.units, SweepShard{},
+                                   ref.head.ride_columns});
   io::AtomicFile out(output);
   m.create(out.temp_path());
   std::vector<SweepRecord> batch;
@@ -940,6 +979,7 @@ void write_sweep_csv(const fs::path& sweep_file, const fs::path& csv_path, std::
     out << ",wall_time_s";
     for (const auto& c : t.channels)
       for (const char* q : {".peak", ".peak_time_s", ".peak_position_m", ".rms"}) out << "," << csv_cell(c + q);
+    for (const auto& c : t.ride_columns) out << "," << csv_cell(c);
     out << "\n";
     (void)for_each_sweep_record(
         sweep_file,
@@ -962,6 +1002,9 @@ void write_sweep_csv(const fs::path& sweep_file, const fs::path& csv_path, std::
             out << "," << num(r.peak[c]) << "," << num(r.peak_time_s[c]) << "," << num(r.peak_position_m[c]) << ","
                 << num(r.rms[c]);
           }
+          // Ride columns: "nan" where an ok case has no figure, empty cells for a failed one.
+          for (std::size_t c = 0; c < t.ride_columns.size(); ++c)
+            out << "," << (r.status == SweepStatus::ok && r.ride.size() == t.ride_columns.size() ? num(r.ride[c]) : "");
           out << "\n";
         },
         block);

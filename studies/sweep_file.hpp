@@ -1,5 +1,5 @@
 #pragma once
-// The sweep results file (`taxi-sweep` v1, HDF5; layout in docs/sweep.md) and its CSV export.
+// The sweep results file (`taxi-sweep` v3, HDF5; layout in docs/sweep.md) and its CSV export.
 //
 // While a sweep runs, its cases go to its journal (`<file>.journal`, sweep_journal.hpp): an
 // append-only file of checksummed records, each batch synced to disk, which no interruption can
@@ -24,7 +24,8 @@ namespace taxi::studies {
 struct SweepFileInfo {
   std::string command_line, taxi_version;
   std::vector<std::string> channels, units;
-  SweepShard shard;  // the cases this file holds: shard K/N of the product (1/1: all)
+  SweepShard shard;                         // the cases this file holds: shard K/N of the product (1/1: all)
+  std::vector<std::string> ride_columns{};  // the ride and loads columns (SweepChannels::ride_columns)
 };
 
 class SweepFileWriter {
@@ -72,7 +73,8 @@ struct SweepTable {
   std::vector<std::string> parameter_names;                // one per axis
   std::vector<std::vector<std::string>> parameter_labels;  // per axis (empty: numeric)
   std::vector<std::string> channels, units;
-  std::vector<SweepRecord> records;  // histories not loaded
+  std::vector<std::string> ride_columns;  // v3; none in v1 and v2 files (their records: no ride values)
+  std::vector<SweepRecord> records;       // histories not loaded
 };
 SweepTable read_sweep_file(const std::filesystem::path& path);
 // Every row of a sweep file in case-index order, `block` rows read at a time, with its history
@@ -101,8 +103,9 @@ SweepMergeSummary merge_sweep_files(const std::filesystem::path& output,
 
 // CSV of a sweep file: one row per case in index order: case_index, the parameters (labels as
 // text), status, error, tyre_left_ground, duration_s, solver statistics, wall_time_s, then per
-// channel <ch>.peak, <ch>.peak_time_s, <ch>.peak_position_m, <ch>.rms. Numbers in shortest
-// round-trip form (a failed case's channel cells are empty). Streamed (for_each_sweep_record,
+// channel <ch>.peak, <ch>.peak_time_s, <ch>.peak_position_m, <ch>.rms, then the ride columns.
+// Numbers in shortest round-trip form (a failed case's channel and ride cells are empty; a
+// missing ride figure of an ok case is "nan"). Streamed (for_each_sweep_record,
 // `block` rows at a time); written atomically.
 void write_sweep_csv(const std::filesystem::path& sweep_file, const std::filesystem::path& csv_path,
                      std::size_t block = 4096);

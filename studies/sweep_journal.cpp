@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kMagic = "taxi-sweep-journal 1";
+constexpr const char* kMagic = "taxi-sweep-journal 2";
+constexpr const char* kMagicV1 = "taxi-sweep-journal 1";  // before the ride columns: read, not resumed
 // A record larger than this is taken as damage, not allocated (a history of 10^9 doubles).
 constexpr std::uint64_t kMaxRecordBytes = 8ULL << 30;
 
@@ -67,7 +68,8 @@ std::optional<SweepJournalHeader> scan_journal(
   if (!in) fail(path, std::string("cannot open the sweep journal: ") + std::strerror(errno));
   std::string magic, hash;
   const bool magic_line = static_cast<bool>(std::getline(in, magic)) && !in.eof();
-  if (!magic_line || magic != kMagic) {
+  const bool v1 = magic_line && magic == kMagicV1;
+  if (!magic_line || (magic != kMagic && !v1)) {
     // Empty, or its header cut short (a kill right after the journal was created): nothing was
     // journaled yet.
     if (!magic_line && std::string(kMagic).compare(0, magic.size(), magic) == 0) return std::nullopt;
@@ -77,6 +79,7 @@ std::optional<SweepJournalHeader> scan_journal(
   if (!std::getline(in, hash) || in.eof()) return std::nullopt;  // the hash line cut short: likewise
   SweepJournalHeader h;
   h.spec_hash = hash;
+  h.version = v1 ? 1 : 2;
   intact_bytes = static_cast<std::uint64_t>(in.tellg());
   std::vector<char> bytes;
   while (true) {

@@ -9,9 +9,13 @@
 //
 // Format (native byte order: the same machine or a homogeneous cluster, as the
 // MPI records):
-//   "taxi-sweep-journal 1\n" <spec hash> "\n"
+//   "taxi-sweep-journal 2\n" <spec hash> "\n"
 //   then per record: uint64 size, uint64 FNV-1a of the bytes, the bytes
 //   (studies::pack).
+// Format 2 records end with the ride columns; format 1 journals (before them) are still read,
+// their records without ride values, but a sweep does not resume one (sweep_file.cpp): its
+// cases would have no ride columns. An older taxi refuses a format 2 journal by its first line
+// rather than taking its longer records for damage and cutting them off.
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +32,7 @@ std::filesystem::path sweep_journal_path(const std::filesystem::path& sweep_file
 
 struct SweepJournalHeader {
   std::string spec_hash;
+  int version = 2;  // of the format (header comment); read: 1 or 2
 };
 
 // Reads a journal: its header, then each intact record in order, handed to

@@ -15,8 +15,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -140,10 +140,8 @@ SweepSummary run_root(const SweepSpec& spec, const std::filesystem::path& out, c
 SweepSummary run_worker(const SweepSpec& spec) {
   SweepSummary s;
   std::optional<SweepWorker> worker;
-  std::vector<std::string> channels;
   try {
-    channels = sweep_channels(spec).names;
-    worker.emplace(spec, channels);
+    worker.emplace(spec, sweep_channels(spec));
   } catch (...) {
     MPI_Send(nullptr, 0, MPI_BYTE, 0, kQuit, MPI_COMM_WORLD);
     throw;

@@ -1,5 +1,6 @@
 // Flat byte image of a SweepRecord: fixed-size fields in order, each vector as its length
-// (uint64) then its elements. Doubles are copied bit for bit.
+// (uint64) then its elements. Doubles are copied bit for bit. The ride vector is the last field:
+// images of journal format 1 end before it.
 #include "studies/sweep_record.hpp"
 
 #include <cstring>
@@ -44,6 +45,7 @@ class Reader {
     pos_ += v.size() * sizeof(T);
     return v;
   }
+  [[nodiscard]] bool at_end() const { return pos_ == size_; }
   void finish() const {
     if (pos_ != size_) fail();
   }
@@ -58,6 +60,15 @@ class Reader {
 };
 
 }  // namespace
+
+std::vector<std::string> sweep_ride_columns(const std::vector<std::string>& gears) {
+  std::vector<std::string> out;
+  for (const char* point : {"pilot_", "cg_"})
+    for (const char* c : kSweepRidePointColumns) out.push_back(std::string(point) + c);
+  for (const auto& g : gears)
+    for (const char* c : kSweepRideGearColumns) out.push_back(g + "_" + c);
+  return out;
+}
 
 std::vector<char> pack(const SweepRecord& r) {
   Writer w;
@@ -75,6 +86,7 @@ std::vector<char> pack(const SweepRecord& r) {
   w.put(r.wall_time_s);
   w.put_vector(r.t_s);
   w.put_vector(r.history);
+  w.put_vector(r.ride);
   return std::move(w.out);
 }
 
@@ -96,6 +108,7 @@ SweepRecord unpack(const char* data, std::size_t size) {
   r.wall_time_s = rd.get<double>();
   r.t_s = rd.get_vector<double>();
   r.history = rd.get_vector<double>();
+  if (!rd.at_end()) r.ride = rd.get_vector<double>();
   rd.finish();
   return r;
 }

@@ -37,9 +37,10 @@ bool sweep_stop_requested() noexcept { return g_stop.load(); }
 
 SweepCoordinator::SweepCoordinator(const SweepSpec& spec, const std::filesystem::path& out, const SweepOptions& opt)
     : spec_(spec), opt_(opt), channels_(sweep_channels(spec)), out_(out) {
-  writer_ = std::make_unique<SweepFileWriter>(
-      out, spec, SweepFileInfo{opt.command_line, opt.taxi_version, channels_.names, channels_.units, opt.shard},
-      opt.overwrite);
+  writer_ = std::make_unique<SweepFileWriter>(out, spec,
+                                              SweepFileInfo{opt.command_line, opt.taxi_version, channels_.names,
+                                                            channels_.units, opt.shard, channels_.ride_columns},
+                                              opt.overwrite);
   const SweepRange range = sweep_shard_range(spec.case_count(), opt.shard);
   const std::int64_t n = range.size();
   std::vector<bool> done(static_cast<std::size_t>(n), false);
@@ -172,7 +173,7 @@ SweepWorkerThreads::SweepWorkerThreads(const SweepSpec& spec, SweepCoordinator& 
     try {
       threads_.emplace_back([this, &spec, &coordinator] {
         try {
-          SweepWorker worker(spec, coordinator.channels().names);
+          SweepWorker worker(spec, coordinator.channels());
           while (auto i = coordinator.next_case()) coordinator.submit(worker.run(*i));
         } catch (...) {
           // SweepWorker::run records case failures itself; this is out of memory and the like.

@@ -94,7 +94,7 @@ class SpecReader {
       throw CaseError(path_.string() + (b.line > 0 ? ":" + std::to_string(b.line) : "") +
                       ": TOML syntax error: " + std::string(e.description()));
     }
-    r_.allow_keys(root, "", {"case", "profile", "run"});
+    r_.allow_keys(root, "", {"case", "profile", "run", "ride"});
 
     // [case]
     const toml::table& c = r_.table(root, "", "case");
@@ -157,6 +157,24 @@ class SpecReader {
       const auto* b = h->as_boolean();
       if (!b) r_.fail_at(h, "run.histories", "expected true or false, got " + TomlReader::describe(*h));
       spec.histories = b->get();
+    }
+
+    // [ride] (optional): the weighting and pilot station of the ride columns. The point is
+    // checked against the case by sweep_channels (the case is not loaded here).
+    if (const toml::table* rt = r_.opt_table(root, "", "ride")) {
+      r_.allow_keys(*rt, "ride", {"weighting", "pilot_point"});
+      if (auto w = r_.opt_string(*rt, "ride", "weighting")) {
+        try {
+          spec.ride_weighting = ride::weighting_from_string(*w);
+        } catch (const std::invalid_argument&) {
+          r_.fail_at(rt->get("weighting"), "ride.weighting",
+                     "expected \"Wk\" (vertical), \"Wd\" (horizontal) or \"Wb\" (rail), got \"" + *w + "\"");
+        }
+      }
+      if (auto p = r_.opt_string(*rt, "ride", "pilot_point")) {
+        if (p->empty()) r_.fail_at(rt->get("pilot_point"), "ride.pilot_point", "expected a point name of the case");
+        spec.ride_pilot_point = *p;
+      }
     }
 
     // [profile]
@@ -350,7 +368,10 @@ class SpecReader {
     for (double c : s.contact_length_m) os << " " << sweep_number_text(c);
     os << "\nchannels";
     for (const auto& c : s.channels) os << " " << c;
-    os << "\nhistories " << s.histories << "\ncase " << s.case_path.filename().string() << "\n";
+    // The ride settings are always part of the hash (a journal or file of another weighting or
+    // pilot station holds other ride columns), which also refuses files of a taxi before them.
+    os << "\nhistories " << s.histories << "\ncase " << s.case_path.filename().string() << "\nride "
+       << ride::to_string(s.ride_weighting) << " pilot " << s.ride_pilot_point << "\n";
     return os.str();
   }
 

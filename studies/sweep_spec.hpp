@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ride/iso2631_weighting.hpp"
 #include "runway/profile.hpp"
 #include "solvers/frf_result.hpp"
 
@@ -57,7 +58,10 @@ struct SweepSpec {
   std::vector<double> contact_length_m;  // per gear (empty: point contact)
   std::vector<std::string> channels;     // empty: the case's [outputs] or default channels
   bool histories = false;                // store the full time history of every case
-  std::string hash;                      // 16 hex digits: FNV-1a of the canonical spec + case file
+  // [ride]: the ride and loads summary columns of every case (docs/sweep.md).
+  ride::Weighting ride_weighting = ride::Weighting::Wk;
+  std::string ride_pilot_point;  // empty: the case's pilot, pilot_station or cockpit point
+  std::string hash;              // 16 hex digits: FNV-1a of the canonical spec + case file
 
   [[nodiscard]] std::int64_t case_count() const;
   [[nodiscard]] SweepPoint point(std::int64_t index) const;  // 0 <= index < case_count()

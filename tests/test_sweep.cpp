@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -73,6 +74,11 @@ void expect_same(const SweepRecord& a, const SweepRecord& b) {
   EXPECT_EQ(a.tyre_left_ground, b.tyre_left_ground);
   EXPECT_EQ(a.duration_s, b.duration_s);
   EXPECT_EQ(a.stats, b.stats);
+  // The ride columns may hold NaN (no figure): compared bit for bit.
+  EXPECT_EQ(a.ride.size(), b.ride.size()) << "case " << a.index;
+  EXPECT_TRUE(a.ride.size() == b.ride.size() &&
+              std::memcmp(a.ride.data(), b.ride.data(), a.ride.size() * sizeof(double)) == 0)
+      << "ride columns of case " << a.index;
 }
 
 // Reruns the sweep on `part` (a resume) and checks that it completes with `done` cases taken
@@ -178,7 +184,7 @@ TEST(SweepCase, PeakOfTheOscillatorStepResponseMatchesClosedForm) {
                            "duration_s = 2.0\noutput_rate_hz = 2000.0\nrelative_tolerance = 1e-9\n"
                            "absolute_tolerance = 1e-12\nchannels = [\"wheel.disp_z\"]\nhistories = true\n";
   const SweepSpec spec = load_sweep_spec(write_spec("step.toml", text));
-  SweepWorker w(spec, {"wheel.disp_z"});
+  SweepWorker w(spec, sweep_channels(spec));
   const SweepRecord r = w.run(0);
   ASSERT_EQ(r.status, SweepStatus::ok) << r.error;
   const double m = 1000.0, k = 3.947841760e4, c = 1.256637061e3, h = 0.01, t0 = 0.2;
@@ -256,7 +262,7 @@ TEST(SweepRun, ThreadsGiveBitIdenticalResultsAndCsvMatches) {
   const fs::path reversed = temp_dir() / "reversed.h5", csv2 = temp_dir() / "reversed.csv";
   {
     const SweepChannels ch = sweep_channels(spec);
-    SweepFileWriter w(reversed, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}}, true);
+    SweepFileWriter w(reversed, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}, ch.ride_columns}, true);
     const std::vector<SweepRecord> rs(a.records.rbegin(), a.records.rend());
     w.append({rs.begin(), rs.begin() + 7});
     w.append({rs.begin() + 7, rs.end()});
@@ -310,7 +316,8 @@ TEST(SweepJournal, AKilledSweepLosesNoJournaledCaseAndLeavesTheOldFileUntouched)
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    SweepFileWriter w(part, spec, SweepFileInfo{"test", "test", channels.names, channels.units, {}}, true);
+    SweepFileWriter w(part, spec,
+                      SweepFileInfo{"test", "test", channels.names, channels.units, {}, channels.ride_columns}, true);
     w.append({table.records[0], table.records[1], table.records[2]});
     w.append({table.records[7], table.records[4]});
     std::raise(SIGKILL);
@@ -385,7 +392,7 @@ TEST(SweepJournal, ASnapshotBesideARunningSweepHoldsTheCasesSoFar) {
   (void)run_sweep(spec, clean, quiet(1));
   const SweepTable table = read_sweep_file(clean);
   const SweepChannels ch = sweep_channels(spec);
-  const SweepFileInfo info{"test", "test", ch.names, ch.units, {}};
+  const SweepFileInfo info{"test", "test", ch.names, ch.units, {}, ch.ride_columns};
   fs::remove(part);
   fs::remove(sweep_journal_path(part));
   {
@@ -492,7 +499,7 @@ TEST(SweepJournal, OverwriteBesideARunningSweepIsRefusedAndLeavesItsJournalAlone
   const SweepChannels ch = sweep_channels(spec);
   fs::remove(part);
   fs::remove(journal);
-  SweepFileWriter running(part, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}}, true);
+  SweepFileWriter running(part, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}, ch.ride_columns}, true);
   running.append({table.records[2], table.records[5], table.records[7]});
   try {
     (void)run_sweep(spec, part, quiet(1));  // quiet() sets overwrite

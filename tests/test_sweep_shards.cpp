@@ -291,7 +291,7 @@ TEST(SweepShard, TheFileIsInCaseOrderWhateverTheCompletionOrder) {
     // The journal in reverse completion order, one case twice (a resumed batch): the first
     // record of a case is kept, the file is in case order.
     const SweepChannels ch = sweep_channels(spec);
-    SweepFileWriter w(rev, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}}, true);
+    SweepFileWriter w(rev, spec, SweepFileInfo{"test", "test", ch.names, ch.units, {}, ch.ride_columns}, true);
     std::vector<SweepRecord> rs(records.rbegin(), records.rend());
     w.append({rs.begin(), rs.begin() + 5});
     SweepRecord dup = rs[2];

@@ -601,6 +601,124 @@ def sweep_figure(path, channels_option, title):
     return fig
 
 
+def read_sweep_columns(path):
+    """The per-case columns --map can draw: the ride and loads columns (v3 files) and each
+    channel's <channel>.peak (largest |value|) and <channel>.rms; with the parameters."""
+    with open_h5(path) as h5:
+        cases = h5["cases"]
+        rows = int(cases.attrs["rows"])
+        names = as_text(cases.attrs["parameters"]).split("\n")
+        labels = {}
+        for ds in h5["axes"].values():
+            text = as_text(ds.attrs["labels"])
+            if text:
+                labels[as_text(ds.attrs["name"])] = text.split("\n")
+        params = np.asarray(cases["parameters"][:rows], dtype=float).reshape(rows, len(names))
+        status = np.asarray(cases["status"][:rows])
+        columns = {}
+        ride_names = [c for c in as_text(cases.attrs.get("ride_columns", "")).split(",") if c]
+        if ride_names:
+            ride = np.asarray(cases["ride"][:rows], dtype=float).reshape(rows, len(ride_names))
+            for k, c in enumerate(ride_names):
+                columns[c] = ride[:, k]
+        channels = [c for c in as_text(cases.attrs["channels"]).split(",") if c]
+        peak = np.asarray(cases["peak"][:rows], dtype=float).reshape(rows, len(channels))
+        rms = np.asarray(cases["rms"][:rows], dtype=float).reshape(rows, len(channels))
+        for k, c in enumerate(channels):
+            columns[c + ".peak"] = np.abs(peak[:, k])
+            columns[c + ".rms"] = rms[:, k]
+        complete = int(h5.attrs.get("complete", 0)) == 1
+        case_count = int(h5.attrs.get("case_count", rows))
+    return names, labels, params, status, columns, complete, case_count
+
+
+def cell_edges(values):
+    """Edges of the cells centred on sorted values (midpoints; a lone value gets a width)."""
+    v = np.asarray(values, dtype=float)
+    if len(v) == 1:
+        half = 0.05 * abs(v[0]) or 0.5
+        return np.array([v[0] - half, v[0] + half])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+MAX_MAP_PANELS = 12
+
+
+def sweep_map_figure(path, column, title):
+    """A colour map of one per-case column over speed (x) and profile height (y); one panel per
+    combination of the other swept parameters (the first MAX_MAP_PANELS, with a note)."""
+    names, labels, params, status, columns, complete, case_count = read_sweep_columns(path)
+    if column not in columns:
+        ride = [c for c in columns if not (c.endswith(".peak") or c.endswith(".rms"))]
+        other = [c for c in columns if c not in ride]
+        ride_text = ", ".join(ride) or "none (a file written before them)"
+        fail(f"{path}: no column '{column}' to map; ride and loads columns: {ride_text}; "
+             f"channel columns: {', '.join(other)}")
+    for needed in ("speed_m_per_s", "profile.height_m"):
+        if needed not in names:
+            fail(f"{path}: no {needed} parameter: --map draws over speed and profile height")
+    ok = status == 0
+    if not ok.any():
+        fail(f"{path}: no successful case to map")
+    values = np.where(ok, columns[column], np.nan)
+    i_speed, i_height = names.index("speed_m_per_s"), names.index("profile.height_m")
+    speeds = np.unique(params[:, i_speed])
+    heights = np.unique(params[:, i_height])
+    others = [i for i, n in enumerate(names)
+              if i not in (i_speed, i_height) and len(np.unique(params[:, i])) > 1]
+    combos = sorted({tuple(params[j, others]) for j in range(len(params))})
+    note = ""
+    if len(combos) > MAX_MAP_PANELS:
+        note = f" (first {MAX_MAP_PANELS} of {len(combos)} combinations of the other parameters)"
+        combos = combos[:MAX_MAP_PANELS]
+
+    def describe(combo):
+        parts = []
+        for i, v in zip(others, combo):
+            n = names[i]
+            text = labels[n][int(v)] if n in labels else f"{v:g}"
+            parts.append(f"{n.replace('profile.', '')}={text}")
+        return ", ".join(parts)
+
+    # One colour scale for every panel, so that panels compare.
+    finite = values[np.isfinite(values)]
+    vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    if vmin == vmax:
+        vmin, vmax = vmin - 0.5 * (abs(vmin) or 1.0), vmax + 0.5 * (abs(vmax) or 1.0)
+    ncol = min(len(combos), 3)
+    nrow = (len(combos) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol + 1.2, 3.6 * nrow + 1.0), squeeze=False)
+    xe, ye = cell_edges(speeds), cell_edges(heights * 1000.0)
+    mesh = None
+    for k, combo in enumerate(combos):
+        ax = axes[k // ncol][k % ncol]
+        grid = np.full((len(heights), len(speeds)), np.nan)
+        sel = np.ones(len(params), dtype=bool)
+        for i, v in zip(others, combo):
+            sel &= params[:, i] == v
+        for j in np.nonzero(sel)[0]:
+            grid[np.searchsorted(heights, params[j, i_height]), np.searchsorted(speeds, params[j, i_speed])] = values[j]
+        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(grid), vmin=vmin, vmax=vmax, cmap="viridis")
+        if grid.size <= 64:  # small grids: the value in each cell
+            for a in range(len(heights)):
+                for b in range(len(speeds)):
+                    if np.isfinite(grid[a, b]):
+                        shade = (grid[a, b] - vmin) / (vmax - vmin)
+                        ax.text(speeds[b], heights[a] * 1000.0, f"{grid[a, b]:.4g}", ha="center", va="center",
+                                fontsize=7, color="black" if shade > 0.6 else "white")
+        ax.set_xlabel("speed (m/s)")
+        ax.set_ylabel("profile height (mm)")
+        if others:
+            ax.set_title(describe(combo), fontsize=9)
+    for k in range(len(combos), nrow * ncol):
+        axes[k // ncol][k % ncol].set_visible(False)
+    fig.colorbar(mesh, ax=axes.ravel().tolist(), label=column + " (blank: NaN or failed)")
+    status_text = "" if complete else f" (incomplete: {len(params)} of {case_count} cases)"
+    fig.suptitle((title or f"Sweep {os.path.basename(path)}: {column}") + status_text + note, fontsize=10)
+    return fig
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -613,11 +731,21 @@ def main(argv):
     parser.add_argument("--title", help="figure title (default: case name and configuration)")
     parser.add_argument("--logx", action="store_true", help="logarithmic frequency axis")
     parser.add_argument("--dpi", type=float, default=110.0, help="resolution (default 110)")
+    parser.add_argument("--map", metavar="COLUMN",
+                        help="a sweep file: colour map of a per-case column over speed and profile height "
+                             "(a ride and loads column such as pilot_peak_g, cg_aw_m_s2, "
+                             "nose_gear_tyre_load_factor, or <channel>.peak, <channel>.rms)")
     args = parser.parse_args(argv)
     if is_sweep_file(args.input):
         if args.measured or args.test:
             fail("--measured and --test do not apply to a sweep")
+        if args.map:
+            if args.channels:
+                fail("--map and --channels exclude each other (--map draws one column)")
+            return save_figure(sweep_map_figure(args.input, args.map, args.title), args.output, args.dpi)
         return save_figure(sweep_figure(args.input, args.channels, args.title), args.output, args.dpi)
+    if args.map:
+        fail(f"{args.input}: --map applies to a sweep file (taxi sweep) only")
 
     chosen_channels = parse_channels(args.channels)
     with open_h5(args.input) as h5:

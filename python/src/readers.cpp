@@ -122,7 +122,7 @@ py::dict read_measured(const std::string& path) {
 // (studies::for_each_sweep_record), histories not loaded.
 py::dict read_sweep(const std::string& path) {
   std::vector<std::int64_t> index;
-  std::vector<std::vector<double>> parameters, peak, peak_t, peak_x, rms;
+  std::vector<std::vector<double>> parameters, peak, peak_t, peak_x, rms, ride;
   std::vector<int> status, left;
   std::vector<std::string> errors;
   std::vector<double> duration, wall;
@@ -143,6 +143,7 @@ py::dict read_sweep(const std::string& path) {
       peak_t.push_back(std::move(r.peak_time_s));
       peak_x.push_back(std::move(r.peak_position_m));
       rms.push_back(std::move(r.rms));
+      ride.push_back(std::move(r.ride));
     });
   }
   // A failed case has no channel values: NaN in its row, so the arrays stay rectangular.
@@ -150,6 +151,9 @@ py::dict read_sweep(const std::string& path) {
   for (auto* v : {&peak, &peak_t, &peak_x, &rms})
     for (auto& row : *v)
       if (row.size() != nch) row.assign(nch, std::numeric_limits<double>::quiet_NaN());
+  const std::size_t nride = head.ride_columns.size();
+  for (auto& row : ride)
+    if (row.size() != nride) row.assign(nride, std::numeric_limits<double>::quiet_NaN());
   py::dict d;
   d["spec_hash"] = head.spec_hash;
   d["spec_text"] = head.spec_text;
@@ -176,6 +180,13 @@ py::dict read_sweep(const std::string& path) {
   d["peak_time_s"] = to_array(peak_t);
   d["peak_position_m"] = to_array(peak_x);
   d["rms"] = to_array(rms);
+  // The ride and loads columns (docs/sweep.md; none in files before taxi-sweep v3).
+  d["ride_columns"] = head.ride_columns;
+  py::array_t<double> rd = to_array(ride);
+  if (ride.empty() || nride == 0)
+    rd = py::array_t<double>(
+        std::vector<py::ssize_t>{static_cast<py::ssize_t>(ride.size()), static_cast<py::ssize_t>(nride)});
+  d["ride"] = rd;
   return d;
 }
 

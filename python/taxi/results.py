@@ -93,7 +93,9 @@ class MeasuredFile(_Result):
 class SweepTable(_Result):
     """The summary table of a taxi-sweep file: one row per case in index order (``case_index``,
     ``parameters`` [case, axis], ``status`` 0 ok / 1 failed, ``peak``, ``peak_time_s``,
-    ``peak_position_m``, ``rms`` [case, channel] (NaN for failed cases), ``stats``)."""
+    ``peak_position_m``, ``rms`` [case, channel] (NaN for failed cases), ``stats``, and the ride
+    and loads columns ``ride`` [case, ride column] named by ``ride_columns``: NaN where a case has
+    no figure or failed; none in files before taxi-sweep v3)."""
 
     def to_pandas(self):
         """One row per case: case_index, the parameters, status, then <channel>.peak/.rms..."""
@@ -108,6 +110,8 @@ class SweepTable(_Result):
         for i, ch in enumerate(self.channels):
             for q in ("peak", "peak_time_s", "peak_position_m", "rms"):
                 cols[f"{ch}.{q}"] = self[q][:, i]
+        for i, name in enumerate(self.ride_columns):
+            cols[name] = self.ride[:, i]
         return pd.DataFrame(cols)
 
 
