@@ -44,6 +44,10 @@ def test_sweep_equals_cli(taxi_cli, spec, tmp_path):
     np.testing.assert_array_equal(a.case_index, np.arange(12))
     for field in ("parameters", "peak", "peak_time_s", "peak_position_m", "rms", "duration_s", "stats"):
         np.testing.assert_array_equal(a[field], b[field], err_msg=field)
+    # The ride and loads columns (NaN where a case has no figure: equal NaN positions pass).
+    assert a.ride_columns == b.ride_columns and "cg_peak_g" in b.ride_columns
+    assert b.ride.shape == (12, len(b.ride_columns))
+    np.testing.assert_array_equal(a.ride, b.ride)
     # One case's history, the same in both files; its peak is the table's peak.
     h = taxi.read_sweep_history(cli_out, 7)
     np.testing.assert_array_equal(h["values"], taxi.read_sweep_history(py_out, 7)["values"])
@@ -59,6 +63,8 @@ def test_sweep_equals_cli(taxi_cli, spec, tmp_path):
         for j, ch in enumerate(b.channels):
             assert float(row[f"{ch}.peak"]) == b.peak[k, j]
             assert float(row[f"{ch}.rms"]) == b.rms[k, j]
+        for j, name in enumerate(b.ride_columns):
+            np.testing.assert_array_equal(float(row[name]), b.ride[k, j], err_msg=name)
 
 
 def test_sweep_table_to_pandas(spec, tmp_path):
@@ -69,6 +75,7 @@ def test_sweep_table_to_pandas(spec, tmp_path):
     df = t.to_pandas()
     assert isinstance(df, pd.DataFrame) and len(df) == 12
     np.testing.assert_array_equal(df[f"{t.channels[0]}.peak"].to_numpy(), t.peak[:, 0])
+    np.testing.assert_array_equal(df["cg_peak_g"].to_numpy(), t.ride[:, t.ride_columns.index("cg_peak_g")])
 
 
 def test_sweep_errors_name_the_file(tmp_path):
