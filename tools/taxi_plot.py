@@ -707,6 +707,10 @@ def sweep_map_figure(path, column, title):
                         shade = (grid[a, b] - vmin) / (vmax - vmin)
                         ax.text(speeds[b], heights[a] * 1000.0, f"{grid[a, b]:.4g}", ha="center", va="center",
                                 fontsize=7, color="black" if shade > 0.6 else "white")
+        if len(speeds) <= 12:  # ticks at the swept values
+            ax.set_xticks(speeds)
+        if len(heights) <= 12:
+            ax.set_yticks(heights * 1000.0)
         ax.set_xlabel("speed (m/s)")
         ax.set_ylabel("profile height (mm)")
         if others:
