@@ -80,12 +80,16 @@ std::complex<double> analog_weighting(Weighting w, double f_hz) {
 
 double valid_up_to_hz(double sample_rate_hz) { return std::min(0.075 * sample_rate_hz, 80.0); }
 
+std::string weighting_rate_problem(Weighting w, double sample_rate_hz) {
+  const WeightingParameters p = weighting_parameters(w);
+  if (std::isfinite(sample_rate_hz) && sample_rate_hz > 2.0 * p.f2_hz) return {};
+  return "ISO 2631 " + to_string(w) + " weighting: the sample rate must be above " + std::to_string(2.0 * p.f2_hz) +
+         " Hz (twice the 100 Hz band limit), got " + std::to_string(sample_rate_hz) + " Hz";
+}
+
 WeightingFilter::WeightingFilter(Weighting w, double sample_rate_hz) : fs_(sample_rate_hz) {
   const WeightingParameters p = weighting_parameters(w);
-  if (!(std::isfinite(fs_) && fs_ > 2.0 * p.f2_hz))
-    throw std::invalid_argument("ISO 2631 " + to_string(w) + " weighting: the sample rate must be above " +
-                                std::to_string(2.0 * p.f2_hz) + " Hz (twice the 100 Hz band limit), got " +
-                                std::to_string(fs_) + " Hz");
+  if (const std::string why = weighting_rate_problem(w, fs_); !why.empty()) throw std::invalid_argument(why);
   gain_ = p.gain;
   for (const AnalogSection& a : analog_sections(w)) {
     // s = C (z − 1)/(z + 1); times (z + 1)²: c0 (z+1)² + c1 C (z² − 1) + c2 C² (z − 1)².

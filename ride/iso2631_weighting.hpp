@@ -37,6 +37,10 @@ std::complex<double> analog_weighting(Weighting w, double f_hz);
 double valid_up_to_hz(double sample_rate_hz);
 
 // The discrete filter: a cascade of biquads y[n] = b0 x[n] + b1 x[n−1] + b2 x[n−2] − a1 y[n−1] − a2 y[n−2].
+// Why WeightingFilter(w, sample_rate_hz) would refuse the rate ("" when it would not), without
+// throwing: a sweep of cheap cases at a low output rate asks once per case.
+std::string weighting_rate_problem(Weighting w, double sample_rate_hz);
+
 class WeightingFilter {
  public:
   // Throws std::invalid_argument for a sample rate that is not finite and > 2 f2 (the low-pass

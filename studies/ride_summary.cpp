@@ -84,13 +84,13 @@ ride::RideSummary ride_summary(const solvers::Aircraft& aircraft, const solvers:
   std::optional<ride::WeightingFilter> filter;
   if (!uniform) {
     out.notes.push_back("output times are not uniform: no ISO 2631 weighting");
+  } else if (const std::string why = ride::weighting_rate_problem(options.weighting, out.sample_rate_hz);
+             !why.empty()) {
+    // Asked, not caught: a sweep meets this once per case, and an exception costs as much as a cheap case.
+    out.notes.push_back("no ISO 2631 weighting: " + why + " (raise --rate)");
   } else {
-    try {
-      filter.emplace(options.weighting, out.sample_rate_hz);
-      out.valid_up_to_hz = ride::valid_up_to_hz(out.sample_rate_hz);
-    } catch (const std::invalid_argument& e) {
-      out.notes.push_back(std::string("no ISO 2631 weighting: ") + e.what() + " (raise --rate)");
-    }
+    filter.emplace(options.weighting, out.sample_rate_hz);
+    out.valid_up_to_hz = ride::valid_up_to_hz(out.sample_rate_hz);
   }
 
   // Runway distance of an aircraft point per sample (header comment), from the first gear's.
