@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/hdf5_util.hpp"
 #include "test_support.hpp"
@@ -149,6 +150,45 @@ TEST(CliRoughness, TaxiRunReportsRideAndLoads) {
   const CommandRun bad = run("run -q --pilot nowhere -o " + (d / "bad.h5").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("--pilot: case 'yf16'"), std::string::npos) << bad.output;
+  fs::remove_all(d);
+}
+
+// The known limit of the bump index: bumps in a row whose responses add up. 200 m at 0.25 m,
+// flat but for six (1−cos) bumps 6 mm high and 2 m long, 4.33 m apart (the shipped example's
+// train, cases/roughness/README.md), from x = 60 m, and a long bump three times as high (20 mm,
+// 20 m from x = 140 m: a slow heave). At 20 m/s the pilot station feels the train most (measured:
+// 0.78 g against 0.66 g for one of its bumps alone and well below that over the long bump),
+// while the largest bump height (no --allowed: the bump index's numerator) is the long bump's.
+// The disagreement lines name both segments (50 m segments: the train in 50-100 m, the long
+// bump in 100-150 m and 150-200 m).
+std::string train_profile(int bumps, bool long_bump) {
+  std::ostringstream s;
+  s << "x_m,z_m\n";
+  for (int k = 0; k <= 800; ++k) {
+    const double x = 0.25 * k;
+    double z = 0.0;
+    for (int b = 0; b < bumps; ++b) {
+      const double x0 = 60.0 + 4.33 * b;
+      if (x >= x0 && x <= x0 + 2.0) z += 0.003 * (1.0 - std::cos(2.0 * std::numbers::pi * (x - x0) / 2.0));
+    }
+    if (long_bump && x >= 140.0 && x <= 160.0)
+      z += 0.01 * (1.0 - std::cos(2.0 * std::numbers::pi * (x - 140.0) / 20.0));
+    s << x << ',' << z << '\n';
+  }
+  return s.str();
+}
+
+TEST(CliRoughness, ABumpTrainIsNamedWhereTheBumpIndexSeesLittle) {
+  const fs::path d = temp_dir();
+  write(d / "both.csv", train_profile(6, true));
+  const CommandRun both = run("roughness " + (d / "both.csv").string() + " --speeds 20 --rate 500 --segment 50 -q -o " +
+                              (d / "both").string());
+  ASSERT_EQ(both.status, 0) << both.output;
+  EXPECT_NE(both.output.find("disagreement: x 50-100 m at 20 m/s: the pilot-station response is 100 %"),
+            std::string::npos)
+      << both.output;
+  EXPECT_NE(both.output.find("several bumps whose responses add up"), std::string::npos) << both.output;
+  EXPECT_NE(both.output.find("is not tuned to that bump"), std::string::npos) << both.output;
   fs::remove_all(d);
 }
 
