@@ -217,7 +217,13 @@ GearHarmonicForces::GearHarmonicForces(const Aircraft& aircraft, const StaticSta
       h.presliding_N_per_m = presliding_factor * against;
     }
     gears_.push_back(h);
+    presliding_base_.push_back(h.presliding_N_per_m);
   }
+}
+
+void GearHarmonicForces::set_presliding_scale(double scale) {
+  scale_ = scale;
+  for (std::size_t g = 0; g < gears_.size(); ++g) gears_[g].presliding_N_per_m = scale * presliding_base_[g];
 }
 
 void GearHarmonicForces::evaluate(const Eigen::MatrixXd& a, const Eigen::MatrixXd& ad, const Eigen::MatrixXd& b,

@@ -54,6 +54,10 @@ class GearHarmonicForces {
   GearHarmonicForces(const Aircraft& aircraft, const StaticState& st, const LinearSystem& sys, bool unlocked,
                      double presliding_factor);
   [[nodiscard]] const std::vector<HarmonicGear>& gears() const { return gears_; }
+  // k_p of every friction gear as `scale` times the one constructed (the homotopy of the
+  // balance's Newton: a softer pre-sliding spring first, multi_harmonic_balance.cpp).
+  void set_presliding_scale(double scale);
+  [[nodiscard]] double presliding_scale() const { return scale_; }
   // a, a_rate (m x N), b, b_rate (m x N, unlocked), xi, xi_rate (m x N), at ω.
   void evaluate(const Eigen::MatrixXd& a, const Eigen::MatrixXd& a_rate, const Eigen::MatrixXd& b,
                 const Eigen::MatrixXd& b_rate, const Eigen::MatrixXd& xi, const Eigen::MatrixXd& xi_rate, double omega,
@@ -63,6 +67,8 @@ class GearHarmonicForces {
   const Aircraft* aircraft_;
   bool unlocked_;
   std::vector<HarmonicGear> gears_;
+  std::vector<double> presliding_base_;  // k_p per gear as constructed
+  double scale_ = 1.0;
 };
 
 }  // namespace taxi::solvers

@@ -119,6 +119,8 @@ class Balance {
   [[nodiscard]] const GearSamples& samples() const { return gs_; }
   [[nodiscard]] const LinearSystem& system() const { return sys_; }
   [[nodiscard]] int sample_count() const { return fft_ ? fft_->samples() : 0; }
+  [[nodiscard]] bool friction() const { return friction_ && unlocked_; }
+  void set_presliding_scale(double scale) { forces_.set_presliding_scale(scale); }
 
   // Condensed receptances at (ω, H): Y_k = S_k⁻¹ P, G_k = Pᵀ Y_k, dG_k/dω.
   void prepare(double w, int h) {
@@ -480,9 +482,37 @@ class Solver {
  public:
   Solver(Balance& b, const MultiHarmonicOptions& o, MultiHarmonicReport& rep) : b_(b), o_(o), rep_(rep) {}
 
-  // Newton at fixed ω from z (updated). Converged to the tolerance, or to the floor that the
-  // sampled stick/slip transitions leave (the residual stops falling below 1e-4 A).
+  // Newton at fixed ω from z (updated). Where it fails with strut friction, the homotopy in the
+  // pre-sliding stiffness: the same line solved from the same start with k_p 1/30 of its value
+  // (a soft spring: the stuck phases are smooth in the coefficients and Newton converges), then
+  // from each solution with k_p ×√10 until it is k_p again. The stiff spring's solution is
+  // the one returned; where a step of the homotopy fails, the first attempt's last iterate.
   bool newton(Point& pt, double* residual) {
+    const Eigen::VectorXd start = pt.z;
+    if (newton_once(pt, residual)) return true;
+    if (!b_.friction() || !o_.presliding_homotopy) return false;
+    const Eigen::VectorXd failed = pt.z;
+    const double failed_residual = *residual;
+    pt.z = start;
+    bool ok = true;
+    for (const double scale : {0.1, 0.316, 1.0}) {
+      b_.set_presliding_scale(scale);
+      ok = newton_once(pt, residual);
+      if (!ok) break;
+    }
+    b_.set_presliding_scale(1.0);
+    ++rep_.homotopies;
+    if (ok) return true;
+    pt.z = failed;
+    *residual = failed_residual;
+    b_.evaluate(pt.z, pt.w, pt.h, r_, nullptr, nullptr);  // the state the caller expects after a failure
+    return false;
+  }
+
+  // One Newton run at fixed ω from z (updated). Converged to the tolerance, or to the floor
+  // that the sampled stick/slip transitions leave (the residual stops falling below 1e-4 A).
+  bool newton_once(Point& pt, double* residual) {
+    converged_last_ = false;
     const double amp = b_.amplitude();
     double res = std::numeric_limits<double>::infinity();
     int stalled = 0;
@@ -498,6 +528,7 @@ class Solver {
       res = now;
       if (res <= o_.residual_tolerance || (stalled >= 3 && res <= kSamplingFloor)) {
         *residual = res;
+        converged_last_ = true;
         return true;
       }
       const Eigen::VectorXd dz = j_.partialPivLu().solve(r_);
@@ -520,7 +551,8 @@ class Solver {
     }
     b_.evaluate(pt.z, pt.w, pt.h, r_, nullptr, nullptr);
     *residual = r_.lpNorm<Eigen::Infinity>() / amp;
-    return *residual <= o_.residual_tolerance || *residual <= kSamplingFloor;
+    converged_last_ = *residual <= o_.residual_tolerance || *residual <= kSamplingFloor;
+    return converged_last_;
   }
 
   // Newton plus the choice of H: grow H while the top harmonics carry too much.
@@ -598,6 +630,7 @@ class Solver {
   }
 
  private:
+  bool converged_last_ = false;
   Balance& b_;
   const MultiHarmonicOptions& o_;
   MultiHarmonicReport& rep_;
@@ -689,6 +722,7 @@ FrfResult frf_multi_harmonic_balance(const Aircraft& aircraft, const StaticState
     rep.max_harmonics_used = part.max_harmonics_used;
     rep.continuation_steps = part.continuation_steps;
     rep.newton_iterations = part.newton_iterations;
+    rep.homotopies = part.homotopies;
     rep.unstable_crossings = part.unstable_crossings;
     if (report) *report = std::move(rep);
     return out;

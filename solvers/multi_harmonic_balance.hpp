@@ -32,6 +32,10 @@
 // works against (tyre referred to the strut axis plus the strut's own): the stuck strut then
 // moves by 1e-3 of what it would without friction, and the harmonics kept see the pre-sliding
 // mode (≥ 30 × the gear's own frequency) quasi-statically. Converged in H like everything else.
+// Newton on that stiff spring fails on some lines where the struts stick over most of the
+// cycle; such a line is solved again from the same start with k_p / 10, then k_p / √10, then k_p,
+// each from the last solution (a homotopy in the pre-sliding stiffness,
+// MultiHarmonicOptions::presliding_homotopy; bench/RESULTS.md has what it gains).
 //
 // H per line: after Newton converges, the top quarter of the harmonics (at least the last)
 // must carry less than harmonic_tolerance of every gear coordinate's oscillating RMS; else H
@@ -75,6 +79,7 @@ struct MultiHarmonicOptions {
   int min_samples = 64;                         // AFT samples per period (a power of two ≥ 4 (2H + 1))
   int friction_samples = 512;                   // … when a strut has friction (stick/slip transitions)
   double presliding_stiffness_factor = 1000.0;  // k_p / the stiffness the stuck strut works against
+  bool presliding_homotopy = true;              // a line Newton fails on: again from k_p / 30 up to k_p
   bool continuation = true;                     // pseudo-arclength between lines (else line by line)
   bool stability = true;                        // Floquet multipliers of every reported line
   double stability_tolerance = 1e-6;
@@ -113,6 +118,7 @@ struct MultiHarmonicReport {
   int max_harmonics_used = 0;
   int continuation_steps = 0;
   long newton_iterations = 0;
+  int homotopies = 0;  // line solves that went through the pre-sliding homotopy
 };
 
 // The periodic solution at one frequency: the Fourier coefficients of every coordinate of δx.

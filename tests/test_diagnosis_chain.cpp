@@ -245,8 +245,12 @@ TEST(DiagnosisChain, LiftoffAndFootprintBothNamedInFrfsAndTaxiRuns) {
     if (s->cause != "tyre_footprint") continue;
     const v::CandidateResult& c = *s->named();
     for (const auto& [key, x] : c.parameters) {
-      if (key.find("nose") != std::string::npos) EXPECT_NEAR(x, ln, 0.02 * ln) << key << "\n" << msg;
-      if (key.find("mains") != std::string::npos) EXPECT_NEAR(x, lm, 0.02 * lm) << key << "\n" << msg;
+      if (key.find("nose") != std::string::npos) {
+        EXPECT_NEAR(x, ln, 0.02 * ln) << key << "\n" << msg;
+      }
+      if (key.find("mains") != std::string::npos) {
+        EXPECT_NEAR(x, lm, 0.02 * lm) << key << "\n" << msg;
+      }
     }
   }
   if (!HasFailure()) fs::remove_all(dir);

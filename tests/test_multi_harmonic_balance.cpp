@@ -201,3 +201,55 @@ TEST(MultiHarmonicBalance, CoulombOscillatorConvergesToDenHartogInH) {
   const double coarse = worst_at(12, false), fine = worst_at(24, true);
   EXPECT_LT(1.5 * fine, coarse) << "no convergence in H: " << coarse << " at H = 12, " << fine << " at H = 24";
 }
+
+namespace {
+// The shipped YF-16 with its strut friction, unlocked, every shaker in phase at 5 mm, the lines
+// 1-4 Hz (where the struts stick over part of the cycle), with or without the homotopy.
+solvers::MultiHarmonicReport stick_slip_band(bool homotopy, solvers::FrfResult* out) {
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  for (const auto& g : a.gears()) {
+    s.driven_gears.push_back(g.point);
+    s.phase_deg.push_back(0.0);
+  }
+  s.freq_hz = solvers::frequency_grid(1.0, 4.0, 0.25);
+  s.amplitude_m = 0.005;
+  s.channels = {"left_wingtip.acc_z", "left_main.strut_stroke"};
+  solvers::MultiHarmonicOptions o;
+  o.presliding_homotopy = homotopy;
+  solvers::MultiHarmonicReport rep;
+  *out = solvers::frf_multi_harmonic_balance(a, st, s, o, &rep);
+  return rep;
+}
+}  // namespace
+
+TEST(MultiHarmonicBalance, PreslidingHomotopyConvergesStickSlipLinesTheStiffNewtonMisses) {
+  // Where Newton on the stiff pre-sliding spring (k_p = 1000 x the stiffness the stuck strut
+  // works against) fails, the line is solved again from k_p / 10 up to k_p; the solution is that
+  // of the stiff spring. Measured on these 13 lines: 8 not converged without, 6 with (16
+  // homotopies). Lines both runs converge on are the same periodic solution to what the
+  // stick/slip sampling floor leaves (a residual of 1e-3 of the amplitude is accepted where it
+  // stalls there): 0.43 % apart at 3.25 Hz, the largest; 1 % allowed. Against the time domain:
+  // tests/test_mhb_accuracy.cpp.
+  solvers::FrfResult with, without;
+  const auto r1 = stick_slip_band(true, &with);
+  const auto r0 = stick_slip_band(false, &without);
+  std::string f0, f1;
+  for (std::size_t k = 0; k < r0.lines.size(); ++k) {
+    f0 += r0.lines[k].converged ? '.' : 'X';
+    f1 += r1.lines[k].converged ? '.' : 'X';
+  }
+  std::printf("converged without the homotopy %s, with %s (%d homotopies); Newton iterations %ld / %ld\n", f0.c_str(),
+              f1.c_str(), r1.homotopies, r0.newton_iterations, r1.newton_iterations);
+  EXPECT_GT(r1.homotopies, 0);
+  EXPECT_EQ(r0.homotopies, 0);
+  EXPECT_LT(r1.unconverged_lines, r0.unconverged_lines);
+  for (std::size_t k = 0; k < r0.lines.size(); ++k) {
+    if (!r0.lines[k].converged || !r1.lines[k].converged) continue;
+    for (std::size_t c = 0; c < with.response.size(); ++c)
+      EXPECT_LT(std::abs(std::log(with.response[c][k] / without.response[c][k])), 1e-2)
+          << r0.lines[k].freq_hz << " Hz, channel " << c;
+  }
+}
