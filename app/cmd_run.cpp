@@ -21,19 +21,12 @@
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/time_response.hpp"
 #include "studies/ride_summary.hpp"
+#include "studies/run_setup.hpp"
 
 namespace taxi::app {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Free decay kept after the last gear leaves a finite profile (s): the slowest mode of interest
-// (heave/pitch on the gears, ~1-2 Hz, ~20 % damped) has decayed to a few per cent by then.
-constexpr double kDecay_s = 3.0;
-// Duration of a run over an endless profile (ramp, roughness) when --duration is not given.
-constexpr double kEndless_s = 5.0;
-// Free time after the end of a shaker signal.
-constexpr double kShakerTail_s = 2.0;
-
 struct RunOptions {
   std::string case_arg;
   std::string profile = "repair-mat";
@@ -58,38 +51,6 @@ std::string number(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
-}
-
-// The runway sampled so that linear interpolation reproduces it: a uniform grid of the spec's
-// spacing plus every kink and, just before each kink, its left-hand value (a step's foot).
-void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m, std::vector<double>& x,
-                    std::vector<double>& z) {
-  const double dx = spec.sample_spacing_m;
-  // Bounded before the grid is allocated (--duration 1e9 s at 25 m/s is 2.5e10 m of runway).
-  constexpr double kMaxSamples = 5e7;
-  const double count = std::ceil((to_m - from_m) / dx);
-  if (!(count <= kMaxSamples))
-    throw std::invalid_argument("the run covers " + number(to_m - from_m) +
-                                " m of runway (--speed, --accel, --duration)" + ", " + number(count) +
-                                " profile samples at " + number(dx) + " m (at most " + number(kMaxSamples) +
-                                "); shorten the run");
-  const auto n = static_cast<std::size_t>(count);
-  std::vector<double> xs;
-  xs.reserve(n + 1);
-  for (std::size_t k = 0; k <= n; ++k)
-    xs.push_back(from_m + (to_m - from_m) * static_cast<double>(k) / static_cast<double>(n));
-  // 1 µm before a kink: a step then rises over 1 µm, far below any tyre footprint or output step.
-  constexpr double kLeft_m = 1e-6;
-  for (double k : spec.profile.kinks_m())
-    if (k > from_m + kLeft_m && k < to_m) {
-      xs.push_back(k);
-      xs.push_back(k - kLeft_m);
-    }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return b - a < 1e-9; }), xs.end());
-  x = xs;
-  z.clear();
-  for (double xi : xs) z.push_back(spec.profile.elevation_m(xi));
 }
 
 int run(const RunOptions& o, const std::string& command_line) {
@@ -145,7 +106,7 @@ int run(const RunOptions& o, const std::string& command_line) {
     std::string driven;
     for (const auto& g : sh.driven_gears) driven += (driven.empty() ? "" : ",") + g;
     input.description += ", driven: " + (driven.empty() ? std::string("every gear") : driven);
-    s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + kShakerTail_s : o.duration_s;
+    s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + studies::kShakerTail_s : o.duration_s;
     solvers::check_result_size(aircraft, s,
                                std::isnan(o.duration_s) ? "--rate over the shaker signal's duration (give --duration)"
                                                         : "--rate over --duration");
@@ -160,27 +121,10 @@ int run(const RunOptions& o, const std::string& command_line) {
     if (!std::isfinite(o.accel_mps2)) throw std::invalid_argument("--accel must be a finite number of m/s^2");
     if (!std::isfinite(o.start_m)) throw std::invalid_argument("--start must be a finite runway distance in m");
     const std::vector<double> contact(static_cast<std::size_t>(m), o.footprint_m);
-    if (std::isnan(o.duration_s)) {
-      if (std::isnan(spec.end_m)) {
-        s.t_end_s = kEndless_s;
-      } else {
-        // Until every gear (its footprint's rear edge) is past the profile's last feature, plus
-        // the decay. Probe the encounter with a long motion to find that time.
-        const runway::Motion probe = runway::Motion::constant_acceleration(
-            o.start_m, o.speed_mps, o.accel_mps2, o.accel_mps2 < 0.0 ? o.speed_mps / -o.accel_mps2 : 1e6);
-        const solvers::RunwayGround g(aircraft, spec.profile, probe, contact);
-        double last = 0.0;
-        for (int i = 0; i < m; ++i)
-          last = std::max(last, g.encounter().time_at_m(static_cast<std::size_t>(i), spec.end_m + 0.5 * o.footprint_m));
-        if (!std::isfinite(last))
-          throw std::invalid_argument("the aircraft never gets past the profile's end at x = " + number(spec.end_m) +
-                                      " m (speed " + number(o.speed_mps) + " m/s, accel " + number(o.accel_mps2) +
-                                      " m/s^2); give --duration");
-        s.t_end_s = std::max(last, 0.0) + kDecay_s;
-      }
-    } else {
-      s.t_end_s = o.duration_s;
-    }
+    s.t_end_s = std::isnan(o.duration_s)
+                    ? studies::runway_run_duration_s(aircraft, spec, o.start_m, o.speed_mps, o.accel_mps2,
+                                                     o.footprint_m, "--speed, --accel", "--duration")
+                    : o.duration_s;
     solvers::check_result_size(aircraft, s,
                                std::isnan(o.duration_s)
                                    ? "--rate over the run's duration (from --speed " + number(o.speed_mps) +
@@ -196,13 +140,8 @@ int run(const RunOptions& o, const std::string& command_line) {
     input.acceleration_mps2 = o.accel_mps2;
     input.nose_gear_start_m = o.start_m;
     input.contact_length_m = contact;
-    // The runway under every gear over the run, with a metre of margin.
-    double max_offset = 0.0;
-    for (int i = 0; i < m; ++i)
-      max_offset = std::max(max_offset, runway_ground->encounter().offset_m(static_cast<std::size_t>(i)));
-    const double from = std::min(o.start_m, motion.position_m(s.t_end_s)) - max_offset - 1.0;
-    const double to = std::max(o.start_m, motion.position_m(s.t_end_s)) + 1.0;
-    sample_profile(spec, from, to, input.profile_x_m, input.profile_z_m);
+    studies::record_run_profile(*runway_ground, spec, motion, o.start_m, s.t_end_s, "--speed, --accel, --duration",
+                                input);
   }
   const solvers::GroundInput& gi = runway_ground ? static_cast<const solvers::GroundInput&>(*runway_ground) : *ground;
 

@@ -22,6 +22,7 @@
 #include "solvers/time_response.hpp"
 #include "studies/compare.hpp"
 #include "studies/compare_file.hpp"
+#include "studies/run_setup.hpp"
 
 namespace taxi::python {
 
@@ -157,39 +158,6 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// As app/cmd_run.cpp: free decay after a finite profile, length of an endless run, shaker tail.
-constexpr double kDecay_s = 3.0;
-constexpr double kEndless_s = 5.0;
-constexpr double kShakerTail_s = 2.0;
-
-// As app/cmd_run.cpp's sample_profile: the runway at the spec's spacing plus every kink and its
-// left-hand value 1 µm before, so that linear interpolation reproduces it.
-void sample_profile(const solvers::ProfileSpec& spec, double from_m, double to_m, std::vector<double>& x,
-                    std::vector<double>& z) {
-  const double dx = spec.sample_spacing_m;
-  constexpr double kMaxSamples = 5e7;
-  const double count = std::ceil((to_m - from_m) / dx);
-  if (!(count <= kMaxSamples))
-    throw std::invalid_argument("the run covers " + std::to_string(to_m - from_m) +
-                                " m of runway (speed, accel, duration); shorten the run");
-  const auto n = static_cast<std::size_t>(count);
-  std::vector<double> xs;
-  xs.reserve(n + 1);
-  for (std::size_t k = 0; k <= n; ++k)
-    xs.push_back(from_m + (to_m - from_m) * static_cast<double>(k) / static_cast<double>(n));
-  constexpr double kLeft_m = 1e-6;
-  for (double k : spec.profile.kinks_m())
-    if (k > from_m + kLeft_m && k < to_m) {
-      xs.push_back(k);
-      xs.push_back(k - kLeft_m);
-    }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return b - a < 1e-9; }), xs.end());
-  x = xs;
-  z.clear();
-  for (double xi : xs) z.push_back(spec.profile.elevation_m(xi));
-}
-
 }  // namespace
 
 py::dict time_dict(const solvers::TimeResult& r) {
@@ -265,7 +233,7 @@ py::dict run(const py::object& case_arg, const RunArgs& o) {
       signal_end_s = sh.history->end_s();
       input.description = "shaker time history " + sh.file;
     }
-    s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + kShakerTail_s : o.duration_s;
+    s.t_end_s = std::isnan(o.duration_s) ? signal_end_s + studies::kShakerTail_s : o.duration_s;
     solvers::check_result_size(aircraft, s, "rate over the run's duration");
     ground =
         std::make_unique<solvers::ShakerGround>(solvers::ShakerGround::same_signal(aircraft, sh.driven_gears, signal));
@@ -278,23 +246,10 @@ py::dict run(const py::object& case_arg, const RunArgs& o) {
     if (!o.as_measured.empty() && o.accel_mps2 != 0.0)
       throw std::invalid_argument("as_measured: a taxi-measured runway test has a constant speed; drop accel");
     const std::vector<double> contact(static_cast<std::size_t>(m), o.footprint_m);
-    if (std::isnan(o.duration_s)) {
-      if (std::isnan(spec.end_m)) {
-        s.t_end_s = kEndless_s;
-      } else {
-        const runway::Motion probe = runway::Motion::constant_acceleration(
-            o.start_m, o.speed_mps, o.accel_mps2, o.accel_mps2 < 0.0 ? o.speed_mps / -o.accel_mps2 : 1e6);
-        const solvers::RunwayGround g(aircraft, spec.profile, probe, contact);
-        double last = 0.0;
-        for (int i = 0; i < m; ++i)
-          last = std::max(last, g.encounter().time_at_m(static_cast<std::size_t>(i), spec.end_m + 0.5 * o.footprint_m));
-        if (!std::isfinite(last))
-          throw std::invalid_argument("the aircraft never gets past the profile's end; give duration");
-        s.t_end_s = std::max(last, 0.0) + kDecay_s;
-      }
-    } else {
-      s.t_end_s = o.duration_s;
-    }
+    s.t_end_s = std::isnan(o.duration_s)
+                    ? studies::runway_run_duration_s(aircraft, spec, o.start_m, o.speed_mps, o.accel_mps2,
+                                                     o.footprint_m, "speed, accel", "duration")
+                    : o.duration_s;
     solvers::check_result_size(aircraft, s, "rate over the run's duration");
     const runway::Motion motion =
         runway::Motion::constant_acceleration(o.start_m, o.speed_mps, o.accel_mps2, s.t_end_s);
@@ -306,12 +261,7 @@ py::dict run(const py::object& case_arg, const RunArgs& o) {
     input.acceleration_mps2 = o.accel_mps2;
     input.nose_gear_start_m = o.start_m;
     input.contact_length_m = contact;
-    double max_offset = 0.0;
-    for (int i = 0; i < m; ++i)
-      max_offset = std::max(max_offset, runway_ground->encounter().offset_m(static_cast<std::size_t>(i)));
-    const double from = std::min(o.start_m, motion.position_m(s.t_end_s)) - max_offset - 1.0;
-    const double to = std::max(o.start_m, motion.position_m(s.t_end_s)) + 1.0;
-    sample_profile(spec, from, to, input.profile_x_m, input.profile_z_m);
+    studies::record_run_profile(*runway_ground, spec, motion, o.start_m, s.t_end_s, "speed, accel, duration", input);
   }
   const solvers::GroundInput& gi = runway_ground ? static_cast<const solvers::GroundInput&>(*runway_ground) : *ground;
   std::vector<std::filesystem::path> inputs = cs.files;
