@@ -72,4 +72,23 @@ void record_run_profile(const solvers::RunwayGround& ground, const solvers::Prof
   for (double xi : xs) input.profile_z_m.push_back(spec.profile.elevation_m(xi));
 }
 
+void record_run_ground(const solvers::Aircraft& aircraft, const solvers::GroundInput& ground,
+                       const solvers::RunwayGround* runway, const std::vector<double>& t_s,
+                       io::TimeInputRecord& input) {
+  const auto m = static_cast<std::size_t>(aircraft.num_gears());
+  std::vector<double> z(m), zd(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::string& point = aircraft.gears()[i].point;
+    input.ground.push_back({point, "m", {}});
+    if (runway) input.distance.push_back({point, "m", {}});
+  }
+  for (double t : t_s) {
+    ground.at(t, z.data(), zd.data());
+    for (std::size_t i = 0; i < m; ++i) {
+      input.ground[i].values.push_back(z[i]);
+      if (runway) input.distance[i].values.push_back(runway->encounter().position_m(i, t));
+    }
+  }
+}
+
 }  // namespace taxi::studies

@@ -40,4 +40,10 @@ void record_run_profile(const solvers::RunwayGround& ground, const solvers::Prof
                         const runway::Motion& motion, double start_m, double t_end_s, const std::string& options,
                         io::TimeInputRecord& input);
 
+// What each gear stood on at every output time t_s (after the footprint, as the integrator saw
+// it) into input.ground, and, for a runway run (runway not null), each gear's runway distance
+// into input.distance.
+void record_run_ground(const solvers::Aircraft& aircraft, const solvers::GroundInput& ground,
+                       const solvers::RunwayGround* runway, const std::vector<double>& t_s, io::TimeInputRecord& input);
+
 }  // namespace taxi::studies

@@ -275,21 +275,7 @@ py::dict run(const py::object& case_arg, const RunArgs& o) {
     py::gil_scoped_release free;
     const solvers::StaticState st = solvers::solve_static_equilibrium(aircraft);
     r = solvers::simulate(aircraft, st, gi, s);
-    std::vector<double> z(static_cast<std::size_t>(m)), zd(static_cast<std::size_t>(m));
-    for (int i = 0; i < m; ++i) {
-      const std::string& point = aircraft.gears()[static_cast<std::size_t>(i)].point;
-      input.ground.push_back({point, "m", {}});
-      if (runway_ground) input.distance.push_back({point, "m", {}});
-    }
-    for (double t : r.t_s) {
-      gi.at(t, z.data(), zd.data());
-      for (int i = 0; i < m; ++i) {
-        input.ground[static_cast<std::size_t>(i)].values.push_back(z[static_cast<std::size_t>(i)]);
-        if (runway_ground)
-          input.distance[static_cast<std::size_t>(i)].values.push_back(
-              runway_ground->encounter().position_m(static_cast<std::size_t>(i), t));
-      }
-    }
+    studies::record_run_ground(aircraft, gi, runway_ground.get(), r.t_s, input);
     if (!o.output.empty()) {
       io::RunMetadata meta = meta0;
       meta.settings = {{"gear_model", "nonlinear gear laws in time (not linearized), CVODE BDF from the static state"}};
