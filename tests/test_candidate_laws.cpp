@@ -357,6 +357,22 @@ TEST(CandidateLaws, TableStrutsTooStiffForAGasSpringSayWhyInOneLine) {
 
 // ---- fit: a gas spring behind a table strut, from taxi runs ---------------------------------
 
+// Taxi runs of the truth at 12 m/s over (1 − cos) bumps 1.5 m long, 3, 4.5 and 6 cm high, with 2 %
+// noise from `draws` (the generator's time noise), written as a measured file.
+void write_bump_runs(const fs::path& truth_path, dt::Draws& draws, const fs::path& out) {
+  const solvers::Aircraft a(cases::load_case(truth_path));
+  dt::GeneratorOptions o;
+  io::MeasuredFile file;
+  file.aircraft = "yf16_linear";
+  int k = 0;
+  for (const double height : {0.03, 0.045, 0.06}) {
+    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
+    dt::detail::add_time_noise(t, o.noise_fraction, draws);
+    file.tests.push_back(std::move(t));
+  }
+  io::write_measured(out, file);
+}
+
 TEST(CandidateLaws, TableStrutGetsTheGasSpringItsTableMissed) {
   // The truth: each strut a polytropic gas spring (PolytropicGasSpring, V_s = n A F0 / K, the
   // gear's own law, not the candidate's element) of the static force and tangent of yf16_linear's
@@ -385,18 +401,7 @@ TEST(CandidateLaws, TableStrutGetsTheGasSpringItsTableMissed) {
       << "\n    polytropic_n = " << n << "\n    [gear.strut.linear]\n    damping_n_s_per_m = " << s.c << "\n";
     return o.str();
   });
-  const cases::Case truth = cases::load_case(truth_path);
-  const solvers::Aircraft a(truth);
-  dt::GeneratorOptions o;
-  io::MeasuredFile file;
-  file.aircraft = "yf16_linear";
-  int k = 0;
-  for (const double height : {0.03, 0.045, 0.06}) {
-    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
-    dt::detail::add_time_noise(t, o.noise_fraction, draws);
-    file.tests.push_back(std::move(t));
-  }
-  io::write_measured(dir / "measured.h5", file);
+  write_bump_runs(truth_path, draws, dir / "measured.h5");
   const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("gas_spring"));
   ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
   const auto& r = d.candidates[0];
@@ -440,18 +445,7 @@ TEST(CandidateLaws, TableStrutGetsTheOrificeDampingItsTableMissed) {
       << "\n    orifice_area_compression_m2 = " << a_o << "\n    orifice_area_extension_m2 = " << a_o << "\n";
     return o.str();
   });
-  const cases::Case truth = cases::load_case(truth_path);
-  const solvers::Aircraft a(truth);
-  dt::GeneratorOptions o;
-  io::MeasuredFile file;
-  file.aircraft = "yf16_linear";
-  int k = 0;
-  for (const double height : {0.03, 0.045, 0.06}) {
-    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
-    dt::detail::add_time_noise(t, o.noise_fraction, draws);
-    file.tests.push_back(std::move(t));
-  }
-  io::write_measured(dir / "measured.h5", file);
+  write_bump_runs(truth_path, draws, dir / "measured.h5");
   const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("orifice_damping"));
   ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
   const auto& r = d.candidates[0];
