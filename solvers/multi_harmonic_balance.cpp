@@ -483,10 +483,11 @@ class Solver {
   Solver(Balance& b, const MultiHarmonicOptions& o, MultiHarmonicReport& rep) : b_(b), o_(o), rep_(rep) {}
 
   // Newton at fixed ω from z (updated). Where it fails with strut friction, the homotopy in the
-  // pre-sliding stiffness: the same line solved from the same start with k_p 1/30 of its value
-  // (a soft spring: the stuck phases are smooth in the coefficients and Newton converges), then
-  // from each solution with k_p ×√10 until it is k_p again. The stiff spring's solution is
+  // pre-sliding stiffness: the same line solved from the same start with k_p / 10 (a softer
+  // spring: the stuck phases are smoother in the coefficients and Newton converges more often),
+  // then from each solution with k_p ×√10 until it is k_p again. The stiff spring's solution is
   // the one returned; where a step of the homotopy fails, the first attempt's last iterate.
+  // (Softer starts and finer ladders were measured worse: bench/RESULTS.md.)
   bool newton(Point& pt, double* residual) {
     const Eigen::VectorXd start = pt.z;
     if (newton_once(pt, residual)) return true;

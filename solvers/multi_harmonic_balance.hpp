@@ -79,7 +79,7 @@ struct MultiHarmonicOptions {
   int min_samples = 64;                         // AFT samples per period (a power of two ≥ 4 (2H + 1))
   int friction_samples = 512;                   // … when a strut has friction (stick/slip transitions)
   double presliding_stiffness_factor = 1000.0;  // k_p / the stiffness the stuck strut works against
-  bool presliding_homotopy = true;              // a line Newton fails on: again from k_p / 30 up to k_p
+  bool presliding_homotopy = true;              // a line Newton fails on: again from k_p / 10 up to k_p
   bool continuation = true;                     // pseudo-arclength between lines (else line by line)
   bool stability = true;                        // Floquet multipliers of every reported line
   double stability_tolerance = 1e-6;
