@@ -1,8 +1,6 @@
 // taxi plot: Bode plots of results and measurements, drawn by tools/taxi_plot.py with Debian's
 // Python (matplotlib, h5py).
-#include <sys/wait.h>
 
-#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -10,6 +8,7 @@
 
 #include "app/commands.hpp"
 #include "app/output_guard.hpp"
+#include "app/plot_script.hpp"
 #include "studies/compare_file.hpp"
 #include "studies/sweep_record.hpp"
 
@@ -21,22 +20,16 @@ struct PlotOptions {
 };
 
 int run_plot(const PlotOptions& o) {
-  const char* env_python = std::getenv("TAXI_PYTHON");
-  const std::string python = env_python ? env_python : "/usr/bin/python3";
-  const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
   // A modal fit (taxi fit-modes' <stem>.fit.json) goes to its own script.
   const bool modal_fit = o.input.size() > 9 && o.input.compare(o.input.size() - 9, 9, ".fit.json") == 0;
   // A locked/unlocked comparison (taxi compare) also has its own script.
   const bool comparison = !modal_fit && studies::is_comparison_file(o.input);
-  const std::filesystem::path script =
-      std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / (modal_fit    ? "taxi_plot_modes.py"
-                                                                       : comparison ? "taxi_plot_compare.py"
-                                                                                    : "taxi_plot.py");
-  if (!std::filesystem::exists(script))
-    throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
+  const std::filesystem::path script = plot_script(modal_fit    ? "taxi_plot_modes.py"
+                                                   : comparison ? "taxi_plot_compare.py"
+                                                                : "taxi_plot.py");
   if (!std::filesystem::exists(o.input)) throw std::runtime_error("no such file: " + o.input);
   refuse_overwriting({{"-o", o.output}}, {{"the input", o.input}, {"the --measured file", o.measured}});
-  std::vector<std::string> args = {python, script.string(), o.input, "-o", o.output};
+  std::vector<std::string> args = {o.input, "-o", o.output};
   if (modal_fit && (!o.measured.empty() || !o.test.empty()))
     throw std::runtime_error("--measured and --test do not apply to a modal fit (.fit.json)");
   if (comparison && (!o.measured.empty() || !o.test.empty()))
@@ -49,27 +42,7 @@ int run_plot(const PlotOptions& o) {
     if (modal_fit || comparison) throw std::runtime_error("--map applies to a sweep file (taxi sweep) only");
     args.insert(args.end(), {"--map", o.map});
   }
-  std::vector<char*> argv;
-  argv.reserve(args.size() + 1);
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + python);
-  if (pid == 0) {
-    execv(python.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) throw std::runtime_error("plot script was killed");
-  if (WEXITSTATUS(status) == 127)
-    throw std::runtime_error(python +
-                             " could not be run (install python3-matplotlib python3-h5py, "
-                             "or set TAXI_PYTHON)");
-  // The script prints its own error; the exit status follows the program's scheme (2).
-  if (WEXITSTATUS(status) != 0)
-    throw std::runtime_error("the plot script " + script.string() + " failed (status " +
-                             std::to_string(WEXITSTATUS(status)) + "), see its message above");
+  run_plot_script(script, args);
   return 0;
 }
 

@@ -3,9 +3,7 @@
 // the case aircraft itself taxiing over it (the time solver, as `taxi run` over a measured
 // profile) with its pilot-station and CG accelerations (studies/ride_summary.hpp).
 // docs/ride.md has the user's page and the output files.
-#include <sys/wait.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +17,7 @@
 
 #include "app/commands.hpp"
 #include "app/output_guard.hpp"
+#include "app/plot_script.hpp"
 #include "cases/case.hpp"
 #include "cases/csv_table.hpp"
 #include "io/atomic_file.hpp"
@@ -172,30 +171,9 @@ SpeedRun run_speed(const solvers::Aircraft& aircraft, const solvers::StaticState
   return out;
 }
 
-// Runs tools/taxi_plot_roughness.py with Debian's Python, as `taxi plot` runs its scripts.
+// Runs tools/taxi_plot_roughness.py as `taxi plot` runs its scripts.
 void plot(const std::string& prefix, const std::string& profile, const std::string& png) {
-  const char* env_python = std::getenv("TAXI_PYTHON");
-  const std::string python = env_python ? env_python : "/usr/bin/python3";
-  const char* env_tools = std::getenv("TAXI_TOOLS_DIR");
-  const std::filesystem::path script =
-      std::filesystem::path(env_tools ? env_tools : TAXI_TOOLS_DIR) / "taxi_plot_roughness.py";
-  if (!std::filesystem::exists(script))
-    throw std::runtime_error("plot script not found: " + script.string() + " (set TAXI_TOOLS_DIR)");
-  std::vector<std::string> args = {python, script.string(), prefix, "--profile", profile, "-o", png};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + python);
-  if (pid == 0) {
-    execv(python.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("the plot script " + script.string() + " failed (status " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "), see its message above");
+  run_plot_script(plot_script("taxi_plot_roughness.py"), {prefix, "--profile", profile, "-o", png});
 }
 
 int run(const RoughnessOptions& o) {
