@@ -13,7 +13,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libsundials
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev libceres-dev libfftw3-dev
           python3-matplotlib python3-h5py python3-numpy python3-scipy
           pybind11-dev python3-pybind11 python3-pytest  # the Python module taxi (docs/python.md)
-          openmpi-bin libopenmpi-dev)  # OpenMPI: the optional MPI sweep (-DTAXI_MPI=ON, .ci/run)
+          openmpi-bin libopenmpi-dev  # OpenMPI: the optional MPI sweep (-DTAXI_MPI=ON, .ci/run)
+          ccache)  # the MPI build of .ci/run then compiles only what MPI changes
 # The tests' extra: clang's libFuzzer for the fuzz targets (fuzz/run.sh, run by .ci/run).
 # xarray with h5netcdf: the test that every result file opens without phony dimensions.
 [ "$mode" = test ] && packages+=(clang-14 libfuzzer-14-dev python3-xarray python3-h5netcdf)
@@ -33,7 +34,11 @@ build="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAXI_WERROR="$werror" >/dev/null
+# ccache: a rebuild, or a second build of the same sources with other options (the MPI variant
+# in .ci/run), reuses every object whose compile line is the same.
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAXI_WERROR="$werror" "${launcher[@]}" >/dev/null
 
 if [ "$mode" = test ]; then
   cmake --build "$build" -j "$jobs"
