@@ -527,6 +527,20 @@ def is_sweep_file(path):
         return False
 
 
+def sweep_parameters(h5, rows, names):
+    """The axis labels (name -> label per value), the parameters [rows x names] and the status
+    per case of an open taxi-sweep file."""
+    cases = h5["cases"]
+    labels = {}
+    for ds in h5["axes"].values():
+        text = as_text(ds.attrs["labels"])
+        if text:
+            labels[as_text(ds.attrs["name"])] = text.split("\n")
+    params = np.asarray(cases["parameters"][:rows], dtype=float).reshape(rows, len(names))
+    status = np.asarray(cases["status"][:rows])
+    return labels, params, status
+
+
 def sweep_figure(path, channels_option, title):
     """Peak |channel| over speed; one panel per bump height, one line per combination of the
     other swept parameters (rows: channels)."""
@@ -536,13 +550,7 @@ def sweep_figure(path, channels_option, title):
         names = as_text(cases.attrs["parameters"]).split("\n")
         channels = as_text(cases.attrs["channels"]).split(",")
         units = as_text(cases.attrs["units"]).split(",")
-        labels = {}
-        for ds in h5["axes"].values():
-            text = as_text(ds.attrs["labels"])
-            if text:
-                labels[as_text(ds.attrs["name"])] = text.split("\n")
-        params = np.asarray(cases["parameters"][:rows], dtype=float).reshape(rows, len(names))
-        status = np.asarray(cases["status"][:rows])
+        labels, params, status = sweep_parameters(h5, rows, names)
         peak = np.asarray(cases["peak"][:rows], dtype=float).reshape(rows, len(channels))
         complete = int(h5.attrs.get("complete", 0)) == 1
         case_count = int(h5.attrs.get("case_count", rows))
@@ -608,13 +616,7 @@ def read_sweep_columns(path):
         cases = h5["cases"]
         rows = int(cases.attrs["rows"])
         names = as_text(cases.attrs["parameters"]).split("\n")
-        labels = {}
-        for ds in h5["axes"].values():
-            text = as_text(ds.attrs["labels"])
-            if text:
-                labels[as_text(ds.attrs["name"])] = text.split("\n")
-        params = np.asarray(cases["parameters"][:rows], dtype=float).reshape(rows, len(names))
-        status = np.asarray(cases["status"][:rows])
+        labels, params, status = sweep_parameters(h5, rows, names)
         columns = {}
         ride_names = [c for c in as_text(cases.attrs.get("ride_columns", "")).split(",") if c]
         if ride_names:
