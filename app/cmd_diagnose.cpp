@@ -5,6 +5,8 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "app/output_guard.hpp"
@@ -19,6 +21,7 @@ struct DiagnoseCliOptions {
   std::string method = "auto";
   bool no_plots = false;
   bool no_candidates = false;
+  std::vector<std::string> candidates;  // empty: every candidate
   int max_causes = 4;
 };
 
@@ -49,6 +52,7 @@ int run_diagnose(const DiagnoseCliOptions& o) {
   }
   validation::DiagnoseOptions opt;
   opt.replay.frf_method = o.method;
+  if (!o.candidates.empty()) opt.candidates = validation::select_candidates(opt.candidates, o.candidates);
   if (o.no_candidates) opt.candidates.clear();
   opt.max_causes = o.max_causes;
   opt.progress = [](const std::string& m) { std::cerr << "diagnose: " << m << "\n"; };
@@ -94,8 +98,14 @@ void add_diagnose_command(CLI::App& app, Action& action) {
                   "case; 1: a single cause)")
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG plots (the report says so)");
-  cmd->add_flag("--no-candidates", o->no_candidates,
-                "replay and discrepancies only: no candidate is fitted, the cause is none");
+  auto* no_candidates = cmd->add_flag("--no-candidates", o->no_candidates,
+                                      "replay and discrepancies only: no candidate is fitted, the cause is none");
+  cmd->add_option("--candidates", o->candidates,
+                  "fit only these candidates (comma-separated: missing_mode, gear_asymmetry, strut_friction, "
+                  "orifice_damping, gas_spring, tyre_liftoff, tyre_stiffening, tyre_footprint); default all. The "
+                  "false-alarm rate is shared over the ones fitted")
+      ->delimiter(',')
+      ->excludes(no_candidates);
   cmd->footer(
       "Replays every test of the measured file with the case as measured, scores each test and\n"
       "channel (error figure in diagnosis.json's error_metric, noise floor from the data), finds\n"

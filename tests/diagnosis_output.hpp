@@ -138,11 +138,12 @@ inline fs::path scratch(const std::string& prefix, const std::string& name) {
 // chain's further rounds (a second full round that must name none) are tested in
 // test_diagnosis_chain.cpp and test_diagnosis_decision.cpp, and would double the cost of every
 // draw here (CI's time budget).
-inline DiagnosisOutput diagnose(const Generated& g, const fs::path& dir) {
+// extra_args: more options of `taxi diagnose` (e.g. --method, --candidates).
+inline DiagnosisOutput diagnose(const Generated& g, const fs::path& dir, const std::string& extra_args = "") {
   const fs::path out = dir / "diagnosis";
-  const auto run =
-      testing_support::run_taxi("diagnose --case " + g.baseline.string() + " --measured " + g.measured.string() +
-                                " --out " + out.string() + " --no-plots --max-causes 1");
+  const auto run = testing_support::run_taxi(
+      "diagnose --case " + g.baseline.string() + " --measured " + g.measured.string() + " --out " + out.string() +
+      " --no-plots --max-causes 1" + (extra_args.empty() ? "" : " " + extra_args));
   if (run.status != 0)
     throw std::runtime_error("taxi diagnose failed (" + std::to_string(run.status) + "): " + run.output);
   return read_diagnosis(out);
@@ -155,9 +156,14 @@ struct ReplayCheck {
   std::string test;
   double error = 0.0, floor = 0.0;
 };
-inline std::vector<ReplayCheck> replay_case(const fs::path& case_file, const fs::path& measured) {
+// frf_method: the replay's FRF method (validation::ReplayOptions::frf_method; "auto" as `taxi
+// diagnose` replays by default).
+inline std::vector<ReplayCheck> replay_case(const fs::path& case_file, const fs::path& measured,
+                                            const std::string& frf_method = "auto") {
   const cases::Case c = cases::load_case(case_file);
-  const validation::Replayer r(c, validation::replay_options_for(c, {}));
+  validation::ReplayOptions ro;
+  ro.frf_method = frf_method;
+  const validation::Replayer r(c, validation::replay_options_for(c, ro));
   const auto file = io::read_measured(measured);
   std::vector<ReplayCheck> out;
   for (const auto& t : file.tests) {
@@ -176,9 +182,10 @@ inline std::vector<ReplayCheck> replay_case(const fs::path& case_file, const fs:
 constexpr double kWithinNoise = 1.5;
 
 // Every test of the measured file: the extended case's error within kWithinNoise × the true case's.
-inline void expect_within_noise(const DiagnosisOutput& d, const Generated& g, const std::string& context) {
-  const auto ext = replay_case(d.extended_case, g.measured);
-  const auto truth = replay_case(g.planted_case, g.measured);
+inline void expect_within_noise(const DiagnosisOutput& d, const Generated& g, const std::string& context,
+                                const std::string& frf_method = "auto") {
+  const auto ext = replay_case(d.extended_case, g.measured, frf_method);
+  const auto truth = replay_case(g.planted_case, g.measured, frf_method);
   ASSERT_EQ(ext.size(), truth.size());
   for (std::size_t t = 0; t < ext.size(); ++t)
     EXPECT_LE(ext[t].error, kWithinNoise * truth[t].error)

@@ -11,6 +11,9 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "validation/candidate_model.hpp"
 #include "validation/diagnose.hpp"
@@ -170,5 +173,24 @@ std::vector<Candidate> candidates_with(const FitSettings& settings) {
 }
 
 std::vector<Candidate> default_candidates() { return candidates_with(FitSettings{}); }
+
+std::vector<Candidate> select_candidates(const std::vector<Candidate>& all, const std::vector<std::string>& names) {
+  const auto known = [&all] {
+    std::string k;
+    for (const auto& c : all) k += (k.empty() ? "" : ", ") + c.cause;
+    return k;
+  };
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::none_of(all.begin(), all.end(), [&](const Candidate& c) { return c.cause == names[i]; }))
+      throw std::invalid_argument("--candidates: no candidate '" + names[i] + "'; the candidates are " + known());
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) !=
+        names.begin() + static_cast<std::ptrdiff_t>(i))
+      throw std::invalid_argument("--candidates: '" + names[i] + "' named twice");
+  }
+  std::vector<Candidate> out;
+  for (const auto& c : all)
+    if (std::find(names.begin(), names.end(), c.cause) != names.end()) out.push_back(c);
+  return out;
+}
 
 }  // namespace taxi::validation

@@ -100,8 +100,12 @@ struct Candidate {
   CandidateRunner run;
 };
 
-// The candidates this build knows (validation/candidates.cpp); empty today.
+// The candidates this build knows (validation/candidates.cpp), in their order.
 std::vector<Candidate> default_candidates();
+
+// The candidates of `all` named in `names`, in all's order (`taxi diagnose --candidates`). Throws
+// std::invalid_argument naming an unknown or repeated name and the known ones.
+std::vector<Candidate> select_candidates(const std::vector<Candidate>& all, const std::vector<std::string>& names);
 
 // Everything a candidate needs, read-only. Lives for the duration of diagnose().
 class DiagnosisContext {

@@ -56,8 +56,11 @@ struct FitSettings {
   // trial step) must fit in what is left. 200: missing_mode's 10 parameters take 11-12
   // evaluations an iteration, and its probes ~10; 150 left it 4-5 iterations, which stopped one
   // draw of the nonlinear hidden-effect tests at 3x the planted model's error (the next
-  // iteration reaches it). The other candidates converge well within it.
-  long max_evaluations = 200;
+  // iteration reaches it). 400 since 2026-12-21: on FRFs made in time and replayed by the
+  // multi-harmonic balance (tests/test_diagnosis_hidden_in_time.cpp) missing_mode needed 284
+  // (10 iterations) to reach the noise; at 200 it stopped at 2.3x the planted model's error.
+  // The other candidates converge well within it.
+  long max_evaluations = 400;
   // When every gear of the candidate case is linear (as above), for stages on FRF tests only
   // (pole-residue: ~1 ms a replay); a stage that replays time tests keeps max_evaluations.
   long max_evaluations_linear = 1500;
