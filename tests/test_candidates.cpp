@@ -128,6 +128,26 @@ TEST(CandidateApply, GearAsymmetryMakesTheWingTipsDiffer) {
               linear_gear(x.base, "left_main").strut_axis_stiffness_N_per_m, 1e-6);
 }
 
+TEST(CandidateApply, GearAsymmetryOnAGasStrutScalesP0SoTheStaticStiffnessGoesAsScaleToTheMinusOneOverN) {
+  // yf16's gas struts: the scale multiplies p0 (the whole curve), the strut extends until the gas
+  // carries its static load again, at a gas volume V_s × scale^(1/n), so its stiffness there,
+  // n A F0 / V_s, is scale^(−1/n) of the old: 1.338 with the mains' n is a softer strut (the
+  // note says so, since the name reads the other way). Closed form against the linearization
+  // about each case's own static state; 1e-4 relative allows for the static solve's tolerance.
+  Inputs x("yf16");
+  const auto m = validation::gear_asymmetry_candidate(x.in);
+  ASSERT_TRUE(m.applicable) << m.note;
+  EXPECT_NE(m.note.find("multiplies p0"), std::string::npos) << m.note;
+  EXPECT_NE(m.note.find("scale^(-1/n)"), std::string::npos) << m.note;
+  const double n = x.doc.get_number("gear.left_main.strut.gas.polytropic_n");
+  const double scale = 1.338;
+  const cases::Case scaled = written(validation::applied(x.doc, m, {scale, 1.0, 1.0}), "asym_gas");
+  const double k_right = linear_gear(scaled, "right_main").strut_axis_stiffness_N_per_m;
+  const double k_left = linear_gear(scaled, "left_main").strut_axis_stiffness_N_per_m;
+  EXPECT_LT(k_right, k_left);
+  EXPECT_NEAR(k_right / k_left, std::pow(scale, -1.0 / n), 1e-4);
+}
+
 TEST(CandidateApply, OrificeStartsAtTheEquivalentDampingOfTheLinearDamper) {
   // c₂ = 3π c_lin / (8 V) has the describing-function damping 8 c₂ V/(3π) = c_lin at the
   // reference stroke-rate amplitude V, which linearize() uses: the strut-axis damping of the

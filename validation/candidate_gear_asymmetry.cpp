@@ -35,6 +35,15 @@ CandidateModel gear_asymmetry_candidate(const CandidateInputs& in) {
   m.note = std::string(shared ? "right gear unshared from " + g.left : "right gear already its own: refitted") +
            "; strut stiffness, strut damping and tyre stiffness scaled; all GVT modes active";
   if (in.doc->has(gear_key(right, "strut.table")) && !shared) m.note += "; the strut table is not scaled";
+  // A gas spring's scale multiplies p0 (the whole curve), so the strut extends to a new static
+  // stroke where its stiffness n A F0 / V_s is scale^(−1/n) of what it was (V_s × scale^(1/n)):
+  // a fitted 1.34 with n = 1.1 is a strut 23 % SOFTER at its static stroke. Said in the note,
+  // since the name reads the other way.
+  const std::string source = shared ? in.doc->get_string(gear_key(right, "same_as")) : right;
+  if (in.doc->has(gear_key(source, "strut.gas")))
+    m.note +=
+        "; gas spring: strut_stiffness_scale multiplies p0, so the strut's stiffness at its new static stroke is "
+        "scale^(-1/n) of the old (n the polytropic exponent; > 1 is softer)";
   m.parameters = {{right + ".strut_stiffness_scale", 1.0, 0.25, 4.0, true},
                   {right + ".strut_damping_scale", 1.0, 0.25, 4.0, true},
                   {right + ".tyre_stiffness_scale", 1.0, 0.25, 4.0, true}};
