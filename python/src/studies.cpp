@@ -53,7 +53,7 @@ py::dict sweep(const std::string& spec_path, const std::string& output, int thre
 // The diagnosis JSON as text (the caller parses it with json.loads): the same text as the
 // diagnosis.json the run wrote.
 std::string diagnose(const py::object& case_arg, const std::string& measured, const std::string& out,
-                     const std::string& method, bool candidates, bool plots, int candidate_threads) {
+                     const std::string& method, const py::object& candidates, bool plots, int candidate_threads) {
   const PyCase c = to_case(case_arg);
   if (out.empty()) throw std::invalid_argument("out: give the diagnosis folder");
   if (!std::filesystem::exists(measured)) throw std::runtime_error("measured: no such file: " + measured);
@@ -64,7 +64,14 @@ std::string diagnose(const py::object& case_arg, const std::string& measured, co
   }
   validation::DiagnoseOptions opt;
   opt.replay.frf_method = method;
-  if (!candidates) opt.candidates.clear();
+  // True: every candidate; False: none; a list of names: those (as `--candidates`).
+  if (py::isinstance<py::bool_>(candidates)) {
+    if (!candidates.cast<bool>()) opt.candidates.clear();
+  } else if (py::isinstance<py::str>(candidates)) {
+    throw std::invalid_argument("candidates: give True, False or a list of candidate names, not one string");
+  } else {
+    opt.candidates = validation::select_candidates(opt.candidates, candidates.cast<std::vector<std::string>>());
+  }
   opt.candidate_threads = candidate_threads;
   if (plots) {
     const char* env_python = std::getenv("TAXI_PYTHON");

@@ -168,7 +168,8 @@ def diagnose(case, measured, out, method="auto", candidates=True, plots=False,
              candidate_threads=0):
     """The diagnosis chain of ``taxi diagnose CASE MEASURED --out OUT``: writes
     OUT/diagnosis.json, report.md, replay.h5, extended_case/ (plots=True: plots/ too) and
-    returns diagnosis.json as a dict. candidates=False: the baseline replay and scores only."""
+    returns diagnosis.json as a dict. candidates=False: the baseline replay and scores only;
+    a list of names (``["gear_asymmetry", "missing_mode"]``): only those, as ``--candidates``."""
     text = _taxi._diagnose(case, str(measured), str(out), method=method, candidates=candidates,
                            plots=plots, candidate_threads=candidate_threads)
     return json.loads(text)

@@ -44,3 +44,20 @@ def test_diagnose_bad_measured_file_names_it(cases_dir, tmp_path):
     missing = tmp_path / "nothing.h5"
     with pytest.raises((RuntimeError, ValueError), match="nothing.h5"):
         taxi.diagnose(cases_dir / "oscillator_2dof", missing, tmp_path / "out", candidates=False)
+
+
+def test_diagnose_named_candidates_equal_cli(taxi_cli, cases_dir, measured, tmp_path):
+    # A list of names fits only those, as `taxi diagnose --candidates`.
+    case = cases_dir / "oscillator_2dof" / "case.toml"
+    names = ["gear_asymmetry", "tyre_stiffening"]
+    taxi_cli("diagnose", "--case", case, "--measured", measured, "--out", tmp_path / "cli", "--candidates",
+             ",".join(names), "--no-plots", "--max-causes", 1)
+    d = taxi.diagnose(case, measured, tmp_path / "py", candidates=names)
+    cli = taxi.read(tmp_path / "cli" / "diagnosis.json")
+    fitted = sorted(c["cause"] for c in d["candidates"])
+    assert fitted == sorted(c["cause"] for c in cli["candidates"])
+    assert set(fitted) <= set(names) and "tyre_stiffening" in fitted
+    with pytest.raises(ValueError, match="no candidate 'tyre_stiffnes'.*gear_asymmetry"):
+        taxi.diagnose(case, measured, tmp_path / "bad", candidates=["tyre_stiffnes"])
+    with pytest.raises(ValueError, match="list of candidate names"):
+        taxi.diagnose(case, measured, tmp_path / "bad", candidates="tyre_stiffening")
