@@ -13,7 +13,7 @@
 // and the extended case replays every test within 1.5x the true case's error.
 //
 // The tests: FRFs at 1 and 3 mm and, held out, 1.3x the shaker amplitude at which the first tyre
-// leaves the ground on the linearized truth (at least 8 mm), so the held-out test has lift-off.
+// leaves the ground on the linearized baseline (15.6 mm), so the held-out test has lift-off.
 //
 // What is not here, and why (bench/RESULTS.md, issue 16):
 //  - strut friction. The multi-harmonic balance with the stick/slip element does not converge on
@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "diagnosis_generator_nonlinear.hpp"
 #include "diagnosis_output.hpp"
@@ -47,16 +48,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The causes planted: the FRF causes the generator plants on a gas/orifice gear (the others read
-// the linear laws' keys, or plant what the baseline already has: diagnosis_generator_nonlinear.hpp).
-const std::vector<std::string>& causes() {
-  static const std::vector<std::string> v = {"gear_asymmetry", "missing_mode"};
-  return v;
-}
-
-constexpr std::uint64_t kSeed = 20261221;
-constexpr int kDraws = 2;
-
 // The generator's options: the nonlinear suites' 40 lines, the FRFs made in time, and the test
 // plan above (the lift-off amplitude of the linearized baseline).
 gen::GeneratorOptions in_time_options(const fs::path& case_file) {
@@ -66,6 +57,49 @@ gen::GeneratorOptions in_time_options(const fs::path& case_file) {
   const double a_lift = gen::detail::liftoff_amplitude_m(taxi::solvers::Aircraft(taxi::cases::load_case(case_file)), o);
   o.amplitudes_m = {1e-3, 3e-3, std::max(8e-3, 1.3 * a_lift)};
   return o;
+}
+
+// The causes planted: the generator's FRF causes that apply to a gas/orifice gear
+// (gear_asymmetry, missing_mode), and one strut-law cause planted here, since the generator's own
+// version replaces a LINEAR damper:
+//   orifice_damping  both orifice areas of every strut scaled by one factor drawn in 0.55-0.75
+//                    (F ∝ 1/A_o²: 1.8-3.3x the damping force at a given stroke rate).
+// Not gas_spring: every strut's exponent moved from 1.1 to 1.25-1.45 at the same static force and
+// tangent is not seen by these FRFs (measured 2026-12-21: on the held-out 15.6 mm test the
+// baseline's error 0.023, the truth's 0.022, with 2 % noise); its plan is taxi runs over swells
+// that deflect the struts by centimetres (diagnosis_generator.hpp), replayed in time anyway.
+const std::vector<std::string>& causes() {
+  static const std::vector<std::string> v = {"gear_asymmetry", "missing_mode", "orifice_damping"};
+  return v;
+}
+
+constexpr std::uint64_t kSeed = 20261221;
+constexpr int kDraws = 3;
+
+// The draw of cause on the baseline: the generator's, or (orifice_damping) this
+// file's edit of the baseline handed to the generator as a baseline with cause "none" (which
+// only unshares the right gear, with the left's law), and the result's baseline set back to the
+// unedited case, the one the diagnosis gets.
+gen::Generated generate_in_time(const std::string& cause, std::uint64_t seed, const fs::path& dir) {
+  const gen::GeneratorOptions o = in_time_options(baseline());
+  if (cause != "orifice_damping") return gen::generate(baseline(), cause, seed, dir, o);
+  fs::create_directories(dir);
+  gen::Draws d(seed ^ 0x9E3779B97F4A7C15ULL);  // its own stream, not the generator's noise stream
+  taxi::cases::CaseDocument doc = taxi::cases::CaseDocument::read(baseline());
+  const gen::detail::BaselineInfo b = gen::detail::baseline_info(baseline());
+  const double scale = d.uniform(0.55, 0.75);
+  for (const auto& p : {b.nose, b.left})
+    for (const char* key : {"strut.orifice.orifice_area_compression_m2", "strut.orifice.orifice_area_extension_m2"}) {
+      const std::string k = gen::detail::gear_key(p, key);
+      doc.set(k, scale * doc.get_number(k));
+    }
+  const fs::path edited = dir / "edited_case.toml";
+  doc.write(edited, taxi::cases::CsvPaths::absolute);
+  gen::Generated g = gen::generate(edited, "none", seed, dir, o);
+  g.baseline = baseline();
+  g.planted.cause = cause;
+  g.planted.values = {{"orifice_area_scale", scale}};
+  return g;
 }
 
 // `taxi diagnose` options: the multi-harmonic replay and every candidate but strut_friction.
@@ -83,7 +117,7 @@ TEST_P(HiddenEffectInTime, DiagnosisNamesThePlantedCause) {
   const std::string cause = gen::draw_cause(kSeed, k, causes());
   const fs::path dir = scratch(std::to_string(k));
   const auto t0 = std::chrono::steady_clock::now();
-  const gen::Generated g = gen::generate(baseline(), cause, gen::draw_seed(kSeed, k), dir, in_time_options(baseline()));
+  const gen::Generated g = generate_in_time(cause, gen::draw_seed(kSeed, k), dir);
   const double t_gen = seconds_since(t0);
   const gen::DiagnosisOutput d = gen::diagnose(g, dir, diagnose_args());
   const double t_diag = seconds_since(t0) - t_gen;
@@ -133,8 +167,7 @@ class HiddenEffectInTimeGenerator : public ::testing::TestWithParam<std::size_t>
 TEST_P(HiddenEffectInTimeGenerator, TheEffectIsObservableAndTheReplayOfTheTruthIsTheNoise) {
   const std::string cause = causes().at(GetParam());
   const fs::path dir = scratch("generator_" + cause);
-  const gen::Generated g =
-      gen::generate(baseline(), cause, gen::draw_seed(kSeed, 100), dir, in_time_options(baseline()));
+  const gen::Generated g = generate_in_time(cause, gen::draw_seed(kSeed, 100), dir);
   const auto base = gen::replay_case(g.baseline, g.measured, "multi-harmonic-balance");
   const auto truth = gen::replay_case(g.planted_case, g.measured, "multi-harmonic-balance");
   const auto truth_first_harmonic = gen::replay_case(g.planted_case, g.measured, "harmonic-balance");
