@@ -512,16 +512,27 @@ class Solver {
 
   // One Newton run at fixed ω from z (updated). Converged to the tolerance, or to the floor
   // that the sampled stick/slip transitions leave (the residual stops falling below 1e-4 A).
+  // Without friction the factored Jacobian is kept while each step cuts the residual at least
+  // fourfold (a chord step costs one AFT; the Jacobian, its product with the receptances and its
+  // LU were 55 % of a line's time, bench/RESULTS.md); with friction, whose residual is only
+  // piecewise smooth, every iteration takes a fresh one.
   bool newton_once(Point& pt, double* residual) {
     converged_last_ = false;
     const double amp = b_.amplitude();
     double res = std::numeric_limits<double>::infinity();
     int stalled = 0;
+    bool have_lu = false, r_current = false;
+    double ratio = 1.0;  // the last step's residual over the one before
     for (int it = 0; it < o_.max_newton_iterations; ++it) {
-      // (∂R/∂ω too: at the converged point the tangent then needs no evaluation of its own.)
-      b_.evaluate(pt.z, pt.w, pt.h, r_, &j_, &rw_);
-      jacobian_z_ = pt.z;
-      jacobian_w_ = pt.w;
+      const bool fresh = !have_lu || b_.friction() || ratio > 0.5;
+      if (fresh) {
+        // (∂R/∂ω too: at the converged point the tangent then needs no evaluation of its own.)
+        b_.evaluate(pt.z, pt.w, pt.h, r_, &j_, &rw_);
+        jacobian_z_ = pt.z;
+        jacobian_w_ = pt.w;
+      } else if (!r_current) {
+        b_.evaluate(pt.z, pt.w, pt.h, r_, nullptr, nullptr);
+      }
       ++rep_.newton_iterations;
       const double now = r_.lpNorm<Eigen::Infinity>() / amp;
       if (!std::isfinite(now)) break;
@@ -532,23 +543,29 @@ class Solver {
         converged_last_ = true;
         return true;
       }
-      const Eigen::VectorXd dz = j_.partialPivLu().solve(r_);
+      if (fresh) {
+        lu_.compute(j_);
+        have_lu = true;
+      }
+      const Eigen::VectorXd dz = lu_.solve(r_);
       // A singular Jacobian (a sample where every tangent vanishes, e.g. every tyre off the
       // ground) gives no step: stop at the last iterate rather than step into NaN.
       if (!dz.allFinite()) break;
       // Backtracking: halve the step while the residual grows.
-      double lambda = 1.0;
+      double lambda = 1.0, trial_res = 0.0;
       bool finite = false;
       for (int ls = 0; ls < 6; ++ls) {
         trial_ = pt.z - lambda * dz;
         b_.evaluate(trial_, pt.w, pt.h, r_, nullptr, nullptr);
-        const double trial_res = r_.lpNorm<Eigen::Infinity>() / amp;
+        trial_res = r_.lpNorm<Eigen::Infinity>() / amp;
         finite = std::isfinite(trial_res);
         if ((finite && trial_res < res) || (finite && ls == 5)) break;
         lambda *= 0.5;
       }
       if (!finite) break;  // every trial non-finite: keep the last finite iterate
       pt.z = trial_;
+      r_current = true;  // r_ and the samples are the accepted trial's
+      ratio = trial_res / res;
     }
     b_.evaluate(pt.z, pt.w, pt.h, r_, nullptr, nullptr);
     *residual = r_.lpNorm<Eigen::Infinity>() / amp;
@@ -638,6 +655,7 @@ class Solver {
   Eigen::VectorXd r_, trial_, rw_, jacobian_z_;
   double jacobian_w_ = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd j_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // of j_, kept across chord steps (newton_once)
 };
 
 enum class Read { acceleration, displacement, axle_acceleration, tyre_force, strut_stroke, strut_force };
