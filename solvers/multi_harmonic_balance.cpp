@@ -546,6 +546,8 @@ class Solver {
       if (fresh) {
         lu_.compute(j_);
         have_lu = true;
+        lu_w_ = pt.w;
+        lu_rw_ = rw_;
       }
       const Eigen::VectorXd dz = lu_.solve(r_);
       // A singular Jacobian (a sample where every tangent vanishes, e.g. every tyre off the
@@ -623,7 +625,11 @@ class Solver {
 
   // Tangent of the branch at pt (scaled), oriented along the previous one.
   void tangent(const Point& pt, Eigen::VectorXd& tau_z, double& tau_w, double zs, double ws) {
-    if (!(pt.w == jacobian_w_ && pt.z.size() == jacobian_z_.size() && pt.z == jacobian_z_)) {
+    const bool exact = pt.w == jacobian_w_ && pt.z.size() == jacobian_z_.size() && pt.z == jacobian_z_;
+    if (!exact && !b_.friction() && lu_w_ == pt.w && lu_rw_.size() == pt.z.size() &&
+        bordered_by_chord(tau_z, tau_w, zs, ws))
+      return;
+    if (!exact) {
       b_.evaluate(pt.z, pt.w, pt.h, r_, &j_, &rw_);
       jacobian_z_ = pt.z;
       jacobian_w_ = pt.w;
@@ -655,7 +661,31 @@ class Solver {
   Eigen::VectorXd r_, trial_, rw_, jacobian_z_;
   double jacobian_w_ = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd j_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // of j_, kept across chord steps (newton_once)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;                 // of j_, kept across chord steps (newton_once)
+  double lu_w_ = std::numeric_limits<double>::quiet_NaN();  // ω of lu_ and lu_rw_ (∂R/∂ω there)
+  Eigen::VectorXd lu_rw_;
+
+  // The tangent from the line's last factored Jacobian (an iterate of this ω, the chord's), by
+  // block elimination of the bordered system [J r_ω; τ_zᵀ/z_s τ_ω/ω_s] t = [0; 1]:
+  //   x = J⁻¹ r_ω,  t_ω = 1 / (τ_ω/ω_s − τ_zᵀ x / z_s),  t_z = −x t_ω.
+  // A predictor only (the corrector fixes what the chord Jacobian misses). False near a fold,
+  // where J is (nearly) singular and the pivot small: the caller then factors the bordered
+  // matrix at the point.
+  bool bordered_by_chord(Eigen::VectorXd& tau_z, double& tau_w, double zs, double ws) const {
+    const Eigen::VectorXd x = lu_.solve(lu_rw_);
+    if (!x.allFinite()) return false;
+    const double a = tau_z.dot(x) / zs, b = tau_w / ws, pivot = b - a;
+    if (!(std::abs(pivot) > 1e-3 * (std::abs(b) + std::abs(a)))) return false;
+    const double t_w = 1.0 / pivot;
+    Eigen::VectorXd scaled(x.size() + 1);
+    scaled.head(x.size()) = (-t_w / zs) * x;
+    scaled(x.size()) = t_w / ws;
+    const double norm = scaled.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) return false;
+    tau_z = scaled.head(x.size()) / norm;
+    tau_w = scaled(x.size()) / norm;
+    return true;
+  }
 };
 
 enum class Read { acceleration, displacement, axle_acceleration, tyre_force, strut_stroke, strut_force };
