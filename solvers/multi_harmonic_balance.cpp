@@ -512,10 +512,10 @@ class Solver {
 
   // One Newton run at fixed ω from z (updated). Converged to the tolerance, or to the floor
   // that the sampled stick/slip transitions leave (the residual stops falling below 1e-4 A).
-  // Without friction the factored Jacobian is kept while each step cuts the residual at least
-  // fourfold (a chord step costs one AFT; the Jacobian, its product with the receptances and its
-  // LU were 55 % of a line's time, bench/RESULTS.md); with friction, whose residual is only
-  // piecewise smooth, every iteration takes a fresh one.
+  // Without friction the factored Jacobian is kept while each step at least halves the residual
+  // (a chord step costs one AFT; the Jacobian, its product with the receptances and its LU were
+  // 55 % of a line's time, bench/RESULTS.md); with friction, whose residual is only piecewise
+  // smooth, every iteration takes a fresh one.
   bool newton_once(Point& pt, double* residual) {
     converged_last_ = false;
     const double amp = b_.amplitude();
