@@ -131,6 +131,24 @@ constexpr double k_nose = 618777.7207, k_main = 1079056.214;  // the yf16_linear
 
 // ---- apply: the static state, the tangent and the curvature --------------------------------
 
+// Taxi runs of the truth at 12 m/s over (1 − cos) bumps 1.5 m long of these heights (the
+// generator's tyre_bump plan), with 2 % noise from `draws` (the generator's time noise), written
+// as a measured file.
+void write_bump_runs(const fs::path& truth_path, const std::vector<double>& heights_m, dt::Draws& draws,
+                     const fs::path& out) {
+  const solvers::Aircraft a(cases::load_case(truth_path));
+  dt::GeneratorOptions o;
+  io::MeasuredFile file;
+  file.aircraft = "yf16_linear";
+  int k = 0;
+  for (const double height : heights_m) {
+    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
+    dt::detail::add_time_noise(t, o.noise_fraction, draws);
+    file.tests.push_back(std::move(t));
+  }
+  io::write_measured(out, file);
+}
+
 TEST(CandidateLaws, HardeningKeepsForceAndTangentAtTheStaticDeflection) {
   // Power-law nose (F = a d^1.3) and segmented mains: the candidate applies to both; written and
   // loaded back, the static state is the same (to the static solver's tolerance), the tangent at
@@ -199,19 +217,8 @@ TEST(CandidateLaws, SegmentedTyreGetsTheHardeningOfItsTable) {
     h[g] = (1.0 - 1.0 / draws.uniform(1.2, 1.4)) * t / d0[g];
     tyres[g] = segments_toml(hardening_table(ks[g], dks[g], d0[g], h[g]));
   }
-  const cases::Case truth = cases::load_case(yf16_with_tyres(dir, "truth", tyres[0], tyres[1]));
-  const solvers::Aircraft a(truth);
-  dt::GeneratorOptions o;
-  io::MeasuredFile file;
-  file.aircraft = "yf16_linear";
   // The generator's tyre_bump plan: (1 − cos) 1.5 m long, 2, 3, 4 cm high at 12 m/s; 2 % noise.
-  int n = 0;
-  for (const double height : {0.02, 0.03, 0.04}) {
-    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++n));
-    dt::detail::add_time_noise(t, o.noise_fraction, draws);
-    file.tests.push_back(std::move(t));
-  }
-  io::write_measured(dir / "measured.h5", file);
+  write_bump_runs(yf16_with_tyres(dir, "truth", tyres[0], tyres[1]), {0.02, 0.03, 0.04}, draws, dir / "measured.h5");
   const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("tyre_stiffening"));
   ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
   const auto& r = d.candidates[0];
@@ -357,22 +364,6 @@ TEST(CandidateLaws, TableStrutsTooStiffForAGasSpringSayWhyInOneLine) {
 
 // ---- fit: a gas spring behind a table strut, from taxi runs ---------------------------------
 
-// Taxi runs of the truth at 12 m/s over (1 − cos) bumps 1.5 m long, 3, 4.5 and 6 cm high, with 2 %
-// noise from `draws` (the generator's time noise), written as a measured file.
-void write_bump_runs(const fs::path& truth_path, dt::Draws& draws, const fs::path& out) {
-  const solvers::Aircraft a(cases::load_case(truth_path));
-  dt::GeneratorOptions o;
-  io::MeasuredFile file;
-  file.aircraft = "yf16_linear";
-  int k = 0;
-  for (const double height : {0.03, 0.045, 0.06}) {
-    auto t = dt::detail::taxi_test(a, o, {1.5, height}, 12.0, "taxi_" + std::to_string(++k));
-    dt::detail::add_time_noise(t, o.noise_fraction, draws);
-    file.tests.push_back(std::move(t));
-  }
-  io::write_measured(out, file);
-}
-
 TEST(CandidateLaws, TableStrutGetsTheGasSpringItsTableMissed) {
   // The truth: each strut a polytropic gas spring (PolytropicGasSpring, V_s = n A F0 / K, the
   // gear's own law, not the candidate's element) of the static force and tangent of yf16_linear's
@@ -401,7 +392,7 @@ TEST(CandidateLaws, TableStrutGetsTheGasSpringItsTableMissed) {
       << "\n    polytropic_n = " << n << "\n    [gear.strut.linear]\n    damping_n_s_per_m = " << s.c << "\n";
     return o.str();
   });
-  write_bump_runs(truth_path, draws, dir / "measured.h5");
+  write_bump_runs(truth_path, {0.03, 0.045, 0.06}, draws, dir / "measured.h5");
   const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("gas_spring"));
   ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
   const auto& r = d.candidates[0];
@@ -445,7 +436,7 @@ TEST(CandidateLaws, TableStrutGetsTheOrificeDampingItsTableMissed) {
       << "\n    orifice_area_compression_m2 = " << a_o << "\n    orifice_area_extension_m2 = " << a_o << "\n";
     return o.str();
   });
-  write_bump_runs(truth_path, draws, dir / "measured.h5");
+  write_bump_runs(truth_path, {0.03, 0.045, 0.06}, draws, dir / "measured.h5");
   const auto d = validation::diagnose(base, dir / "measured.h5", dir / "out", only("orifice_damping"));
   ASSERT_EQ(d.candidates.size(), 1u) << (d.skipped.empty() ? "" : d.skipped[0].note);
   const auto& r = d.candidates[0];
