@@ -100,10 +100,12 @@ void add_diagnose_command(CLI::App& app, Action& action) {
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG plots (the report says so)");
   auto* no_candidates = cmd->add_flag("--no-candidates", o->no_candidates,
                                       "replay and discrepancies only: no candidate is fitted, the cause is none");
+  // The names from the registry itself, so that the help cannot drift from what is accepted.
+  std::string names;
+  for (const auto& c : validation::default_candidates()) names += (names.empty() ? "" : ", ") + c.cause;
   cmd->add_option("--candidates", o->candidates,
-                  "fit only these candidates (comma-separated: missing_mode, gear_asymmetry, strut_friction, "
-                  "orifice_damping, gas_spring, tyre_liftoff, tyre_stiffening, tyre_footprint); default all. The "
-                  "false-alarm rate is shared over the ones fitted")
+                  "fit only these candidates (comma-separated: " + names +
+                      "); default all. The false-alarm rate is shared over the ones fitted")
       ->delimiter(',')
       ->excludes(no_candidates);
   cmd->footer(
