@@ -173,6 +173,24 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                    ? std::string(" (per frequency, from the multi-harmonic balance's periodic state")
                    : " (per frequency, after a " + std::to_string(o.stepped.ramp_periods) + "-period ramp") +
               "; negative: not steady after that many)");
+      std::string multiples;
+      for (const auto& fq : stepped.frequencies)
+        multiples += (multiples.empty() ? "" : " ") + std::to_string(fq.period_multiple);
+      meta.settings.emplace_back("stepped_sine_period_multiple",
+                                 multiples +
+                                     " (per frequency: the response repeats every q periods of the drive, its "
+                                     "first harmonic over whole q-periods; 1 periodic, q > 1 subharmonic where "
+                                     "the period variation is above 0.01; 0 not steady)");
+      std::string variations;
+      for (const auto& fq : stepped.frequencies) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g", fq.period_variation);
+        variations += (variations.empty() ? "" : " ") + std::string(buf);
+      }
+      meta.settings.emplace_back("stepped_sine_period_variation",
+                                 variations +
+                                     " (per frequency: max over channels and the periods averaged of "
+                                     "|Y(period) - Y| / |Y|)");
       meta.settings.emplace_back("stepped_sine_start", o.stepped.start);
       meta.settings.emplace_back("stepped_sine_tolerance", std::to_string(o.stepped.tolerance));
       meta.settings.emplace_back("stepped_sine_worst_distortion", std::to_string(stepped.worst_distortion));
@@ -183,6 +201,22 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     if (stepped.unconverged_frequencies > 0)
       std::fprintf(stderr, "warning: %d of %zu frequencies not steady after --max-periods %d (tolerance %g)\n",
                    stepped.unconverged_frequencies, s.freq_hz.size(), o.stepped.max_periods, o.stepped.tolerance);
+    if (stepped.subharmonic_frequencies > 0) {
+      std::string lines;
+      for (const auto& fq : stepped.frequencies)
+        if (fq.period_multiple > 1 && fq.period_variation > solvers::kSubharmonicVariation) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "%.4g Hz (%dT, %.2g %%)", fq.freq_hz, fq.period_multiple,
+                        100.0 * fq.period_variation);
+          lines += (lines.empty() ? "" : ", ") + std::string(buf);
+        }
+      std::fprintf(stderr,
+                   "note: %d of %zu frequencies are subharmonic, steady only over several periods of the drive "
+                   "(in brackets: that period, and how far a single period's first harmonic strays from the "
+                   "average): %s. Their first harmonic is taken over whole multiples of that period. The response "
+                   "reached there is not T-periodic, which is what a harmonic balance computes\n",
+                   stepped.subharmonic_frequencies, s.freq_hz.size(), lines.c_str());
+    }
     std::fprintf(stderr, "stepped sine: at most %d periods per frequency; worst harmonic distortion %.3g\n",
                  stepped.max_periods_used, stepped.worst_distortion);
   }

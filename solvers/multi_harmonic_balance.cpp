@@ -625,6 +625,8 @@ class Solver {
 
   // Tangent of the branch at pt (scaled), oriented along the previous one.
   void tangent(const Point& pt, Eigen::VectorXd& tau_z, double& tau_w, double zs, double ws) {
+    // The previous tangent (the orientation) in the point's size: H may have grown since.
+    if (tau_z.size() != pt.z.size()) tau_z = resized(tau_z, b_.p(), pt.h);
     const bool exact = pt.w == jacobian_w_ && pt.z.size() == jacobian_z_.size() && pt.z == jacobian_z_;
     if (!exact && !b_.friction() && lu_w_ == pt.w && lu_rw_.size() == pt.z.size() &&
         bordered_by_chord(tau_z, tau_w, zs, ws))
@@ -1085,6 +1087,9 @@ FrfResult frf_multi_harmonic_balance(const Aircraft& aircraft, const StaticState
         pad_to(tau_z, shrunk);
         at.h = shrunk;
       }
+      // The tangent in the size of the solution it continues from: a line solved again after a
+      // failed trace can grow H past the tangent's (and a failed solve leaves the old tangent).
+      if (tau_z.size() != at.z.size()) pad_to(tau_z, at.h);
       prev = at;
     }
   }

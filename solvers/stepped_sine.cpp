@@ -33,6 +33,7 @@ void SteppedSineOptions::validate() const {
   if (min_periods < average_periods + 2)
     fail("min_periods must be at least average_periods + 2 (two successive periods are compared)");
   if (max_periods < min_periods) fail("max_periods must be >= min_periods");
+  if (max_period_multiple < 1 || max_period_multiple > 64) fail("max_period_multiple must be in 1 .. 64");
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) fail("tolerance must be a positive number");
   if (threads < 0) fail("threads must be >= 0 (0: one per core)");
   if (start != "balance" && start != "static") fail("start must be \"balance\" or \"static\" (got \"" + start + "\")");
@@ -140,38 +141,58 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   std::vector<std::vector<cd>> y;
   std::vector<double> change;
   int steady_at = -1;
+  // The scale of each channel's harmonic: |Y_c|, floored at 1e-3 of the largest of its unit.
+  const auto scales_of = [&](const std::vector<cd>& v) {
+    std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0), scale(nc);
+    for (size_t c = 0; c < nc; ++c) {
+      double& peak = group_peak[static_cast<size_t>(job.unit_group[c])];
+      peak = std::max(peak, std::abs(v[c]));
+    }
+    for (size_t c = 0; c < nc; ++c)
+      scale[c] = std::max({std::abs(v[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
+                           std::numeric_limits<double>::min()});
+    return scale;
+  };
+  // max_c |Y_c^(j) − Y_c^(j−q)| / scale_c
+  const auto change_over = [&](size_t j, size_t q) {
+    const std::vector<double> scale = scales_of(y[j]);
+    double worst = 0.0;
+    for (size_t c = 0; c < nc; ++c) worst = std::max(worst, std::abs(y[j][c] - y[j - q][c]) / scale[c]);
+    return worst;
+  };
   const auto period_done = [&](const TimeResult& r) {
     const size_t j = y.size();
     const size_t k0 = first + j * static_cast<size_t>(P);
     y.emplace_back(nc);
     for (size_t c = 0; c < nc; ++c) y[j][c] = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first;
-    double worst = std::numeric_limits<double>::infinity();
-    if (j >= 1) {
-      const auto& a = y[j];
-      const auto& b = y[j - 1];
-      std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0);
-      for (size_t c = 0; c < nc; ++c)
-        group_peak[static_cast<size_t>(job.unit_group[c])] =
-            std::max(group_peak[static_cast<size_t>(job.unit_group[c])], std::abs(a[c]));
-      worst = 0.0;
-      for (size_t c = 0; c < nc; ++c) {
-        const double scale = std::max({std::abs(a[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
-                                       std::numeric_limits<double>::min()});
-        worst = std::max(worst, std::abs(a[c] - b[c]) / scale);
-      }
-    }
-    change.push_back(worst);
+    change.push_back(j >= 1 ? change_over(j, 1) : std::numeric_limits<double>::infinity());
     if (steady_at < 0 && j >= 2 && change[j] <= o.tolerance && change[j - 1] <= o.tolerance)
       steady_at = static_cast<int>(j) + 1;
   };
   // Done when at least min_periods are simulated and every period of the averaging window is
-  // within the tolerance of the one before it.
+  // within the tolerance of the one before it. (Never on q > 1: header.)
   const auto window_steady = [&] {
     const size_t p = y.size(), a = static_cast<size_t>(o.average_periods);
     if (p < static_cast<size_t>(o.min_periods) || p < a + 1) return false;
     for (size_t i = p - a; i < p; ++i)
       if (!(change[i] <= o.tolerance)) return false;
     return true;
+  };
+  // The averaging window of a period multiple q: the last whole number of q-periods, at least
+  // average_periods long.
+  const auto window_of = [&](int q) { return q * ((o.average_periods + q - 1) / q); };
+  // After a run that did not pass at q = 1: the smallest q ≤ max_period_multiple for which every
+  // period of q's window is within the tolerance of the one q before it (0: none).
+  const auto period_multiple = [&] {
+    const size_t p = y.size();
+    for (int q = 2; q <= o.max_period_multiple; ++q) {
+      const auto a = static_cast<size_t>(window_of(q)), uq = static_cast<size_t>(q);
+      if (p < a + uq) continue;
+      bool ok = true;
+      for (size_t i = p - a; i < p && ok; ++i) ok = change_over(i, uq) <= o.tolerance;
+      if (ok) return q;
+    }
+    return 0;
   };
 
   TimeSettings ts;
@@ -203,12 +224,16 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   out.info.freq_hz = f;
   out.info.attempts = 1;
   out.info.steps = r.steps;
-  out.info.converged = window_steady();
-  out.info.periods_to_steady = steady_at;
+  const int q = window_steady() ? 1 : period_multiple();
+  out.info.converged = q > 0;
+  out.info.period_multiple = q;
+  out.info.periods_to_steady = q > 1 ? periods : steady_at;  // a q > 1 is found at the end
   out.info.periods_simulated = periods;
-  out.info.relative_change = change.back();
-  const size_t k0 = first + static_cast<size_t>(periods - o.average_periods) * static_cast<size_t>(P);
-  const int n = o.average_periods * P;
+  out.info.relative_change = q > 1 ? change_over(y.size() - 1, static_cast<size_t>(q)) : change.back();
+  // Over the window of the period multiple found (not steady: the plain averaging window).
+  const int window = q > 0 ? window_of(q) : o.average_periods;
+  const size_t k0 = first + static_cast<size_t>(periods - window) * static_cast<size_t>(P);
+  const int n = window * P;
   out.response.resize(nc);
   out.info.distortion.resize(nc);
   out.info.mean.resize(nc);
@@ -218,6 +243,14 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
     out.info.distortion[c] = h.distortion;
     out.info.mean[c] = h.mean;
   }
+  // How far each period of the window strays from the window's harmonic.
+  std::vector<cd> harmonic(nc);
+  for (size_t c = 0; c < nc; ++c) harmonic[c] = out.response[c] * amp;
+  const std::vector<double> scale = scales_of(harmonic);
+  for (size_t c = 0; c < nc; ++c)
+    for (int j = periods - window; j < periods; ++j)
+      out.info.period_variation =
+          std::max(out.info.period_variation, std::abs(y[static_cast<size_t>(j)][c] - harmonic[c]) / scale[c]);
   out.info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }
@@ -307,6 +340,7 @@ FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
     for (size_t c = 0; c < map.names.size(); ++c) result.response[c][k] = outcomes[k].response[c];
     const auto& info = outcomes[k].info;
     if (!info.converged) ++rep.unconverged_frequencies;
+    if (info.period_multiple > 1 && info.period_variation > kSubharmonicVariation) ++rep.subharmonic_frequencies;
     rep.max_periods_used = std::max(rep.max_periods_used, info.periods_simulated);
     for (double d : info.distortion) rep.worst_distortion = std::max(rep.worst_distortion, d);
     rep.frequencies.push_back(info);

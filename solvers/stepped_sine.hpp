@@ -19,6 +19,23 @@
 // (the floor keeps a channel that hardly responds from never converging on round-off). A
 // transient decaying at rate σ leaves an error ≈ change / (1 − e^{−σT}) in Y, so the tolerance
 // is not the error bound for a lightly damped mode (see the tests).
+// Subharmonic response: with strut friction that sticks over part of the cycle the steady state
+// can repeat only every q periods of the drive (measured on the YF-16 at 1 mm with friction at
+// 3 % of the static strut force: q = 7 at 2.3 Hz, where one period's first harmonic strays by
+// 24 % from the average; the tests in test_stepped_sine.cpp). Y^(j) then never settles period
+// to period, but Y^(j) = Y^(j−q): the test is made for every q = 1 .. max_period_multiple on
+//   max_c |Y_c^(j) − Y_c^(j−q)| / scale_c ≤ tolerance,
+// once a line has run max_periods without passing at q = 1. The smallest q that holds over the
+// averaging window is the line's period multiple, and the first harmonic is taken over the last
+// whole number of q-periods of at least average_periods (over a whole period qT of the response
+// the drive frequency's component is exact). The run never stops early on q > 1: a decaying
+// transient of a lightly damped mode near a multiple of f / q repeats every q periods long
+// before it has decayed (the YF-16 without friction at 2.3 Hz, 1 mm, from rest passed at q = 4
+// while it was still settling, when q > 1 could end the run), so q > 1 is looked for only after
+// max_periods,
+// where the q = 1 test has seen the same transient decay; period_variation (against
+// kSubharmonicVariation) tells such a remnant from a subharmonic response. A line that passes at
+// no q is not steady (quasi-periodic, chaotic, or not settled within max_periods).
 // Each frequency is one simulation, from the multi-harmonic balance's periodic state at that
 // frequency (start = "balance", the default) or ramped from the static state (no warm start from
 // the previous frequency either way: frequencies run in parallel), ended (TimeSettings::stop_when) as soon as at least
@@ -41,6 +58,7 @@ struct SteppedSineOptions {
   int max_periods = 200;             // cap on periods after the ramp
   int average_periods = 4;           // the harmonic is taken over the last average_periods periods
   double tolerance = 1e-4;           // steady-state test above
+  int max_period_multiple = 12;      // q of a subharmonic response tried up to this (1: periodic only)
   int threads = 0;                   // 0: std::thread::hardware_concurrency()
   double relative_tolerance = 1e-8;  // integrator (TimeSettings)
   double absolute_tolerance = 1e-10;
@@ -49,7 +67,7 @@ struct SteppedSineOptions {
   // frequency, with the drive at full amplitude from t = 0 (no ramp): only the balance's error
   // has to settle. "static": from the static state at rest with the ramp above.
   std::string start = "balance";
-  void validate() const;             // throws std::invalid_argument naming the option
+  void validate() const;  // throws std::invalid_argument naming the option
 };
 
 // First harmonic of samples y_k = y(t0 + k dt), k = 0..n−1, n a whole number of periods of ω:
@@ -67,9 +85,14 @@ Harmonic first_harmonic(const double* y, int n, double t0_s, double dt_s, double
 struct SteppedSineFrequency {
   double freq_hz = 0.0;
   bool converged = false;
-  int periods_to_steady = -1;      // periods after the ramp until the test first held (−1: never)
-  int periods_simulated = 0;       // after the ramp
-  int attempts = 0;                // simulations run (always 1: one run, stopped once steady)
+  int periods_to_steady = -1;  // periods after the ramp until the test first held (−1: never; q > 1: all)
+  int periods_simulated = 0;   // after the ramp
+  int attempts = 0;            // simulations run (always 1: one run, stopped once steady)
+  // q: the response repeats every q periods (1 periodic; 0 not steady). converged is q > 0.
+  int period_multiple = 0;
+  // How far from T-periodic: max over channels and the periods j of the window of
+  // |Y_c^(j) − Y_c| / scale_c (Y_c the window's harmonic; ~tolerance when periodic).
+  double period_variation = 0.0;
   double relative_change = 0.0;    // the steady-state measure at the last period
   std::vector<double> distortion;  // per channel, over the averaging window
   std::vector<double> mean;        // per channel, mean offset from the static state (channel unit)
@@ -77,9 +100,18 @@ struct SteppedSineFrequency {
   double seconds = 0.0;            // wall time, all attempts
 };
 
+// Above this period_variation a q-periodic line (q > 1) is counted as subharmonic: a single
+// period's first harmonic strays from the line's by more than 1 %, the level of the FRF
+// accuracy tests, so a T-periodic approximation (a harmonic balance) cannot represent it. Below
+// it the line is T-periodic to that accuracy (the YF-16 with its strut friction at 2 mm:
+// q = 2-10 at 0.006-0.017 %, the stick/slip switching's own scatter).
+inline constexpr double kSubharmonicVariation = 1e-2;
+
 struct SteppedSineReport {
   std::vector<SteppedSineFrequency> frequencies;  // in settings.freq_hz order
   int unconverged_frequencies = 0;
+  // Steady with a period multiple q > 1 and a period_variation above kSubharmonicVariation.
+  int subharmonic_frequencies = 0;
   double worst_distortion = 0.0;  // over frequencies and channels
   int max_periods_used = 0;
 };

@@ -392,7 +392,7 @@ inline bool needs_nonlinear_frf(const solvers::Aircraft& a, const solvers::FrfSe
 // The FRF data of settings s by the generator's method (GeneratorOptions::frf_data). With
 // report, the stepped sine's per-line report (empty for the linear FRF).
 inline io::MeasuredTest frf_data(const solvers::Aircraft& a, const GeneratorOptions& o, solvers::FrfSettings s,
-                                      const std::string& id, solvers::SteppedSineReport* report = nullptr) {
+                                 const std::string& id, solvers::SteppedSineReport* report = nullptr) {
   const std::string what = "synthetic FRF, all gears in phase, " + std::to_string(s.amplitude_m) + " m";
   if (o.frf_data == "replay") {
     s.method = testing_support::replay_auto_method(a, s);
@@ -416,7 +416,8 @@ inline io::MeasuredTest frf_data(const solvers::Aircraft& a, const GeneratorOpti
   return io::frf_result_as_measured_test(
       r, id,
       what + ", stepped sine in time (" + std::to_string(rep.unconverged_frequencies) + " of " +
-          std::to_string(s.freq_hz.size()) + " lines not steady after " + std::to_string(so.max_periods) + " periods)");
+          std::to_string(s.freq_hz.size()) + " lines not steady after " + std::to_string(so.max_periods) +
+          " periods, " + std::to_string(rep.subharmonic_frequencies) + " subharmonic)");
 }
 
 // One FRF test: every gear driven in phase (a symmetric excitation, as the AGILE heave tests).

@@ -3,6 +3,7 @@
 // response is nearly harmonic, and `taxi frf --method stepped-sine`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,10 +14,12 @@
 #include "io/results_file.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
+#include "solvers/ground_input.hpp"
 #include "solvers/harmonic_balance.hpp"
 #include "solvers/linear_system.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/stepped_sine.hpp"
+#include "solvers/time_response.hpp"
 #include "test_support.hpp"
 
 using namespace taxi;
@@ -265,4 +268,165 @@ TEST(SteppedSine, StartedFromTheBalanceSettlesSoonerOnTheSameAnswer) {
         (void)solvers::frf_stepped_sine(a, st, s, bad);
       }(),
       std::invalid_argument);
+}
+
+namespace {
+
+// The YF-16 with its gear as shipped but every strut's friction at 3 % of its static strut force
+// (break-away 1.5 x sliding): small-amplitude shaker tests then stick and slip over the cycle.
+cases::Case yf16_with_friction_fraction(double fraction) {
+  auto c = testing_support::without_strut_friction(testing_support::load_shipped("yf16"));
+  const solvers::StaticState st = solvers::solve_static_equilibrium(solvers::Aircraft(c));
+  for (std::size_t g = 0; g < c.gears.size(); ++g) {
+    gear::FrictionParameters p;
+    p.sliding_N = fraction * std::abs(st.gears[g].strut_force_N);
+    p.breakaway_N = 1.5 * p.sliding_N;
+    auto& strut = c.gears[g].strut;
+    strut = gear::StrutLaw(strut.elements(), strut.stroke_max_m(), gear::StrutFriction(p));
+  }
+  return c;
+}
+
+// The smallest q ≤ 24 for which samples taken once a period repeat after q periods over the last
+// `span` of them (to 1e-6 of their range, and of 1 µm), 0 when none does: the Poincaré section.
+int poincare_period(const std::vector<double>& y, int per_period, int periods, int span) {
+  std::vector<double> p;
+  for (int j = periods - span; j < periods; ++j) p.push_back(y[static_cast<std::size_t>(j * per_period)]);
+  const auto [lo, hi] = std::minmax_element(p.begin(), p.end());
+  const double tol = std::max(1e-6 * (*hi - *lo), 1e-9);
+  for (int q = 1; q <= 24; ++q) {
+    bool same = true;
+    for (std::size_t j = static_cast<std::size_t>(q); j < p.size() && same; ++j)
+      same = std::abs(p[j] - p[j - q]) <= tol;
+    if (same) return q;
+  }
+  return 0;
+}
+
+}  // namespace
+
+TEST(SteppedSine, FrictionSubharmonicIsFoundAndAveragedOverItsWholePeriod) {
+  // Measured on this case at 2.3 Hz and 1 mm (every shaker in phase): the struts stick and slip
+  // and the response repeats only every 7 periods of the drive, one period's first harmonic
+  // straying by ~24 % from the average. The stepped sine must find that period and take the
+  // first harmonic over whole multiples of it. The oracle is an independent analysis of one long
+  // run in time from the same start (rest, the drive switched on at t = 0): the Poincaré section
+  // of the strokes (sampled once a period) over periods 400-600 gives q, and the first harmonic of
+  // the last 7 q periods by a direct sum. Tolerance: a line that is not T-periodic runs to
+  // max_periods, so both runs integrate the same equations over the same 600 periods and end on
+  // the same samples; 1e-6 allows for the two integrations' different stopping (measured
+  // 2-3e-10). The single-period test would have averaged the last 4 periods: printed, 4-6 % off.
+  // The frictionless case at the same line is T-periodic.
+  const cases::Case c = yf16_with_friction_fraction(0.03);
+  const solvers::Aircraft a(c);
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 0.001;
+  s.freq_hz = {2.3};
+  s.channels = {"nose_gear.strut_stroke", "left_main.strut_stroke"};
+  solvers::SteppedSineOptions o;
+  o.start = "static";
+  o.ramp_periods = 0;
+  o.max_periods = 600;
+  solvers::SteppedSineReport rep;
+  const auto h = solvers::frf_stepped_sine(a, st, s, o, &rep);
+  const auto& fq = rep.frequencies[0];
+  std::printf("stepped sine: q = %d, variation %.3g, steady after %d periods\n", fq.period_multiple,
+              fq.period_variation, fq.periods_to_steady);
+
+  // The independent run: 600 periods, 64 samples a period, the same drive (sin(ωt + π/2)).
+  const int per = 64, periods = 600;
+  const double f = s.freq_hz[0], w = 2.0 * std::numbers::pi * f;
+  solvers::TimeSettings ts;
+  ts.configuration = s.configuration;
+  ts.output_rate_hz = f * per;
+  ts.t_end_s = periods / f;
+  ts.channels = s.channels;
+  ts.energy = false;
+  ts.relative_tolerance = o.relative_tolerance;
+  ts.absolute_tolerance = o.absolute_tolerance;
+  const auto ground = solvers::ShakerGround::same_signal(
+      a, {}, solvers::ShakerSignal::harmonic(s.amplitude_m, f, 0.5 * std::numbers::pi));
+  const solvers::TimeResult r = solvers::simulate(a, st, ground, ts);
+  ASSERT_GE(r.t_s.size(), static_cast<std::size_t>(periods * per));
+  int q = 0;
+  for (std::size_t ch = 0; ch < s.channels.size(); ++ch)
+    q = std::max(q, poincare_period(r.values[ch], per, periods, 200));
+  std::printf("Poincaré section of the long run: q = %d\n", q);
+  ASSERT_GT(q, 1) << "the case is no longer subharmonic at this line: the test needs another line";
+  EXPECT_TRUE(fq.converged);
+  EXPECT_EQ(fq.period_multiple, q);
+  EXPECT_GT(fq.period_variation, solvers::kSubharmonicVariation);
+  EXPECT_EQ(rep.subharmonic_frequencies, 1);
+  for (std::size_t ch = 0; ch < s.channels.size(); ++ch) {
+    const int n = 7 * q * per, k0 = periods * per - n;
+    const auto whole =
+        solvers::first_harmonic(r.values[ch].data() + k0, n, r.t_s[static_cast<std::size_t>(k0)], 1.0 / (f * per), w);
+    const auto four =
+        solvers::first_harmonic(r.values[ch].data() + periods * per - 4 * per, 4 * per,
+                                r.t_s[static_cast<std::size_t>(periods * per - 4 * per)], 1.0 / (f * per), w);
+    const std::complex<double> expected = whole.first / s.amplitude_m;
+    const double err = std::abs(h.response[ch][0] - expected) / std::abs(expected);
+    const double err_four = std::abs(four.first / s.amplitude_m - expected) / std::abs(expected);
+    std::printf("%s: stepped sine off the whole-period harmonic by %.2e; the last 4 periods alone by %.2e\n",
+                s.channels[ch].c_str(), err, err_four);
+    EXPECT_LT(err, 1e-6) << s.channels[ch];
+    EXPECT_GT(err_four, 1e-2) << s.channels[ch] << ": the line no longer needs its whole period";
+  }
+
+  // Control: without friction the same line passes the period-to-period test (q = 1).
+  const solvers::Aircraft smooth(testing_support::without_strut_friction(testing_support::load_shipped("yf16")));
+  solvers::SteppedSineReport rs;
+  (void)solvers::frf_stepped_sine(smooth, solvers::solve_static_equilibrium(smooth), s, o, &rs);
+  std::printf("without friction: q = %d, variation %.3g\n", rs.frequencies[0].period_multiple,
+              rs.frequencies[0].period_variation);
+  EXPECT_TRUE(rs.frequencies[0].converged);
+  EXPECT_EQ(rs.frequencies[0].period_multiple, 1);
+  EXPECT_LT(rs.frequencies[0].period_variation, 0.1 * solvers::kSubharmonicVariation);
+  EXPECT_EQ(rs.subharmonic_frequencies, 0);
+}
+
+TEST(SteppedSine, CommandLineNamesSubharmonicLinesAndStoresTheirPeriod) {
+  // The shipped YF-16 with its strut friction at 0.5 mm, 3.3 Hz, from rest: measured to repeat
+  // every 3 periods with one period's harmonic 50 % off the average (bench/RESULTS.md). The
+  // command must say so and store q and the variation per line; the oracle is the library's
+  // report for the same settings (the command adds nothing but the plumbing).
+  const auto dir = std::filesystem::temp_directory_path() / "taxi_test_stepped_sine";
+  std::filesystem::create_directories(dir);
+  const auto out = dir / "yf16_subharmonic.h5";
+  std::filesystem::remove(out);
+  const auto run = testing_support::run_taxi(
+      "frf --method stepped-sine --stepped-start static --amplitude 0.0005 --fmin 3.3 --fmax 3.3 --max-periods 600 "
+      "--channels nose_gear.strut_stroke,left_main.strut_stroke -o " +
+      out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 0.0005;
+  s.freq_hz = {3.3};
+  s.channels = {"nose_gear.strut_stroke", "left_main.strut_stroke"};
+  solvers::SteppedSineOptions o;
+  o.start = "static";
+  o.max_periods = 600;
+  solvers::SteppedSineReport rep;
+  (void)solvers::frf_stepped_sine(a, solvers::solve_static_equilibrium(a), s, o, &rep);
+  const auto& fq = rep.frequencies[0];
+  ASSERT_GT(fq.period_multiple, 1) << "no longer subharmonic at this line: the test needs another";
+  ASSERT_GT(fq.period_variation, solvers::kSubharmonicVariation);
+
+  EXPECT_NE(run.output.find("1 of 1 frequencies are subharmonic"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("3.3 Hz (" + std::to_string(fq.period_multiple) + "T"), std::string::npos) << run.output;
+  const auto stored = io::read_frf_result_file(out);
+  std::string multiple, variation;
+  for (const auto& [key, value] : stored.metadata.settings) {
+    if (key == "stepped_sine_period_multiple") multiple = value;
+    if (key == "stepped_sine_period_variation") variation = value;
+  }
+  EXPECT_EQ(multiple.substr(0, multiple.find(' ')), std::to_string(fq.period_multiple)) << multiple;
+  ASSERT_FALSE(variation.empty());
+  // (stored to 3 significant digits)
+  EXPECT_NEAR(std::stod(variation), fq.period_variation, 1e-2 * fq.period_variation) << variation;
 }

@@ -350,6 +350,10 @@ ReplayResult Replayer::replay_frf(const MeasuredTest& test, const std::vector<st
     if (report.unconverged_frequencies > 0)
       r.notes.push_back("stepped sine: " + std::to_string(report.unconverged_frequencies) +
                         " lines not steady after the maximum number of periods");
+    if (report.subharmonic_frequencies > 0)
+      r.notes.push_back("stepped sine: " + std::to_string(report.subharmonic_frequencies) +
+                        " lines subharmonic (steady only over several periods of the drive; first harmonic over "
+                        "whole multiples of that period)");
     r.frf = in_measured_order(test, fr.settings.channels, std::move(fr.response));
   }
   return r;
