@@ -282,7 +282,9 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "steady, first harmonic (slow: seconds per frequency)");
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
-                  "less than this (relative)")
+                  "less than this (relative); a line that is not by --max-periods is tested for a response "
+                  "that repeats every 2-12 periods (subharmonic: stick/slip friction at small amplitude), "
+                  "and its first harmonic taken over whole multiples of that period")
       ->capture_default_str();
   cmd->add_option("--max-periods", o->stepped.max_periods, "stepped-sine: at most this many periods per frequency")
       ->capture_default_str();
