@@ -303,6 +303,22 @@ int poincare_period(const std::vector<double>& y, int per_period, int periods, i
   return 0;
 }
 
+// One line, unlocked, every shaker in phase, the nose and left main strokes; ramped in from rest.
+struct StrokeLine {
+  solvers::FrfSettings settings;
+  solvers::SteppedSineOptions options;
+};
+StrokeLine stroke_line_from_rest(double amplitude_m, double freq_hz, int max_periods) {
+  StrokeLine l;
+  l.settings.configuration = solvers::Configuration::unlocked;
+  l.settings.amplitude_m = amplitude_m;
+  l.settings.freq_hz = {freq_hz};
+  l.settings.channels = {"nose_gear.strut_stroke", "left_main.strut_stroke"};
+  l.options.start = "static";
+  l.options.max_periods = max_periods;
+  return l;
+}
+
 }  // namespace
 
 TEST(SteppedSine, FrictionSubharmonicIsFoundAndAveragedOverItsWholePeriod) {
@@ -320,15 +336,8 @@ TEST(SteppedSine, FrictionSubharmonicIsFoundAndAveragedOverItsWholePeriod) {
   const cases::Case c = yf16_with_friction_fraction(0.03);
   const solvers::Aircraft a(c);
   const auto st = solvers::solve_static_equilibrium(a);
-  solvers::FrfSettings s;
-  s.configuration = solvers::Configuration::unlocked;
-  s.amplitude_m = 0.001;
-  s.freq_hz = {2.3};
-  s.channels = {"nose_gear.strut_stroke", "left_main.strut_stroke"};
-  solvers::SteppedSineOptions o;
-  o.start = "static";
+  auto [s, o] = stroke_line_from_rest(0.001, 2.3, 600);
   o.ramp_periods = 0;
-  o.max_periods = 600;
   solvers::SteppedSineReport rep;
   const auto h = solvers::frf_stepped_sine(a, st, s, o, &rep);
   const auto& fq = rep.frequencies[0];
@@ -403,14 +412,7 @@ TEST(SteppedSine, CommandLineNamesSubharmonicLinesAndStoresTheirPeriod) {
   ASSERT_EQ(run.status, 0) << run.output;
 
   const solvers::Aircraft a(testing_support::load_shipped("yf16"));
-  solvers::FrfSettings s;
-  s.configuration = solvers::Configuration::unlocked;
-  s.amplitude_m = 0.0005;
-  s.freq_hz = {3.3};
-  s.channels = {"nose_gear.strut_stroke", "left_main.strut_stroke"};
-  solvers::SteppedSineOptions o;
-  o.start = "static";
-  o.max_periods = 600;
+  const auto [s, o] = stroke_line_from_rest(0.0005, 3.3, 600);
   solvers::SteppedSineReport rep;
   (void)solvers::frf_stepped_sine(a, solvers::solve_static_equilibrium(a), s, o, &rep);
   const auto& fq = rep.frequencies[0];
