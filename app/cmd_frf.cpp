@@ -23,6 +23,13 @@
 namespace taxi::app {
 namespace {
 
+// A number as %g prints it (the settings' and help texts' constants).
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 // "4.7-5.05, 6.2 Hz": the runs of flagged lines of the grid.
 std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vector<bool>& flagged) {
   std::string out;
@@ -180,7 +187,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                                  multiples +
                                      " (per frequency: the response repeats every q periods of the drive, its "
                                      "first harmonic over whole q-periods; 1 periodic, q > 1 subharmonic where "
-                                     "the period variation is above 0.01; 0 not steady)");
+                                     "the period variation is above " +
+                                     format_number(solvers::kSubharmonicVariation) + "; 0 not steady)");
       std::string variations;
       for (const auto& fq : stepped.frequencies) {
         char buf[32];
@@ -283,8 +291,10 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
                   "less than this (relative); a line that is not by --max-periods is tested for a response "
-                  "that repeats every 2-12 periods (subharmonic: stick/slip friction at small amplitude), "
-                  "and its first harmonic taken over whole multiples of that period")
+                  "that repeats every 2-" +
+                      std::to_string(solvers::SteppedSineOptions{}.max_period_multiple) +
+                      " periods (subharmonic: stick/slip friction at small amplitude), and its first harmonic "
+                      "taken over whole multiples of that period")
       ->capture_default_str();
   cmd->add_option("--max-periods", o->stepped.max_periods, "stepped-sine: at most this many periods per frequency")
       ->capture_default_str();
