@@ -23,6 +23,12 @@
 namespace taxi::app {
 namespace {
 
+std::string format_hz(double f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", f);
+  return buf;
+}
+
 struct CompareOptions {
   std::string case_arg, output;
   FrfOptions frf;  // also --channels of the time mode
@@ -154,6 +160,15 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   print_peaks(c.peaks, "Peaks (|FRF| per metre of shaker amplitude, at frequency [Hz])", c.locked.settings.method,
               c.unlocked.settings.method);
   print_modes(c.modes);
+  for (const auto& [name, lines] : {std::pair{"locked", &c.locked_in_time}, std::pair{"unlocked", &c.unlocked_in_time}})
+    if (!lines->empty()) {
+      std::string at;
+      for (std::size_t k : *lines) at += (at.empty() ? "" : ", ") + format_hz(s.freq_hz[k]);
+      std::fprintf(stderr,
+                   "note: %s: the multi-harmonic balance did not converge at %s Hz; %zu line(s) measured "
+                   "in time (stepped sine from the balance's last iterate)\n",
+                   name, at.c_str(), lines->size());
+    }
   std::fprintf(stderr, "taxi compare: %zu channels x %zu frequencies, locked and unlocked (%.3f s) -> %s\n",
                c.locked.settings.channels.size(), s.freq_hz.size(), seconds, out.c_str());
   return 0;

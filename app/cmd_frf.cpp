@@ -57,7 +57,8 @@ struct FrfCommandOptions {
   FrfOptions frf;
   std::string output;
   bool as_measured = false;
-  solvers::SteppedSineOptions stepped;  // --method stepped-sine only
+  solvers::SteppedSineOptions stepped;  // --method stepped-sine, and the lines measured in time
+  std::string unconverged = "time";     // multi-harmonic balance: lines it does not converge on
 };
 
 int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
@@ -90,10 +91,13 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     std::fprintf(stderr, "multi-harmonic balance: %zu of %zu lines (%.0f s)\n", done, lines,
                  std::chrono::duration<double>(now - t0).count());
   };
+  solvers::UnconvergedLinesInTime in_time;
+  in_time.stepped = o.stepped;
+  const bool measure_in_time = o.unconverged == "time";
   const solvers::FrfResult r =
       method == "stepped-sine"
           ? solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s, o.stepped, &stepped)
-          : solvers::compute_frf(aircraft, s, &hb, &mhb, &mhb_options);
+          : solvers::compute_frf(aircraft, s, &hb, &mhb, &mhb_options, measure_in_time ? &in_time : nullptr);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Where the first harmonic is not to be trusted, said on stderr and in the file's settings.
   std::string hb_unconverged, hb_contact_lost, hb_lost_gears;
@@ -111,11 +115,24 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     hb_contact_lost = frequency_ranges(s.freq_hz, lost);
   }
   // Multi-harmonic balance: the lines to look at twice, by kind.
-  std::string mhb_unconverged, mhb_unstable, mhb_multiple, mhb_lost, mhb_sticking;
+  std::string mhb_unconverged, mhb_unstable, mhb_multiple, mhb_lost, mhb_sticking, mhb_in_time, in_time_unsteady,
+      in_time_subharmonic;
   if (r.settings.method == "multi-harmonic-balance" && mhb.lines.size() == s.freq_hz.size()) {
-    std::vector<bool> unconverged, unstable, multiple, lost, sticking;
-    for (const auto& l : mhb.lines) {
-      unconverged.push_back(!l.converged);
+    std::vector<bool> unconverged, unstable, multiple, lost, sticking, timed(s.freq_hz.size(), false),
+        unsteady(s.freq_hz.size(), false), subharmonic(s.freq_hz.size(), false);
+    for (std::size_t j = 0; j < in_time.lines.size(); ++j) {
+      const auto& fq = in_time.report.frequencies[j];
+      timed[in_time.lines[j]] = true;
+      unsteady[in_time.lines[j]] = !fq.converged;
+      subharmonic[in_time.lines[j]] = fq.period_multiple > 1 && fq.period_variation > solvers::kSubharmonicVariation;
+    }
+    mhb_in_time = frequency_ranges(s.freq_hz, timed);
+    in_time_unsteady = frequency_ranges(s.freq_hz, unsteady);
+    in_time_subharmonic = frequency_ranges(s.freq_hz, subharmonic);
+    for (std::size_t k = 0; k < mhb.lines.size(); ++k) {
+      const auto& l = mhb.lines[k];
+      // "unconverged": the last iterate is what is written (not measured in time).
+      unconverged.push_back(!l.converged && !timed[k]);
       unstable.push_back(l.stability != solvers::LineStability::stable &&
                          l.stability != solvers::LineStability::unknown);
       multiple.push_back(l.periodic_solutions > 1);
@@ -152,11 +169,12 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                              "rate laws as equivalent dampers at the reference stroke rate"}};
     if (r.settings.method == "multi-harmonic-balance") {
       meta.settings.emplace_back("multi_harmonic_max_harmonics", std::to_string(mhb.max_harmonics_used));
-      for (const auto& [key, value] : {std::pair{"multi_harmonic_unconverged", mhb_unconverged},
-                                       std::pair{"multi_harmonic_unstable", mhb_unstable},
-                                       std::pair{"multi_harmonic_several_solutions", mhb_multiple},
-                                       std::pair{"multi_harmonic_contact_lost", mhb_lost},
-                                       std::pair{"multi_harmonic_struts_sticking", mhb_sticking}})
+      for (const auto& [key, value] :
+           {std::pair{"multi_harmonic_unconverged", mhb_unconverged}, std::pair{"multi_harmonic_in_time", mhb_in_time},
+            std::pair{"multi_harmonic_unstable", mhb_unstable},
+            std::pair{"multi_harmonic_several_solutions", mhb_multiple},
+            std::pair{"multi_harmonic_contact_lost", mhb_lost},
+            std::pair{"multi_harmonic_struts_sticking", mhb_sticking}})
         if (!value.empty()) meta.settings.emplace_back(key, value);
     }
     if (!hb_unconverged.empty())
@@ -240,8 +258,24 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     if (!mhb_unconverged.empty())
       std::fprintf(stderr,
                    "warning: multi-harmonic balance did not converge at %s (the last iterate is written; "
-                   "check those lines with --method stepped-sine)\n",
+                   "--unconverged time measures those lines in time)\n",
                    mhb_unconverged.c_str());
+    if (!mhb_in_time.empty()) {
+      std::fprintf(stderr,
+                   "note: the multi-harmonic balance did not converge at %s; %zu line(s) measured in time there "
+                   "(stepped sine from the balance's last iterate, %.1f s; /lines/measured_in_time in the file)\n",
+                   mhb_in_time.c_str(), in_time.lines.size(), in_time.seconds);
+      if (!in_time_unsteady.empty())
+        std::fprintf(stderr,
+                     "warning: in time, not steady after --max-periods %d at %s (the last %d periods' first "
+                     "harmonic is written)\n",
+                     o.stepped.max_periods, in_time_unsteady.c_str(), o.stepped.average_periods);
+      if (!in_time_subharmonic.empty())
+        std::fprintf(stderr,
+                     "note: in time, subharmonic at %s: the response repeats only every few periods of the "
+                     "drive (no T-periodic solution there, which is what a balance computes)\n",
+                     in_time_subharmonic.c_str());
+    }
     if (!mhb_unstable.empty())
       std::fprintf(stderr,
                    "note: no stable periodic solution at %s (per line in the file's /lines/stability: 1 fold, "
@@ -302,6 +336,13 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "stepped-sine: balance = each line from the multi-harmonic balance's periodic state at full "
                   "amplitude (only its error has to settle); static = from rest with a 3-period ramp")
       ->check(CLI::IsMember({"balance", "static"}))
+      ->capture_default_str();
+  cmd->add_option("--unconverged", o->unconverged,
+                  "multi-harmonic balance: the lines it does not converge on (strut friction sticking over part "
+                  "of the cycle): time = measured in time by the stepped sine from the balance's last iterate "
+                  "(--max-periods, --steady-tolerance apply; marked per line in /lines/measured_in_time); keep = "
+                  "the last iterate, which is no periodic solution")
+      ->check(CLI::IsMember({"time", "keep"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Result file (default: <case>_<config>_frf.h5)");
   cmd->add_flag("--as-measured", o->as_measured,

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -205,8 +206,46 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
 
 namespace {
 
+// The lines of a multi-harmonic-balance FRF whose balance did not converge, measured in time
+// (stepped sine, each from the balance's last iterate there) and written over the last iterates;
+// /lines gains measured_in_time (1 there) and time_period_multiple (the stepped sine's q, 0 not
+// steady, −1 a line of the balance).
+void measure_unconverged_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                                       const MultiHarmonicReport& rep, const std::vector<PeriodicState>& states,
+                                       FrfResult& r, UnconvergedLinesInTime& in_time) {
+  in_time.lines.clear();
+  in_time.report = {};
+  std::vector<double> in_time_flag(s.freq_hz.size(), 0.0), multiple(s.freq_hz.size(), -1.0);
+  FrfSettings sub = s;
+  sub.freq_hz.clear();
+  std::vector<PeriodicState> starts;
+  for (std::size_t k = 0; k < rep.lines.size() && k < s.freq_hz.size(); ++k)
+    if (!rep.lines[k].converged && s.freq_hz[k] > 0.0) {
+      in_time.lines.push_back(k);
+      sub.freq_hz.push_back(s.freq_hz[k]);
+      starts.push_back(k < states.size() ? states[k] : PeriodicState{});
+    }
+  if (!in_time.lines.empty()) {
+    sub.channels = r.settings.channels;  // the balance's resolved names, in its order
+    const auto t0 = std::chrono::steady_clock::now();
+    const FrfResult t = frf_stepped_sine_from(aircraft, st, sub, starts, in_time.stepped, &in_time.report);
+    in_time.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (t.settings.channels != r.settings.channels)
+      throw std::logic_error("lines measured in time: the stepped sine's channels differ from the balance's");
+    for (std::size_t j = 0; j < in_time.lines.size(); ++j) {
+      const std::size_t k = in_time.lines[j];
+      for (std::size_t c = 0; c < r.response.size(); ++c) r.response[c][k] = t.response[c][j];
+      in_time_flag[k] = 1.0;
+      multiple[k] = in_time.report.frequencies[j].period_multiple;
+    }
+  }
+  r.lines.push_back({"measured_in_time", "1", std::move(in_time_flag)});
+  r.lines.push_back({"time_period_multiple", "1", std::move(multiple)});
+}
+
 FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report,
-                                MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options) {
+                                MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options,
+                                UnconvergedLinesInTime* in_time) {
   const StaticState st = solve_static_equilibrium(aircraft);
   std::string method = resolve_method(aircraft, s);
   // A linear gear is still unilateral: where the linear tyre-force amplitude would exceed the
@@ -216,9 +255,13 @@ FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, 
                                 assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration), s))
     method = "multi-harmonic-balance";
   if (method == "multi-harmonic-balance") {
-    FrfResult r =
-        frf_multi_harmonic_balance(aircraft, st, s, mhb_options ? *mhb_options : MultiHarmonicOptions{}, mhb_report);
+    MultiHarmonicReport own;
+    MultiHarmonicReport& rep = mhb_report ? *mhb_report : own;
+    std::vector<PeriodicState> states;
+    FrfResult r = frf_multi_harmonic_balance(aircraft, st, s, mhb_options ? *mhb_options : MultiHarmonicOptions{}, &rep,
+                                             in_time ? &states : nullptr);
     r.settings.method = method;
+    if (in_time) measure_unconverged_lines_in_time(aircraft, st, s, rep, states, r, *in_time);
     return r;
   }
   if (method == "harmonic-balance") {
@@ -261,8 +304,9 @@ void require_finite(const FrfResult& r) {
 }  // namespace
 
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report,
-                      MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options) {
-  FrfResult r = compute_frf_by_method(aircraft, s, hb_report, mhb_report, mhb_options);
+                      MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options,
+                      UnconvergedLinesInTime* in_time) {
+  FrfResult r = compute_frf_by_method(aircraft, s, hb_report, mhb_report, mhb_options, in_time);
   require_finite(r);
   return r;
 }

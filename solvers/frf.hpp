@@ -60,10 +60,17 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
 // there; with mhb_report, a multi-harmonic balance's per-line H, residual and stability (each
 // left empty by the other methods).
 // With mhb_options, the multi-harmonic balance runs with them (e.g. a progress callback).
+// With in_time (stepped_sine.hpp), the lines the multi-harmonic balance does not converge on are
+// measured in time instead: the stepped sine at those lines, each started from the balance's
+// last iterate there, written over the iterate; /lines then also holds measured_in_time (1 at
+// those lines) and time_period_multiple (the stepped sine's q there, −1 elsewhere). /lines/
+// converged stays the balance's own verdict. Without it the last iterate is written.
 struct HarmonicBalanceReport;
 struct MultiHarmonicReport;
 struct MultiHarmonicOptions;
+struct UnconvergedLinesInTime;
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report = nullptr,
-                      MultiHarmonicReport* mhb_report = nullptr, const MultiHarmonicOptions* mhb_options = nullptr);
+                      MultiHarmonicReport* mhb_report = nullptr, const MultiHarmonicOptions* mhb_options = nullptr,
+                      UnconvergedLinesInTime* in_time = nullptr);
 
 }  // namespace taxi::solvers

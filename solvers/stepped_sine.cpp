@@ -255,10 +255,24 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   return out;
 }
 
-}  // namespace
+// [x; ẋ] absolute at t = 0 of a periodic state of the balance; empty where there is none (no
+// harmonics) or where it is not finite (a diverged iterate): that line is ramped from rest.
+std::vector<double> start_of(const Aircraft& aircraft, const StaticState& st, const PeriodicState& ps) {
+  if (ps.harmonics <= 0 || ps.coefficients.size() == 0 || !ps.coefficients.allFinite()) return {};
+  const int n = aircraft.num_modes();
+  const Eigen::VectorXd x = ps.displacement(0.0), v = ps.velocity(0.0);
+  std::vector<double> y(static_cast<std::size_t>(2 * x.size()));
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double x0 = i < n ? st.q(i) : st.gears[static_cast<std::size_t>(i - n)].wheel_travel_m;
+    y[static_cast<std::size_t>(i)] = x0 + x(i);
+    y[static_cast<std::size_t>(x.size() + i)] = v(i);
+  }
+  return y;
+}
 
-FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
-                           const SteppedSineOptions& opt, SteppedSineReport* report) {
+FrfResult run_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                           const SteppedSineOptions& opt, const std::vector<PeriodicState>* starts,
+                           SteppedSineReport* report) {
   opt.validate();
   if (s.configuration == Configuration::gvt)
     throw std::invalid_argument(
@@ -270,7 +284,12 @@ FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
       throw std::invalid_argument("stepped sine: every frequency must be positive (got " + std::to_string(f) + " Hz)");
 
   Job job{&aircraft, &st, &s, &opt, drive_vector(aircraft, s), channels_or_default(aircraft, s), {}, 0, {}};
-  if (opt.start == "balance") {
+  if (starts != nullptr) {
+    if (starts->size() != s.freq_hz.size())
+      throw std::invalid_argument("stepped sine: " + std::to_string(starts->size()) + " start states for " +
+                                  std::to_string(s.freq_hz.size()) + " lines");
+    for (const PeriodicState& ps : *starts) job.start.push_back(start_of(aircraft, st, ps));
+  } else if (opt.start == "balance") {
     // Each line from the periodic state of the multi-harmonic balance (the same drive and
     // amplitude): what is left to settle is the balance's error, not the transient of a ramp
     // from rest, so lightly damped modes need far fewer periods. The lines stay independent.
@@ -278,18 +297,7 @@ FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
     mo.stability = false;
     std::vector<PeriodicState> states;
     frf_multi_harmonic_balance(aircraft, st, s, mo, nullptr, &states);
-    const int n = aircraft.num_modes();
-    job.start.resize(states.size());
-    for (std::size_t k = 0; k < states.size(); ++k) {
-      const Eigen::VectorXd x = states[k].displacement(0.0), v = states[k].velocity(0.0);
-      std::vector<double> y(static_cast<std::size_t>(2 * x.size()));
-      for (Eigen::Index i = 0; i < x.size(); ++i) {
-        const double x0 = i < n ? st.q(i) : st.gears[static_cast<std::size_t>(i - n)].wheel_travel_m;
-        y[static_cast<std::size_t>(i)] = x0 + x(i);
-        y[static_cast<std::size_t>(x.size() + i)] = v(i);
-      }
-      job.start[k] = std::move(y);
-    }
+    for (const PeriodicState& ps : states) job.start.push_back(start_of(aircraft, st, ps));
   }
   // The FRF's own channel names and units (per metre of shaker), as every other method.
   const LinearSystem sys = assemble_linear_system(aircraft, linearize_gears(aircraft, st), s.configuration);
@@ -347,6 +355,19 @@ FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
   }
   if (report) *report = std::move(rep);
   return result;
+}
+
+}  // namespace
+
+FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                           const SteppedSineOptions& opt, SteppedSineReport* report) {
+  return run_stepped_sine(aircraft, st, s, opt, nullptr, report);
+}
+
+FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                                const std::vector<PeriodicState>& starts, const SteppedSineOptions& opt,
+                                SteppedSineReport* report) {
+  return run_stepped_sine(aircraft, st, s, opt, &starts, report);
 }
 
 }  // namespace taxi::solvers

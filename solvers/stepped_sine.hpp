@@ -43,6 +43,7 @@
 // average_periods) passes the test against the one before it, or at max_periods (not converged).
 // Frequencies are independent and run on `threads` threads (one integrator each).
 #include <complex>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -121,5 +122,26 @@ struct SteppedSineReport {
 // non-positive amplitude or frequency, bad options.
 FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
                            const SteppedSineOptions& options = {}, SteppedSineReport* report = nullptr);
+
+struct PeriodicState;  // multi_harmonic_balance.hpp (kept out of this header: Eigen)
+
+// The same, every line started from the given periodic state (one per settings.freq_hz, drive
+// at full amplitude from t = 0) in place of options.start: a line whose state has no harmonics
+// or is not finite (a balance's diverged iterate) is ramped from the static state. For lines a
+// balance has already been run on (compute_frf's lines measured in time, frf.hpp).
+FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
+                                const std::vector<PeriodicState>& starts, const SteppedSineOptions& options = {},
+                                SteppedSineReport* report = nullptr);
+
+// compute_frf's lines measured in time (frf.hpp): the lines of a multi-harmonic-balance FRF
+// whose balance did not converge. A balance that fails there (strut friction sticking over part
+// of the cycle, bench/RESULTS.md) has written its last iterate, which is no periodic solution;
+// the stepped sine gives the response a rig would measure, started from that iterate.
+struct UnconvergedLinesInTime {
+  SteppedSineOptions stepped;      // in (start unused: each line from the balance's last iterate)
+  std::vector<std::size_t> lines;  // out: indices into settings.freq_hz measured in time
+  SteppedSineReport report;        // out: the stepped sine at those lines, in that order
+  double seconds = 0.0;            // out: its wall time
+};
 
 }  // namespace taxi::solvers

@@ -11,6 +11,7 @@
 
 #include "solvers/frf.hpp"
 #include "solvers/linear_system.hpp"
+#include "solvers/stepped_sine.hpp"
 
 namespace taxi::studies {
 
@@ -156,10 +157,14 @@ FrfComparison compare_frf(const solvers::Aircraft& aircraft, const solvers::FrfS
   solvers::FrfSettings s = settings;
   if (s.channels.empty()) s.channels = solvers::channels_or_default(aircraft, s);
   FrfComparison out;
+  // As `taxi frf`: lines the multi-harmonic balance does not converge on are measured in time.
+  solvers::UnconvergedLinesInTime in_time;
   s.configuration = solvers::Configuration::locked;
-  out.locked = solvers::compute_frf(aircraft, s);
+  out.locked = solvers::compute_frf(aircraft, s, nullptr, nullptr, nullptr, &in_time);
+  out.locked_in_time = in_time.lines;
   s.configuration = solvers::Configuration::unlocked;
-  out.unlocked = solvers::compute_frf(aircraft, s);
+  out.unlocked = solvers::compute_frf(aircraft, s, nullptr, nullptr, nullptr, &in_time);
+  out.unlocked_in_time = in_time.lines;
   out.peaks = frf_peaks(out.locked, out.unlocked);
   for (size_t c = 0; c < out.locked.response.size(); ++c) {
     std::vector<std::complex<double>> d(out.locked.response[c].size());

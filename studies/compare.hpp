@@ -77,10 +77,14 @@ struct FrfComparison {
   std::vector<std::vector<std::complex<double>>> difference;
   std::vector<PeakRow> peaks;
   ModalComparison modes;
+  // Lines (indices into the grid) the multi-harmonic balance did not converge on and the
+  // stepped sine measured in time, per configuration (compute_frf's in_time).
+  std::vector<std::size_t> locked_in_time, unlocked_in_time;
 };
 
 // The FRF of the settings (its configuration is ignored) in both configurations: compute_frf
-// for each, so method "auto" may use harmonic balance. Modes up to fmax_hz (default: the top of
+// for each, so method "auto" may use harmonic balance, with the lines that balance does not
+// converge on measured in time, as `taxi frf` does. Modes up to fmax_hz (default: the top of
 // the frequency grid, with a 25 % margin).
 FrfComparison compare_frf(const solvers::Aircraft& aircraft, const solvers::FrfSettings& settings, double fmax_hz = 0.0,
                           const ModeMatchSettings& match = {});

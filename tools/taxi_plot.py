@@ -75,7 +75,8 @@ HB_BANDS = (("harmonic_balance_contact_lost", "tyre off the ground over part of 
             ("multi_harmonic_contact_lost", "tyre off the ground over part of the cycle", "tab:orange"),
             ("multi_harmonic_several_solutions", "several periodic solutions (folds)", "tab:purple"),
             ("multi_harmonic_unstable", "no stable periodic solution", "tab:red"),
-            ("multi_harmonic_unconverged", "balance not converged", "tab:gray"))
+            ("multi_harmonic_unconverged", "balance not converged", "tab:gray"),
+            ("multi_harmonic_in_time", "balance not converged: stepped sine in time", "tab:cyan"))
 
 
 def parse_bands(text):

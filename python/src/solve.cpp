@@ -112,7 +112,9 @@ namespace {
 
 py::dict frf(const py::object& case_arg, const std::string& config, const py::object& drive,
              const py::object& phase_deg, double amplitude_m, const py::object& freq, const py::object& channels,
-             const std::string& method, const py::object& output, bool as_measured) {
+             const std::string& method, const py::object& output, bool as_measured, const std::string& unconverged) {
+  if (unconverged != "time" && unconverged != "keep")
+    throw std::invalid_argument("frf: unconverged must be \"time\" or \"keep\" (got \"" + unconverged + "\")");
   const PyCase c = to_case(case_arg);
   const solvers::Aircraft aircraft(c.load());
   const solvers::FrfSettings s =
@@ -127,8 +129,12 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
     py::gil_scoped_release free;
     if (s.method == "stepped-sine")  // as `taxi frf --method stepped-sine` with its default options
       r = solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s);
-    else
+    else if (unconverged == "time") {  // as `taxi frf`'s default --unconverged time
+      solvers::UnconvergedLinesInTime in_time;
+      r = solvers::compute_frf(aircraft, s, nullptr, nullptr, nullptr, &in_time);
+    } else {
       r = solvers::compute_frf(aircraft, s);
+    }
     if (!out.empty() && as_measured) {
       if (s.configuration == solvers::Configuration::gvt)
         throw std::invalid_argument("as_measured: the taxi-measured format holds locked or unlocked tests only");
@@ -462,7 +468,7 @@ void bind_solve(py::module_& m) {
   m.def("_frf", &frf, py::arg("case") = py::none(), py::arg("config") = "unlocked", py::arg("drive") = py::none(),
         py::arg("phase_deg") = py::none(), py::arg("amplitude") = 0.01, py::arg("freq") = py::none(),
         py::arg("channels") = py::none(), py::arg("method") = "auto", py::arg("output") = py::none(),
-        py::arg("as_measured") = false);
+        py::arg("as_measured") = false, py::arg("unconverged") = "time");
   m.def(
       "_run",
       [](const py::object& case_arg, const std::string& profile, double speed, double accel, double start,

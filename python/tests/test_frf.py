@@ -86,3 +86,23 @@ def test_bad_options_raise_with_message(cases_dir):
         taxi.frf(cases_dir / "oscillator_2dof", freq=[2.0, 1.0])
     with pytest.raises(RuntimeError, match="no_such_case"):
         taxi.Case.load(cases_dir / "no_such_case" / "case.toml")
+
+
+def test_unconverged_lines_in_time_as_the_cli(taxi_cli, tmp_path):
+    # The shipped YF-16 at 2 mm, 1.75-2 Hz: lines its multi-harmonic balance does not converge on
+    # (strut friction). The default measures them in time, as `taxi frf` does; "keep" writes the
+    # balance's last iterate. The same C++ path as the CLI: equal arrays.
+    args = dict(amplitude=0.002, freq=[1.75, 2.0], channels=["cg.acc_z", "left_main.strut_stroke"])
+    timed = taxi.frf(**args)
+    kept = taxi.frf(**args, unconverged="keep")
+    assert "measured_in_time" in timed.lines and "measured_in_time" not in kept.lines
+    flagged = timed.lines["measured_in_time"]["values"] == 1.0
+    assert flagged.any(), "the balance converges on these lines now: the test needs others"
+    np.testing.assert_array_equal(flagged, timed.lines["converged"]["values"] == 0.0)
+    assert not np.array_equal(timed.H[:, flagged], kept.H[:, flagged])
+    cli_file = tmp_path / "cli.h5"
+    taxi_cli("frf", "--amplitude", 0.002, "--fmin", 1.75, "--fmax", 2.0, "--df", 0.25,
+             "--channels", "cg.acc_z,left_main.strut_stroke", "-o", cli_file)
+    np.testing.assert_array_equal(timed.H, taxi.read(cli_file).H)
+    with pytest.raises(ValueError, match='unconverged must be "time" or "keep"'):
+        taxi.frf(**args, unconverged="sometimes")
