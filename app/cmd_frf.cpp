@@ -321,7 +321,9 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "steady state at --amplitude (mean and harmonics, continuation in frequency, stability "
                   "per line); harmonic-balance: first harmonic only (describing functions, mean held at "
                   "the static state); stepped-sine: the nonlinear gears in time at every frequency until "
-                  "steady, first harmonic (slow: seconds per frequency)");
+                  "steady, first harmonic, each line from the balance's state (the reference; with strut "
+                  "friction sticking at small amplitude the balance is 2-3 % off and this is the accurate "
+                  "FRF, at about 1.5x the balance's time on the YF-16)");
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
                   "less than this (relative); a line that is not by --max-periods is tested for a response "
