@@ -167,6 +167,13 @@ TEST(FrfLinesInTime, CommandLineMeasuresUnconvergedLinesInTimeUnlessToldToKeepTh
   EXPECT_NE(run_timed.output.find("measured in time"), std::string::npos) << run_timed.output;
   EXPECT_NE(run_keep.output.find("--unconverged time"), std::string::npos) << run_keep.output;
 
+  // The plot shades the lines measured in time (its band from multi_harmonic_in_time).
+  const auto png = dir / "timed.png";
+  std::filesystem::remove(png);
+  const auto plot = testing_support::run_taxi("plot " + timed_file.string() + " -o " + png.string());
+  EXPECT_EQ(plot.status, 0) << plot.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+
   const auto* flag = quantity(timed.result, "measured_in_time");
   ASSERT_NE(flag, nullptr);
   EXPECT_EQ(quantity(keep.result, "measured_in_time"), nullptr);
