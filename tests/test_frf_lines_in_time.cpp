@@ -10,6 +10,7 @@
 #include <complex>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -206,4 +207,41 @@ TEST(FrfLinesInTime, CompareMeasuresTheSameLinesInTimeAsTheFrf) {
       EXPECT_LE(std::abs(c.unlocked.response[ch][k] - unlocked.response[ch][k]),
                 1e-12 * std::abs(unlocked.response[ch][k]))
           << s.channels[ch] << " at " << s.freq_hz[k] << " Hz";
+}
+
+TEST(FrfLinesInTime, AStartWithoutHarmonicsOrNotFiniteIsRampedFromRest) {
+  // frf_stepped_sine_from: a line whose start has no harmonics (a 0 Hz line's state) or is not
+  // finite (a diverged iterate) runs as start = "static" does: the same simulation, bit for bit.
+  // Any other start begins elsewhere and settles on the same line, so it must differ in the bits
+  // and agree to the steady tolerance.
+  const solvers::Aircraft a(testing_support::load_shipped("coulomb_1dof"));
+  const solvers::StaticState st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 0.01;
+  s.freq_hz = {1.5, 2.5};
+  s.channels = {"wheel.strut_stroke"};
+  solvers::SteppedSineOptions from_rest;
+  from_rest.start = "static";
+  const solvers::FrfResult ramped = solvers::frf_stepped_sine(a, st, s, from_rest);
+
+  std::vector<solvers::PeriodicState> starts(2);
+  starts[1].harmonics = 1;
+  starts[1].omega_rad_per_s = 2.0 * std::numbers::pi * 2.5;
+  starts[1].coefficients = Eigen::MatrixXcd::Constant(a.num_modes() + a.num_gears(), 2, cd(std::nan(""), 0.0));
+  const solvers::FrfResult fallback = solvers::frf_stepped_sine_from(a, st, s, starts, from_rest);
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(fallback.response[0][k], ramped.response[0][k]) << s.freq_hz[k];
+
+  std::vector<solvers::PeriodicState> balance;
+  (void)solvers::frf_multi_harmonic_balance(a, st, s, {}, nullptr, &balance);
+  solvers::SteppedSineReport rep;
+  const solvers::FrfResult warm = solvers::frf_stepped_sine_from(a, st, s, balance, from_rest, &rep);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(rep.frequencies[k].converged) << s.freq_hz[k];
+    EXPECT_NE(warm.response[0][k], ramped.response[0][k]) << "the balance's start was not used at " << s.freq_hz[k];
+    // Both steady to 1e-4 a period on a 1 Hz strut with 500 N of friction: well damped, 1e-3.
+    EXPECT_LT(std::abs(std::log(warm.response[0][k] / ramped.response[0][k])), 1e-3) << s.freq_hz[k];
+  }
+  EXPECT_THROW((void)solvers::frf_stepped_sine_from(a, st, s, {solvers::PeriodicState{}}, from_rest),
+               std::invalid_argument);
 }
