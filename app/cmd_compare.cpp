@@ -23,12 +23,6 @@
 namespace taxi::app {
 namespace {
 
-std::string format_hz(double f) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", f);
-  return buf;
-}
-
 struct CompareOptions {
   std::string case_arg, output;
   FrfOptions frf;  // also --channels of the time mode
@@ -162,10 +156,11 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
   print_modes(c.modes);
   for (const auto& [name, lines] : {std::pair{"locked", &c.locked_in_time}, std::pair{"unlocked", &c.unlocked_in_time}})
     if (!lines->empty()) {
-      std::string at;
-      for (std::size_t k : *lines) at += (at.empty() ? "" : ", ") + format_hz(s.freq_hz[k]);
+      std::vector<bool> flagged(s.freq_hz.size(), false);
+      for (std::size_t k : *lines) flagged[k] = true;
+      const std::string at = frequency_ranges(s.freq_hz, flagged);
       std::fprintf(stderr,
-                   "note: %s: the multi-harmonic balance did not converge at %s Hz; %zu line(s) measured "
+                   "note: %s: the multi-harmonic balance did not converge at %s; %zu line(s) measured "
                    "in time (stepped sine from the balance's last iterate)\n",
                    name, at.c_str(), lines->size());
     }

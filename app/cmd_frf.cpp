@@ -30,27 +30,6 @@ std::string format_number(double v) {
   return buf;
 }
 
-// "4.7-5.05, 6.2 Hz": the runs of flagged lines of the grid.
-std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vector<bool>& flagged) {
-  std::string out;
-  char buf[64];
-  for (std::size_t k = 0; k < freq_hz.size();) {
-    if (!flagged[k]) {
-      ++k;
-      continue;
-    }
-    std::size_t e = k;
-    while (e + 1 < freq_hz.size() && flagged[e + 1]) ++e;
-    if (e == k)
-      std::snprintf(buf, sizeof buf, "%.4g", freq_hz[k]);
-    else
-      std::snprintf(buf, sizeof buf, "%.4g-%.4g", freq_hz[k], freq_hz[e]);
-    out += (out.empty() ? "" : ", ") + std::string(buf);
-    k = e + 1;
-  }
-  return out.empty() ? out : out + " Hz";
-}
-
 struct FrfCommandOptions {
   std::string case_arg;
   std::string config = "unlocked";
