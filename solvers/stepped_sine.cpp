@@ -170,7 +170,7 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
       steady_at = static_cast<int>(j) + 1;
   };
   // Done when at least min_periods are simulated and every period of the averaging window is
-  // within the tolerance of the one before it. (Never on q > 1: header.)
+  // within the tolerance of the one before it (ramped from rest, never on q > 1: header).
   const auto window_steady = [&] {
     const size_t p = y.size(), a = static_cast<size_t>(o.average_periods);
     if (p < static_cast<size_t>(o.min_periods) || p < a + 1) return false;
@@ -195,6 +195,21 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
     return 0;
   };
 
+  // From the balance's state, a line may also end on q > 1: every period of twice q's window
+  // within the tolerance of the one q before it (header: why only from the balance).
+  const auto subharmonic_steady = [&] {
+    const size_t p = y.size();
+    if (!warm || p < static_cast<size_t>(o.min_periods)) return false;
+    for (int q = 2; q <= o.max_period_multiple; ++q) {
+      const auto a = 2 * static_cast<size_t>(window_of(q)), uq = static_cast<size_t>(q);
+      if (p < a + uq) continue;
+      bool ok = true;
+      for (size_t i = p - a; i < p && ok; ++i) ok = change_over(i, uq) <= o.tolerance;
+      if (ok) return true;
+    }
+    return false;
+  };
+
   TimeSettings ts;
   ts.configuration = job.settings->configuration;
   ts.output_rate_hz = f * P;
@@ -208,7 +223,7 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   ts.stop_when = [&](const TimeResult& r) {
     if (r.t_s.size() < first + (y.size() + 1) * static_cast<size_t>(P)) return false;
     period_done(r);
-    return window_steady();
+    return window_steady() || subharmonic_steady();
   };
   const TimeResult r = simulate(*job.aircraft, *job.st, ground, ts);
   // The last sample (t_end) may complete a period the callback has not seen.
@@ -293,8 +308,15 @@ FrfResult run_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
     // Each line from the periodic state of the multi-harmonic balance (the same drive and
     // amplitude): what is left to settle is the balance's error, not the transient of a ramp
     // from rest, so lightly damped modes need far fewer periods. The lines stay independent.
+    // With strut friction, line by line (header: the traces cost, the time domain settles).
     MultiHarmonicOptions mo;
     mo.stability = false;
+    bool friction = false;
+    for (const auto& g : aircraft.gears()) friction = friction || g.strut.friction().has_value();
+    if (friction && s.configuration == Configuration::unlocked) {
+      mo.continuation = false;
+      mo.presliding_homotopy = false;
+    }
     std::vector<PeriodicState> states;
     frf_multi_harmonic_balance(aircraft, st, s, mo, nullptr, &states);
     for (const PeriodicState& ps : states) job.start.push_back(start_of(aircraft, st, ps));

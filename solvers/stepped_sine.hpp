@@ -28,19 +28,31 @@
 // once a line has run max_periods without passing at q = 1. The smallest q that holds over the
 // averaging window is the line's period multiple, and the first harmonic is taken over the last
 // whole number of q-periods of at least average_periods (over a whole period qT of the response
-// the drive frequency's component is exact). The run never stops early on q > 1: a decaying
-// transient of a lightly damped mode near a multiple of f / q repeats every q periods long
-// before it has decayed (the YF-16 without friction at 2.3 Hz, 1 mm, from rest passed at q = 4
-// while it was still settling, when q > 1 could end the run), so q > 1 is looked for only after
-// max_periods,
-// where the q = 1 test has seen the same transient decay; period_variation (against
-// kSubharmonicVariation) tells such a remnant from a subharmonic response. A line that passes at
-// no q is not steady (quasi-periodic, chaotic, or not settled within max_periods).
+// the drive frequency's component is exact). Ramped from rest, the run never stops early on
+// q > 1: a decaying transient of a lightly damped mode near a multiple of f / q repeats every q
+// periods long before it has decayed (the YF-16 without friction at 2.3 Hz, 1 mm, from rest
+// passed at q = 4 while it was still settling, when q > 1 could end the run), so q > 1 is looked
+// for only after max_periods, where the q = 1 test has seen the same transient decay;
+// period_variation (against kSubharmonicVariation) tells such a remnant from a subharmonic
+// response. From the balance's state the transient is only the balance's error, and a line also
+// ends once at least min_periods are simulated and every period of twice q's averaging window
+// passes the q-test: a transient c μ^j left under that test (|c (μ^q − 1)| ≤ tolerance) enters
+// the q-period average by |c (1 − μ^q)| / (q |1 − μ|), at most tolerance / (2q sin(π/q)) ≤
+// tolerance / 4 where μ^q ≈ 1 with μ ≠ 1, and where μ ≈ 1 the q = 1 test would have held first.
+// (The YF-16 with its strut friction at 2 mm: most lines repeat every 2-10 periods with a
+// variation of 1e-4 and ran to max_periods; from the balance they now end after 30-120 periods,
+// within 7e-5 of the full runs: bench/RESULTS.md.) A line that passes at no q is not steady
+// (quasi-periodic, chaotic, or not settled within max_periods).
 // Each frequency is one simulation, from the multi-harmonic balance's periodic state at that
 // frequency (start = "balance", the default) or ramped from the static state (no warm start from
 // the previous frequency either way: frequencies run in parallel), ended (TimeSettings::stop_when) as soon as at least
 // min_periods are simulated and every period of the averaging window (the last
-// average_periods) passes the test against the one before it, or at max_periods (not converged).
+// average_periods) passes the test against the one before it (or, from the balance, the q-test
+// above), or at max_periods (not converged). With strut friction (unlocked) the balance that
+// gives the starts solves line by line, without pseudo-arclength traces or the pre-sliding
+// homotopy: those are what the balance spends in the stick/slip band, and the time domain
+// settles the line either way (the YF-16 at 2 mm: the starts cost 1.5 s instead of 7 s, and the
+// FRF is 2.1e-4 RMS from the reference instead of 2.0e-4).
 // Frequencies are independent and run on `threads` threads (one integrator each).
 #include <complex>
 #include <cstddef>

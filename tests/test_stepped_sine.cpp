@@ -24,6 +24,7 @@
 
 using namespace taxi;
 using cd = std::complex<double>;
+namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 
 namespace {
@@ -431,4 +432,58 @@ TEST(SteppedSine, CommandLineNamesSubharmonicLinesAndStoresTheirPeriod) {
   ASSERT_FALSE(variation.empty());
   // (stored to 3 significant digits)
   EXPECT_NEAR(std::stod(variation), fq.period_variation, 1e-2 * fq.period_variation) << variation;
+}
+
+TEST(SteppedSine, FromTheBalanceALineThatRepeatsOverSeveralPeriodsEndsEarly) {
+  // The shipped YF-16 with its strut friction at 2 mm: at most lines the stick/slip switching
+  // repeats every q = 2-6 periods with one period's first harmonic straying by ~1e-4 (above the
+  // 1e-4 test, far below kSubharmonicVariation), so the period-to-period test never holds. From
+  // the balance's state such a line ends as soon as every period of twice q's window repeats its
+  // q-th predecessor (stepped_sine.hpp); from rest it still runs to max_periods. The oracle is the
+  // committed reference (tools/make_mhb_reference.sh: from rest, 5000 periods, tolerance 1e-5,
+  // these lines 'stationary': a second run of half the periods agrees to 1e-4), which never saw
+  // the balance. Tolerance 1e-3: the two tolerances (1e-4 each) plus an oscillating transient
+  // left under the q-test, which enters the q-period average by at most tol / (2 q sin(π/q)) ≤
+  // tol / 4 (measured: 7e-5 at most); the balance's own error at these lines is 2-5 %, so a line
+  // that ended before the balance's error had decayed would fail by far.
+  const auto ref = io::read_frf_result(fs::path(TAXI_TEST_DATA_DIR) / "mhb_reference/yf16_unlocked_2mm_friction.h5");
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s = ref.settings;
+  s.method = "stepped-sine";
+  const std::vector<double> lines = {4.0, 7.0, 9.25};
+  s.freq_hz = lines;
+  const solvers::SteppedSineOptions o;  // from the balance, tolerance 1e-4, at most 200 periods
+  solvers::SteppedSineReport rep;
+  const auto h = solvers::frf_stepped_sine(a, st, s, o, &rep);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const auto& fq = rep.frequencies[k];
+    std::printf("%.2f Hz from the balance: q = %d, variation %.2g, %d periods\n", fq.freq_hz, fq.period_multiple,
+                fq.period_variation, fq.periods_simulated);
+    EXPECT_TRUE(fq.converged) << fq.freq_hz;
+    EXPECT_GT(fq.period_multiple, 1) << fq.freq_hz << " Hz is periodic now: the test needs another line";
+    EXPECT_LT(fq.periods_simulated, o.max_periods) << fq.freq_hz;
+    EXPECT_LT(fq.period_variation, solvers::kSubharmonicVariation) << fq.freq_hz;
+    const auto at = std::find(ref.settings.freq_hz.begin(), ref.settings.freq_hz.end(), lines[k]);
+    ASSERT_NE(at, ref.settings.freq_hz.end());
+    const auto kr = static_cast<size_t>(at - ref.settings.freq_hz.begin());
+    double worst = 0.0;
+    for (size_t ch = 0; ch < s.channels.size(); ++ch) {
+      const cd hr = ref.response[ch][kr];
+      ASSERT_GT(std::abs(hr), 0.0) << s.channels[ch];
+      const double e = std::abs(std::log(h.response[ch][k] / hr));
+      worst = std::max(worst, e);
+      EXPECT_LT(e, 1e-3) << s.channels[ch] << " at " << lines[k] << " Hz";
+    }
+    std::printf("  worst |ln(H / H_ref)| over the channels %.2e\n", worst);
+  }
+  // From rest the same line is found subharmonic only at max_periods (a ramp's transient may
+  // repeat every q periods while it decays: stepped_sine.hpp).
+  solvers::SteppedSineOptions cold;
+  cold.start = "static";
+  s.freq_hz = {lines.front()};
+  solvers::SteppedSineReport rc;
+  (void)solvers::frf_stepped_sine(a, st, s, cold, &rc);
+  EXPECT_EQ(rc.frequencies[0].periods_simulated, cold.max_periods);
+  EXPECT_GT(rc.frequencies[0].period_multiple, 1);
 }
