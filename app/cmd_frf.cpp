@@ -95,9 +95,9 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
   }
   // Multi-harmonic balance: the lines to look at twice, by kind.
   std::string mhb_unconverged, mhb_unstable, mhb_multiple, mhb_lost, mhb_sticking, mhb_in_time, in_time_unsteady,
-      in_time_subharmonic;
+      in_time_subharmonic, sticking_in_balance;
   if (r.settings.method == "multi-harmonic-balance" && mhb.lines.size() == s.freq_hz.size()) {
-    std::vector<bool> unconverged, unstable, multiple, lost, sticking, timed(s.freq_hz.size(), false),
+    std::vector<bool> unconverged, unstable, multiple, lost, sticking, balance_sticks, timed(s.freq_hz.size(), false),
         unsteady(s.freq_hz.size(), false), subharmonic(s.freq_hz.size(), false);
     for (std::size_t j = 0; j < in_time.lines.size(); ++j) {
       const auto& fq = in_time.report.frequencies[j];
@@ -117,12 +117,14 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
       multiple.push_back(l.periodic_solutions > 1);
       lost.push_back(!l.contact_lost.empty());
       sticking.push_back(!l.sticking.empty());
+      balance_sticks.push_back(!l.sticking.empty() && l.converged && !timed[k]);
     }
     mhb_unconverged = frequency_ranges(s.freq_hz, unconverged);
     mhb_unstable = frequency_ranges(s.freq_hz, unstable);
     mhb_multiple = frequency_ranges(s.freq_hz, multiple);
     mhb_lost = frequency_ranges(s.freq_hz, lost);
     mhb_sticking = frequency_ranges(s.freq_hz, sticking);
+    sticking_in_balance = frequency_ranges(s.freq_hz, balance_sticks);
   }
 
   if (o.as_measured) {
@@ -255,6 +257,12 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                      "drive (no T-periodic solution there, which is what a balance computes)\n",
                      in_time_subharmonic.c_str());
     }
+    if (!sticking_in_balance.empty())
+      std::fprintf(stderr,
+                   "note: a strut sticks over part of the cycle at %s: there the balance's friction is "
+                   "approximate (the shipped YF-16: 2-3 %% off the response in time at 2-5 mm, 0.5 %% at 10 mm); "
+                   "--method stepped-sine measures every line in time, in about the balance's time\n",
+                   sticking_in_balance.c_str());
     if (!mhb_unstable.empty())
       std::fprintf(stderr,
                    "note: no stable periodic solution at %s (per line in the file's /lines/stability: 1 fold, "

@@ -305,7 +305,16 @@ class Balance {
       for (int g = 0; g < m_; ++g)
         if ((gs_.anchor.row(g).array() >= 0).any()) anchor_state[static_cast<size_t>(g)] = na++;
     const int nstate = 2 * dof_ + na;
-    const auto system_at = [&](int n) {
+    // ẋ = A(θ) x over x = [δx; δẋ; anchors] with A = [0 I 0; K_n D_n C_n; 0 0 0]:
+    //   K_n = M⁻¹(−K + P T_x Pᵀ), D_n = M⁻¹(−D + P T_v Pᵀ), C_n the anchors' columns
+    // (the tangents T of sample n; a strut that sticks at n adds its anchor column to its own
+    // wheel travel's column of K_n instead).
+    const Eigen::MatrixXd minv_k = mass_inverse_ * sys_.stiffness, minv_d = mass_inverse_ * sys_.damping;
+    const Eigen::MatrixXd minv_p = mass_inverse_ * p_matrix_;
+    struct Blocks {
+      Eigen::MatrixXd k, d, c;
+    };
+    const auto blocks_at = [&](int n, Blocks& out) {
       Eigen::MatrixXd tx = Eigen::MatrixXd::Zero(p_, p_), tv = Eigen::MatrixXd::Zero(p_, p_);
       for (int g = 0; g < m_; ++g) {
         tx(g, g) = gs_.aa_x(g, n);
@@ -316,31 +325,46 @@ class Balance {
         tx(m_ + g, g) = gs_.ba_x(g, n);
         tv(m_ + g, g) = gs_.ba_v(g, n);
       }
-      Eigen::MatrixXd am = Eigen::MatrixXd::Zero(nstate, nstate);
-      am.block(0, dof_, dof_, dof_).setIdentity();
-      am.block(dof_, 0, dof_, dof_) = mass_inverse_ * (-sys_.stiffness + p_matrix_ * tx * p_matrix_.transpose());
-      am.block(dof_, dof_, dof_, dof_) = mass_inverse_ * (-sys_.damping + p_matrix_ * tv * p_matrix_.transpose());
+      out.k = -minv_k;
+      out.k.noalias() += minv_p * tx * p_matrix_.transpose();
+      out.d = -minv_d;
+      out.d.noalias() += minv_p * tv * p_matrix_.transpose();
+      out.c.setZero(dof_, na);
       for (int g = 0; g < m_; ++g) {
         const int s = anchor_state[static_cast<size_t>(g)];
         if (s < 0 || gs_.anchor(g, n) < 0 || gs_.transition(g, n)) continue;
         // At the sample where it sticks the anchor is the wheel travel itself (the state takes
         // that value at the end of the step); after it, the anchor state.
         const bool sticks_here = !gs_.stuck(g, (n + ns - 1) % ns);
-        const Eigen::VectorXd col = mass_inverse_ * p_matrix_.col(m_ + g) * gs_.anchor_gain(g, n);
+        const Eigen::VectorXd col = minv_p.col(m_ + g) * gs_.anchor_gain(g, n);
         if (sticks_here)
-          am.block(dof_, n_ + g, dof_, 1) += col;
+          out.k.col(n_ + g) += col;
         else
-          am.block(dof_, 2 * dof_ + s, dof_, 1) = col;
+          out.c.col(s) = col;
       }
-      return am;
     };
-    const double dt = 2.0 * std::numbers::pi / w / steps;
-    const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(nstate, nstate);
-    Eigen::MatrixXd phi = eye, a0 = system_at(0);
+    // Trapezoidal rule, (I − h/2 A_1) Φ' = (I + h/2 A_0) Φ, solved by blocks: with R = (I + h/2 A_0) Φ,
+    //   X_3 = R_3,  (I − h/2 D_1 − h²/4 K_1) X_2 = R_2 + h/2 (K_1 R_1 + C_1 X_3),  X_1 = R_1 + h/2 X_2
+    // (a dof × dof factorization a step instead of one of the whole state).
+    const double dt = 2.0 * std::numbers::pi / w / steps, hh = 0.5 * dt;
+    const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(dof_, dof_);
+    Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(nstate, nstate), r1, r2;
+    Blocks b0, b1;
+    blocks_at(0, b0);
     for (int step = 1; step <= steps; ++step) {
       const int n = (step * stride) % ns;
-      const Eigen::MatrixXd a1 = system_at(n);
-      phi = (eye - 0.5 * dt * a1).partialPivLu().solve((eye + 0.5 * dt * a0) * phi);
+      blocks_at(n, b1);
+      const auto p1 = phi.topRows(dof_), p2 = phi.middleRows(dof_, dof_), p3 = phi.bottomRows(na);
+      r1 = p1 + hh * p2;
+      r2 = p2;
+      r2.noalias() += hh * (b0.k * p1);
+      r2.noalias() += hh * (b0.d * p2);
+      if (na > 0) r2.noalias() += hh * (b0.c * p3);
+      r2.noalias() += hh * (b1.k * r1);
+      if (na > 0) r2.noalias() += hh * (b1.c * p3);
+      const Eigen::MatrixXd lhs = eye - hh * b1.d - (hh * hh) * b1.k;
+      phi.middleRows(dof_, dof_) = lhs.partialPivLu().solve(r2);
+      phi.topRows(dof_) = r1 + hh * phi.middleRows(dof_, dof_);
       // A strut that stuck within this step: its anchor state takes the wheel travel's value.
       for (int g = 0; g < m_; ++g) {
         const int s = anchor_state[static_cast<size_t>(g)];
@@ -352,7 +376,7 @@ class Balance {
         }
         if (stuck_here) phi.row(2 * dof_ + s) = phi.row(n_ + g);
       }
-      a0 = a1;
+      std::swap(b0, b1);
     }
     return Eigen::EigenSolver<Eigen::MatrixXd>(phi, false).eigenvalues();
   }

@@ -167,6 +167,17 @@ TEST(FrfLinesInTime, CommandLineMeasuresUnconvergedLinesInTimeUnlessToldToKeepTh
   EXPECT_FALSE(setting(keep, "multi_harmonic_unconverged").empty());
   EXPECT_NE(run_timed.output.find("measured in time"), std::string::npos) << run_timed.output;
   EXPECT_NE(run_keep.output.find("--unconverged time"), std::string::npos) << run_keep.output;
+  // Where the balance converged with a strut sticking over part of the cycle, the command says
+  // how far off to expect it and offers the stepped sine; without strut friction it does not.
+  const std::string sticks = "a strut sticks over part of the cycle at";
+  EXPECT_NE(run_timed.output.find(sticks), std::string::npos) << run_timed.output;
+  const auto smooth_file = dir / "smooth.h5";
+  std::filesystem::remove(smooth_file);
+  const auto run_smooth = testing_support::run_taxi(
+      "frf " + (std::filesystem::path(TAXI_TEST_DATA_DIR) / "mhb_reference/yf16_no_friction/case.toml").string() +
+      " --amplitude 0.002 --fmin 1 --fmax 2.5 --df 0.25 --channels cg.acc_z -o " + smooth_file.string());
+  ASSERT_EQ(run_smooth.status, 0) << run_smooth.output;
+  EXPECT_EQ(run_smooth.output.find(sticks), std::string::npos) << run_smooth.output;
 
   // The plot shades the lines measured in time (its band from multi_harmonic_in_time).
   const auto png = dir / "timed.png";
