@@ -11,6 +11,7 @@
 #include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
+#include "io/gear_model_setting.hpp"
 #include "io/measured_data.hpp"
 #include "io/results_file.hpp"
 #include "solvers/aircraft.hpp"
@@ -138,16 +139,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     io::write_measured(out, mf);
   } else {
     io::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
-    meta.settings = {
-        {"frequency_grid", frequency_grid_setting(o.frf)},
-        {"gear_model", r.settings.method == "harmonic-balance" ? "describing functions at the shaker amplitude (first "
-                                                                 "harmonic, mean held at the static state)"
-                       : r.settings.method == "multi-harmonic-balance"
-                           ? "periodic steady state by multi-harmonic balance (mean and H harmonics "
-                             "per line, AFT, strut friction as a two-level Jenkins element); per-line "
-                             "H, residual and stability in /lines"
-                           : "linearized about the static state: tangent stiffness, "
-                             "rate laws as equivalent dampers at the reference stroke rate"}};
+    meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
+                     {"gear_model", io::frf_gear_model(r.settings.method)}};
     if (r.settings.method == "multi-harmonic-balance") {
       meta.settings.emplace_back("multi_harmonic_max_harmonics", std::to_string(mhb.max_harmonics_used));
       for (const auto& [key, value] :
@@ -165,8 +158,6 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                                                                       ": tyre deflection amplitude above the static "
                                                                       "deflection; the motion is not harmonic there)");
     if (r.settings.method == "stepped-sine") {
-      meta.settings.back().second =
-          "nonlinear gears integrated in time (CVODE), first harmonic over whole periods at steady state";
       // Per-frequency convergence: the result layout holds only H, so the periods go here.
       std::string periods;
       for (const auto& fq : stepped.frequencies)

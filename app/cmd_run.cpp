@@ -13,6 +13,7 @@
 #include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
+#include "io/gear_model_setting.hpp"
 #include "io/measured_data.hpp"
 #include "io/time_result_file.hpp"
 #include "solvers/aircraft.hpp"
@@ -169,8 +170,7 @@ int run(const RunOptions& o, const std::string& command_line) {
   studies::record_run_ground(aircraft, gi, runway_ground.get(), r.t_s, input);
 
   io::RunMetadata meta = run_metadata(path, c.name, command_line);
-  meta.settings = {{"gear_model", "nonlinear gear laws in time (not linearized), CVODE BDF from the static state"},
-                   {"wall_time_s", number(seconds)}};
+  meta.settings = {{"gear_model", io::time_gear_model()}, {"wall_time_s", number(seconds)}};
   // Ride and loads (ride_summary.hpp): printed below and stored as /ride.
   const ride::RideSummary ride = studies::ride_summary(aircraft, st, r, input, ride_options);
   io::write_time_result(o.output, r, s, input, meta, &ride);

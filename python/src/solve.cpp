@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "io/gear_model_setting.hpp"
 #include "io/measured_data.hpp"
 #include "io/results_file.hpp"
 #include "io/time_result_file.hpp"
@@ -146,15 +147,7 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
       io::write_measured(out, mf);
     } else if (!out.empty()) {
       meta.settings = {{"frequency_grid", grid_setting(s.freq_hz)},
-                       {"gear_model", r.settings.method == "harmonic-balance"
-                                          ? "describing functions at the shaker amplitude (first harmonic, mean held "
-                                            "at the static state)"
-                                      : r.settings.method == "multi-harmonic-balance"
-                                          ? "periodic steady state by multi-harmonic balance (mean and H harmonics "
-                                            "per line, AFT, strut friction as a two-level Jenkins element); per-line "
-                                            "H, residual and stability in /lines"
-                                          : "linearized about the static state: tangent stiffness, rate laws as "
-                                            "equivalent dampers at the reference stroke rate"}};
+                       {"gear_model", io::frf_gear_model(r.settings.method)}};
       io::write_frf_result(out, r, meta);
     }
   }
@@ -284,7 +277,7 @@ py::dict run(const py::object& case_arg, const RunArgs& o) {
     studies::record_run_ground(aircraft, gi, runway_ground.get(), r.t_s, input);
     if (!o.output.empty()) {
       io::RunMetadata meta = meta0;
-      meta.settings = {{"gear_model", "nonlinear gear laws in time (not linearized), CVODE BDF from the static state"}};
+      meta.settings = {{"gear_model", io::time_gear_model()}};
       io::write_time_result(o.output, r, s, input, meta);
     }
     if (!o.as_measured.empty()) {

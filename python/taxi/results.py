@@ -120,7 +120,8 @@ def frf(case=None, config="unlocked", drive=None, amplitude=0.01, freq=None, met
     """The shaker FRF of `case` (a Case, a path, or None for the built-in YF-16), as ``taxi
     frf`` computes it. freq: frequencies in Hz (default the CLI's 0.5:0.05:20); drive: gear
     points (default every gear); method as ``taxi frf --method`` (auto, pole-residue, direct,
-    multi-harmonic-balance, harmonic-balance). unconverged as ``taxi frf --unconverged``: "time"
+    multi-harmonic-balance, harmonic-balance, stepped-sine: in time, the accurate FRF with strut
+    friction sticking at small amplitude). unconverged as ``taxi frf --unconverged``: "time"
     measures the lines the multi-harmonic balance does not converge on in time (stepped sine;
     ``lines["measured_in_time"]``), "keep" leaves its last iterate. output: also write the
     taxi-result file (or, with as_measured=True, a taxi-measured file)."""

@@ -73,10 +73,16 @@ def test_stepped_sine_equals_cli_file(taxi_cli, cases_dir, tmp_path):
     case = cases_dir / "oscillator_2dof"
     cli_file = tmp_path / "cli_stepped.h5"
     taxi_cli("frf", case, "--fmin", 2, "--fmax", 4, "--df", 1, "--method", "stepped-sine", "-o", cli_file)
-    r = taxi.frf(case, freq=taxi.frequency_grid(2.0, 4.0, 1.0), method="stepped-sine")
+    py_file = tmp_path / "py_stepped.h5"
+    r = taxi.frf(case, freq=taxi.frequency_grid(2.0, 4.0, 1.0), method="stepped-sine", output=py_file)
     cli = taxi.read(cli_file)
     assert r.method == cli.method == "stepped-sine"
     np.testing.assert_array_equal(r.H, cli.H)
+    # The file says how the gears were modelled in the CLI's words (it once said "linearized").
+    with h5py.File(cli_file) as a, h5py.File(py_file) as b:
+        model = a["settings"].attrs["gear_model"]
+        assert b["settings"].attrs["gear_model"] == model
+        assert "integrated in time" in str(model)
 
 
 def test_bad_options_raise_with_message(cases_dir):
