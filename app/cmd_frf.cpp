@@ -301,7 +301,7 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "the static state); stepped-sine: the nonlinear gears in time at every frequency until "
                   "steady, first harmonic, each line from the balance's state (the reference; with strut "
                   "friction sticking at small amplitude the balance is 2-3 % off and this is the accurate "
-                  "FRF, in about the balance's time on the YF-16: 0.8x at 2 mm, 1.3x at 10 mm)");
+                  "FRF, in about the balance's time on the YF-16: 0.8x at 2 mm, 1.3-2x at 10 mm)");
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
                   "less than this (relative); a line that is not by --max-periods is tested for a response "
