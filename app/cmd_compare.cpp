@@ -13,6 +13,7 @@
 #include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
+#include "io/frf_run_settings.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
 #include "solvers/ground_input.hpp"
@@ -158,7 +159,7 @@ int run_compare(const CompareOptions& o, const std::string& command_line) {
     if (!lines->empty()) {
       std::vector<bool> flagged(s.freq_hz.size(), false);
       for (std::size_t k : *lines) flagged[k] = true;
-      const std::string at = frequency_ranges(s.freq_hz, flagged);
+      const std::string at = io::frequency_ranges(s.freq_hz, flagged);
       std::fprintf(stderr,
                    "note: %s: the multi-harmonic balance did not converge at %s; %zu line(s) measured "
                    "in time (stepped sine from the balance's last iterate)\n",

@@ -11,7 +11,7 @@
 #include "app/output_guard.hpp"
 #include "app/run_metadata.hpp"
 #include "cases/case.hpp"
-#include "io/gear_model_setting.hpp"
+#include "io/frf_run_settings.hpp"
 #include "io/measured_data.hpp"
 #include "io/results_file.hpp"
 #include "solvers/aircraft.hpp"
@@ -23,13 +23,6 @@
 
 namespace taxi::app {
 namespace {
-
-// A number as %g prints it (the settings' and help texts' constants).
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 struct FrfCommandOptions {
   std::string case_arg;
@@ -80,53 +73,13 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
           : solvers::compute_frf(aircraft, s, &hb, &mhb, &mhb_options, measure_in_time ? &in_time : nullptr);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Where the first harmonic is not to be trusted, said on stderr and in the file's settings.
-  std::string hb_unconverged, hb_contact_lost, hb_lost_gears;
-  if (r.settings.method == "harmonic-balance" && hb.frequencies.size() == s.freq_hz.size()) {
-    std::vector<bool> unconverged, lost;
-    std::vector<bool> gear_lost(aircraft.gears().size(), false);
-    for (const auto& fq : hb.frequencies) {
-      unconverged.push_back(!fq.converged);
-      lost.push_back(!fq.contact_lost.empty());
-      for (int g : fq.contact_lost) gear_lost[static_cast<std::size_t>(g)] = true;
-    }
-    for (std::size_t g = 0; g < gear_lost.size(); ++g)
-      if (gear_lost[g]) hb_lost_gears += (hb_lost_gears.empty() ? "" : ", ") + aircraft.gears()[g].point;
-    hb_unconverged = frequency_ranges(s.freq_hz, unconverged);
-    hb_contact_lost = frequency_ranges(s.freq_hz, lost);
-  }
-  // Multi-harmonic balance: the lines to look at twice, by kind.
-  std::string mhb_unconverged, mhb_unstable, mhb_multiple, mhb_lost, mhb_sticking, mhb_in_time, in_time_unsteady,
-      in_time_subharmonic, sticking_in_balance;
-  if (r.settings.method == "multi-harmonic-balance" && mhb.lines.size() == s.freq_hz.size()) {
-    std::vector<bool> unconverged, unstable, multiple, lost, sticking, balance_sticks, timed(s.freq_hz.size(), false),
-        unsteady(s.freq_hz.size(), false), subharmonic(s.freq_hz.size(), false);
-    for (std::size_t j = 0; j < in_time.lines.size(); ++j) {
-      const auto& fq = in_time.report.frequencies[j];
-      timed[in_time.lines[j]] = true;
-      unsteady[in_time.lines[j]] = !fq.converged;
-      subharmonic[in_time.lines[j]] = fq.period_multiple > 1 && fq.period_variation > solvers::kSubharmonicVariation;
-    }
-    mhb_in_time = frequency_ranges(s.freq_hz, timed);
-    in_time_unsteady = frequency_ranges(s.freq_hz, unsteady);
-    in_time_subharmonic = frequency_ranges(s.freq_hz, subharmonic);
-    for (std::size_t k = 0; k < mhb.lines.size(); ++k) {
-      const auto& l = mhb.lines[k];
-      // "unconverged": the last iterate is what is written (not measured in time).
-      unconverged.push_back(!l.converged && !timed[k]);
-      unstable.push_back(l.stability != solvers::LineStability::stable &&
-                         l.stability != solvers::LineStability::unknown);
-      multiple.push_back(l.periodic_solutions > 1);
-      lost.push_back(!l.contact_lost.empty());
-      sticking.push_back(!l.sticking.empty());
-      balance_sticks.push_back(!l.sticking.empty() && l.converged && !timed[k]);
-    }
-    mhb_unconverged = frequency_ranges(s.freq_hz, unconverged);
-    mhb_unstable = frequency_ranges(s.freq_hz, unstable);
-    mhb_multiple = frequency_ranges(s.freq_hz, multiple);
-    mhb_lost = frequency_ranges(s.freq_hz, lost);
-    mhb_sticking = frequency_ranges(s.freq_hz, sticking);
-    sticking_in_balance = frequency_ranges(s.freq_hz, balance_sticks);
-  }
+  const io::FrfLineFlags flags = io::frf_line_flags(aircraft, r, &hb, &mhb, &in_time);
+  const std::string &hb_unconverged = flags.hb_unconverged, &hb_contact_lost = flags.hb_contact_lost,
+                    &hb_lost_gears = flags.hb_lost_gears;
+  const std::string &mhb_unconverged = flags.mhb_unconverged, &mhb_unstable = flags.mhb_unstable,
+                    &mhb_multiple = flags.mhb_multiple, &mhb_lost = flags.mhb_lost, &mhb_in_time = flags.mhb_in_time,
+                    &in_time_unsteady = flags.in_time_unsteady, &in_time_subharmonic = flags.in_time_subharmonic,
+                    &sticking_in_balance = flags.sticking_in_balance;
 
   if (o.as_measured) {
     if (s.configuration == solvers::Configuration::gvt)
@@ -139,60 +92,7 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     io::write_measured(out, mf);
   } else {
     io::RunMetadata meta = run_metadata(path, aircraft.source().name, command_line);
-    meta.settings = {{"frequency_grid", frequency_grid_setting(o.frf)},
-                     {"gear_model", io::frf_gear_model(r.settings.method)}};
-    if (r.settings.method == "multi-harmonic-balance") {
-      meta.settings.emplace_back("multi_harmonic_max_harmonics", std::to_string(mhb.max_harmonics_used));
-      for (const auto& [key, value] :
-           {std::pair{"multi_harmonic_unconverged", mhb_unconverged}, std::pair{"multi_harmonic_in_time", mhb_in_time},
-            std::pair{"multi_harmonic_unstable", mhb_unstable},
-            std::pair{"multi_harmonic_several_solutions", mhb_multiple},
-            std::pair{"multi_harmonic_contact_lost", mhb_lost},
-            std::pair{"multi_harmonic_struts_sticking", mhb_sticking}})
-        if (!value.empty()) meta.settings.emplace_back(key, value);
-    }
-    if (!hb_unconverged.empty())
-      meta.settings.emplace_back("harmonic_balance_unconverged", hb_unconverged + " (last iterate written)");
-    if (!hb_contact_lost.empty())
-      meta.settings.emplace_back("harmonic_balance_contact_lost", hb_contact_lost + " (" + hb_lost_gears +
-                                                                      ": tyre deflection amplitude above the static "
-                                                                      "deflection; the motion is not harmonic there)");
-    if (r.settings.method == "stepped-sine") {
-      // Per-frequency convergence: the result layout holds only H, so the periods go here.
-      std::string periods;
-      for (const auto& fq : stepped.frequencies)
-        periods +=
-            (periods.empty() ? "" : " ") + std::to_string(fq.converged ? fq.periods_to_steady : -fq.periods_simulated);
-      meta.settings.emplace_back(
-          "stepped_sine_periods_to_steady",
-          periods +
-              (o.stepped.start == "balance"
-                   ? std::string(" (per frequency, from the multi-harmonic balance's periodic state")
-                   : " (per frequency, after a " + std::to_string(o.stepped.ramp_periods) + "-period ramp") +
-              "; negative: not steady after that many)");
-      std::string multiples;
-      for (const auto& fq : stepped.frequencies)
-        multiples += (multiples.empty() ? "" : " ") + std::to_string(fq.period_multiple);
-      meta.settings.emplace_back("stepped_sine_period_multiple",
-                                 multiples +
-                                     " (per frequency: the response repeats every q periods of the drive, its "
-                                     "first harmonic over whole q-periods; 1 periodic, q > 1 subharmonic where "
-                                     "the period variation is above " +
-                                     format_number(solvers::kSubharmonicVariation) + "; 0 not steady)");
-      std::string variations;
-      for (const auto& fq : stepped.frequencies) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.3g", fq.period_variation);
-        variations += (variations.empty() ? "" : " ") + std::string(buf);
-      }
-      meta.settings.emplace_back("stepped_sine_period_variation",
-                                 variations +
-                                     " (per frequency: max over channels and the periods averaged of "
-                                     "|Y(period) - Y| / |Y|)");
-      meta.settings.emplace_back("stepped_sine_start", o.stepped.start);
-      meta.settings.emplace_back("stepped_sine_tolerance", std::to_string(o.stepped.tolerance));
-      meta.settings.emplace_back("stepped_sine_worst_distortion", std::to_string(stepped.worst_distortion));
-    }
+    meta.settings = io::frf_run_settings(r, frequency_grid_setting(o.frf), flags, &mhb, &stepped, &o.stepped);
     io::write_frf_result(out, r, meta);
   }
   if (r.settings.method == "stepped-sine") {

@@ -1,6 +1,5 @@
 #include "app/frf_options.hpp"
 
-#include <cstdio>
 #include <stdexcept>
 
 #include "solvers/frf.hpp"
@@ -45,27 +44,6 @@ solvers::FrfSettings frf_settings(const FrfOptions& o, const solvers::Aircraft& 
 
 std::string frequency_grid_setting(const FrfOptions& o) {
   return std::to_string(o.fmin_hz) + ":" + std::to_string(o.df_hz) + ":" + std::to_string(o.fmax_hz) + " Hz";
-}
-
-// (frf_options.hpp)
-std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vector<bool>& flagged) {
-  std::string out;
-  char buf[64];
-  for (std::size_t k = 0; k < freq_hz.size();) {
-    if (!flagged[k]) {
-      ++k;
-      continue;
-    }
-    std::size_t e = k;
-    while (e + 1 < freq_hz.size() && flagged[e + 1]) ++e;
-    if (e == k)
-      std::snprintf(buf, sizeof buf, "%.4g", freq_hz[k]);
-    else
-      std::snprintf(buf, sizeof buf, "%.4g-%.4g", freq_hz[k], freq_hz[e]);
-    out += (out.empty() ? "" : ", ") + std::string(buf);
-    k = e + 1;
-  }
-  return out.empty() ? out : out + " Hz";
 }
 
 }  // namespace taxi::app

@@ -37,8 +37,4 @@ solvers::FrfSettings frf_settings(const FrfOptions& o, const solvers::Aircraft& 
 // The frequency_grid setting recorded in the result files: "fmin:df:fmax Hz".
 std::string frequency_grid_setting(const FrfOptions& o);
 
-// "4.7-5.05, 6.2 Hz": the runs of flagged lines of the grid (empty when none is flagged); the
-// line lists of `taxi frf`'s and `taxi compare`'s notes and of the settings taxi plot shades.
-std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vector<bool>& flagged);
-
 }  // namespace taxi::app

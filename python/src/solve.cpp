@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "io/frf_run_settings.hpp"
 #include "io/gear_model_setting.hpp"
 #include "io/measured_data.hpp"
 #include "io/results_file.hpp"
@@ -17,6 +18,8 @@
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
 #include "solvers/ground_input.hpp"
+#include "solvers/harmonic_balance.hpp"
+#include "solvers/multi_harmonic_balance.hpp"
 #include "solvers/runway_spec.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "solvers/stepped_sine.hpp"
@@ -128,14 +131,17 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
   solvers::FrfResult r;
   {
     py::gil_scoped_release free;
-    if (s.method == "stepped-sine")  // as `taxi frf --method stepped-sine` with its default options
-      r = solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s);
-    else if (unconverged == "time") {  // as `taxi frf`'s default --unconverged time
-      solvers::UnconvergedLinesInTime in_time;
-      r = solvers::compute_frf(aircraft, s, nullptr, nullptr, nullptr, &in_time);
-    } else {
-      r = solvers::compute_frf(aircraft, s);
-    }
+    // The reports the file's settings come from (io/frf_run_settings.hpp), as `taxi frf` keeps.
+    solvers::HarmonicBalanceReport hb;
+    solvers::MultiHarmonicReport mhb;
+    solvers::SteppedSineReport stepped;
+    const solvers::SteppedSineOptions stepped_options;  // `taxi frf --method stepped-sine`'s defaults
+    solvers::UnconvergedLinesInTime in_time;
+    if (s.method == "stepped-sine")
+      r = solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s, stepped_options,
+                                    &stepped);
+    else  // as `taxi frf`'s default --unconverged time, or keep
+      r = solvers::compute_frf(aircraft, s, &hb, &mhb, nullptr, unconverged == "time" ? &in_time : nullptr);
     if (!out.empty() && as_measured) {
       if (s.configuration == solvers::Configuration::gvt)
         throw std::invalid_argument("as_measured: the taxi-measured format holds locked or unlocked tests only");
@@ -146,8 +152,9 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
           io::frf_result_as_measured_test(r, "sim_" + config, "simulated " + config + " FRF, " + r.settings.method));
       io::write_measured(out, mf);
     } else if (!out.empty()) {
-      meta.settings = {{"frequency_grid", grid_setting(s.freq_hz)},
-                       {"gear_model", io::frf_gear_model(r.settings.method)}};
+      meta.settings =
+          io::frf_run_settings(r, grid_setting(s.freq_hz), io::frf_line_flags(aircraft, r, &hb, &mhb, &in_time), &mhb,
+                               &stepped, &stepped_options);
       io::write_frf_result(out, r, meta);
     }
   }

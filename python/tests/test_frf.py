@@ -83,6 +83,10 @@ def test_stepped_sine_equals_cli_file(taxi_cli, cases_dir, tmp_path):
         model = a["settings"].attrs["gear_model"]
         assert b["settings"].attrs["gear_model"] == model
         assert "integrated in time" in str(model)
+        keys = [k for k in a["settings"].attrs if k.startswith("stepped_sine_")]
+        assert "stepped_sine_periods_to_steady" in keys
+        for k in keys:
+            assert b["settings"].attrs[k] == a["settings"].attrs[k], k
 
 
 def test_bad_options_raise_with_message(cases_dir):
@@ -99,7 +103,8 @@ def test_unconverged_lines_in_time_as_the_cli(taxi_cli, tmp_path):
     # (strut friction). The default measures them in time, as `taxi frf` does; "keep" writes the
     # balance's last iterate. The same C++ path as the CLI: equal arrays.
     args = dict(amplitude=0.002, freq=[1.75, 2.0], channels=["cg.acc_z", "left_main.strut_stroke"])
-    timed = taxi.frf(**args)
+    py_file = tmp_path / "py.h5"
+    timed = taxi.frf(**args, output=py_file)
     kept = taxi.frf(**args, unconverged="keep")
     assert "measured_in_time" in timed.lines and "measured_in_time" not in kept.lines
     flagged = timed.lines["measured_in_time"]["values"] == 1.0
@@ -110,5 +115,12 @@ def test_unconverged_lines_in_time_as_the_cli(taxi_cli, tmp_path):
     taxi_cli("frf", "--amplitude", 0.002, "--fmin", 1.75, "--fmax", 2.0, "--df", 0.25,
              "--channels", "cg.acc_z,left_main.strut_stroke", "-o", cli_file)
     np.testing.assert_array_equal(timed.H, taxi.read(cli_file).H)
+    # The file's settings name the same lines in the same words (io/frf_run_settings.hpp): the
+    # lines measured in time, those where a strut sticks, H, the gear model.
+    with h5py.File(cli_file) as a, h5py.File(py_file) as b:
+        keys = [k for k in a["settings"].attrs if k.startswith("multi_harmonic_")]
+        assert "multi_harmonic_in_time" in keys and "multi_harmonic_struts_sticking" in keys
+        for k in keys + ["gear_model"]:
+            assert b["settings"].attrs[k] == a["settings"].attrs[k], k
     with pytest.raises(ValueError, match='unconverged must be "time" or "keep"'):
         taxi.frf(**args, unconverged="sometimes")
