@@ -152,7 +152,8 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
       std::fprintf(stderr,
                    "note: a strut sticks over part of the cycle at %s: there the balance's friction is "
                    "approximate (the shipped YF-16: 2-3 %% off the response in time at 2-5 mm, 0.5 %% at 10 mm); "
-                   "--method stepped-sine measures every line in time, in about the balance's time\n",
+                   "--method stepped-sine measures every line in time (there 0.8x the balance's time at 2 mm, "
+                   "1.3-2x at 10 mm)\n",
                    sticking_in_balance.c_str());
     if (!mhb_unstable.empty())
       std::fprintf(stderr,
