@@ -63,12 +63,17 @@ void BM_FirstHarmonicBalance(benchmark::State& state) {
   solvers::FrfSettings s = f.settings;
   s.amplitude_m = 1e-3 * static_cast<double>(state.range(0));
   const bool friction = state.range(1) != 0;
+  solvers::HarmonicBalanceReport rep;
   for (auto _ : state)
     benchmark::DoNotOptimize(solvers::frf_harmonic_balance(friction ? f.with_friction : f.without_friction,
-                                                           friction ? f.st_with : f.st_without, s));
+                                                           friction ? f.st_with : f.st_without, s, {}, &rep));
   state.counters["per_line"] =
       benchmark::Counter(static_cast<double>(s.freq_hz.size()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  int iterations = 0;
+  for (const auto& fq : rep.frequencies) iterations += fq.iterations;
+  state.counters["iterations_per_line"] = static_cast<double>(iterations) / static_cast<double>(s.freq_hz.size());
+  state.counters["unconverged"] = rep.unconverged_frequencies;
 }
 
 // Warm starts (a fit's replays, validation::HarmonicStateCache): the same 57 lines solved again

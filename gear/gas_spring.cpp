@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "gear/describing_function.hpp"
 #include "gear/validate.hpp"
 
 namespace taxi::gear {
@@ -70,6 +71,11 @@ double PolytropicGasSpring::force_N(double s, double v) const { return area_ * p
 Tangent PolytropicGasSpring::tangent(double s, double v) const {
   const double n = v >= 0.0 ? n_c_ : n_e_;
   return {n * pressure_with_n(s, n) * area_ * area_ / volume_with_n(s, n), 0.0};
+}
+
+Tangent PolytropicGasSpring::describing_function(double s0, double amplitude, double omega) const {
+  if (n_c_ != n_e_) return StrutElement::describing_function(s0, amplitude, omega);
+  return {first_harmonic_elastic([this](double s) { return area_ * pressure_with_n(s, n_c_); }, s0, amplitude), 0.0};
 }
 
 double PolytropicGasSpring::equivalent_damping_N_s_per_m(double, double) const { return 0.0; }

@@ -30,6 +30,9 @@ class PolytropicGasSpring final : public StrutElement {
   [[nodiscard]] double force_N(double s, double v) const override;
   // dF/ds = n p A² / V (V the compressed volume of the active chambers)
   [[nodiscard]] Tangent tangent(double s, double v) const override;
+  // One exponent: a law of position alone (first_harmonic_elastic, half the pressures); two: the
+  // exponent follows the sign of ṡ, so the general quadrature.
+  [[nodiscard]] Tangent describing_function(double s0, double amplitude, double omega) const override;
   // The gas law has no rate term.
   [[nodiscard]] double equivalent_damping_N_s_per_m(double s0, double v) const override;
   [[nodiscard]] std::string describe() const override;

@@ -4,9 +4,9 @@
 // way). Per frequency ω the fixed point
 //   X = |response of the linear system with the describing-function gear at X|
 // is solved for each gear's strut-stroke and tyre-deflection amplitudes X, continuing from the
-// previous frequency. The mean state is held at the static equilibrium (no jacking, no mean
-// shift from lift-off), and a response with several coexisting solutions yields the one reached
-// by continuation from low frequency.
+// previous frequency, by Anderson mixing of the relaxed iteration in log X (harmonic_balance.cpp). The mean state is
+// held at the static equilibrium (no jacking, no mean shift from lift-off), and a response with several coexisting
+// solutions yields the one reached by continuation from low frequency.
 #include <vector>
 
 #include "solvers/frf_result.hpp"
@@ -18,6 +18,7 @@ struct HarmonicBalanceOptions {
   double relative_tolerance = 1e-8;  // on every amplitude between two iterations
   int max_iterations = 300;
   double relaxation = 0.6;  // geometric relaxation of the amplitudes, (0, 1]
+  int anderson_depth = 4;   // differences kept by the Anderson mixing; 0: the relaxed iteration alone
 };
 
 // Per frequency: whether the fixed point converged, and whether a tyre's deflection amplitude
@@ -25,7 +26,9 @@ struct HarmonicBalanceOptions {
 // harmonic, and the mean held at the static state is no longer the mean of the motion).
 struct HarmonicBalanceFrequency {
   bool converged = true;
-  double relative_change = 0.0;  // at the last iteration
+  double relative_change = 0.0;   // at the last iteration
+  int iterations = 0;             // fixed-point iterations taken
+  int accelerated_steps = 0;      // of which Anderson-mixed
   std::vector<int> contact_lost;  // gear indices
 };
 
@@ -33,7 +36,7 @@ struct HarmonicBalanceReport {
   int max_iterations_used = 0;
   int unconverged_frequencies = 0;
   int contact_lost_frequencies = 0;
-  double worst_relative_change = 0.0;  // at the last iteration, over all frequencies
+  double worst_relative_change = 0.0;                 // at the last iteration, over all frequencies
   std::vector<HarmonicBalanceFrequency> frequencies;  // one per settings.freq_hz
 };
 

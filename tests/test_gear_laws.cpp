@@ -411,6 +411,34 @@ TEST(DescribingFunction, SmallAmplitudeLimitIsTheTangent) {
   EXPECT_EQ(lin.describing_function(0.1, 0.05, w).damping_N_s_per_m, 3e3);
 }
 
+// Large amplitude, against a closed form. Isothermal (n = 1): F = A p0 V0 / (V − A X sin θ) with
+// V = V0 − A s0, i.e. F = C / (1 − a sin θ), C = A p0 V0 / V, a = A X / V. From
+// ∫₀^{2π} dθ / (1 − a sin θ) = 2π / √(1 − a²),
+//   k_eq = (1/πX) ∫ F sin θ dθ = (2C / (a X)) (1/√(1 − a²) − 1).
+// The law is analytic in θ up to Im θ = acosh(1/a) (0.47 at a = 0.9), so the 512-point
+// trapezoidal rule is exact to round-off (its error ~ e^(−512·0.47)): 1e-12 relative. The same
+// spring with the exponents of compression and extension given apart (equal values) goes through
+// the general quadrature (every point, both rates), which must agree to round-off as well.
+TEST(DescribingFunction, IsothermalGasSpringAtLargeAmplitudeMatchesTheClosedForm) {
+  const double area = 0.005, p0 = 4.36e6, v0 = 7.0e-4, s0 = 0.0785, w = 2 * kPi * 3.0;
+  const PolytropicGasSpring gas(area, {p0, v0}, 1.0, 1.0, 0.12);
+  const double volume = v0 - area * s0, c = area * p0 * v0 / volume;
+  for (double a : {0.05, 0.3, 0.6, 0.9}) {
+    const double x = a * volume / area;
+    const double exact = 2.0 * c / (a * x) * (1.0 / std::sqrt(1.0 - a * a) - 1.0);
+    const Tangent t = gas.describing_function(s0, x, w);
+    EXPECT_NEAR(t.stiffness_N_per_m, exact, 1e-12 * exact) << "a = " << a;
+    EXPECT_EQ(t.damping_N_s_per_m, 0.0);
+    const Tangent general = first_harmonic([&](double s, double v) { return gas.force_N(s, v); }, s0, x, w);
+    EXPECT_NEAR(general.stiffness_N_per_m, exact, 1e-12 * exact) << "a = " << a;
+    EXPECT_NEAR(general.damping_N_s_per_m, 0.0, 1e-12 * exact / w) << "a = " << a;
+    // Other point counts: a multiple of 4 (the half-point sum) and not (the general sum).
+    for (int n : {256, 250})
+      EXPECT_NEAR(first_harmonic_elastic([&](double s) { return gas.force_N(s, 0.0); }, s0, x, n), exact, 1e-11 * exact)
+          << n << " points, a = " << a;
+  }
+}
+
 // ---------------------------------------------------------------- geometry
 TEST(Geometry, RatioTableIntegratesToTheStroke) {
   const GearGeometry g({0.0, 0.1, 0.3}, {2.4, 2.5, 2.7});

@@ -166,3 +166,48 @@ TEST(HarmonicBalance, ReportFlagsTheLinesWhereATyreLeavesTheGround) {
     }
   }
 }
+
+// The Anderson mixing of the fixed-point iteration (HarmonicBalanceOptions::anderson_depth) is
+// an acceleration, not another model: on the shipped YF-16 with its strut friction (stick/slip and
+// lift-off make the describing functions only piecewise smooth), unlocked at 2, 5 and 10 mm, every
+// line the relaxed iteration alone (depth 0, the iteration before the mixing) converges on must
+// converge mixed too, to the same first harmonic, in fewer iterations.
+TEST(HarmonicBalance, AndersonMixingReachesTheRelaxedIterationsFixedPointInFewerIterations) {
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  const auto st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.freq_hz = solvers::frequency_grid(1.0, 15.0, 0.25);
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.strut_stroke",
+                "right_main.tyre_force"};
+  solvers::HarmonicBalanceOptions relaxed;
+  relaxed.anderson_depth = 0;
+  for (const double amplitude_m : {2e-3, 5e-3, 10e-3}) {
+    s.amplitude_m = amplitude_m;
+    solvers::HarmonicBalanceReport rep_relaxed, rep_mixed;
+    const auto r = solvers::frf_harmonic_balance(a, st, s, relaxed, &rep_relaxed);
+    const auto m = solvers::frf_harmonic_balance(a, st, s, {}, &rep_mixed);
+    int iterations_relaxed = 0, iterations_mixed = 0, accelerated = 0;
+    for (size_t k = 0; k < s.freq_hz.size(); ++k) {
+      const auto& fr = rep_relaxed.frequencies[k];
+      const auto& fm = rep_mixed.frequencies[k];
+      iterations_relaxed += fr.iterations;
+      iterations_mixed += fm.iterations;
+      accelerated += fm.accelerated_steps;
+      EXPECT_EQ(fr.accelerated_steps, 0);
+      if (!fr.converged) continue;
+      EXPECT_TRUE(fm.converged) << s.freq_hz[k] << " Hz, A = " << amplitude_m;
+      // Both stop when one more step would move every amplitude by < 1e-8; the iterates are then
+      // within 1e-8 / (1 − ρ) of the fixed point, and the relaxed iteration's contraction ρ comes
+      // near 1 where a strut is about to stick (up to 7e-7 apart measured). 1e-5 is 14x that and
+      // 2000x below the 2 % noise the diagnosis' replays are compared at.
+      for (size_t c = 0; c < s.channels.size(); ++c)
+        EXPECT_LT(std::abs(std::log(m.response[c][k] / r.response[c][k])), 1e-5)
+            << s.channels[c] << " at " << s.freq_hz[k] << " Hz, A = " << amplitude_m;
+    }
+    EXPECT_LE(rep_mixed.unconverged_frequencies, rep_relaxed.unconverged_frequencies) << "A = " << amplitude_m;
+    EXPECT_GT(accelerated, 0);
+    // Measured: 19-30 relaxed iterations a line against 6.5-9.6 mixed. Half is the claim kept.
+    EXPECT_LT(2 * iterations_mixed, iterations_relaxed) << "A = " << amplitude_m;
+  }
+}
