@@ -25,7 +25,9 @@
 #include "solvers/multi_harmonic_balance.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "test_support.hpp"
+#include "validation/diagnose.hpp"
 #include "validation/replay.hpp"
+#include "validation/split.hpp"
 
 using namespace taxi;
 namespace fs = std::filesystem;
@@ -206,6 +208,51 @@ TEST(ReplayWarmStart, MultiHarmonicReplayAndTheCacheChangesNothing) {
       EXPECT_LT(std::abs(std::log(r2.frf[ch][j] / r1.frf[ch][j])), 1e-6) << ch << " " << i;
       EXPECT_LT(std::abs(std::log(r3.frf[ch][i] / r0.frf[ch][i])), 1e-6) << ch << " " << i;
     }
+}
+
+// The diagnosis' baseline replays seed every fit (DiagnosisContext::seeded_harmonic_states):
+// the copy holds the baseline's lines, is the fit's own (what it stores stays there), the
+// baseline's cache takes nothing once the baseline is scored (set_baseline), and a neighbouring
+// case replayed from the seed reaches its cold replay.
+TEST(ReplayWarmStart, TheBaselinesSolutionsSeedEveryFitAndAreFrozenOnceScored) {
+  const auto c = testing_support::without_strut_friction(yf16_scaled(1.0, 1.0));
+  const solvers::Aircraft a(c);
+  auto s = shaker_test(0.004, 6);
+  s.method = "multi-harmonic-balance";
+  io::MeasuredFile mf;
+  mf.tests.push_back(io::frf_result_as_measured_test(solvers::compute_frf(a, s), "t4", "yf16"));
+  s.amplitude_m = 0.002;
+  const io::MeasuredTest other = io::frf_result_as_measured_test(solvers::compute_frf(a, s), "t2", "yf16");
+  validation::ReplayOptions mhb;
+  mhb.frf_method = "multi-harmonic-balance";
+  const fs::path dir = fs::temp_directory_path() / "taxi_test_mhb_seed";
+  validation::DiagnosisContext ctx("yf16.toml", c, "m.h5", mf, dir, validation::no_split(mf), mhb, {});
+  EXPECT_EQ(ctx.seeded_harmonic_states()->lines(), 0u);
+  (void)ctx.baseline().replay(mf.tests.front());
+  const auto seed = ctx.seeded_harmonic_states();
+  EXPECT_EQ(seed->lines(), 6u);
+
+  validation::ReplayOptions ro = mhb;
+  ro.harmonic_states = seed;
+  const validation::Replayer fit(c, ro);
+  (void)fit.replay(other);  // another test: stored in the fit's copy only
+  EXPECT_EQ(seed->lines(), 12u);
+  EXPECT_EQ(ctx.seeded_harmonic_states()->lines(), 6u);
+
+  ctx.set_baseline(0.0, 0.0, 0.0, 0.0);
+  (void)ctx.baseline().replay(other);  // a candidate's baseline replay after the scoring
+  EXPECT_EQ(ctx.seeded_harmonic_states()->lines(), 6u);
+
+  // A candidate's case next to the baseline, from the seed and cold: the same lines (Newton
+  // tolerance, as above).
+  const auto next = testing_support::without_strut_friction(yf16_scaled(1.01, 1.0));
+  validation::ReplayOptions seeded = mhb;
+  seeded.harmonic_states = ctx.seeded_harmonic_states();
+  const validation::ReplayResult warm = validation::Replayer(next, seeded).replay(mf.tests.front());
+  const validation::ReplayResult cold = validation::Replayer(next, mhb).replay(mf.tests.front());
+  for (size_t ch = 0; ch < cold.frf.size(); ++ch)
+    for (size_t i = 0; i < cold.frf[ch].size(); ++i)
+      EXPECT_LT(std::abs(std::log(warm.frf[ch][i] / cold.frf[ch][i])), 1e-6) << ch << " " << i;
 }
 
 }  // namespace

@@ -141,7 +141,14 @@ CandidateResult run_candidate(const DiagnosisContext& ctx, const std::string& ca
   const cases::Case c = cases::load_case(r.extended_case);
   // The Replayer takes the tyre footprints from the case itself (a tyre_footprint candidate's
   // lengths are in the written case), so the context's options serve every candidate.
-  const Replayer replayer(c, ctx.replay_options());
+  // The scoring replays start from the fit's last periodic solutions (the held-out tests' from
+  // the baseline's), read only.
+  ReplayOptions scoring = ctx.replay_options();
+  if (fit.harmonic_states) {
+    scoring.harmonic_states = fit.harmonic_states;
+    scoring.warm_store = false;
+  }
+  const Replayer replayer(c, scoring);
   r.error_before = ctx.held_out_error_before();
   // The per-test held-out scores stay with the result: the decision compares their per-line
   // contributions with the baseline's (diagnose.hpp).

@@ -70,7 +70,12 @@ DiagnosisContext::DiagnosisContext(fs::path case_path, cases::Case base_case, fs
       replay_(std::move(replay)),
       progress_(std::move(progress)) {
   for (const auto& t : measured_.tests) noise_.push_back(estimate_noise(t));
-  baseline_ = std::make_unique<Replayer>(base_case_, replay_);
+  ReplayOptions baseline_options = replay_;
+  if (!baseline_options.harmonic_states) {
+    baseline_options.harmonic_states = baseline_states_;
+    baseline_options.warm_store = true;
+  }
+  baseline_ = std::make_unique<Replayer>(base_case_, baseline_options);
 }
 
 fs::path DiagnosisContext::candidate_dir(const std::string& cause) const {

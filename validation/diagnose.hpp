@@ -123,6 +123,10 @@ class DiagnosisContext {
   [[nodiscard]] const std::vector<TestNoise>& noise() const { return noise_; }  // per test, file order
   [[nodiscard]] const ReplayOptions& replay_options() const { return replay_; }
   [[nodiscard]] const Replayer& baseline() const { return *baseline_; }
+  // A fit's warm-start workspace seeded with the periodic solutions of the baseline's
+  // multi-harmonic replays (empty for other methods): a candidate starts near the baseline, so
+  // its first replays and its held-out scoring start from those lines instead of cold.
+  [[nodiscard]] std::shared_ptr<HarmonicStateCache> seeded_harmonic_states() const { return baseline_states_->copy(); }
 
   // Baseline errors (the case as given), computed once.
   [[nodiscard]] double fit_error_before() const { return fit_error_before_; }
@@ -148,6 +152,7 @@ class DiagnosisContext {
     held_out_error_before_ = held_out_error;
     fit_noise_floor_ = fit_floor;
     held_out_noise_floor_ = held_out_floor;
+    baseline_states_->freeze();
   }
 
   void progress(const std::string& message) const {
@@ -164,6 +169,8 @@ class DiagnosisContext {
   ReplayOptions replay_;
   std::function<void(const std::string&)> progress_;
   std::vector<TestNoise> noise_;
+  // What the baseline's multi-harmonic replays solved, per test and line (seeded_harmonic_states).
+  std::shared_ptr<HarmonicStateCache> baseline_states_ = std::make_shared<HarmonicStateCache>();
   std::unique_ptr<Replayer> baseline_;
   double fit_error_before_ = 0.0, held_out_error_before_ = 0.0;
   double held_out_noise_floor_ = 0.0, fit_noise_floor_ = 0.0;

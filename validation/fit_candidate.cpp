@@ -496,8 +496,9 @@ FitOutcome fit_candidate(const DiagnosisContext& ctx, const cases::CaseDocument&
   FitOutcome out;
   out.values = start_values(model);
   // The fit's workspace: the periodic solutions of its multi-harmonic replays, per test and line
-  // (fit_candidate.hpp, warm starts).
-  const auto states = std::make_shared<HarmonicStateCache>();
+  // (fit_candidate.hpp, warm starts), seeded with the baseline's; returned for the scoring.
+  const auto states = ctx.seeded_harmonic_states();
+  out.harmonic_states = states;
   std::set<std::size_t> tests;
   for (const auto& p : parts) tests.insert(p.test);
   const auto n_tests = static_cast<long>(tests.size());

@@ -94,6 +94,9 @@ struct FitOutcome {
   // Covariance (DENSE_SVD; a singular Jacobian, a parameter the data do not determine, gives no
   // covariance and says so) on the thinned fit parts, times σ² = Σr²/(m − n), mapped to SI units.
   ParameterUncertainty uncertainty;
+  // The fit's warm-start workspace at its end (multi-harmonic replays): the scoring replays of
+  // the fitted case start from it.
+  std::shared_ptr<HarmonicStateCache> harmonic_states;
 };
 
 // The uncertainty of a candidate's parameters at values on parts, as FitOutcome::uncertainty.

@@ -132,9 +132,22 @@ std::vector<solvers::LineStart> HarmonicStateCache::starts(const std::string& ke
 void HarmonicStateCache::store(const std::string& key, const std::vector<std::size_t>& idx,
                                const std::vector<solvers::LineStart>& solved) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (frozen_) return;
   auto& test = lines_[key];
   for (std::size_t j = 0; j < idx.size() && j < solved.size(); ++j)
     if (solved[j].harmonics > 0) test[idx[j]] = solved[j];
+}
+
+std::shared_ptr<HarmonicStateCache> HarmonicStateCache::copy() const {
+  auto out = std::make_shared<HarmonicStateCache>();
+  std::lock_guard<std::mutex> lock(mutex_);
+  out->lines_ = lines_;
+  return out;
+}
+
+void HarmonicStateCache::freeze() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  frozen_ = true;
 }
 
 std::size_t HarmonicStateCache::lines() const {

@@ -21,7 +21,6 @@
 #include "cases/case.hpp"
 #include "io/measured_data.hpp"
 #include "solvers/aircraft.hpp"
-#include "io/measured_data.hpp"
 #include "solvers/multi_harmonic_balance.hpp"
 #include "solvers/static_equilibrium.hpp"
 
@@ -73,9 +72,17 @@ class HarmonicStateCache {
   void store(const std::string& key, const std::vector<std::size_t>& idx,
              const std::vector<solvers::LineStart>& solved);
   [[nodiscard]] std::size_t lines() const;  // lines held, over every test
+  // A new cache holding this one's solutions: a fit's workspace seeded with the baseline's
+  // (DiagnosisContext::seeded_harmonic_states).
+  [[nodiscard]] std::shared_ptr<HarmonicStateCache> copy() const;
+  // From now on store() keeps nothing. The baseline's cache once its replays are done: the
+  // candidates replay the baseline again from their threads, and what a fit is seeded with must
+  // not depend on their order.
+  void freeze();
 
  private:
   mutable std::mutex mutex_;
+  bool frozen_ = false;
   std::map<std::string, std::map<std::size_t, solvers::LineStart>> lines_;
 };
 
