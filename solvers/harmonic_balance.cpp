@@ -54,8 +54,8 @@ Amplitudes amplitudes_of(const Aircraft& a, const LinearSystem& sys, const Eigen
 // of the relaxed iteration z ← z + β (G(z) − z): with the last p differences ΔZ, ΔF of the
 // iterates and of their residuals f = G(z) − z,
 //   γ = argmin ‖f_k − ΔF γ‖₂,   z_{k+1} = z_k + β f_k − (ΔZ + β ΔF) γ.
-// On the YF-16's lines the relaxed iteration alone contracts by ~0.4 an iteration (19-30 to 1e-8);
-// the mixing takes about half that. Safeguards, because the describing functions of stick/slip
+// On the YF-16's lines the relaxed iteration alone takes 19-30 iterations to 1e-8 (it contracts
+// by ~0.4 an iteration); mixed, 6.5-9.6. Safeguards, because the describing functions of stick/slip
 // and lift-off make G only piecewise smooth: the history is dropped (and the plain relaxed step
 // taken) whenever the residual grows instead of falling, and a step is capped at a factor e^2 of
 // any amplitude.
@@ -137,6 +137,8 @@ FrfResult frf_harmonic_balance(const Aircraft& aircraft, const StaticState& st, 
     throw std::invalid_argument("harmonic balance: the shaker amplitude must be a positive length");
   if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0))
     throw std::invalid_argument("harmonic balance: relaxation must be in (0, 1]");
+  if (opt.anderson_depth < 0)
+    throw std::invalid_argument("harmonic balance: anderson_depth must be >= 0 (0: the relaxed iteration alone)");
   const int m = aircraft.num_gears();
   const std::vector<cd> xi_unit = drive_vector(aircraft, s);
   Eigen::VectorXcd drive(m);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "gear/friction.hpp"
 #include "solvers/aircraft.hpp"
@@ -182,6 +183,10 @@ TEST(HarmonicBalance, AndersonMixingReachesTheRelaxedIterationsFixedPointInFewer
                 "right_main.tyre_force"};
   solvers::HarmonicBalanceOptions relaxed;
   relaxed.anderson_depth = 0;
+  solvers::HarmonicBalanceOptions negative;
+  negative.anderson_depth = -1;
+  s.amplitude_m = 2e-3;
+  EXPECT_THROW((void)solvers::frf_harmonic_balance(a, st, s, negative), std::invalid_argument);
   for (const double amplitude_m : {2e-3, 5e-3, 10e-3}) {
     s.amplitude_m = amplitude_m;
     solvers::HarmonicBalanceReport rep_relaxed, rep_mixed;
