@@ -31,15 +31,21 @@ const MidpointGrid& default_grid() {
   return grid;
 }
 
+// The grid of N points: the cached one for the default N, else one made for the call.
 template <class Body>
-void for_each_midpoint(int points, Body&& body) {
+void with_grid(int points, Body&& body) {
   if (points == kDefaultPoints) {
-    const MidpointGrid& g = default_grid();
-    for (int j = 0; j < points; ++j) body(g.sin[static_cast<size_t>(j)], g.cos[static_cast<size_t>(j)]);
+    body(default_grid());
     return;
   }
-  const MidpointGrid g(points);
-  for (int j = 0; j < points; ++j) body(g.sin[static_cast<size_t>(j)], g.cos[static_cast<size_t>(j)]);
+  body(MidpointGrid(points));
+}
+
+template <class Body>
+void for_each_midpoint(int points, Body&& body) {
+  with_grid(points, [&](const MidpointGrid& g) {
+    for (int j = 0; j < points; ++j) body(g.sin[static_cast<size_t>(j)], g.cos[static_cast<size_t>(j)]);
+  });
 }
 
 }  // namespace
@@ -74,15 +80,10 @@ double first_harmonic_elastic(const std::function<double(double)>& force, double
   double s_sum = 0.0;
   const int quarter = points / 4;
   const auto add = [&](double sin_theta) { s_sum += force(x0 + amplitude * sin_theta) * sin_theta; };
-  if (points == kDefaultPoints) {
-    const MidpointGrid& g = default_grid();
+  with_grid(points, [&](const MidpointGrid& g) {
     for (int j = 0; j < quarter; ++j) add(g.sin[static_cast<size_t>(j)]);
     for (int j = 2 * quarter; j < 3 * quarter; ++j) add(g.sin[static_cast<size_t>(j)]);
-  } else {
-    const MidpointGrid g(points);
-    for (int j = 0; j < quarter; ++j) add(g.sin[static_cast<size_t>(j)]);
-    for (int j = 2 * quarter; j < 3 * quarter; ++j) add(g.sin[static_cast<size_t>(j)]);
-  }
+  });
   return 2.0 * s_sum * (2.0 * std::numbers::pi / points) / (std::numbers::pi * amplitude);
 }
 
