@@ -30,8 +30,9 @@ struct FrfCommandOptions {
   FrfOptions frf;
   std::string output;
   bool as_measured = false;
-  solvers::SteppedSineOptions stepped;  // --method stepped-sine, and the lines measured in time
-  std::string unconverged = "time";     // multi-harmonic balance: lines it does not converge on
+  solvers::SteppedSineOptions stepped;                         // --method stepped-sine, and the lines measured in time
+  std::string unconverged = "time";                            // multi-harmonic balance: lines it does not converge on
+  double time_check = solvers::LinesInTime{}.check_tolerance;  // ... and, with strut friction, lines off in time
 };
 
 int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
@@ -64,8 +65,10 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
     std::fprintf(stderr, "multi-harmonic balance: %zu of %zu lines (%.0f s)\n", done, lines,
                  std::chrono::duration<double>(now - t0).count());
   };
-  solvers::UnconvergedLinesInTime in_time;
+  solvers::LinesInTime in_time;
   in_time.stepped = o.stepped;
+  in_time.check_tolerance = o.time_check;
+  in_time.check_periods = o.time_check > 0.0 ? in_time.check_periods : 0;
   const bool measure_in_time = o.unconverged == "time";
   const solvers::FrfResult r =
       method == "stepped-sine"
@@ -133,10 +136,24 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                    "--unconverged time measures those lines in time)\n",
                    mhb_unconverged.c_str());
     if (!mhb_in_time.empty()) {
+      if (!flags.mhb_unconverged_in_time.empty())
+        std::fprintf(stderr, "note: the multi-harmonic balance did not converge at %s; measured in time there\n",
+                     flags.mhb_unconverged_in_time.c_str());
+      if (!flags.mhb_failed_check.empty())
+        std::fprintf(stderr,
+                     "note: with strut friction the balance's converged lines were run %d periods in time from its "
+                     "state; at %s the time response moved off the balance by more than %g (its friction element "
+                     "converges slowly in H where a strut sticks), so those lines were measured in time\n",
+                     in_time.check_periods, flags.mhb_failed_check.c_str(), in_time.check_tolerance);
+      if (!flags.kept_balance.empty())
+        std::fprintf(stderr,
+                     "warning: at %s the check in time disagreed with the balance but the stepped sine did not "
+                     "settle within --max-periods %d; the balance's converged solution is written there\n",
+                     flags.kept_balance.c_str(), o.stepped.max_periods);
       std::fprintf(stderr,
-                   "note: the multi-harmonic balance did not converge at %s; %zu line(s) measured in time there "
-                   "(stepped sine from the balance's last iterate, %.1f s; /lines/measured_in_time in the file)\n",
-                   mhb_in_time.c_str(), in_time.lines.size(), in_time.seconds);
+                   "note: %zu line(s) measured in time (stepped sine from the balance's state, %.1f s with the "
+                   "checks; /lines/measured_in_time in the file)\n",
+                   in_time.lines.size(), in_time.seconds);
       if (!in_time_unsteady.empty())
         std::fprintf(stderr,
                      "warning: in time, not steady after --max-periods %d at %s (the last %d periods' first "
@@ -148,12 +165,17 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                      "drive (no T-periodic solution there, which is what a balance computes)\n",
                      in_time_subharmonic.c_str());
     }
-    if (!sticking_in_balance.empty())
+    if (!sticking_in_balance.empty() && flags.checked_in_time)
+      std::fprintf(stderr,
+                   "note: a strut sticks over part of the cycle at %s; there the balance agreed with %d periods in "
+                   "time to %g (/lines/time_check)\n",
+                   sticking_in_balance.c_str(), in_time.check_periods, in_time.check_tolerance);
+    else if (!sticking_in_balance.empty())
       std::fprintf(stderr,
                    "note: a strut sticks over part of the cycle at %s: there the balance's friction is "
-                   "approximate (the shipped YF-16: 2-3 %% off the response in time at 2-5 mm, 0.5 %% at 10 mm); "
-                   "--method stepped-sine measures every line in time (there 0.8x the balance's time at 2 mm, "
-                   "1.3-2x at 10 mm)\n",
+                   "approximate (the shipped YF-16: 2-11 %% off the response in time at 2 mm, 0.2-2.8 %% at 10 "
+                   "mm); with --unconverged time and --time-check above 0 (the defaults) the lines off in time "
+                   "are measured there, and --method stepped-sine measures every line in time\n",
                    sticking_in_balance.c_str());
     if (!mhb_unstable.empty())
       std::fprintf(stderr,
@@ -201,8 +223,8 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
                   "per line); harmonic-balance: first harmonic only (describing functions, mean held at "
                   "the static state); stepped-sine: the nonlinear gears in time at every frequency until "
                   "steady, first harmonic, each line from the balance's state (the reference; with strut "
-                  "friction sticking at small amplitude the balance is 2-3 % off and this is the accurate "
-                  "FRF, in about the balance's time on the YF-16: 0.8x at 2 mm, 1.3-2x at 10 mm)");
+                  "friction the default already measures in time the lines its --time-check finds off the "
+                  "balance, which at small amplitude is nearly all of them)");
   cmd->add_option("--steady-tolerance", o->stepped.tolerance,
                   "stepped-sine: steady when the first harmonics of two successive periods change by "
                   "less than this (relative); a line that is not by --max-periods is tested for a response "
@@ -221,9 +243,19 @@ void add_frf_command(CLI::App& app, Action& action, const std::string& command_l
   cmd->add_option("--unconverged", o->unconverged,
                   "multi-harmonic balance: the lines it does not converge on (strut friction sticking over part "
                   "of the cycle): time = measured in time by the stepped sine from the balance's last iterate "
-                  "(--max-periods, --steady-tolerance apply; marked per line in /lines/measured_in_time); keep = "
-                  "the last iterate, which is no periodic solution")
+                  "(--max-periods, --steady-tolerance apply; marked per line in /lines/measured_in_time), and with "
+                  "strut friction also the converged lines --time-check finds off; keep = the balance's lines as "
+                  "they are (the last iterate where it did not converge, which is no periodic solution)")
       ->check(CLI::IsMember({"time", "keep"}))
+      ->capture_default_str();
+  cmd->add_option("--time-check", o->time_check,
+                  "multi-harmonic balance with --unconverged time and strut friction (unlocked): every converged "
+                  "line is run " +
+                      std::to_string(solvers::LinesInTime{}.check_periods) +
+                      " periods in time from the balance's state, and measured in time (stepped sine) where the "
+                      "last period's first harmonic is off the balance's by more than this |ln ratio| on any "
+                      "channel (the balance's friction element is 2-4 % off at small amplitude); 0: no check")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Result file (default: <case>_<config>_frf.h5)");
   cmd->add_flag("--as-measured", o->as_measured,

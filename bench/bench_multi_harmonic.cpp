@@ -13,6 +13,7 @@
 #include "solvers/harmonic_balance.hpp"
 #include "solvers/multi_harmonic_balance.hpp"
 #include "solvers/static_equilibrium.hpp"
+#include "solvers/stepped_sine.hpp"
 
 namespace {
 
@@ -103,8 +104,28 @@ void BM_MultiHarmonicBalanceWarm(benchmark::State& state) {
   state.counters["warm_used"] = warm.warm_used ? 1.0 : 0.0;
 }
 
+// What `taxi frf` does with the shipped strut friction (compute_frf with LinesInTime): the balance
+// line by line, the unconverged lines and, with range(1) = 1, the converged lines its check in
+// time finds off measured by the stepped sine (range(1) = 0: no check). "in_time": the lines
+// measured in time.
+void BM_FrfLinesInTime(benchmark::State& state) {
+  auto& f = fixture();
+  solvers::FrfSettings s = f.settings;
+  s.amplitude_m = 1e-3 * static_cast<double>(state.range(0));
+  s.method = "multi-harmonic-balance";
+  solvers::LinesInTime in_time;
+  if (state.range(1) == 0) in_time.check_periods = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(solvers::compute_frf(f.with_friction, s, nullptr, nullptr, nullptr, &in_time));
+  state.counters["per_line"] =
+      benchmark::Counter(static_cast<double>(s.freq_hz.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["in_time"] = static_cast<double>(in_time.lines.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_FrfLinesInTime)->ArgsProduct({{2, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MultiHarmonicBalanceWarm)->ArgsProduct({{2, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MultiHarmonicBalance)->ArgsProduct({{2, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_FirstHarmonicBalance)->ArgsProduct({{2, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);

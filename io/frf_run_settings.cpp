@@ -31,9 +31,18 @@ std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vect
   return out.empty() ? out : out + " Hz";
 }
 
+namespace {
+// A number as %g prints it.
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
 FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::FrfResult& r,
                             const solvers::HarmonicBalanceReport* hb, const solvers::MultiHarmonicReport* mhb,
-                            const solvers::UnconvergedLinesInTime* in_time) {
+                            const solvers::LinesInTime* in_time) {
   FrfLineFlags out;
   const std::vector<double>& f = r.settings.freq_hz;
   // Where the first harmonic is not to be trusted.
@@ -69,6 +78,31 @@ FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::Fr
     out.mhb_in_time = frequency_ranges(f, timed);
     out.in_time_unsteady = frequency_ranges(f, unsteady);
     out.in_time_subharmonic = frequency_ranges(f, subharmonic);
+    std::vector<bool> unconverged_timed(f.size(), false), failed(f.size(), false);
+    int checked = 0;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      unconverged_timed[k] = timed[k] && !mhb->lines[k].converged;
+      failed[k] = timed[k] && mhb->lines[k].converged;
+      if (in_time != nullptr && k < in_time->check.size() && in_time->check[k] >= 0.0) ++checked;
+    }
+    out.mhb_unconverged_in_time = frequency_ranges(f, unconverged_timed);
+    out.mhb_failed_check = frequency_ranges(f, failed);
+    std::vector<bool> kept(f.size(), false);
+    if (in_time != nullptr)
+      for (std::size_t k : in_time->kept_balance)
+        if (k < f.size()) kept[k] = true;
+    out.kept_balance = frequency_ranges(f, kept);
+    if (checked > 0) {
+      out.checked_in_time = true;
+      out.time_check =
+          std::to_string(checked) + " converged lines run " + std::to_string(in_time->check_periods) +
+          " periods in time from the balance's state (strut friction); measured in time where the "
+          "last period's first harmonic is off the balance's by more than " +
+          format_number(in_time->check_tolerance) + " (|ln ratio|, /lines/time_check): " +
+          (out.mhb_failed_check.empty() ? std::string("none") : out.mhb_failed_check) +
+          (out.kept_balance.empty() ? std::string()
+                                    : "; off but not steady in time (the balance's line written): " + out.kept_balance);
+    }
     for (std::size_t k = 0; k < mhb->lines.size(); ++k) {
       const auto& l = mhb->lines[k];
       // "unconverged": the last iterate is what is written (not measured in time).
@@ -78,7 +112,8 @@ FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::Fr
       multiple.push_back(l.periodic_solutions > 1);
       lost.push_back(!l.contact_lost.empty());
       sticking.push_back(!l.sticking.empty());
-      balance_sticks.push_back(!l.sticking.empty() && l.converged && !timed[k]);
+      // (a line kept from the balance after a failed check is named on its own)
+      balance_sticks.push_back(!l.sticking.empty() && l.converged && !timed[k] && !kept[k]);
     }
     out.mhb_unconverged = frequency_ranges(f, unconverged);
     out.mhb_unstable = frequency_ranges(f, unstable);
@@ -89,15 +124,6 @@ FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::Fr
   }
   return out;
 }
-
-namespace {
-// A number as %g prints it.
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-}  // namespace
 
 std::vector<std::pair<std::string, std::string>> frf_run_settings(const solvers::FrfResult& r,
                                                                   const std::string& frequency_grid,
@@ -111,6 +137,7 @@ std::vector<std::pair<std::string, std::string>> frf_run_settings(const solvers:
     settings.emplace_back("multi_harmonic_max_harmonics", std::to_string(mhb->max_harmonics_used));
     for (const auto& [key, value] : {std::pair{"multi_harmonic_unconverged", flags.mhb_unconverged},
                                      std::pair{"multi_harmonic_in_time", flags.mhb_in_time},
+                                     std::pair{"multi_harmonic_time_check", flags.time_check},
                                      std::pair{"multi_harmonic_unstable", flags.mhb_unstable},
                                      std::pair{"multi_harmonic_several_solutions", flags.mhb_multiple},
                                      std::pair{"multi_harmonic_contact_lost", flags.mhb_lost},

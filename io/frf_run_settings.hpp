@@ -16,7 +16,7 @@ struct HarmonicBalanceReport;
 struct MultiHarmonicReport;
 struct SteppedSineReport;
 struct SteppedSineOptions;
-struct UnconvergedLinesInTime;
+struct LinesInTime;
 }  // namespace taxi::solvers
 
 namespace taxi::io {
@@ -34,11 +34,15 @@ struct FrfLineFlags {
   // strut sticking (every such line; and those the balance's own solution stands for)
   std::string mhb_unconverged, mhb_in_time, in_time_unsteady, in_time_subharmonic, mhb_unstable, mhb_multiple, mhb_lost,
       mhb_sticking, sticking_in_balance;
+  // ... of those measured in time: not converged, and converged but off in the check in time
+  // (LinesInTime); time_check: the check's summary for the file's settings (empty: no check).
+  std::string mhb_unconverged_in_time, mhb_failed_check, time_check;
+  std::string kept_balance;      // off in the check, but not steady in time: the balance's line written
+  bool checked_in_time = false;  // the converged lines were checked in time
 };
 [[nodiscard]] FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::FrfResult& r,
                                           const solvers::HarmonicBalanceReport* hb,
-                                          const solvers::MultiHarmonicReport* mhb,
-                                          const solvers::UnconvergedLinesInTime* in_time);
+                                          const solvers::MultiHarmonicReport* mhb, const solvers::LinesInTime* in_time);
 
 // The settings of the file: frequency_grid (as given, "fmin:df:fmax Hz"), gear_model, and the
 // method's own (multi_harmonic_*, harmonic_balance_*, stepped_sine_* with the options the

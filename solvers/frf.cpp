@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -206,46 +207,94 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
 
 namespace {
 
-// The lines of a multi-harmonic-balance FRF whose balance did not converge, measured in time
-// (stepped sine, each from the balance's last iterate there) and written over the last iterates;
-// /lines gains measured_in_time (1 there) and time_period_multiple (the stepped sine's q, 0 not
-// steady, −1 a line of the balance).
-void measure_unconverged_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
-                                       const MultiHarmonicReport& rep, const std::vector<PeriodicState>& states,
-                                       FrfResult& r, UnconvergedLinesInTime& in_time) {
+// The lines of a multi-harmonic-balance FRF measured in time (LinesInTime, stepped_sine.hpp): those
+// whose balance did not converge and, with strut friction (unlocked), those whose check in time
+// disagrees with the balance, each by the stepped sine from the balance's state there, written
+// over the balance's line; /lines gains measured_in_time (1 there), time_period_multiple (the
+// stepped sine's q, 0 not steady, −1 a line of the balance) and, when lines were checked,
+// time_check (the check's |ln ratio|, −1 not checked).
+void measure_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                           const MultiHarmonicReport& rep, const std::vector<PeriodicState>& states, FrfResult& r,
+                           LinesInTime& in_time) {
+  const std::size_t nf = s.freq_hz.size();
   in_time.lines.clear();
   in_time.report = {};
-  std::vector<double> in_time_flag(s.freq_hz.size(), 0.0), multiple(s.freq_hz.size(), -1.0);
+  in_time.check.assign(nf, -1.0);
+  in_time.failed_checks = 0;
+  in_time.kept_balance.clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<bool> to_time(nf, false);
+  for (std::size_t k = 0; k < rep.lines.size() && k < nf; ++k)
+    to_time[k] = !rep.lines[k].converged && s.freq_hz[k] > 0.0;
+  const bool check = in_time.check_periods > 0 && moving_strut_friction(aircraft, s.configuration);
+  if (check) {
+    std::vector<std::size_t> checked;
+    for (std::size_t k = 0; k < rep.lines.size() && k < nf; ++k)
+      if (rep.lines[k].converged && s.freq_hz[k] > 0.0) checked.push_back(k);
+    const std::vector<double> off =
+        check_lines_in_time(aircraft, st, s, r, states, checked, in_time.check_periods, in_time.stepped);
+    for (std::size_t j = 0; j < checked.size(); ++j) {
+      in_time.check[checked[j]] = off[j];  // +inf: no state to start from
+      if (!(off[j] <= in_time.check_tolerance)) {
+        to_time[checked[j]] = true;
+        ++in_time.failed_checks;
+      }
+    }
+  }
+  std::vector<double> in_time_flag(nf, 0.0), multiple(nf, -1.0);
   FrfSettings sub = s;
   sub.freq_hz.clear();
   std::vector<PeriodicState> starts;
-  for (std::size_t k = 0; k < rep.lines.size() && k < s.freq_hz.size(); ++k)
-    if (!rep.lines[k].converged && s.freq_hz[k] > 0.0) {
+  for (std::size_t k = 0; k < nf; ++k)
+    if (to_time[k]) {
       in_time.lines.push_back(k);
       sub.freq_hz.push_back(s.freq_hz[k]);
       starts.push_back(k < states.size() ? states[k] : PeriodicState{});
     }
   if (!in_time.lines.empty()) {
     sub.channels = r.settings.channels;  // the balance's resolved names, in its order
-    const auto t0 = std::chrono::steady_clock::now();
     const FrfResult t = frf_stepped_sine_from(aircraft, st, sub, starts, in_time.stepped, &in_time.report);
-    in_time.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (t.settings.channels != r.settings.channels)
       throw std::logic_error("lines measured in time: the stepped sine's channels differ from the balance's");
+    // A converged line whose stepped sine did not settle, with single periods straying from the
+    // average by more than 1 % (kSubharmonicVariation), keeps the balance's periodic solution:
+    // such an average is no better answer than a converged orbit. The shipped YF-16 at 5 mm,
+    // 1 Hz: the balance agrees with a stepped sine from rest to 2e-4, the run from its state
+    // strays by 300 % a period after 200 periods and is 12 % off; at 2 mm, 1.25 Hz: the balance
+    // 0.9 % off, the run 790 %. Runs that are not steady only at the 1e-4 level (stick/slip
+    // scatter, 2 mm at 5.25, 9 and 9.5 Hz: 1.3-2.4e-4) are kept: their average is within
+    // 2e-4 of the references where the balance is 5-6 % off.
+    std::vector<std::size_t> kept_lines;
+    SteppedSineReport kept_report = in_time.report;
+    kept_report.frequencies.clear();
+    kept_report.unconverged_frequencies = 0;
     for (std::size_t j = 0; j < in_time.lines.size(); ++j) {
       const std::size_t k = in_time.lines[j];
+      const SteppedSineFrequency& fq = in_time.report.frequencies[j];
+      if (rep.lines[k].converged && !fq.converged && fq.period_variation > kSubharmonicVariation) {
+        in_time.kept_balance.push_back(k);
+        --in_time.failed_checks;
+        continue;
+      }
       for (std::size_t c = 0; c < r.response.size(); ++c) r.response[c][k] = t.response[c][j];
       in_time_flag[k] = 1.0;
-      multiple[k] = in_time.report.frequencies[j].period_multiple;
+      multiple[k] = fq.period_multiple;
+      kept_lines.push_back(k);
+      kept_report.frequencies.push_back(fq);
+      if (!fq.converged) ++kept_report.unconverged_frequencies;
     }
+    in_time.lines = std::move(kept_lines);
+    in_time.report = std::move(kept_report);
   }
+  in_time.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.lines.push_back({"measured_in_time", "1", std::move(in_time_flag)});
   r.lines.push_back({"time_period_multiple", "1", std::move(multiple)});
+  if (check) r.lines.push_back({"time_check", "1", in_time.check});
 }
 
 FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report,
                                 MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options,
-                                UnconvergedLinesInTime* in_time) {
+                                LinesInTime* in_time) {
   const StaticState st = solve_static_equilibrium(aircraft);
   std::string method = resolve_method(aircraft, s);
   // A linear gear is still unilateral: where the linear tyre-force amplitude would exceed the
@@ -258,10 +307,12 @@ FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, 
     MultiHarmonicReport own;
     MultiHarmonicReport& rep = mhb_report ? *mhb_report : own;
     std::vector<PeriodicState> states;
-    FrfResult r = frf_multi_harmonic_balance(aircraft, st, s, mhb_options ? *mhb_options : MultiHarmonicOptions{}, &rep,
-                                             in_time ? &states : nullptr);
+    MultiHarmonicOptions options = mhb_options ? *mhb_options : MultiHarmonicOptions{};
+    if (in_time && in_time->finish_friction_lines)
+      options = options_finished_in_time(aircraft, s.configuration, options);
+    FrfResult r = frf_multi_harmonic_balance(aircraft, st, s, options, &rep, in_time ? &states : nullptr);
     r.settings.method = method;
-    if (in_time) measure_unconverged_lines_in_time(aircraft, st, s, rep, states, r, *in_time);
+    if (in_time) measure_lines_in_time(aircraft, st, s, rep, states, r, *in_time);
     return r;
   }
   if (method == "harmonic-balance") {
@@ -304,8 +355,7 @@ void require_finite(const FrfResult& r) {
 }  // namespace
 
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report,
-                      MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options,
-                      UnconvergedLinesInTime* in_time) {
+                      MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options, LinesInTime* in_time) {
   FrfResult r = compute_frf_by_method(aircraft, s, hb_report, mhb_report, mhb_options, in_time);
   require_finite(r);
   return r;

@@ -68,9 +68,9 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
 struct HarmonicBalanceReport;
 struct MultiHarmonicReport;
 struct MultiHarmonicOptions;
-struct UnconvergedLinesInTime;
+struct LinesInTime;
 FrfResult compute_frf(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report = nullptr,
                       MultiHarmonicReport* mhb_report = nullptr, const MultiHarmonicOptions* mhb_options = nullptr,
-                      UnconvergedLinesInTime* in_time = nullptr);
+                      LinesInTime* in_time = nullptr);
 
 }  // namespace taxi::solvers

@@ -718,6 +718,22 @@ enum class Read { acceleration, displacement, axle_acceleration, tyre_force, str
 
 }  // namespace
 
+bool moving_strut_friction(const Aircraft& aircraft, Configuration configuration) {
+  if (configuration != Configuration::unlocked) return false;
+  for (const auto& g : aircraft.gears())
+    if (g.strut.friction().has_value()) return true;
+  return false;
+}
+
+MultiHarmonicOptions options_finished_in_time(const Aircraft& aircraft, Configuration configuration,
+                                              MultiHarmonicOptions o) {
+  if (moving_strut_friction(aircraft, configuration)) {
+    o.continuation = false;
+    o.presliding_homotopy = false;
+  }
+  return o;
+}
+
 FrfResult frf_multi_harmonic_balance(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
                                      const MultiHarmonicOptions& opt, MultiHarmonicReport* report,
                                      std::vector<PeriodicState>* states, MultiHarmonicWarmStart* warm) {

@@ -169,6 +169,22 @@ FrfResult frf_multi_harmonic_balance(const Aircraft& aircraft, const StaticState
                                      std::vector<PeriodicState>* states = nullptr,
                                      MultiHarmonicWarmStart* warm = nullptr);
 
+// The options of a balance whose unconverged lines the time domain finishes (the stepped sine's
+// starts; compute_frf's lines measured in time, frf.hpp): with strut friction in the unlocked
+// configuration, o solved line by line, without pseudo-arclength traces or the pre-sliding
+// homotopy (continuation and presliding_homotopy off); o as given otherwise. Those two are what
+// the balance spends in the stick/slip band, where Newton fails on the roughness of the friction
+// element more than on folds, and a line they would rescue is measured in time either way, to
+// the time domain's accuracy rather than the balance's 2-3 % (bench/RESULTS.md: the shipped
+// YF-16 unlocked at 2, 5 and 10 mm, 57 lines, in 5.5, 2.7 and 1.7 s instead of 15.1, 9.1 and
+// 2.1 s, at the same error against the committed references). Folds of the tyres' lift-off
+// are still found where they are (the locked configuration, and no friction).
+MultiHarmonicOptions options_finished_in_time(const Aircraft& aircraft, Configuration configuration,
+                                              MultiHarmonicOptions o);
+// Whether a strut has friction and can move (the unlocked configuration): where the balance's
+// friction element is approximate.
+bool moving_strut_friction(const Aircraft& aircraft, Configuration configuration);
+
 namespace detail {
 // The analytic Jacobian against central differences at the periodic solution of one line
 // (solved first with H harmonics, then moved off it by a relative perturbation): the largest

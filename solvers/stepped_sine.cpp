@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -98,6 +99,43 @@ ShakerSignal ramped_cosine(double amplitude_m, double w, double phase_rad, doubl
   return s;
 }
 
+// fn(k) for k = 0 .. n − 1 on up to `threads` threads (0: one per core), each k once; the first
+// exception stops the handing out and is rethrown.
+void for_each_line(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto worker = [&] {
+    for (size_t k = next++; k < n; k = next++) {
+      try {
+        fn(k);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = n;  // stop handing out work
+      }
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const size_t n_threads = std::min<size_t>(n, threads > 0 ? static_cast<size_t>(threads) : hw);
+  if (n_threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+// The shakers' signals at full amplitude (no ramp) or ramped in over ramp_s.
+ShakerGround shaker_drive(const std::vector<cd>& xi, double amplitude_m, double w, double ramp_s) {
+  std::vector<ShakerSignal> signals(xi.size());
+  for (size_t g = 0; g < xi.size(); ++g)
+    if (std::abs(xi[g]) > 0.0) signals[g] = ramped_cosine(amplitude_m * std::abs(xi[g]), w, std::arg(xi[g]), ramp_s);
+  return ShakerGround(std::move(signals));
+}
+
 struct Job {
   const Aircraft* aircraft;
   const StaticState* st;
@@ -130,11 +168,7 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   const double dt = 1.0 / (f * P);
   const size_t first = static_cast<size_t>(R) * static_cast<size_t>(P);
 
-  std::vector<ShakerSignal> signals(job.xi.size());
-  for (size_t g = 0; g < job.xi.size(); ++g)
-    if (std::abs(job.xi[g]) > 0.0)
-      signals[g] = ramped_cosine(amp * std::abs(job.xi[g]), w, std::arg(job.xi[g]), R * period);
-  const ShakerGround ground(std::move(signals));
+  const ShakerGround ground = shaker_drive(job.xi, amp, w, R * period);
 
   // Y_c^(j), the first harmonic over period j after the ramp, as each period completes, and
   // change[j], the steady-state measure between periods j−1 and j (header).
@@ -311,12 +345,7 @@ FrfResult run_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
     // With strut friction, line by line (header: the traces cost, the time domain settles).
     MultiHarmonicOptions mo;
     mo.stability = false;
-    bool friction = false;
-    for (const auto& g : aircraft.gears()) friction = friction || g.strut.friction().has_value();
-    if (friction && s.configuration == Configuration::unlocked) {
-      mo.continuation = false;
-      mo.presliding_homotopy = false;
-    }
+    mo = options_finished_in_time(aircraft, s.configuration, mo);
     std::vector<PeriodicState> states;
     frf_multi_harmonic_balance(aircraft, st, s, mo, nullptr, &states);
     for (const PeriodicState& ps : states) job.start.push_back(start_of(aircraft, st, ps));
@@ -334,30 +363,7 @@ FrfResult run_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
 
   const size_t nf = s.freq_hz.size();
   std::vector<Outcome> outcomes(nf);
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto worker = [&] {
-    for (size_t k = next++; k < nf; k = next++) {
-      try {
-        outcomes[k] = run_frequency(job, k, s.freq_hz[k]);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = nf;  // stop handing out work
-      }
-    }
-  };
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const size_t n_threads = std::min<size_t>(nf, opt.threads > 0 ? static_cast<size_t>(opt.threads) : hw);
-  if (n_threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  for_each_line(nf, opt.threads, [&](size_t k) { outcomes[k] = run_frequency(job, k, s.freq_hz[k]); });
 
   FrfResult result;
   result.settings = s;
@@ -384,6 +390,55 @@ FrfResult run_stepped_sine(const Aircraft& aircraft, const StaticState& st, cons
 FrfResult frf_stepped_sine(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
                            const SteppedSineOptions& opt, SteppedSineReport* report) {
   return run_stepped_sine(aircraft, st, s, opt, nullptr, report);
+}
+
+std::vector<double> check_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,
+                                        const FrfResult& balance, const std::vector<PeriodicState>& states,
+                                        const std::vector<std::size_t>& lines, int periods,
+                                        const SteppedSineOptions& opt) {
+  opt.validate();
+  if (periods < 1)
+    throw std::invalid_argument("check in time: at least one period (got " + std::to_string(periods) + ")");
+  const std::vector<cd> xi = drive_vector(aircraft, s);
+  const size_t nc = balance.response.size();
+  std::vector<double> largest(nc, 0.0);
+  for (size_t c = 0; c < nc; ++c)
+    for (const cd& h : balance.response[c]) largest[c] = std::max(largest[c], std::abs(h));
+  const int P = opt.samples_per_period;
+  const double amp = s.amplitude_m;
+  std::vector<double> out(lines.size(), std::numeric_limits<double>::infinity());
+  for_each_line(lines.size(), opt.threads, [&](size_t j) {
+    const size_t k = lines[j];
+    if (k >= states.size() || k >= s.freq_hz.size()) throw std::invalid_argument("check in time: no state for a line");
+    const std::vector<double> start = start_of(aircraft, st, states[k]);
+    if (start.empty()) return;  // +inf: measured in time
+    const double f = s.freq_hz[k], w = 2.0 * std::numbers::pi * f, dt = 1.0 / (f * P);
+    TimeSettings ts;
+    ts.configuration = s.configuration;
+    ts.output_rate_hz = f * P;
+    ts.relative_tolerance = opt.relative_tolerance;
+    ts.absolute_tolerance = opt.absolute_tolerance;
+    ts.channels = balance.settings.channels;
+    ts.friction = opt.friction;
+    ts.energy = false;
+    ts.gear_states = false;
+    ts.initial_state = start;
+    ts.t_end_s = periods / f;
+    const TimeResult r = simulate(aircraft, st, shaker_drive(xi, amp, w, 0.0), ts);
+    const size_t k0 = static_cast<size_t>(periods - 1) * static_cast<size_t>(P);
+    if (r.t_s.size() < k0 + static_cast<size_t>(P))
+      throw std::runtime_error("check in time: the integrator returned fewer samples than asked at " +
+                               std::to_string(f) + " Hz");
+    double worst = 0.0;
+    for (size_t c = 0; c < nc; ++c) {
+      const cd h = balance.response[c][k];
+      if (!(std::abs(h) >= 1e-3 * largest[c]) || std::abs(h) == 0.0) continue;
+      const cd y = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first / amp;
+      worst = std::max(worst, std::abs(std::log(y / h)));
+    }
+    out[j] = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
+  });
+  return out;
 }
 
 FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,

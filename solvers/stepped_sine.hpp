@@ -145,15 +145,51 @@ FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st,
                                 const std::vector<PeriodicState>& starts, const SteppedSineOptions& options = {},
                                 SteppedSineReport* report = nullptr);
 
-// compute_frf's lines measured in time (frf.hpp): the lines of a multi-harmonic-balance FRF
-// whose balance did not converge. A balance that fails there (strut friction sticking over part
-// of the cycle, bench/RESULTS.md) has written its last iterate, which is no periodic solution;
-// the stepped sine gives the response a rig would measure, started from that iterate.
-struct UnconvergedLinesInTime {
-  SteppedSineOptions stepped;      // in (start unused: each line from the balance's last iterate)
-  std::vector<std::size_t> lines;  // out: indices into settings.freq_hz measured in time
-  SteppedSineReport report;        // out: the stepped sine at those lines, in that order
-  double seconds = 0.0;            // out: its wall time
+// compute_frf's lines measured in time (frf.hpp): the lines of a multi-harmonic-balance FRF where
+// the balance is not the response a rig would measure, measured by the stepped sine from the
+// balance's state there.
+//  - The lines it did not converge on. A balance that fails there (strut friction sticking over
+//    part of the cycle, bench/RESULTS.md) has written its last iterate, which is no periodic
+//    solution.
+//  - With strut friction (unlocked), the converged lines the time domain disagrees with
+//    (check_lines_in_time below): the friction element's stick/slip converges only as 1/H in the
+//    balance, which leaves the shipped YF-16's lines 2-4 % off at 2 mm (up to 38 % at 1 mm) and
+//    0.2-2.8 % at 10 mm. Started from the balance's periodic state, the time domain moves off it
+//    within a few periods by about the balance's error (bench/RESULTS.md: where that error
+//    against the committed references is above 0.5 %, the third period's first harmonic differs
+//    from the balance's by 0.55-1.3 times it, median 1.0, on the YF-16 at 2, 5 and 10 mm).
+struct LinesInTime {
+  SteppedSineOptions stepped;  // in (start unused: each line from the balance's state there)
+  // in: with strut friction (unlocked) the balance solves line by line, without traces or
+  // homotopy (options_finished_in_time, multi_harmonic_balance.hpp); false: with the options given.
+  bool finish_friction_lines = true;
+  // in: with strut friction (unlocked), each converged line is run check_periods periods in time
+  // from its periodic state (0: no check), and measured in time when the first harmonic of the
+  // last of them differs from the balance's by more than check_tolerance in |ln ratio| on any
+  // channel (channels below 1e-3 of their largest over the lines are not compared).
+  int check_periods = 3;
+  double check_tolerance = 5e-3;
+  std::vector<std::size_t> lines;  // out: indices into settings.freq_hz measured in time, ascending
+  std::vector<double> check;       // out: per line of settings.freq_hz, the check's |ln ratio|; −1 not checked
+  int failed_checks = 0;           // out: lines of `lines` measured in time for their check
+  // out: lines whose check failed but whose stepped sine did not settle within max_periods, a
+  // single period straying from the average by more than kSubharmonicVariation: the balance's
+  // converged solution is written there (not in `lines`).
+  std::vector<std::size_t> kept_balance;
+  SteppedSineReport report;  // out: the stepped sine at those lines, in that order
+  double seconds = 0.0;      // out: wall time of the checks and the stepped sine
 };
+
+// The check of LinesInTime: for each line k of `lines`, from states[k] (the balance's periodic
+// state there), `periods` periods of the drive at full amplitude in time, and
+//   max_c |ln(Y_c / (A H_c))|
+// over the channels c of `balance` whose |H_c| at k is at least 1e-3 of its largest over the
+// lines, Y_c the first harmonic of the last period (the samples and integrator of `options`),
+// H_c the balance's; +inf where the state has no harmonics or is not finite. One entry per
+// entry of `lines`; lines run on options.threads threads.
+std::vector<double> check_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
+                                        const FrfResult& balance, const std::vector<PeriodicState>& states,
+                                        const std::vector<std::size_t>& lines, int periods,
+                                        const SteppedSineOptions& options = {});
 
 }  // namespace taxi::solvers

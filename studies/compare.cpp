@@ -158,7 +158,7 @@ FrfComparison compare_frf(const solvers::Aircraft& aircraft, const solvers::FrfS
   if (s.channels.empty()) s.channels = solvers::channels_or_default(aircraft, s);
   FrfComparison out;
   // As `taxi frf`: lines the multi-harmonic balance does not converge on are measured in time.
-  solvers::UnconvergedLinesInTime in_time;
+  solvers::LinesInTime in_time;
   s.configuration = solvers::Configuration::locked;
   out.locked = solvers::compute_frf(aircraft, s, nullptr, nullptr, nullptr, &in_time);
   out.locked_in_time = in_time.lines;

@@ -1,4 +1,4 @@
-// compute_frf's lines measured in time (solvers/frf.hpp, UnconvergedLinesInTime): where the
+// compute_frf's lines measured in time (solvers/frf.hpp, LinesInTime): where the
 // multi-harmonic balance does not converge (the shipped YF-16's strut friction at 2 mm, struts
 // sticking over part of the cycle), the stepped sine measures the line from the balance's last
 // iterate. Oracle: the stepped sine ramped in from rest at the same lines, which never sees the
@@ -53,8 +53,13 @@ TEST(FrfLinesInTime, UnconvergedBalanceLinesAreMeasuredInTimeAndAgreeWithARunFro
   const solvers::StaticState st = solvers::solve_static_equilibrium(a);
   const solvers::FrfSettings s = friction_band();
 
+  // With lines measured in time and strut friction, the balance solves line by line
+  // (options_finished_in_time): the run without them is given the same options.
+  const solvers::MultiHarmonicOptions line_by_line = solvers::options_finished_in_time(a, s.configuration, {});
+  ASSERT_FALSE(line_by_line.continuation);
+  ASSERT_FALSE(line_by_line.presliding_homotopy);
   solvers::MultiHarmonicReport rep_keep;
-  const solvers::FrfResult keep = solvers::compute_frf(a, s, nullptr, &rep_keep);
+  const solvers::FrfResult keep = solvers::compute_frf(a, s, nullptr, &rep_keep, &line_by_line);
   std::vector<std::size_t> unconverged;
   for (std::size_t k = 0; k < rep_keep.lines.size(); ++k)
     if (!rep_keep.lines[k].converged) unconverged.push_back(k);
@@ -62,12 +67,15 @@ TEST(FrfLinesInTime, UnconvergedBalanceLinesAreMeasuredInTimeAndAgreeWithARunFro
                                        "where it does not";
   EXPECT_EQ(quantity(keep, "measured_in_time"), nullptr) << "without in_time nothing is measured in time";
 
-  solvers::UnconvergedLinesInTime in_time;
+  solvers::LinesInTime in_time;
+  in_time.check_periods = 0;  // the lines the balance does not converge on alone (the check: below)
   solvers::MultiHarmonicReport rep;
   const solvers::FrfResult timed = solvers::compute_frf(a, s, nullptr, &rep, nullptr, &in_time);
   ASSERT_EQ(in_time.lines, unconverged);
   ASSERT_EQ(in_time.report.frequencies.size(), unconverged.size());
   EXPECT_GT(in_time.seconds, 0.0);
+  EXPECT_EQ(rep.continuation_steps, 0) << "no pseudo-arclength trace when the time domain finishes the lines";
+  EXPECT_EQ(rep.homotopies, 0) << "no pre-sliding homotopy when the time domain finishes the lines";
 
   // Per line in the result: which lines are the time domain's, and their period multiple.
   const auto* flag = quantity(timed, "measured_in_time");
@@ -133,7 +141,47 @@ TEST(FrfLinesInTime, UnconvergedBalanceLinesAreMeasuredInTimeAndAgreeWithARunFro
   EXPECT_GE(compared, 1) << "no line steady in both runs: nothing compared";
 }
 
-TEST(FrfLinesInTime, CommandLineMeasuresUnconvergedLinesInTimeUnlessToldToKeepTheIterate) {
+TEST(FrfLinesInTime, TheBalanceFinishedInTimeSolvesFrictionLinesOneByOne) {
+  // options_finished_in_time changes only what the time domain makes up for: strut friction in
+  // the unlocked configuration. Without friction, or locked (the struts do not move), the
+  // continuation stays, and with it the folds of the tyres' lift-off.
+  const solvers::Aircraft friction(testing_support::load_shipped("yf16"));
+  const solvers::Aircraft smooth(testing_support::without_strut_friction(testing_support::load_shipped("yf16")));
+  solvers::MultiHarmonicOptions given;
+  given.max_harmonics = 30;  // the others pass through
+  const auto u = solvers::Configuration::unlocked, l = solvers::Configuration::locked;
+  const auto f_u = solvers::options_finished_in_time(friction, u, given);
+  EXPECT_FALSE(f_u.continuation);
+  EXPECT_FALSE(f_u.presliding_homotopy);
+  EXPECT_EQ(f_u.max_harmonics, 30);
+  for (const auto& o :
+       {solvers::options_finished_in_time(friction, l, given), solvers::options_finished_in_time(smooth, u, given)}) {
+    EXPECT_TRUE(o.continuation);
+    EXPECT_TRUE(o.presliding_homotopy);
+    EXPECT_EQ(o.max_harmonics, 30);
+  }
+
+  // finish_friction_lines = false: the balance runs with the options given (here the defaults,
+  // with their traces), so its own lines are those of the run without lines in time.
+  const solvers::FrfSettings s = friction_band();
+  solvers::MultiHarmonicReport rep_keep, rep;
+  const solvers::FrfResult keep = solvers::compute_frf(friction, s, nullptr, &rep_keep);
+  solvers::LinesInTime in_time;
+  in_time.finish_friction_lines = false;
+  in_time.check_periods = 0;
+  const solvers::FrfResult timed = solvers::compute_frf(friction, s, nullptr, &rep, nullptr, &in_time);
+  EXPECT_GT(rep_keep.continuation_steps + rep_keep.homotopies, 0)
+      << "the defaults neither trace nor take the homotopy in this band: the line-by-line policy saves nothing here";
+  EXPECT_EQ(rep.continuation_steps, rep_keep.continuation_steps);
+  EXPECT_EQ(rep.newton_iterations, rep_keep.newton_iterations);
+  for (std::size_t k = 0; k < s.freq_hz.size(); ++k) {
+    if (!rep_keep.lines[k].converged) continue;
+    for (std::size_t c = 0; c < s.channels.size(); ++c)
+      EXPECT_EQ(timed.response[c][k], keep.response[c][k]) << s.channels[c] << " at " << s.freq_hz[k] << " Hz";
+  }
+}
+
+TEST(FrfLinesInTime, CommandLineMeasuresLinesInTimeUnlessToldToKeepTheIterate) {
   // `taxi frf`'s default --unconverged time against the library (the command adds the plumbing:
   // the per-line flags in /lines and the setting multi_harmonic_in_time); --unconverged keep
   // writes the balance's last iterate and names the lines multi_harmonic_unconverged.
@@ -150,7 +198,7 @@ TEST(FrfLinesInTime, CommandLineMeasuresUnconvergedLinesInTimeUnlessToldToKeepTh
   ASSERT_EQ(run_keep.status, 0) << run_keep.output;
 
   const solvers::Aircraft a(testing_support::load_shipped("yf16"));
-  solvers::UnconvergedLinesInTime in_time;
+  solvers::LinesInTime in_time;
   const solvers::FrfResult lib = solvers::compute_frf(a, friction_band(), nullptr, nullptr, nullptr, &in_time);
   ASSERT_FALSE(in_time.lines.empty()) << "the balance converges on every line of this band now";
 
@@ -208,7 +256,7 @@ TEST(FrfLinesInTime, CompareMeasuresTheSameLinesInTimeAsTheFrf) {
   solvers::FrfSettings s = friction_band();
   s.method = "auto";
   const studies::FrfComparison c = studies::compare_frf(a, s);
-  solvers::UnconvergedLinesInTime in_time;
+  solvers::LinesInTime in_time;
   s.configuration = solvers::Configuration::unlocked;
   const solvers::FrfResult unlocked = solvers::compute_frf(a, s, nullptr, nullptr, nullptr, &in_time);
   ASSERT_FALSE(in_time.lines.empty()) << "the balance converges on every line of this band now";

@@ -116,9 +116,13 @@ namespace {
 
 py::dict frf(const py::object& case_arg, const std::string& config, const py::object& drive,
              const py::object& phase_deg, double amplitude_m, const py::object& freq, const py::object& channels,
-             const std::string& method, const py::object& output, bool as_measured, const std::string& unconverged) {
+             const std::string& method, const py::object& output, bool as_measured, const std::string& unconverged,
+             double time_check) {
   if (unconverged != "time" && unconverged != "keep")
     throw std::invalid_argument("frf: unconverged must be \"time\" or \"keep\" (got \"" + unconverged + "\")");
+  if (!(time_check >= 0.0) || !std::isfinite(time_check))
+    throw std::invalid_argument("frf: time_check must be a number >= 0 (0: no check; got " +
+                                std::to_string(time_check) + ")");
   const PyCase c = to_case(case_arg);
   const solvers::Aircraft aircraft(c.load());
   const solvers::FrfSettings s =
@@ -136,7 +140,9 @@ py::dict frf(const py::object& case_arg, const std::string& config, const py::ob
     solvers::MultiHarmonicReport mhb;
     solvers::SteppedSineReport stepped;
     const solvers::SteppedSineOptions stepped_options;  // `taxi frf --method stepped-sine`'s defaults
-    solvers::UnconvergedLinesInTime in_time;
+    solvers::LinesInTime in_time;                       // as `taxi frf --time-check`
+    in_time.check_tolerance = time_check;
+    if (time_check == 0.0) in_time.check_periods = 0;
     if (s.method == "stepped-sine")
       r = solvers::frf_stepped_sine(aircraft, solvers::solve_static_equilibrium(aircraft), s, stepped_options,
                                     &stepped);
@@ -468,7 +474,8 @@ void bind_solve(py::module_& m) {
   m.def("_frf", &frf, py::arg("case") = py::none(), py::arg("config") = "unlocked", py::arg("drive") = py::none(),
         py::arg("phase_deg") = py::none(), py::arg("amplitude") = 0.01, py::arg("freq") = py::none(),
         py::arg("channels") = py::none(), py::arg("method") = "auto", py::arg("output") = py::none(),
-        py::arg("as_measured") = false, py::arg("unconverged") = "time");
+        py::arg("as_measured") = false, py::arg("unconverged") = "time",
+        py::arg("time_check") = solvers::LinesInTime{}.check_tolerance);
   m.def(
       "_run",
       [](const py::object& case_arg, const std::string& profile, double speed, double accel, double start,

@@ -116,19 +116,23 @@ class SweepTable(_Result):
 
 
 def frf(case=None, config="unlocked", drive=None, amplitude=0.01, freq=None, method="auto",
-        output=None, phase_deg=None, channels=None, as_measured=False, unconverged="time"):
+        output=None, phase_deg=None, channels=None, as_measured=False, unconverged="time",
+        time_check=0.005):
     """The shaker FRF of `case` (a Case, a path, or None for the built-in YF-16), as ``taxi
     frf`` computes it. freq: frequencies in Hz (default the CLI's 0.5:0.05:20); drive: gear
     points (default every gear); method as ``taxi frf --method`` (auto, pole-residue, direct,
     multi-harmonic-balance, harmonic-balance, stepped-sine: in time, the accurate FRF with strut
     friction sticking at small amplitude). unconverged as ``taxi frf --unconverged``: "time"
     measures the lines the multi-harmonic balance does not converge on in time (stepped sine;
-    ``lines["measured_in_time"]``), "keep" leaves its last iterate. output: also write the
-    taxi-result file (or, with as_measured=True, a taxi-measured file)."""
+    ``lines["measured_in_time"]``), "keep" leaves its last iterate. time_check as ``taxi frf
+    --time-check``: with strut friction, the converged lines whose response 3 periods in time
+    from the balance's state is off the balance by more than this (|ln ratio|) are measured in
+    time too (``lines["time_check"]``; 0: no check). output: also write the taxi-result file (or,
+    with as_measured=True, a taxi-measured file)."""
     return FrfResult(_taxi._frf(case, config=config, drive=drive, phase_deg=phase_deg,
                                 amplitude=amplitude, freq=freq, channels=channels, method=method,
                                 output=None if output is None else str(output),
-                                as_measured=as_measured, unconverged=unconverged))
+                                as_measured=as_measured, unconverged=unconverged, time_check=time_check))
 
 
 def run(case=None, profile="repair-mat", speed=25.0, accel=0.0, start=0.0, duration=None,

@@ -109,7 +109,15 @@ def test_unconverged_lines_in_time_as_the_cli(taxi_cli, tmp_path):
     assert "measured_in_time" in timed.lines and "measured_in_time" not in kept.lines
     flagged = timed.lines["measured_in_time"]["values"] == 1.0
     assert flagged.any(), "the balance converges on these lines now: the test needs others"
-    np.testing.assert_array_equal(flagged, timed.lines["converged"]["values"] == 0.0)
+    # In time: the lines the balance did not converge on, and (strut friction) the converged lines
+    # whose check in time is above time_check (none of these two lines is kept from the balance).
+    unconverged = timed.lines["converged"]["values"] == 0.0
+    check = timed.lines["time_check"]["values"]
+    np.testing.assert_array_equal(check[unconverged], -1.0)
+    np.testing.assert_array_equal(flagged, unconverged | (check > 0.005))
+    unchecked = taxi.frf(**args, time_check=0.0)
+    assert "time_check" not in unchecked.lines
+    np.testing.assert_array_equal(unchecked.lines["measured_in_time"]["values"] == 1.0, unconverged)
     assert not np.array_equal(timed.H[:, flagged], kept.H[:, flagged])
     cli_file = tmp_path / "cli.h5"
     taxi_cli("frf", "--amplitude", 0.002, "--fmin", 1.75, "--fmax", 2.0, "--df", 0.25,
@@ -124,3 +132,5 @@ def test_unconverged_lines_in_time_as_the_cli(taxi_cli, tmp_path):
             assert b["settings"].attrs[k] == a["settings"].attrs[k], k
     with pytest.raises(ValueError, match='unconverged must be "time" or "keep"'):
         taxi.frf(**args, unconverged="sometimes")
+    with pytest.raises(ValueError, match="time_check must be a number >= 0"):
+        taxi.frf(**args, time_check=-1.0)
