@@ -11,12 +11,11 @@
 #include <complex>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/results_file.hpp"
+#include "mhb_reference_lines.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/frf.hpp"
 #include "solvers/multi_harmonic_balance.hpp"
@@ -36,14 +35,8 @@ fs::path reference_dir() { return fs::path(TAXI_TEST_DATA_DIR) / "mhb_reference"
 // with a second run of half the periods to 1e-4 (the README); approximate and unreliable lines
 // have no single answer to 1e-3 and are not compared.
 std::vector<bool> settled_lines(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header
   std::vector<bool> out;
-  while (std::getline(in, line)) {
-    const std::string cls = line.substr(line.rfind(',') + 1);
-    out.push_back(cls == "steady" || cls == "stationary");
-  }
+  for (const auto& l : testing_support::reference_lines(csv)) out.push_back(l.cls == "steady" || l.cls == "stationary");
   return out;
 }
 

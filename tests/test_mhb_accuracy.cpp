@@ -15,13 +15,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "gear/strut_law.hpp"
 #include "io/results_file.hpp"
+#include "mhb_reference_lines.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/multi_harmonic_balance.hpp"
 #include "solvers/static_equilibrium.hpp"
@@ -39,17 +38,8 @@ fs::path reference_dir() {
 
 // The sidecar's steady flag per line (column steady_a of <name>.lines.csv).
 std::vector<bool> steady_lines(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header
   std::vector<bool> out;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string freq, steady;
-    std::getline(ss, freq, ',');
-    std::getline(ss, steady, ',');
-    out.push_back(steady == "1");
-  }
+  for (const auto& l : testing_support::reference_lines(csv)) out.push_back(l.steady_a);
   return out;
 }
 
