@@ -15,6 +15,7 @@
 #include "cases/case.hpp"
 #include "io/gear_model_setting.hpp"
 #include "io/measured_data.hpp"
+#include "io/number_text.hpp"
 #include "io/time_result_file.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/ground_input.hpp"
@@ -48,11 +49,7 @@ struct RunOptions {
   std::string pilot;
 };
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using io::number_text;
 
 int run(const RunOptions& o, const std::string& command_line) {
   const std::string path = resolve_case_path(o.case_arg);
@@ -97,8 +94,9 @@ int run(const RunOptions& o, const std::string& command_line) {
     if (sh.kind == "swept_sine") {
       signal = solvers::ShakerSignal::swept_sine(sh.sweep);
       signal_end_s = sh.sweep.duration_s;
-      input.description = "swept sine " + number(sh.sweep.amplitude_m) + " m, " + number(sh.sweep.f_start_hz) + " -> " +
-                          number(sh.sweep.f_end_hz) + " Hz in " + number(sh.sweep.duration_s) + " s";
+      input.description = "swept sine " + number_text(sh.sweep.amplitude_m) + " m, " +
+                          number_text(sh.sweep.f_start_hz) + " -> " + number_text(sh.sweep.f_end_hz) + " Hz in " +
+                          number_text(sh.sweep.duration_s) + " s";
     } else {
       signal = solvers::ShakerSignal::history(*sh.history);
       signal_end_s = sh.history->end_s();
@@ -128,7 +126,7 @@ int run(const RunOptions& o, const std::string& command_line) {
                     : o.duration_s;
     solvers::check_result_size(aircraft, s,
                                std::isnan(o.duration_s)
-                                   ? "--rate over the run's duration (from --speed " + number(o.speed_mps) +
+                                   ? "--rate over the run's duration (from --speed " + number_text(o.speed_mps) +
                                          " m/s over the profile; give --duration)"
                                    : std::string("--rate over --duration"));
     const runway::Motion motion =
@@ -170,7 +168,7 @@ int run(const RunOptions& o, const std::string& command_line) {
   studies::record_run_ground(aircraft, gi, runway_ground.get(), r.t_s, input);
 
   io::RunMetadata meta = run_metadata(path, c.name, command_line);
-  meta.settings = {{"gear_model", io::time_gear_model()}, {"wall_time_s", number(seconds)}};
+  meta.settings = {{"gear_model", io::time_gear_model()}, {"wall_time_s", number_text(seconds)}};
   // Ride and loads (ride_summary.hpp): printed below and stored as /ride.
   const ride::RideSummary ride = studies::ride_summary(aircraft, st, r, input, ride_options);
   io::write_time_result(o.output, r, s, input, meta, &ride);

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "io/gear_model_setting.hpp"
+#include "io/number_text.hpp"
 #include "solvers/aircraft.hpp"
 #include "solvers/harmonic_balance.hpp"
 #include "solvers/multi_harmonic_balance.hpp"
@@ -30,15 +31,6 @@ std::string frequency_ranges(const std::vector<double>& freq_hz, const std::vect
   }
   return out.empty() ? out : out + " Hz";
 }
-
-namespace {
-// A number as %g prints it.
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-}  // namespace
 
 FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::FrfResult& r,
                             const solvers::HarmonicBalanceReport* hb, const solvers::MultiHarmonicReport* mhb,
@@ -98,7 +90,7 @@ FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::Fr
           std::to_string(checked) + " converged lines run " + std::to_string(in_time->check_periods) +
           " periods in time from the balance's state (strut friction); measured in time where the "
           "last period's first harmonic is off the balance's by more than " +
-          format_number(in_time->check_tolerance) + " (|ln ratio|, /lines/time_check): " +
+          number_text(in_time->check_tolerance) + " (|ln ratio|, /lines/time_check): " +
           (out.mhb_failed_check.empty() ? std::string("none") : out.mhb_failed_check) +
           (out.kept_balance.empty() ? std::string()
                                     : "; off but not steady in time (the balance's line written): " + out.kept_balance);
@@ -173,7 +165,7 @@ std::vector<std::pair<std::string, std::string>> frf_run_settings(const solvers:
                               " (per frequency: the response repeats every q periods of the drive, its "
                               "first harmonic over whole q-periods; 1 periodic, q > 1 subharmonic where "
                               "the period variation is above " +
-                              format_number(solvers::kSubharmonicVariation) + "; 0 not steady)");
+                              number_text(solvers::kSubharmonicVariation) + "; 0 not steady)");
     std::string variations;
     for (const auto& fq : stepped->frequencies) {
       char buf[32];

@@ -5,14 +5,12 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/number_text.hpp"
+
 namespace taxi::studies {
 namespace {
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using io::number_text;
 
 }  // namespace
 
@@ -30,9 +28,9 @@ double runway_run_duration_s(const solvers::Aircraft& aircraft, const solvers::P
   for (int i = 0; i < aircraft.num_gears(); ++i)
     last = std::max(last, g.encounter().time_at_m(static_cast<std::size_t>(i), spec.end_m + 0.5 * footprint_m));
   if (!std::isfinite(last))
-    throw std::invalid_argument("the aircraft never gets past the profile's end at x = " + number(spec.end_m) + " m (" +
-                                options + ": speed " + number(speed_mps) + " m/s, accel " + number(accel_mps2) +
-                                " m/s^2); give " + duration);
+    throw std::invalid_argument("the aircraft never gets past the profile's end at x = " + number_text(spec.end_m) +
+                                " m (" + options + ": speed " + number_text(speed_mps) + " m/s, accel " +
+                                number_text(accel_mps2) + " m/s^2); give " + duration);
   return std::max(last, 0.0) + kRunDecay_s;
 }
 
@@ -49,9 +47,9 @@ void record_run_profile(const solvers::RunwayGround& ground, const solvers::Prof
   constexpr double kMaxSamples = 5e7;
   const double count = std::ceil((to_m - from_m) / dx);
   if (!(count <= kMaxSamples))
-    throw std::invalid_argument("the run covers " + number(to_m - from_m) + " m of runway (" + options + "), " +
-                                number(count) + " profile samples at " + number(dx) + " m (at most " +
-                                number(kMaxSamples) + "); shorten the run");
+    throw std::invalid_argument("the run covers " + number_text(to_m - from_m) + " m of runway (" + options + "), " +
+                                number_text(count) + " profile samples at " + number_text(dx) + " m (at most " +
+                                number_text(kMaxSamples) + "); shorten the run");
   const auto n = static_cast<std::size_t>(count);
   std::vector<double> xs;
   xs.reserve(n + 1);

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cases/case_document.hpp"
+#include "io/number_text.hpp"
 #include "validation/diagnosis_json.hpp"
 #include "validation/report.hpp"
 
@@ -124,11 +125,7 @@ std::string choose_cause(std::vector<CandidateResult>& c, double floor, const st
 }
 
 namespace {
-std::string fmt3(double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.3g", x);
-  return b;
-}
+std::string fmt3(double x) { return io::number_text(x, 3); }
 }  // namespace
 
 Decision decide(std::vector<CandidateResult>& c, const std::vector<TestError>& before, double floor, double alpha) {
