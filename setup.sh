@@ -51,7 +51,8 @@ else
   "$build/app/taxi" info
   # Main job: 25 m/s over the AM-2-like repair mat (1.5 in, 4 ft ramps, 70 ft flat), 4.31 s.
   "$build/app/taxi" run -o out/yf16_repair_mat.h5 --plot
-  # Second job (a second or so): the unlocked-gear shaker FRF.
+  # Second job (15-20 s on 2 cores): the unlocked-gear shaker FRF at 10 mm, 391 lines; with the
+  # YF-16's strut friction most lines are measured in time (README, "What it does not model (yet)").
   "$build/app/taxi" frf --config unlocked -o out/yf16_unlocked_frf.h5
   "$build/app/taxi" plot out/yf16_unlocked_frf.h5 -o out/yf16_unlocked_frf.png
   echo "main job done: out/yf16_repair_mat.h5 + .png (taxi run), out/yf16_unlocked_frf.h5 + .png (taxi frf)" >&2

@@ -66,7 +66,10 @@ int run_frf(const FrfCommandOptions& o, const std::string& command_line) {
                  std::chrono::duration<double>(now - t0).count());
   };
   solvers::LinesInTime in_time;
-  in_time.stepped = o.stepped;
+  // The steady-state test of --steady-tolerance and --max-periods; the integrator's tolerances
+  // stay those of the lines measured in time (lines_in_time_options).
+  in_time.stepped.tolerance = o.stepped.tolerance;
+  in_time.stepped.max_periods = o.stepped.max_periods;
   in_time.check_tolerance = o.time_check;
   in_time.check_periods = o.time_check > 0.0 ? in_time.check_periods : 0;
   const bool measure_in_time = o.unconverged == "time";

@@ -68,6 +68,10 @@ FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::Fr
         subharmonic[k] = fq.period_multiple > 1 && fq.period_variation > solvers::kSubharmonicVariation;
       }
     out.mhb_in_time = frequency_ranges(f, timed);
+    if (in_time != nullptr && !out.mhb_in_time.empty())
+      out.in_time_integrator = "relative " + number_text(in_time->stepped.relative_tolerance) + ", absolute " +
+                               number_text(in_time->stepped.absolute_tolerance) +
+                               " (CVODES, the stepped sine of the lines measured in time)";
     out.in_time_unsteady = frequency_ranges(f, unsteady);
     out.in_time_subharmonic = frequency_ranges(f, subharmonic);
     std::vector<bool> unconverged_timed(f.size(), false), failed(f.size(), false);
@@ -130,6 +134,7 @@ std::vector<std::pair<std::string, std::string>> frf_run_settings(const solvers:
     for (const auto& [key, value] : {std::pair{"multi_harmonic_unconverged", flags.mhb_unconverged},
                                      std::pair{"multi_harmonic_in_time", flags.mhb_in_time},
                                      std::pair{"multi_harmonic_time_check", flags.time_check},
+                                     std::pair{"multi_harmonic_in_time_tolerances", flags.in_time_integrator},
                                      std::pair{"multi_harmonic_unstable", flags.mhb_unstable},
                                      std::pair{"multi_harmonic_several_solutions", flags.mhb_multiple},
                                      std::pair{"multi_harmonic_contact_lost", flags.mhb_lost},

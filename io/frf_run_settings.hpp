@@ -37,7 +37,9 @@ struct FrfLineFlags {
   // ... of those measured in time: not converged, and converged but off in the check in time
   // (LinesInTime); time_check: the check's summary for the file's settings (empty: no check).
   std::string mhb_unconverged_in_time, mhb_failed_check, time_check;
-  std::string kept_balance;      // off in the check, but not steady in time: the balance's line written
+  std::string kept_balance;  // off in the check, but not steady in time: the balance's line written
+  // The integrator tolerances of the lines measured in time (empty: none measured in time).
+  std::string in_time_integrator;
   bool checked_in_time = false;  // the converged lines were checked in time
 };
 [[nodiscard]] FrfLineFlags frf_line_flags(const solvers::Aircraft& aircraft, const solvers::FrfResult& r,

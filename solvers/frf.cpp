@@ -205,8 +205,6 @@ bool linear_response_lifts_off(const Aircraft& aircraft, const StaticState& st, 
   return false;
 }
 
-namespace {
-
 // The lines of a multi-harmonic-balance FRF measured in time (LinesInTime, stepped_sine.hpp): those
 // whose balance did not converge and, with strut friction (unlocked), those whose check in time
 // disagrees with the balance, each by the stepped sine from the balance's state there, written
@@ -291,6 +289,8 @@ void measure_lines_in_time(const Aircraft& aircraft, const StaticState& st, cons
   r.lines.push_back({"time_period_multiple", "1", std::move(multiple)});
   if (check) r.lines.push_back({"time_check", "1", in_time.check});
 }
+
+namespace {
 
 FrfResult compute_frf_by_method(const Aircraft& aircraft, const FrfSettings& s, HarmonicBalanceReport* hb_report,
                                 MultiHarmonicReport* mhb_report, const MultiHarmonicOptions* mhb_options,

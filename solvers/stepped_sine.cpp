@@ -172,11 +172,15 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
 
   // Y_c^(j), the first harmonic over period j after the ramp, as each period completes, and
   // change[j], the steady-state measure between periods j−1 and j (header).
+  // level[j][c]: max |y_c(t)| over period j, the channel's own size (a stuck strut's constant
+  // stroke offset).
   std::vector<std::vector<cd>> y;
+  std::vector<std::vector<double>> level;
   std::vector<double> change;
   int steady_at = -1;
-  // The scale of each channel's harmonic: |Y_c|, floored at 1e-3 of the largest of its unit.
-  const auto scales_of = [&](const std::vector<cd>& v) {
+  // The scale of each channel's harmonic (header): |Y_c|, floored at 1e-3 of the largest of its
+  // unit and at the integrator's relative tolerance times the channel's level.
+  const auto scales_of = [&](const std::vector<cd>& v, const std::vector<double>& lvl) {
     std::vector<double> group_peak(static_cast<size_t>(job.groups), 0.0), scale(nc);
     for (size_t c = 0; c < nc; ++c) {
       double& peak = group_peak[static_cast<size_t>(job.unit_group[c])];
@@ -184,12 +188,12 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
     }
     for (size_t c = 0; c < nc; ++c)
       scale[c] = std::max({std::abs(v[c]), 1e-3 * group_peak[static_cast<size_t>(job.unit_group[c])],
-                           std::numeric_limits<double>::min()});
+                           o.relative_tolerance * lvl[c], std::numeric_limits<double>::min()});
     return scale;
   };
   // max_c |Y_c^(j) − Y_c^(j−q)| / scale_c
   const auto change_over = [&](size_t j, size_t q) {
-    const std::vector<double> scale = scales_of(y[j]);
+    const std::vector<double> scale = scales_of(y[j], level[j]);
     double worst = 0.0;
     for (size_t c = 0; c < nc; ++c) worst = std::max(worst, std::abs(y[j][c] - y[j - q][c]) / scale[c]);
     return worst;
@@ -198,7 +202,12 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
     const size_t j = y.size();
     const size_t k0 = first + j * static_cast<size_t>(P);
     y.emplace_back(nc);
-    for (size_t c = 0; c < nc; ++c) y[j][c] = first_harmonic(r.values[c].data() + k0, P, r.t_s[k0], dt, w).first;
+    level.emplace_back(nc, 0.0);
+    for (size_t c = 0; c < nc; ++c) {
+      const double* v = r.values[c].data() + k0;
+      y[j][c] = first_harmonic(v, P, r.t_s[k0], dt, w).first;
+      for (int i = 0; i < P; ++i) level[j][c] = std::max(level[j][c], std::abs(v[i]));
+    }
     change.push_back(j >= 1 ? change_over(j, 1) : std::numeric_limits<double>::infinity());
     if (steady_at < 0 && j >= 2 && change[j] <= o.tolerance && change[j - 1] <= o.tolerance)
       steady_at = static_cast<int>(j) + 1;
@@ -295,7 +304,10 @@ Outcome run_frequency(const Job& job, std::size_t line, double f) {
   // How far each period of the window strays from the window's harmonic.
   std::vector<cd> harmonic(nc);
   for (size_t c = 0; c < nc; ++c) harmonic[c] = out.response[c] * amp;
-  const std::vector<double> scale = scales_of(harmonic);
+  std::vector<double> window_level(nc, 0.0);
+  for (int j = periods - window; j < periods; ++j)
+    for (size_t c = 0; c < nc; ++c) window_level[c] = std::max(window_level[c], level[static_cast<size_t>(j)][c]);
+  const std::vector<double> scale = scales_of(harmonic, window_level);
   for (size_t c = 0; c < nc; ++c)
     for (int j = periods - window; j < periods; ++j)
       out.info.period_variation =
@@ -439,6 +451,13 @@ std::vector<double> check_lines_in_time(const Aircraft& aircraft, const StaticSt
     out[j] = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
   });
   return out;
+}
+
+SteppedSineOptions lines_in_time_options() {
+  SteppedSineOptions o;
+  o.relative_tolerance = 1e-6;
+  o.absolute_tolerance = 1e-9;
+  return o;
 }
 
 FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st, const FrfSettings& s,

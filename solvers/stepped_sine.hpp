@@ -15,8 +15,14 @@
 // Steady state: Y_c^(j), the first harmonic over period j after the ramp, is computed for every
 // period; the response is steady at period j when, for two successive periods,
 //   max_c |Y_c^(j) − Y_c^(j−1)| / scale_c ≤ tolerance,
-//   scale_c = max(|Y_c^(j)|, 1e-3 · max over the channels of c's unit of |Y^(j)|)
-// (the floor keeps a channel that hardly responds from never converging on round-off). A
+//   scale_c = max(|Y_c^(j)|, 1e-3 · max over the channels of c's unit of |Y^(j)|,
+//                 relative_tolerance · max_t |y_c(t)| over period j)
+// (the floors keep a channel that hardly responds from never converging on round-off: the
+// second where every channel of a unit is still, as the strokes of struts stuck through the
+// cycle, whose constant offset leaves a first harmonic of ~1e-16 of it, which the integrator
+// does not resolve below its relative tolerance; without it such lines ran to max_periods and
+// were reported not steady, the YF-16 with strut friction at 14 % of the static strut force
+// at 1 mm at 22 of 40 lines). A
 // transient decaying at rate σ leaves an error ≈ change / (1 − e^{−σT}) in Y, so the tolerance
 // is not the error bound for a lightly damped mode (see the tests).
 // Subharmonic response: with strut friction that sticks over part of the cycle the steady state
@@ -158,8 +164,21 @@ FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st,
 //    within a few periods by about the balance's error (bench/RESULTS.md: where that error
 //    against the committed references is above 0.5 %, the third period's first harmonic differs
 //    from the balance's by 0.55-1.3 times it, median 1.0, on the YF-16 at 2, 5 and 10 mm).
+// The stepped sine of the lines a multi-harmonic-balance FRF measures in time (LinesInTime):
+// SteppedSineOptions with the integrator tolerances of `taxi run` (relative 1e-6, absolute 1e-9)
+// instead of the reference's 1e-8 / 1e-10. Those lines replace a balance 0.2-11 % off; measured
+// on the shipped YF-16 with its strut friction, unlocked, 1-15 Hz at 1, 2, 5 and 10 mm (the
+// committed references' lines, 12 channels), they differ from the same lines at 1e-8 / 1e-10 by
+// 1.7e-5 / 1.2e-5 / 7e-6 / 5e-6 RMS and at most 1.0e-4 (the steady-state tolerance itself), and
+// the run takes 13-29 % less time, since with friction ~12 stick/slip events a period each
+// restart the integrator (bench/RESULTS.md). `--method stepped-sine`, the reference, keeps 1e-8.
+SteppedSineOptions lines_in_time_options();
+
 struct LinesInTime {
-  SteppedSineOptions stepped;  // in (start unused: each line from the balance's state there)
+  // in (start unused: each line from the balance's state there). A caller with its own
+  // steady-state options sets tolerance and max_periods here and keeps these integrator
+  // tolerances.
+  SteppedSineOptions stepped = lines_in_time_options();
   // in: with strut friction (unlocked) the balance solves line by line, without traces or
   // homotopy (options_finished_in_time, multi_harmonic_balance.hpp); false: with the options given.
   bool finish_friction_lines = true;
@@ -179,6 +198,18 @@ struct LinesInTime {
   SteppedSineReport report;  // out: the stepped sine at those lines, in that order
   double seconds = 0.0;      // out: wall time of the checks and the stepped sine
 };
+
+// What compute_frf does with in_time after its multi-harmonic balance (frf.hpp), for a caller
+// that runs the balance itself (the diagnosis' replay, with its warm starts): the lines of
+// `balance` that `report` says did not converge and, with strut friction (unlocked) and
+// in_time.check_periods > 0, the converged lines check_lines_in_time finds off, each measured by
+// the stepped sine from states[k] (the balance's periodic state or last iterate there) and written
+// over the balance's line; in_time's outputs filled, balance.lines given measured_in_time,
+// time_period_multiple and (with a check) time_check. states: one per settings.freq_hz.
+struct MultiHarmonicReport;  // multi_harmonic_balance.hpp
+void measure_lines_in_time(const Aircraft& aircraft, const StaticState& st, const FrfSettings& settings,
+                           const MultiHarmonicReport& report, const std::vector<PeriodicState>& states,
+                           FrfResult& balance, LinesInTime& in_time);
 
 // The check of LinesInTime: for each line k of `lines`, from states[k] (the balance's periodic
 // state there), `periods` periods of the drive at full amplitude in time, and

@@ -212,6 +212,11 @@ TEST(FrfLinesInTime, CommandLineMeasuresLinesInTimeUnlessToldToKeepTheIterate) {
   EXPECT_FALSE(setting(timed, "multi_harmonic_in_time").empty());
   EXPECT_TRUE(setting(timed, "multi_harmonic_unconverged").empty()) << "every unconverged line was measured in time";
   EXPECT_TRUE(setting(keep, "multi_harmonic_in_time").empty());
+  // ... with the integrator tolerances those lines ran at (lines_in_time_options).
+  EXPECT_NE(setting(timed, "multi_harmonic_in_time_tolerances").find("relative 1e-06, absolute 1e-09"),
+            std::string::npos)
+      << setting(timed, "multi_harmonic_in_time_tolerances");
+  EXPECT_TRUE(setting(keep, "multi_harmonic_in_time_tolerances").empty());
   EXPECT_FALSE(setting(keep, "multi_harmonic_unconverged").empty());
   EXPECT_NE(run_timed.output.find("measured in time"), std::string::npos) << run_timed.output;
   EXPECT_NE(run_keep.output.find("--unconverged time"), std::string::npos) << run_keep.output;

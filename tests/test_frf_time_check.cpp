@@ -184,3 +184,44 @@ TEST(FrfTimeCheck, TheCheckMeasuresHowFarTheTimeResponseIsFromTheBalance) {
   EXPECT_TRUE(std::isinf(solvers::check_lines_in_time(a, st, s, r, none, {0}, 3)[0]));
   EXPECT_THROW(solvers::check_lines_in_time(a, st, s, r, states, {0}, 0), std::invalid_argument);
 }
+
+TEST(FrfTimeCheck, TheLinesMeasuredInTimeIntegrateAtTaxiRunsTolerances) {
+  // LinesInTime's stepped sine integrates at 1e-6 / 1e-9 (lines_in_time_options), the reference
+  // (`--method stepped-sine`) at 1e-8 / 1e-10. With the shipped strut friction at 2 mm, where
+  // every line here goes to time (the balance 2-11 % off), the two agree to a few times the
+  // steady-state tolerance (1e-4): both stop on that test, and what a decaying transient leaves
+  // under it is up to tolerance / (1 − e^{−σT}) (stepped_sine.hpp), several times it for the
+  // lightly damped modes. Measured over the reference's 53 lines in time: 1.2e-5 RMS, 1.0e-4 at
+  // most (bench/RESULTS.md); 5e-4 leaves that room and is 20x below the 0.01 accuracy target.
+  const solvers::SteppedSineOptions d = solvers::lines_in_time_options(), ref;
+  EXPECT_EQ(d.relative_tolerance, 1e-6);
+  EXPECT_EQ(d.absolute_tolerance, 1e-9);
+  EXPECT_EQ(ref.relative_tolerance, 1e-8);
+  EXPECT_EQ(d.tolerance, ref.tolerance);
+  EXPECT_EQ(d.max_periods, ref.max_periods);
+  const solvers::LinesInTime defaults;
+  EXPECT_EQ(defaults.stepped.relative_tolerance, d.relative_tolerance);
+  EXPECT_EQ(defaults.stepped.absolute_tolerance, d.absolute_tolerance);
+
+  const solvers::Aircraft a(testing_support::load_shipped("yf16"));
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 0.002;
+  s.freq_hz = {3.0, 7.0, 12.0};
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "nose_gear.strut_stroke", "left_main.strut_stroke"};
+  s.method = "multi-harmonic-balance";
+  solvers::LinesInTime loose, tight;
+  tight.stepped.relative_tolerance = ref.relative_tolerance;
+  tight.stepped.absolute_tolerance = ref.absolute_tolerance;
+  const solvers::FrfResult rl = solvers::compute_frf(a, s, nullptr, nullptr, nullptr, &loose);
+  const solvers::FrfResult rt = solvers::compute_frf(a, s, nullptr, nullptr, nullptr, &tight);
+  ASSERT_EQ(loose.lines.size(), s.freq_hz.size()) << "every line measured in time";
+  ASSERT_EQ(tight.lines, loose.lines);
+  double worst = 0.0;
+  for (std::size_t c = 0; c < rl.response.size(); ++c)
+    for (std::size_t k = 0; k < s.freq_hz.size(); ++k)
+      worst = std::max(worst, std::abs(std::log(rl.response[c][k] / rt.response[c][k])));
+  std::printf("lines in time at 1e-6 / 1e-9 against 1e-8 / 1e-10: worst |ln ratio| %.2e\n", worst);
+  EXPECT_LT(worst, 5e-4);
+  EXPECT_GT(worst, 0.0) << "the two runs integrated alike: the tolerances did not reach the integrator";
+}

@@ -331,12 +331,29 @@ ReplayResult Replayer::replay_frf(const MeasuredTest& test, const std::vector<st
       key = k.str();
       warm.starts = options_.harmonic_states->starts(key, idx);
     }
-    solvers::FrfResult fr = solvers::frf_multi_harmonic_balance(*aircraft_, static_, s, {}, &report, nullptr,
+    std::vector<solvers::PeriodicState> states;
+    solvers::FrfResult fr = solvers::frf_multi_harmonic_balance(*aircraft_, static_, s, {}, &report,
+                                                                options_.unconverged_in_time ? &states : nullptr,
                                                                 options_.harmonic_states ? &warm : nullptr);
     if (options_.harmonic_states && options_.warm_store) options_.harmonic_states->store(key, idx, warm.solved);
-    if (report.unconverged_lines > 0)
+    if (report.unconverged_lines > 0 && options_.unconverged_in_time) {
+      // As `taxi frf --unconverged time --time-check 0`: the last iterate is no periodic
+      // solution, so those lines are measured in time from it (one thread: a fit parallelizes
+      // over tests and candidates). No check of the converged lines: it would send nearly every
+      // friction line to the time domain, at a cost a fit's hundreds of replays cannot carry.
+      solvers::LinesInTime in_time;
+      in_time.check_periods = 0;
+      in_time.stepped.threads = 1;
+      in_time.stepped.friction = options_.friction;
+      solvers::measure_lines_in_time(*aircraft_, static_, s, report, states, fr, in_time);
+      r.notes.push_back("multi-harmonic balance: " + std::to_string(report.unconverged_lines) + " of " +
+                        std::to_string(s.freq_hz.size()) +
+                        " lines not converged, measured in time (stepped sine from the last iterate; " +
+                        std::to_string(in_time.report.unconverged_frequencies) + " of them not steady)");
+    } else if (report.unconverged_lines > 0) {
       r.notes.push_back("multi-harmonic balance: " + std::to_string(report.unconverged_lines) + " of " +
                         std::to_string(s.freq_hz.size()) + " lines not converged (their last iterate is compared)");
+    }
     if (report.unstable_lines > 0)
       r.notes.push_back("multi-harmonic balance: no stable periodic solution at " +
                         std::to_string(report.unstable_lines) + " of " + std::to_string(s.freq_hz.size()) + " lines");

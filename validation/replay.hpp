@@ -108,6 +108,10 @@ struct ReplayOptions {
   // none: every replay starts cold.
   std::shared_ptr<HarmonicStateCache> harmonic_states;
   bool warm_store = true;
+  // Multi-harmonic replays: the lines the balance does not converge on are measured in time by
+  // the stepped sine from its last iterate (solvers::measure_lines_in_time, as `taxi frf`'s
+  // default --unconverged time; no --time-check). false: the last iterate is compared.
+  bool unconverged_in_time = true;
 };
 
 struct ReplayResult {
