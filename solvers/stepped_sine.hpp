@@ -20,9 +20,10 @@
 // (the floors keep a channel that hardly responds from never converging on round-off: the
 // second where every channel of a unit is still, as the strokes of struts stuck through the
 // cycle, whose constant offset leaves a first harmonic of ~1e-16 of it, which the integrator
-// does not resolve below its relative tolerance; without it such lines ran to max_periods and
-// were reported not steady, the YF-16 with strut friction at 14 % of the static strut force
-// at 1 mm at 22 of 40 lines). A
+// does not resolve below its relative tolerance; without it the change there was round-off
+// over round-off, and the YF-16 with strut friction at 14 % of the static strut force at 1 mm
+// showed period variations of 0.5-28 at 3.7-20 Hz instead of the 5e-4-0.16 of its ringing
+// modes, which also decided which lines kept the balance: bench/RESULTS.md). A
 // transient decaying at rate σ leaves an error ≈ change / (1 − e^{−σT}) in Y, so the tolerance
 // is not the error bound for a lightly damped mode (see the tests).
 // Subharmonic response: with strut friction that sticks over part of the cycle the steady state
@@ -170,7 +171,7 @@ FrfResult frf_stepped_sine_from(const Aircraft& aircraft, const StaticState& st,
 // on the shipped YF-16 with its strut friction, unlocked, 1-15 Hz at 1, 2, 5 and 10 mm (the
 // committed references' lines, 12 channels), they differ from the same lines at 1e-8 / 1e-10 by
 // 1.7e-5 / 1.2e-5 / 7e-6 / 5e-6 RMS and at most 1.0e-4 (the steady-state tolerance itself), and
-// the run takes 13-29 % less time, since with friction ~12 stick/slip events a period each
+// `taxi frf` takes 19-25 % less time, since with friction 8-12 stick/slip events a period each
 // restart the integrator (bench/RESULTS.md). `--method stepped-sine`, the reference, keeps 1e-8.
 SteppedSineOptions lines_in_time_options();
 
