@@ -89,7 +89,8 @@ void add_diagnose_command(CLI::App& app, Action& action) {
   cmd->add_option("--method", o->method,
                   "FRF replay method: auto (first-harmonic balance for nonlinear gears, for its cost in the fits; "
                   "else pole-residue), direct, pole-residue, multi-harmonic-balance (the periodic steady state, "
-                  "warm-started line by line in the fits; far slower with strut friction), harmonic-balance, "
+                  "warm-started line by line in the fits, the lines it does not converge on measured in time; far "
+                  "slower with strut friction), harmonic-balance, "
                   "stepped-sine")
       ->check(CLI::IsMember(
           {"auto", "direct", "pole-residue", "multi-harmonic-balance", "harmonic-balance", "stepped-sine"}));
