@@ -487,3 +487,41 @@ TEST(SteppedSine, FromTheBalanceALineThatRepeatsOverSeveralPeriodsEndsEarly) {
   EXPECT_EQ(rc.frequencies[0].periods_simulated, cold.max_periods);
   EXPECT_GT(rc.frequencies[0].period_multiple, 1);
 }
+
+TEST(SteppedSine, StrutsStuckThroughTheCycleDoNotDecideTheSteadyTest) {
+  // The committed friction draw's truth (strut friction at 14 % of the static strut force) at
+  // 1 mm, 5.42 Hz: every strut stays stuck, at an offset from its static stroke where the run
+  // starts from the balance's state, so the stroke channels are constant and their first
+  // harmonic is round-off. The steady test must then see only the channels that move: the same
+  // line with and without the three stroke channels (the second method: the still channels left
+  // out) gives the same verdict, the same periods and the same period variation to within the
+  // integrator's tolerance. Without the test's floor at rtol × the channel's level the strokes
+  // made it round-off over round-off: not steady after 200 periods, a variation of 1.33, where
+  // the accelerations alone are steady after 58 periods at 1.8e-4 (measured with the floor
+  // removed).
+  const solvers::Aircraft a(cases::load_case(fs::path(TAXI_TEST_DATA_DIR) / "hidden_effect" / "yf16_friction_fraction" /
+                                             "planted_case.toml"));
+  const solvers::StaticState st = solvers::solve_static_equilibrium(a);
+  solvers::FrfSettings s;
+  s.configuration = solvers::Configuration::unlocked;
+  s.amplitude_m = 1e-3;
+  s.freq_hz = {5.419};
+  s.channels = {"cg.acc_z", "left_wingtip.acc_z", "tail.acc_z"};
+  solvers::FrfSettings with_strokes = s;
+  for (const char* p : {"nose_gear", "left_main", "right_main"})
+    with_strokes.channels.push_back(std::string(p) + ".strut_stroke");
+  solvers::SteppedSineOptions o;
+  o.threads = 1;
+  solvers::SteppedSineReport moving, all;
+  (void)solvers::frf_stepped_sine(a, st, s, o, &moving);
+  const solvers::FrfResult r = solvers::frf_stepped_sine(a, st, with_strokes, o, &all);
+  // The struts are stuck: the strokes' first harmonic is round-off against the shaker's 1 m/m.
+  for (std::size_t c = 3; c < r.response.size(); ++c) EXPECT_LT(std::abs(r.response[c][0]), 1e-9) << c;
+  const auto &fm = moving.frequencies[0], &fa = all.frequencies[0];
+  std::printf("accelerations only: steady %d, %d periods, variation %.3g; with the strokes: %d, %d, %.3g\n",
+              fm.converged, fm.periods_simulated, fm.period_variation, fa.converged, fa.periods_simulated,
+              fa.period_variation);
+  EXPECT_EQ(fa.converged, fm.converged);
+  EXPECT_EQ(fa.periods_simulated, fm.periods_simulated);
+  EXPECT_NEAR(fa.period_variation, fm.period_variation, 10.0 * o.relative_tolerance + 1e-3 * fm.period_variation);
+}
